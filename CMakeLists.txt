@@ -1,0 +1,82 @@
+cmake_minimum_required(VERSION 3.25)
+project(skein VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Distributed model predictive control for multi-agent systems")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SKEIN_WITH_NLOPT "Build the NLopt gradient backends" ON)
+option(SKEIN_WITH_IPOPT "Build the Ipopt backend" ON)
+option(SKEIN_WITH_MPI "Build the MPI transport (Boost.MPI over Open MPI)" OFF)
+option(SKEIN_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SKEIN_BUILD_EXAMPLES "Build the documented examples (run by ctest)" ON)
+option(SKEIN_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# The gradient backends and MPI transport arrive with their own issues; the options
+# exist now so that scripts, CI and users can set them, and so that a compiled-out
+# backend can answer "not compiled in" by name.
+foreach(backend NLOPT IPOPT MPI)
+  if(SKEIN_WITH_${backend})
+    message(STATUS "skein: SKEIN_WITH_${backend}=ON (no ${backend} backend exists yet; nothing to build)")
+  endif()
+endforeach()
+
+# Warnings are part of the build, not an afterthought.
+add_library(skein_warnings INTERFACE)
+target_compile_options(skein_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string&&`
+# (GCC bug 105329, fixed in GCC 13); it says nothing about skein's code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(skein_warnings INTERFACE -Wno-restrict)
+endif()
+
+add_subdirectory(framework)
+add_subdirectory(solvers)
+add_subdirectory(plugins)
+add_subdirectory(cli)
+
+if(SKEIN_BUILD_EXAMPLES OR SKEIN_BUILD_TESTS)
+  enable_testing()
+endif()
+if(SKEIN_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(SKEIN_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(SKEIN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# ---- install and export: find_package(skein CONFIG) ----
+install(EXPORT skeinTargets
+        NAMESPACE skein::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skein)
+configure_package_config_file(cmake/skeinConfig.cmake.in
+        ${PROJECT_BINARY_DIR}/skeinConfig.cmake
+        INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skein)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/skeinConfigVersion.cmake
+        COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/skeinConfig.cmake ${PROJECT_BINARY_DIR}/skeinConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/skein)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/skein/scenarios)

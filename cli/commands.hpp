@@ -1,0 +1,21 @@
+#pragma once
+// The `skein` subcommands. Each adds itself to the CLI11 app and returns the action
+// to run once parsing succeeded; actions return the process exit status.
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace skein::cli {
+
+// Exit statuses of the tool.
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_failure = 1;     // a run failed for a reason other than input
+inline constexpr int exit_bad_input = 2;   // bad scenario, option or command line
+
+using Action = std::function<int()>;
+
+Action add_run_command(CLI::App& app);
+Action add_solvers_command(CLI::App& app);
+Action add_plugins_command(CLI::App& app);
+
+}  // namespace skein::cli

@@ -1,0 +1,51 @@
+// skein solvers | skein plugins: what this build offers, with options and keys.
+#include <iomanip>
+#include <iostream>
+
+#include "commands.hpp"
+#include "skein/framework/error.hpp"
+#include "skein/framework/scenario.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
+
+namespace skein::cli {
+
+Action add_solvers_command(CLI::App& app) {
+  app.add_subcommand("solvers", "List every solver backend with its options and defaults");
+  return [] {
+    for (const auto& solver : solvers::builtin_solvers().list()) {
+      std::cout << solver.name << " — " << solver.summary;
+      if (!solver.available) std::cout << " [" << solver.unavailable_reason << "]";
+      std::cout << "\n";
+      for (const auto& option : solver.options) {
+        std::cout << "    " << std::left << std::setw(22) << option.name << std::setw(8)
+                  << option.type << std::setw(10) << option.default_value << option.description
+                  << "\n";
+      }
+      std::cout << "\n";
+    }
+    std::cout << "Set options in a scenario (solver: {name: de, options: {population: 40}}) or "
+                 "with --set solver.options.population=40.\n";
+    return exit_ok;
+  };
+}
+
+Action add_plugins_command(CLI::App& app) {
+  app.add_subcommand("plugins", "List every problem type with its scenario keys");
+  return [] {
+    std::cout << "Scenario keys common to every plugin: " << join(Scenario::top_level_keys())
+              << "\n\n";
+    for (const auto& plugin : plugins::builtin_plugins().list()) {
+      std::cout << plugin->name() << " — " << plugin->summary() << "\n  problem: keys\n";
+      for (const auto& key : plugin->keys()) {
+        std::cout << "    " << std::left << std::setw(26) << key.key << key.meaning << "\n";
+      }
+      std::cout << "  cost terms (reweight or disable under costs:)\n";
+      for (const auto& term : plugin->cost_terms()) std::cout << "    " << term << "\n";
+      std::cout << "\n";
+    }
+    return exit_ok;
+  };
+}
+
+}  // namespace skein::cli

@@ -1,0 +1,131 @@
+// skein run SCENARIO [--solver NAME] [--set key=value ...] [--seed S] [--out DIR]
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "skein/framework/recorder.hpp"
+#include "skein/framework/scenario_run.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
+
+namespace skein::cli {
+
+namespace {
+
+struct RunArguments {
+  std::string scenario;
+  std::string solver;
+  std::vector<std::string> sets;
+  std::string seed;
+  std::string out;
+  int threads = 0;
+  std::string command_line;
+};
+
+std::string quote_if_needed(const std::string& word) {
+  if (word.find_first_of(" \t'\"$") == std::string::npos && !word.empty()) return word;
+  std::string out = "'";
+  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string reproducing_command(const RunArguments& a, const std::string& out) {
+  std::string command = "skein run " + quote_if_needed(a.scenario);
+  if (!a.solver.empty()) command += " --solver " + quote_if_needed(a.solver);
+  for (const auto& set : a.sets) command += " --set " + quote_if_needed(set);
+  if (!a.seed.empty()) command += " --seed " + a.seed;
+  command += " --out " + quote_if_needed(out);
+  return command;
+}
+
+std::string seconds(double value) {
+  std::ostringstream text;
+  if (value < 1e-3) {
+    text << std::fixed << std::setprecision(1) << value * 1e6 << " us";
+  } else if (value < 1.0) {
+    text << std::fixed << std::setprecision(2) << value * 1e3 << " ms";
+  } else {
+    text << std::fixed << std::setprecision(2) << value << " s";
+  }
+  return text.str();
+}
+
+int run(const RunArguments& a) {
+  // --solver replaces the scenario's solver, options included (they belong to the
+  // other backend); --set then applies in order, so it can add options for it.
+  std::vector<std::string> overrides;
+  if (!a.solver.empty()) overrides.push_back("solver={name: " + a.solver + "}");
+  if (!a.seed.empty()) overrides.push_back("seed=" + a.seed);
+  overrides.insert(overrides.end(), a.sets.begin(), a.sets.end());
+  const Scenario scenario = load_scenario(a.scenario, overrides);
+
+  const std::string out = a.out.empty() ? "runs/" + scenario.name : a.out;
+  check_run_directory_target(out);
+  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), a.threads);
+  const RunOutcome outcome = run.run();
+  write_run_directory(out, outcome, reproducing_command(a, out));
+
+  // The summary: results only, on stdout.
+  const RunRecord& record = outcome.record;
+  std::vector<double> solve_times;
+  int fallbacks = 0;
+  for (const auto& d : record.decisions) {
+    if (d.solved) solve_times.push_back(d.wall_time_s);
+    fallbacks += d.fell_back ? 1 : 0;
+  }
+  const Spread per_agent = spread_of(solve_times);
+  const Spread per_step = spread_of(record.step_wall_times_s);
+  std::cout << "scenario    " << outcome.scenario_name << " (plugin " << outcome.plugin << ")\n"
+            << "solver      " << outcome.solver << ", seed " << outcome.seed << "\n"
+            << "agents      " << record.agent_count() << ", " << outcome.duration_s
+            << " s simulated in " << record.tick_count() - 1 << " ticks of "
+            << outcome.base_period_s << " s, horizon " << outcome.horizon.steps << " x "
+            << outcome.horizon.dt_s << " s\n"
+            << "wall time   " << seconds(record.wall_time_s) << "; per agent solve median "
+            << seconds(per_agent.median) << ", p95 " << seconds(per_agent.p95)
+            << "; per decision step median " << seconds(per_step.median) << "\n"
+            << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
+  const SeparationSummary separation = min_separation(record);
+  if (std::isfinite(separation.min_distance_m)) {
+    std::cout << "closest     " << separation.min_distance_m << " m (agents " << separation.agent_a
+              << " and " << separation.agent_b << " at t = " << separation.time_s << " s)\n";
+  }
+  std::cout << "metrics\n";
+  for (const auto& metric : outcome.metrics) {
+    std::cout << "  " << std::left << std::setw(28) << metric.name << " ";
+    if (std::isnan(metric.value)) {
+      std::cout << "n/a";
+    } else {
+      std::cout << metric.value;
+    }
+    std::cout << "\n";
+  }
+  std::cout << "outputs     " << out << "/ (trajectories.csv, controls.csv, solver_stats.csv, "
+            << "summary.json, scenario.yaml)\n";
+  return exit_ok;
+}
+
+}  // namespace
+
+Action add_run_command(CLI::App& app) {
+  auto arguments = std::make_shared<RunArguments>();
+  CLI::App* command = app.add_subcommand("run", "Run a scenario and write its run directory");
+  command->add_option("scenario", arguments->scenario, "Scenario YAML file")->required();
+  command->add_option("--solver", arguments->solver,
+                      "Solver backend by name (replaces the scenario's solver and its options)");
+  command->add_option("--set", arguments->sets,
+                      "Override a scenario key: --set horizon.steps=10 (repeatable)")
+      ->allow_extra_args(false);
+  command->add_option("--seed", arguments->seed, "Scenario seed (replaces the file's)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--out", arguments->out, "Run directory (default runs/<scenario name>)");
+  command->add_option("--threads", arguments->threads,
+                      "Agents solved in parallel (default: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  return [arguments] { return run(*arguments); };
+}
+
+}  // namespace skein::cli

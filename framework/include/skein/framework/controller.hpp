@@ -1,0 +1,46 @@
+#pragma once
+// Controller: what decides an agent's control. It runs at its own period; the DMPC
+// loop holds its control in between. MPC is one controller; guidance laws (assembly,
+// cruise) are others, so an agent can switch phases without the loop knowing.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "skein/framework/cost_term.hpp"
+#include "skein/framework/prediction.hpp"
+#include "skein/framework/solver.hpp"
+
+namespace skein {
+
+struct ControlInput {
+  int agent_id = -1;
+  int step = 0;          // this controller's step index k
+  double time_s = 0.0;   // time of step k
+  Eigen::VectorXd state; // x(k)
+  std::vector<NeighbourPrediction> neighbours;  // aligned with prediction_horizon()
+  std::uint64_t seed = 0;                       // derive_seed(scenario seed, agent, k)
+};
+
+struct ControlDecision {
+  Eigen::VectorXd control;          // applied, and held until the next decision
+  Prediction broadcast;             // what the neighbours will see at step k+1
+  std::optional<SolveResult> solve; // present when an optimiser ran
+  bool fell_back = false;           // true when the optimiser failed and the plan is the
+                                    // shifted previous one
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  virtual double period_s() const = 0;
+  // The neighbour predictions this controller wants delivered: N + 1 states every
+  // dt_s from the current time. nullopt: it listens to no one.
+  virtual std::optional<Horizon> prediction_horizon() const = 0;
+  // What the neighbours see before this controller's first decision.
+  virtual Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const = 0;
+  virtual ControlDecision decide(const ControlInput& input) = 0;
+};
+
+}  // namespace skein

@@ -1,0 +1,47 @@
+#pragma once
+// CostTerm: one named term of an agent's local cost, evaluated on a candidate plan.
+#include <span>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "skein/framework/dynamics.hpp"
+#include "skein/framework/horizon.hpp"
+
+namespace skein {
+
+// What an agent heard from one neighbour, aligned with its own horizon: column q is
+// the neighbour's predicted state at k + q as broadcast at step k-1 (x_j(k+q|k-1)).
+struct NeighbourPrediction {
+  int agent_id = -1;
+  Eigen::MatrixXd states;       // n_j x (N + 1)
+  Eigen::Matrix3Xd positions_m; // 3 x (N + 1), world frame, from the neighbour's dynamics
+};
+
+// Everything a term may look at. Views only: building one allocates nothing.
+struct CostContext {
+  int agent_id;
+  double time_s;                                  // time of step k
+  const Horizon& horizon;
+  const Dynamics& dynamics;
+  const Eigen::Ref<const Eigen::MatrixXd>& states;    // n x (N + 1); column 0 is x(k)
+  const Eigen::Ref<const Eigen::MatrixXd>& controls;  // m x N; column q is u(k+q|k)
+  std::span<const NeighbourPrediction> neighbours;
+  // The agent's own step-(k-1) broadcast aligned the same way (x_i(k+q|k-1)), or null
+  // before its first decision. Terms that keep a plan consistent with what the
+  // neighbours were told use it.
+  const Eigen::MatrixXd* own_previous_states = nullptr;
+};
+
+class CostTerm {
+ public:
+  virtual ~CostTerm() = default;
+  // Dotted, plugin-qualified name ("rendezvous.collision"); scenario files use it.
+  virtual std::string name() const = 0;
+  virtual std::string description() const = 0;
+  // The unweighted value; the Cost multiplies by the term's weight. Must be const and
+  // thread-safe: solvers evaluate candidates concurrently.
+  virtual double value(const CostContext& context) const = 0;
+};
+
+}  // namespace skein

@@ -1,0 +1,57 @@
+#pragma once
+// DmpcLoop: the closed-loop simulation of a multi-agent system.
+//
+// The simulation advances every agent at a base period. Each agent's controller runs
+// at its own period (an integer multiple of the base period) and its control is held
+// in between. When controllers are due at the same tick they decide together, in
+// parallel, Jacobi-style: every agent sees the others' broadcasts from their previous
+// decisions (the step-(k-1) predictions, extended by one held step, SPEC section 3),
+// filtered by the network; new broadcasts are published only after all have decided.
+//
+// Determinism: the stream of agent i at its controller step k is seeded with
+// derive_seed(seed, i, k), and agents share no mutable state, so a run is the same for
+// any thread count.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "skein/framework/agent.hpp"
+#include "skein/framework/network.hpp"
+#include "skein/framework/run_record.hpp"
+
+namespace skein {
+
+struct LoopSettings {
+  double base_period_s = 0.1;  // simulation period
+  double duration_s = 10.0;    // simulated time
+  std::uint64_t seed = 0;      // scenario seed
+  int threads = 0;             // agents solved in parallel; 0 = all hardware threads
+};
+
+// Told about progress as the loop runs (progress displays, live plots).
+class LoopObserver {
+ public:
+  virtual ~LoopObserver() = default;
+  virtual void on_tick(int tick, int tick_count, double time_s) = 0;
+};
+
+class DmpcLoop {
+ public:
+  // Throws InputError if a controller period is not a multiple of the base period,
+  // or settings are invalid.
+  DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network, LoopSettings settings);
+
+  RunRecord run(LoopObserver* observer = nullptr);
+
+  int tick_count() const { return tick_count_; }
+  const std::vector<Agent>& agents() const { return agents_; }
+
+ private:
+  std::vector<Agent> agents_;
+  std::unique_ptr<Network> network_;
+  LoopSettings settings_;
+  int tick_count_ = 0;                    // ticks after t = 0
+  std::vector<int> ticks_per_decision_;   // per agent
+};
+
+}  // namespace skein

@@ -1,0 +1,39 @@
+#pragma once
+// Dynamics: the discrete-time model of one agent, x' = f(x, u, dt).
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace skein {
+
+class Dynamics {
+ public:
+  virtual ~Dynamics() = default;
+
+  virtual int state_dim() const = 0;
+  virtual int control_dim() const = 0;
+  // Column names with units ("x_m", "speed_mps"); used for recorded CSV headers.
+  virtual std::vector<std::string> state_names() const = 0;
+  virtual std::vector<std::string> control_names() const = 0;
+
+  // Box bounds on one control; solvers see them tiled over the horizon.
+  virtual Eigen::VectorXd control_lower() const = 0;
+  virtual Eigen::VectorXd control_upper() const = 0;
+
+  // Advance one period. Writes into `next` so that rollouts allocate nothing; `next`
+  // never aliases `state`. Implementations enforce their own state limits.
+  virtual void step(const Eigen::Ref<const Eigen::VectorXd>& state,
+                    const Eigen::Ref<const Eigen::VectorXd>& control, double dt_s,
+                    Eigen::Ref<Eigen::VectorXd> next) const = 0;
+
+  // Position in metres in a common world frame (east, north, up); planar models
+  // report up = 0. The network's range model and collision metrics use it.
+  virtual Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const = 0;
+
+  // The control a controller falls back to when it has no plan at all: zero, clamped
+  // into the bounds.
+  Eigen::VectorXd neutral_control() const;
+};
+
+}  // namespace skein

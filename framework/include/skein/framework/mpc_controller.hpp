@@ -1,0 +1,42 @@
+#pragma once
+// MpcController: the DMPC controller of one agent. Each step it builds the agent's
+// MpcProblem from its state and the neighbours' predictions, solves it (warm-started
+// from its shifted previous plan), applies the first control and broadcasts the plan's
+// predicted states extended by one held step.
+//
+// A solve that fails (status `failed`, or an exception inside the backend) is recorded
+// and the agent follows its shifted previous plan instead; with no previous plan, the
+// neutral control. The run goes on.
+#include <memory>
+
+#include "skein/framework/controller.hpp"
+#include "skein/framework/cost.hpp"
+
+namespace skein {
+
+class MpcController final : public Controller {
+ public:
+  MpcController(std::shared_ptr<const Dynamics> dynamics, Horizon horizon,
+                std::shared_ptr<const Cost> cost, std::unique_ptr<Solver> solver);
+
+  std::string name() const override { return "mpc"; }
+  double period_s() const override { return horizon_.dt_s; }
+  std::optional<Horizon> prediction_horizon() const override { return horizon_; }
+  Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override;
+  ControlDecision decide(const ControlInput& input) override;
+
+  const Solver& solver() const { return *solver_; }
+
+ private:
+  Prediction broadcast_of(const Eigen::VectorXd& state, const Eigen::VectorXd& plan,
+                          double time_s) const;
+
+  std::shared_ptr<const Dynamics> dynamics_;
+  Horizon horizon_;
+  std::shared_ptr<const Cost> cost_;
+  std::unique_ptr<Solver> solver_;
+  std::optional<Eigen::VectorXd> previous_plan_;
+  std::optional<Prediction> previous_broadcast_;
+};
+
+}  // namespace skein

@@ -1,0 +1,42 @@
+#pragma once
+// Network: who hears whom. Decides, at each controller step, which of the other
+// agents' broadcasts reach an agent.
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace skein {
+
+class Network {
+ public:
+  virtual ~Network() = default;
+  virtual std::string describe() const = 0;
+  // Whether `receiver` hears `sender`'s latest broadcast, given where both are now.
+  virtual bool delivers(int sender, int receiver, const Eigen::Vector3d& sender_position_m,
+                        const Eigen::Vector3d& receiver_position_m) const = 0;
+};
+
+// Everyone hears everyone (the paper's assumption).
+class AllToAllNetwork final : public Network {
+ public:
+  std::string describe() const override { return "all-to-all"; }
+  bool delivers(int, int, const Eigen::Vector3d&, const Eigen::Vector3d&) const override {
+    return true;
+  }
+};
+
+// An agent hears the agents within `range_m` of it (Euclidean, 3-D).
+class RangeLimitedNetwork final : public Network {
+ public:
+  explicit RangeLimitedNetwork(double range_m);  // range_m > 0, else InputError
+  std::string describe() const override;
+  bool delivers(int sender, int receiver, const Eigen::Vector3d& sender_position_m,
+                const Eigen::Vector3d& receiver_position_m) const override;
+  double range_m() const { return range_m_; }
+
+ private:
+  double range_m_;
+};
+
+}  // namespace skein

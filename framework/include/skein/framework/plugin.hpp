@@ -1,0 +1,83 @@
+#pragma once
+// Problem plugins: a plugin turns a scenario's `problem:` map into agents (dynamics,
+// initial state, role, cost) and computes the problem's metrics from a finished run.
+// Built-in plugins link into the `skein` tool and register by name.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "skein/framework/cost.hpp"
+#include "skein/framework/dynamics.hpp"
+#include "skein/framework/horizon.hpp"
+#include "skein/framework/run_record.hpp"
+#include "skein/framework/scenario_node.hpp"
+
+namespace skein {
+
+struct ScenarioKey {
+  std::string key;      // under problem:, dotted for nested keys
+  std::string meaning;  // with unit and default
+};
+
+struct AgentSetup {
+  std::string name;
+  std::string role;
+  std::shared_ptr<const Dynamics> dynamics;
+  Eigen::VectorXd initial_state;
+  std::shared_ptr<Cost> cost;  // the scenario's `costs:` settings are applied to it
+};
+
+struct Metric {
+  std::string name;     // with unit: "final_max_slot_error_m"
+  double value = 0.0;
+  std::string meaning;
+};
+
+// What the plugin is told about the run it is set up for.
+struct PluginContext {
+  Horizon horizon;
+  double duration_s = 0.0;
+  std::uint64_t seed = 0;
+};
+
+class ProblemInstance {
+ public:
+  virtual ~ProblemInstance() = default;
+  virtual std::vector<AgentSetup> agents() const = 0;
+  virtual std::vector<Metric> metrics(const RunRecord& record) const = 0;
+};
+
+class ProblemPlugin {
+ public:
+  virtual ~ProblemPlugin() = default;
+  virtual std::string name() const = 0;
+  virtual std::string summary() const = 0;
+  virtual std::vector<ScenarioKey> keys() const = 0;
+  // Every cost term name its agents may carry, for `skein plugins`.
+  virtual std::vector<std::string> cost_terms() const = 0;
+  // Throws InputError naming the file, line and key of any bad `problem:` entry.
+  virtual std::unique_ptr<ProblemInstance> build(const ScenarioNode& problem,
+                                                 const PluginContext& context) const = 0;
+};
+
+class PluginRegistry {
+ public:
+  void add(std::shared_ptr<const ProblemPlugin> plugin);
+  // Throws InputError for an unknown name, listing the valid ones.
+  const ProblemPlugin& get(const std::string& name) const;
+  std::vector<std::shared_ptr<const ProblemPlugin>> list() const;
+  std::vector<std::string> names() const;
+
+ private:
+  std::vector<std::shared_ptr<const ProblemPlugin>> plugins_;
+};
+
+// The keys of each entry of a plugin's `problem:` map, checked in one place:
+// rejects unknown ones, listing the valid keys.
+void expect_keys(const ScenarioNode& node, const std::vector<ScenarioKey>& keys,
+                 const std::string& prefix = "");
+
+}  // namespace skein

@@ -1,0 +1,31 @@
+#pragma once
+// Recorder: writes a finished run to a run directory.
+//
+//   trajectories.csv   time_s, agent, name, then the state columns of its dynamics
+//   controls.csv       time_s, agent, name, then the control held from that tick
+//   solver_stats.csv   one row per controller decision: status, cost, iterations,
+//                      iterations_to_best, evaluations, wall time, fallback
+//   summary.json       scenario, solver, seed, timing, separation, plugin metrics
+//   scenario.yaml      the scenario exactly as run (overrides applied)
+//
+// Atomically: everything is written to a sibling temporary directory that is renamed
+// into place, so a reader never sees a half-written run, and a failure leaves nothing.
+// An existing run directory at the target is replaced; anything else there is refused.
+#include <filesystem>
+#include <string>
+
+#include "skein/framework/scenario_run.hpp"
+
+namespace skein {
+
+// Throws InputError if `directory` exists and is neither empty nor a run directory.
+// Called before a run so that a long run does not fail at the very end.
+void check_run_directory_target(const std::filesystem::path& directory);
+
+// The summary.json document, as text.
+std::string summary_json(const RunOutcome& outcome, const std::string& command_line);
+
+void write_run_directory(const std::filesystem::path& directory, const RunOutcome& outcome,
+                         const std::string& command_line);
+
+}  // namespace skein

@@ -1,0 +1,77 @@
+#pragma once
+// RunRecord: everything a run produced, in memory; the Recorder writes it to a run
+// directory and plugins compute their metrics from it.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "skein/framework/solver.hpp"
+
+namespace skein {
+
+struct AgentRecordInfo {
+  int id = -1;
+  std::string name;
+  std::string role;
+  std::vector<std::string> state_names;
+  std::vector<std::string> control_names;
+};
+
+// One controller decision of one agent.
+struct DecisionRecord {
+  int step = 0;          // the agent's controller step
+  double time_s = 0.0;
+  int agent_id = -1;
+  std::string controller;
+  bool solved = false;   // an optimiser ran; the fields below describe it
+  SolveStatus status = SolveStatus::failed;
+  double cost = 0.0;
+  int iterations = 0;
+  int iterations_to_best = 0;
+  long long evaluations = 0;
+  double wall_time_s = 0.0;
+  bool fell_back = false;
+  std::string message;
+  std::vector<double> best_cost_log;
+};
+
+struct RunRecord {
+  std::vector<AgentRecordInfo> agents;
+  std::vector<double> times_s;                          // one per recorded tick
+  std::vector<std::vector<Eigen::VectorXd>> states;     // [agent][tick]
+  std::vector<std::vector<Eigen::VectorXd>> controls;   // [agent][tick]: applied from that tick
+  std::vector<std::vector<Eigen::Vector3d>> positions_m;  // [agent][tick]
+  std::vector<DecisionRecord> decisions;                // in (time, agent) order
+  // Wall time of each tick at which some controller decided: the whole system's
+  // decision step, agents solved in parallel.
+  std::vector<double> step_times_s;
+  std::vector<double> step_wall_times_s;
+  double wall_time_s = 0.0;
+
+  int agent_count() const { return static_cast<int>(agents.size()); }
+  int tick_count() const { return static_cast<int>(times_s.size()); }
+};
+
+// The closest any two agents came, over every recorded tick.
+struct SeparationSummary {
+  double min_distance_m = 0.0;  // +inf with fewer than two agents
+  double time_s = 0.0;
+  int agent_a = -1;
+  int agent_b = -1;
+};
+SeparationSummary min_separation(const RunRecord& record);
+
+// Ticks at which some pair was closer than `distance_m`.
+int ticks_closer_than(const RunRecord& record, double distance_m);
+
+// Median, 95th percentile and maximum of a sample (nearest-rank percentile); zeros
+// for an empty sample.
+struct Spread {
+  double median = 0.0;
+  double p95 = 0.0;
+  double max = 0.0;
+};
+Spread spread_of(std::vector<double> values);
+
+}  // namespace skein

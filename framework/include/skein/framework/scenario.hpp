@@ -1,0 +1,71 @@
+#pragma once
+// Scenario: a YAML document describing one run. The keys common to every plugin are
+// read and validated here; the `problem:` map belongs to the plugin named by `plugin:`.
+//
+//   name: rendezvous-4
+//   plugin: rendezvous
+//   seed: 7
+//   duration_s: 30
+//   base_period_s: 0.1            # simulation period (default 0.1)
+//   horizon: {steps: 8, dt_s: 0.5}
+//   solver: {name: de, options: {population: 30}}
+//   network: {type: all-to-all}   # or {type: range, range_m: 50}
+//   costs:                        # reweight or switch off terms by name
+//     rendezvous.effort: 0.5
+//     rendezvous.tracking: {enabled: false}
+//   problem: {...}                # the plugin's keys (skein plugins)
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "skein/framework/horizon.hpp"
+#include "skein/framework/network.hpp"
+#include "skein/framework/options.hpp"
+#include "skein/framework/scenario_node.hpp"
+
+namespace skein {
+
+struct CostSetting {
+  std::string term;
+  std::optional<double> weight;
+  std::optional<bool> enabled;
+  ScenarioNode node;  // for errors (e.g. an unknown term name)
+};
+
+struct NetworkSetting {
+  std::string type = "all-to-all";  // all-to-all | range
+  double range_m = 0.0;
+};
+
+struct Scenario {
+  explicit Scenario(ScenarioNode document) : root(std::move(document)) {}
+
+  ScenarioNode root;
+  std::string name;
+  std::string description;
+  std::string plugin;
+  std::uint64_t seed = 0;
+  double duration_s = 0.0;
+  double base_period_s = 0.1;
+  Horizon horizon;
+  std::string solver = "de";
+  OptionMap solver_options;
+  NetworkSetting network;
+  std::vector<CostSetting> costs;
+  std::optional<ScenarioNode> problem;
+
+  // The keys above, for `skein plugins` and error messages.
+  static const std::vector<std::string>& top_level_keys();
+};
+
+// Reads and validates a scenario file, after applying `overrides` ("key.path=value",
+// as given to --set). Throws InputError naming file, line and key.
+Scenario load_scenario(const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides = {});
+Scenario read_scenario(ScenarioNode root);
+
+std::unique_ptr<Network> make_network(const NetworkSetting& setting);
+
+}  // namespace skein

@@ -1,0 +1,47 @@
+#pragma once
+// Running a scenario: plugin + solver + network + DMPC loop, composed from a Scenario.
+// The `skein run` command is this plus writing the run directory; library users call
+// it the same way.
+#include <string>
+#include <vector>
+
+#include "skein/framework/dmpc_loop.hpp"
+#include "skein/framework/plugin.hpp"
+#include "skein/framework/scenario.hpp"
+#include "skein/framework/solver_registry.hpp"
+
+namespace skein {
+
+struct RunOutcome {
+  std::string scenario_name;
+  std::string scenario_yaml;  // the scenario as run, overrides applied
+  std::string plugin;
+  std::string solver;
+  OptionMap solver_options;
+  std::uint64_t seed = 0;
+  double base_period_s = 0.0;
+  double duration_s = 0.0;
+  Horizon horizon;
+  std::string network;
+  RunRecord record;
+  std::vector<Metric> metrics;  // the plugin's
+};
+
+// Builds everything first (so that every input error surfaces before any solve), then
+// runs. Throws InputError for bad input.
+class ScenarioRun {
+ public:
+  ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
+              const SolverRegistry& solvers, int threads = 0);
+  RunOutcome run(LoopObserver* observer = nullptr);
+
+  int agent_count() const { return static_cast<int>(loop_->agents().size()); }
+  int tick_count() const { return loop_->tick_count(); }
+
+ private:
+  RunOutcome outcome_;
+  std::unique_ptr<ProblemInstance> instance_;
+  std::unique_ptr<DmpcLoop> loop_;
+};
+
+}  // namespace skein

@@ -1,0 +1,76 @@
+#pragma once
+// Solver: one optimisation backend behind one interface.
+//
+// Solver::solve() checks its input (dimensions, bounds, finiteness, warm start,
+// capabilities) before calling the backend's do_solve(), times the call, and checks
+// the backend's answer; backends implement do_solve() only.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "skein/framework/local_problem.hpp"
+
+namespace skein {
+
+enum class SolveStatus {
+  converged,         // reached the stated target (e.g. target_cost)
+  stalled,           // no relative improvement above tolerance for the stall window
+  iteration_limit,   // stopped at the iteration cap
+  evaluation_limit,  // stopped at the evaluation budget
+  time_limit,        // stopped at the wall-time limit
+  failed,            // no usable answer; `message` says why
+};
+std::string_view to_string(SolveStatus status);
+
+// The whole story of one solve.
+struct SolveResult {
+  SolveStatus status = SolveStatus::failed;
+  Eigen::VectorXd best;              // best decision found (empty when failed)
+  double cost = 0.0;                 // objective at `best`
+  int iterations = 0;                // generations / iterations performed
+  int iterations_to_best = 0;        // iteration at which `cost` was first reached
+  long long evaluations = 0;         // objective evaluations spent
+  double wall_time_s = 0.0;          // measured by Solver::solve
+  std::vector<double> best_cost_log; // best cost after each iteration (index 0: start)
+  std::string message;
+
+  bool usable() const { return status != SolveStatus::failed && best.size() > 0; }
+};
+
+// What a solver may reuse from the agent's previous step. `previous_best` is already
+// shifted to this step (drop the first control, hold the last). Solvers declare which
+// parts they use in their capabilities; the others are ignored by design.
+struct WarmStart {
+  std::optional<Eigen::VectorXd> previous_best;
+};
+
+struct SolverCapabilities {
+  bool needs_gradient = false;
+  bool handles_constraints = false;
+  bool stochastic = false;
+  bool uses_previous_best = false;
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+
+  virtual std::string name() const = 0;
+  virtual SolverCapabilities capabilities() const = 0;
+
+  // `seed` feeds every random draw of a stochastic backend: the same problem, warm
+  // start and seed give the same result. Throws InputError for invalid input;
+  // failures inside the backend come back as status `failed`.
+  SolveResult solve(const LocalProblem& problem, const WarmStart& warm_start = {},
+                    std::uint64_t seed = 0);
+
+ protected:
+  virtual SolveResult do_solve(const LocalProblem& problem, const WarmStart& warm_start,
+                               std::uint64_t seed) = 0;
+};
+
+}  // namespace skein

@@ -1,0 +1,69 @@
+#include "skein/framework/cost.hpp"
+
+#include <cmath>
+
+#include "skein/framework/error.hpp"
+
+namespace skein {
+
+void Cost::add(std::shared_ptr<const CostTerm> term, double weight) {
+  SKEIN_ASSERT(term != nullptr, "Cost::add needs a term");
+  if (contains(term->name())) throw Error("cost term '" + term->name() + "' added twice");
+  entries_.push_back({std::move(term), weight, true});
+  set_weight(entries_.back().term->name(), weight);
+}
+
+std::vector<std::string> Cost::names() const {
+  std::vector<std::string> out;
+  for (const auto& entry : entries_) out.push_back(entry.term->name());
+  return out;
+}
+
+bool Cost::contains(const std::string& name) const {
+  for (const auto& entry : entries_) {
+    if (entry.term->name() == name) return true;
+  }
+  return false;
+}
+
+const Cost::Entry& Cost::find(const std::string& name) const {
+  for (const auto& entry : entries_) {
+    if (entry.term->name() == name) return entry;
+  }
+  throw InputError("unknown cost term '" + name + "'; valid terms: " + join(names()));
+}
+
+Cost::Entry& Cost::find(const std::string& name) {
+  return const_cast<Entry&>(static_cast<const Cost&>(*this).find(name));
+}
+
+double Cost::weight(const std::string& name) const { return find(name).weight; }
+bool Cost::enabled(const std::string& name) const { return find(name).enabled; }
+
+void Cost::set_weight(const std::string& name, double weight) {
+  if (!std::isfinite(weight) || weight < 0.0) {
+    throw InputError("weight of cost term '" + name + "' must be finite and >= 0 (got " +
+                     std::to_string(weight) + ")");
+  }
+  find(name).weight = weight;
+}
+
+void Cost::set_enabled(const std::string& name, bool enabled) { find(name).enabled = enabled; }
+
+double Cost::evaluate(const CostContext& context) const {
+  double total = 0.0;
+  for (const auto& entry : entries_) {
+    if (entry.enabled && entry.weight != 0.0) total += entry.weight * entry.term->value(context);
+  }
+  return total;
+}
+
+std::vector<std::pair<std::string, double>> Cost::breakdown(const CostContext& context) const {
+  std::vector<std::pair<std::string, double>> out;
+  for (const auto& entry : entries_) {
+    if (entry.enabled) out.emplace_back(entry.term->name(), entry.weight * entry.term->value(context));
+  }
+  return out;
+}
+
+}  // namespace skein

@@ -1,0 +1,17 @@
+#include "skein/framework/horizon.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "skein/framework/error.hpp"
+
+namespace skein {
+
+void Horizon::validate() const {
+  if (steps < 1) throw InputError("horizon steps must be >= 1 (got " + std::to_string(steps) + ")");
+  if (!std::isfinite(dt_s) || dt_s <= 0.0) {
+    throw InputError("horizon dt_s must be > 0 (got " + std::to_string(dt_s) + ")");
+  }
+}
+
+}  // namespace skein

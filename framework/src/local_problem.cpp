@@ -1,0 +1,12 @@
+#include "skein/framework/local_problem.hpp"
+
+#include "skein/framework/error.hpp"
+
+namespace skein {
+
+double LocalProblem::evaluate_with_gradient(const Eigen::Ref<const Eigen::VectorXd>&,
+                                            Eigen::Ref<Eigen::VectorXd>) const {
+  throw Error(label() + " offers no gradient");
+}
+
+}  // namespace skein

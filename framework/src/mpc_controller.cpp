@@ -1,0 +1,55 @@
+#include "skein/framework/mpc_controller.hpp"
+
+#include "skein/framework/error.hpp"
+#include "skein/framework/mpc_problem.hpp"
+
+namespace skein {
+
+MpcController::MpcController(std::shared_ptr<const Dynamics> dynamics, Horizon horizon,
+                             std::shared_ptr<const Cost> cost, std::unique_ptr<Solver> solver)
+    : dynamics_(std::move(dynamics)),
+      horizon_(horizon),
+      cost_(std::move(cost)),
+      solver_(std::move(solver)) {
+  SKEIN_ASSERT(dynamics_ && cost_ && solver_, "MpcController needs dynamics, cost and solver");
+  horizon_.validate();
+}
+
+Prediction MpcController::broadcast_of(const Eigen::VectorXd& state, const Eigen::VectorXd& plan,
+                                       double time_s) const {
+  const auto controls = ControlSequence::from_flat(plan, dynamics_->control_dim());
+  return extend_held(*dynamics_, rollout(*dynamics_, state, controls, horizon_.dt_s, time_s));
+}
+
+Prediction MpcController::initial_broadcast(const Eigen::VectorXd& state, double time_s) const {
+  const Eigen::VectorXd hold = dynamics_->neutral_control().replicate(horizon_.steps, 1);
+  return broadcast_of(state, hold, time_s);
+}
+
+ControlDecision MpcController::decide(const ControlInput& input) {
+  std::optional<Eigen::MatrixXd> own_previous;
+  if (previous_broadcast_) own_previous = previous_broadcast_->window(input.time_s, horizon_.steps + 1);
+  const MpcProblem problem(input.agent_id, input.time_s, dynamics_, horizon_, input.state, cost_,
+                           input.neighbours, std::move(own_previous));
+  WarmStart warm;
+  if (previous_plan_) warm.previous_best = shift_held(*previous_plan_, dynamics_->control_dim());
+
+  ControlDecision decision;
+  decision.solve = solver_->solve(problem, warm, input.seed);
+  Eigen::VectorXd plan;
+  if (decision.solve->usable()) {
+    plan = decision.solve->best;
+  } else {
+    decision.fell_back = true;
+    plan = warm.previous_best ? *warm.previous_best
+                              : Eigen::VectorXd(dynamics_->neutral_control().replicate(
+                                    horizon_.steps, 1));
+  }
+  previous_plan_ = plan;
+  decision.control = plan.head(dynamics_->control_dim());
+  decision.broadcast = broadcast_of(input.state, plan, input.time_s);
+  previous_broadcast_ = decision.broadcast;
+  return decision;
+}
+
+}  // namespace skein

@@ -1,0 +1,41 @@
+#include "skein/framework/random.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "skein/framework/error.hpp"
+
+namespace skein {
+
+std::uint64_t mix_seed(std::uint64_t value) {
+  value += 0x9e3779b97f4a7c15ULL;
+  value = (value ^ (value >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  value = (value ^ (value >> 27)) * 0x94d049bb133111ebULL;
+  return value ^ (value >> 31);
+}
+
+std::uint64_t derive_seed(std::uint64_t scenario_seed, std::uint64_t agent_id,
+                          std::uint64_t step) {
+  return mix_seed(mix_seed(mix_seed(scenario_seed) ^ agent_id) ^ step);
+}
+
+std::uint64_t Random::index(std::uint64_t count) {
+  SKEIN_ASSERT(count > 0, "Random::index needs a positive count");
+  // Rejection on the low product keeps the result unbiased.
+  __extension__ using Wide = unsigned __int128;  // GCC/Clang extension; 64x64 -> 128 bits
+  const Wide limit = count;
+  while (true) {
+    const Wide product = static_cast<Wide>(engine_()) * limit;
+    const auto low = static_cast<std::uint64_t>(product);
+    if (low >= (-count) % count) return static_cast<std::uint64_t>(product >> 64);
+  }
+}
+
+double Random::normal() {
+  double u1 = uniform();
+  while (u1 <= 0.0) u1 = uniform();
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+}  // namespace skein

@@ -1,0 +1,219 @@
+#include "skein/framework/recorder.hpp"
+
+#include <charconv>
+#include <fstream>
+#include <limits>
+#include <system_error>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/framework/error.hpp"
+
+namespace skein {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Shortest text that reads back to the same double.
+std::string number(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+// A CSV field: quoted only when it must be.
+std::string field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::ofstream open_for_writing(const fs::path& file) {
+  std::ofstream out(file);
+  if (!out) throw Error("cannot write " + file.string());
+  return out;
+}
+
+void finish(std::ofstream& out, const fs::path& file) {
+  out.flush();
+  if (!out) throw Error("failed writing " + file.string());
+}
+
+// Per-agent matrix series (states or controls) as one CSV: one row per agent and tick.
+void write_series(const fs::path& file, const RunRecord& record,
+                  const std::vector<std::vector<Eigen::VectorXd>>& series, bool states) {
+  auto out = open_for_writing(file);
+  // Agents may have different dynamics: the header is the union, first agent's order.
+  std::vector<std::string> columns;
+  for (const auto& agent : record.agents) {
+    for (const auto& name : states ? agent.state_names : agent.control_names) {
+      bool seen = false;
+      for (const auto& existing : columns) seen = seen || existing == name;
+      if (!seen) columns.push_back(name);
+    }
+  }
+  out << "time_s,agent,name";
+  for (const auto& column : columns) out << ',' << field(column);
+  out << '\n';
+  for (int t = 0; t < record.tick_count(); ++t) {
+    for (const auto& agent : record.agents) {
+      const auto& names = states ? agent.state_names : agent.control_names;
+      const Eigen::VectorXd& values = series[agent.id][t];
+      out << number(record.times_s[t]) << ',' << agent.id << ',' << field(agent.name);
+      for (const auto& column : columns) {
+        out << ',';
+        for (std::size_t c = 0; c < names.size(); ++c) {
+          if (names[c] == column) out << number(values[static_cast<Eigen::Index>(c)]);
+        }
+      }
+      out << '\n';
+    }
+  }
+  finish(out, file);
+}
+
+void write_solver_stats(const fs::path& file, const RunRecord& record) {
+  auto out = open_for_writing(file);
+  out << "step,time_s,agent,controller,status,cost,iterations,iterations_to_best,evaluations,"
+         "wall_time_s,fell_back,message\n";
+  for (const auto& d : record.decisions) {
+    out << d.step << ',' << number(d.time_s) << ',' << d.agent_id << ',' << field(d.controller)
+        << ',' << (d.solved ? std::string(to_string(d.status)) : std::string("none")) << ','
+        << number(d.cost) << ',' << d.iterations << ',' << d.iterations_to_best << ','
+        << d.evaluations << ',' << number(d.wall_time_s) << ',' << (d.fell_back ? 1 : 0) << ','
+        << field(d.message) << '\n';
+  }
+  finish(out, file);
+}
+
+nlohmann::json spread_json(const Spread& s) {
+  return {{"median", s.median}, {"p95", s.p95}, {"max", s.max}};
+}
+
+// JSON has no infinity; a run with one agent has no separation.
+nlohmann::json finite_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
+bool is_run_directory(const fs::path& directory) {
+  return fs::is_regular_file(directory / "summary.json");
+}
+
+}  // namespace
+
+void check_run_directory_target(const fs::path& directory) {
+  std::error_code error;
+  if (!fs::exists(directory, error)) return;
+  if (!fs::is_directory(directory)) {
+    throw InputError(directory.string() + ": exists and is not a directory");
+  }
+  if (!fs::is_empty(directory) && !is_run_directory(directory)) {
+    throw InputError(directory.string() +
+                     ": exists and is not a skein run directory (no summary.json); "
+                     "refusing to replace it — choose another --out");
+  }
+}
+
+std::string summary_json(const RunOutcome& outcome, const std::string& command_line) {
+  const RunRecord& record = outcome.record;
+  nlohmann::json summary;
+  summary["scenario"] = outcome.scenario_name;
+  summary["plugin"] = outcome.plugin;
+  summary["solver"] = outcome.solver;
+  summary["solver_options"] = nlohmann::json::object();
+  for (const auto& [key, value] : outcome.solver_options) summary["solver_options"][key] = value;
+  summary["seed"] = outcome.seed;
+  summary["command"] = command_line;
+  summary["network"] = outcome.network;
+  summary["agents"] = record.agent_count();
+  summary["base_period_s"] = outcome.base_period_s;
+  summary["duration_s"] = outcome.duration_s;
+  summary["horizon"] = {{"steps", outcome.horizon.steps}, {"dt_s", outcome.horizon.dt_s}};
+  summary["ticks"] = record.tick_count();
+  summary["wall_time_s"] = record.wall_time_s;
+
+  std::vector<double> solve_times;
+  long long failed = 0;
+  long long fallbacks = 0;
+  long long evaluations = 0;
+  for (const auto& d : record.decisions) {
+    if (!d.solved) continue;
+    solve_times.push_back(d.wall_time_s);
+    failed += d.status == SolveStatus::failed ? 1 : 0;
+    fallbacks += d.fell_back ? 1 : 0;
+    evaluations += d.evaluations;
+  }
+  summary["decisions"] = {{"count", record.decisions.size()},
+                          {"solves", solve_times.size()},
+                          {"failed", failed},
+                          {"fell_back", fallbacks},
+                          {"evaluations", evaluations}};
+  summary["solve_time_per_agent_s"] = spread_json(spread_of(solve_times));
+  summary["decision_step_time_s"] = spread_json(spread_of(record.step_wall_times_s));
+
+  const SeparationSummary separation = min_separation(record);
+  summary["min_separation"] = {{"distance_m", finite_or_null(separation.min_distance_m)},
+                               {"time_s", separation.time_s},
+                               {"agents", {separation.agent_a, separation.agent_b}}};
+  nlohmann::json metrics = nlohmann::json::object();
+  for (const auto& metric : outcome.metrics) metrics[metric.name] = finite_or_null(metric.value);
+  summary["metrics"] = metrics;
+
+  nlohmann::json final_states = nlohmann::json::array();
+  for (const auto& agent : record.agents) {
+    nlohmann::json state = nlohmann::json::object();
+    if (record.tick_count() > 0) {
+      const Eigen::VectorXd& x = record.states[agent.id].back();
+      for (std::size_t c = 0; c < agent.state_names.size(); ++c) {
+        state[agent.state_names[c]] = x[static_cast<Eigen::Index>(c)];
+      }
+    }
+    final_states.push_back({{"agent", agent.id}, {"name", agent.name}, {"role", agent.role},
+                            {"state", state}});
+  }
+  summary["final_states"] = final_states;
+  return summary.dump(2) + "\n";
+}
+
+void write_run_directory(const fs::path& directory, const RunOutcome& outcome,
+                         const std::string& command_line) {
+  check_run_directory_target(directory);
+  const fs::path target = fs::absolute(directory).lexically_normal();
+  const fs::path parent = target.parent_path();
+  fs::create_directories(parent);
+  static int counter = 0;
+  const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(++counter);
+  const fs::path staging = parent / ("." + target.filename().string() + ".tmp-" + tag);
+  const fs::path retired = parent / ("." + target.filename().string() + ".old-" + tag);
+
+  try {
+    fs::create_directory(staging);
+    write_series(staging / "trajectories.csv", outcome.record, outcome.record.states, true);
+    write_series(staging / "controls.csv", outcome.record, outcome.record.controls, false);
+    write_solver_stats(staging / "solver_stats.csv", outcome.record);
+    {
+      auto out = open_for_writing(staging / "scenario.yaml");
+      out << outcome.scenario_yaml;
+      finish(out, staging / "scenario.yaml");
+    }
+    {
+      auto out = open_for_writing(staging / "summary.json");
+      out << summary_json(outcome, command_line);
+      finish(out, staging / "summary.json");
+    }
+    const bool replacing = fs::exists(target);
+    if (replacing) fs::rename(target, retired);
+    fs::rename(staging, target);
+    if (replacing) fs::remove_all(retired);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    if (fs::exists(retired, ignored) && !fs::exists(target, ignored)) fs::rename(retired, target, ignored);
+    throw;
+  }
+}
+
+}  // namespace skein

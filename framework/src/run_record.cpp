@@ -1,0 +1,47 @@
+#include "skein/framework/run_record.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace skein {
+
+SeparationSummary min_separation(const RunRecord& record) {
+  SeparationSummary best;
+  best.min_distance_m = std::numeric_limits<double>::infinity();
+  for (int t = 0; t < record.tick_count(); ++t) {
+    for (int a = 0; a < record.agent_count(); ++a) {
+      for (int b = a + 1; b < record.agent_count(); ++b) {
+        const double d = (record.positions_m[a][t] - record.positions_m[b][t]).norm();
+        if (d < best.min_distance_m) best = {d, record.times_s[t], a, b};
+      }
+    }
+  }
+  return best;
+}
+
+int ticks_closer_than(const RunRecord& record, double distance_m) {
+  int ticks = 0;
+  for (int t = 0; t < record.tick_count(); ++t) {
+    bool close = false;
+    for (int a = 0; a < record.agent_count() && !close; ++a) {
+      for (int b = a + 1; b < record.agent_count() && !close; ++b) {
+        close = (record.positions_m[a][t] - record.positions_m[b][t]).norm() < distance_m;
+      }
+    }
+    ticks += close ? 1 : 0;
+  }
+  return ticks;
+}
+
+Spread spread_of(std::vector<double> values) {
+  if (values.empty()) return {};
+  std::sort(values.begin(), values.end());
+  const auto rank = [&](double p) {
+    const auto index = static_cast<std::size_t>(std::ceil(p * static_cast<double>(values.size())));
+    return values[std::clamp<std::size_t>(index, 1, values.size()) - 1];
+  };
+  return {rank(0.5), rank(0.95), values.back()};
+}
+
+}  // namespace skein

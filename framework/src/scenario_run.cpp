@@ -1,0 +1,95 @@
+#include "skein/framework/scenario_run.hpp"
+
+#include "skein/framework/error.hpp"
+#include "skein/framework/mpc_controller.hpp"
+
+namespace skein {
+
+namespace {
+
+// Applies the scenario's `costs:` settings, naming the line of an unknown term.
+void apply_cost_settings(const std::vector<CostSetting>& settings, Cost& cost) {
+  for (const auto& setting : settings) {
+    if (!cost.contains(setting.term)) {
+      setting.node.fail("unknown cost term '" + setting.term + "'; valid terms: " +
+                        join(cost.names()));
+    }
+    if (setting.weight) cost.set_weight(setting.term, *setting.weight);
+    if (setting.enabled) cost.set_enabled(setting.term, *setting.enabled);
+  }
+}
+
+// Solver errors come from the option map; point them at the scenario's solver key.
+template <class Make>
+auto with_solver_context(const Scenario& scenario, Make make) {
+  try {
+    return make();
+  } catch (const InputError& error) {
+    const auto node = scenario.root.find("solver");
+    if (node) node->fail(error.what());
+    throw;
+  }
+}
+
+}  // namespace
+
+ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
+                         const SolverRegistry& solvers, int threads) {
+  const ProblemPlugin* plugin = nullptr;
+  try {
+    plugin = &plugins.get(scenario.plugin);
+  } catch (const InputError& error) {
+    scenario.root["plugin"].fail(error.what());
+  }
+  // Validate the solver and its options once, before the plugin does any work.
+  with_solver_context(scenario,
+                      [&] { return solvers.make(scenario.solver, scenario.solver_options); });
+
+  const PluginContext context{scenario.horizon, scenario.duration_s, scenario.seed};
+  if (!scenario.problem) scenario.root.fail("missing required key 'problem'");
+  instance_ = plugin->build(*scenario.problem, context);
+
+  std::vector<Agent> agents;
+  for (AgentSetup& setup : instance_->agents()) {
+    apply_cost_settings(scenario.costs, *setup.cost);
+    Agent agent;
+    agent.id = static_cast<int>(agents.size());
+    agent.name = setup.name;
+    agent.role = setup.role;
+    agent.dynamics = setup.dynamics;
+    agent.state = setup.initial_state;
+    agent.controller = std::make_unique<MpcController>(
+        setup.dynamics, scenario.horizon, setup.cost,
+        solvers.make(scenario.solver, scenario.solver_options));
+    agents.push_back(std::move(agent));
+  }
+  if (agents.empty()) scenario.problem->fail("the problem defines no agents");
+
+  LoopSettings settings;
+  settings.base_period_s = scenario.base_period_s;
+  settings.duration_s = scenario.duration_s;
+  settings.seed = scenario.seed;
+  settings.threads = threads;
+  auto network = make_network(scenario.network);
+  outcome_.network = network->describe();
+  loop_ = std::make_unique<DmpcLoop>(std::move(agents), std::move(network), settings);
+
+  outcome_.scenario_name = scenario.name;
+  outcome_.scenario_yaml = scenario.root.dump();
+  outcome_.plugin = scenario.plugin;
+  outcome_.solver = scenario.solver;
+  outcome_.solver_options = scenario.solver_options;
+  outcome_.seed = scenario.seed;
+  outcome_.base_period_s = scenario.base_period_s;
+  outcome_.duration_s = scenario.duration_s;
+  outcome_.horizon = scenario.horizon;
+}
+
+RunOutcome ScenarioRun::run(LoopObserver* observer) {
+  RunOutcome outcome = outcome_;
+  outcome.record = loop_->run(observer);
+  outcome.metrics = instance_->metrics(outcome.record);
+  return outcome;
+}
+
+}  // namespace skein

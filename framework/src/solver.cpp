@@ -1,0 +1,83 @@
+#include "skein/framework/solver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+
+#include "skein/framework/error.hpp"
+
+namespace skein {
+
+std::string_view to_string(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::converged: return "converged";
+    case SolveStatus::stalled: return "stalled";
+    case SolveStatus::iteration_limit: return "iteration_limit";
+    case SolveStatus::evaluation_limit: return "evaluation_limit";
+    case SolveStatus::time_limit: return "time_limit";
+    case SolveStatus::failed: return "failed";
+  }
+  return "unknown";
+}
+
+namespace {
+
+void check_input(const Solver& solver, const LocalProblem& problem, const WarmStart& warm) {
+  const std::string where = "solver '" + solver.name() + "' on " + problem.label() + ": ";
+  const int n = problem.dimension();
+  if (n < 1) throw InputError(where + "problem dimension must be >= 1");
+  const auto& lower = problem.lower_bounds();
+  const auto& upper = problem.upper_bounds();
+  if (lower.size() != n || upper.size() != n) {
+    throw InputError(where + "bounds have " + std::to_string(lower.size()) + " and " +
+                     std::to_string(upper.size()) + " entries, expected " + std::to_string(n));
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!std::isfinite(lower[i]) || !std::isfinite(upper[i]) || lower[i] > upper[i]) {
+      throw InputError(where + "bound " + std::to_string(i) + " is [" + std::to_string(lower[i]) +
+                       ", " + std::to_string(upper[i]) +
+                       "]; every bound must be finite with lower <= upper");
+    }
+  }
+  if (warm.previous_best) {
+    if (warm.previous_best->size() != n) {
+      throw InputError(where + "warm start has " + std::to_string(warm.previous_best->size()) +
+                       " entries, expected " + std::to_string(n));
+    }
+    if (!warm.previous_best->allFinite()) throw InputError(where + "warm start is not finite");
+  }
+  if (solver.capabilities().needs_gradient && !problem.has_gradient()) {
+    throw InputError(where + "this solver needs gradients and the problem offers none");
+  }
+}
+
+}  // namespace
+
+SolveResult Solver::solve(const LocalProblem& problem, const WarmStart& warm_start,
+                          std::uint64_t seed) {
+  check_input(*this, problem, warm_start);
+  const auto start = std::chrono::steady_clock::now();
+  SolveResult result;
+  try {
+    result = do_solve(problem, warm_start, seed);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& error) {
+    result = SolveResult{};
+    result.status = SolveStatus::failed;
+    result.message = error.what();
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (result.status != SolveStatus::failed) {
+    if (result.best.size() != problem.dimension() || !result.best.allFinite() ||
+        std::isnan(result.cost)) {
+      result.status = SolveStatus::failed;
+      result.message = "backend returned no finite answer of dimension " +
+                       std::to_string(problem.dimension());
+    }
+  }
+  return result;
+}
+
+}  // namespace skein

@@ -1,0 +1,10 @@
+#pragma once
+// The problem plugins built into the `skein` tool.
+#include "skein/framework/plugin.hpp"
+
+namespace skein::plugins {
+
+void register_builtin_plugins(PluginRegistry& registry);
+const PluginRegistry& builtin_plugins();
+
+}  // namespace skein::plugins

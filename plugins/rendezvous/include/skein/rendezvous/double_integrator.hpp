@@ -1,0 +1,33 @@
+#pragma once
+// A planar double integrator: state [x_m, y_m, vx_mps, vy_mps], control
+// [ax_mps2, ay_mps2] in a box. Exact zero-order-hold discretisation:
+//   p' = p + v dt + a dt^2 / 2,   v' = v + a dt,
+// then the speed |v'| is capped at max_speed_mps (direction kept).
+#include "skein/framework/dynamics.hpp"
+
+namespace skein::rendezvous {
+
+class DoubleIntegrator final : public Dynamics {
+ public:
+  DoubleIntegrator(double max_acceleration_mps2, double max_speed_mps);
+
+  int state_dim() const override { return 4; }
+  int control_dim() const override { return 2; }
+  std::vector<std::string> state_names() const override;
+  std::vector<std::string> control_names() const override;
+  Eigen::VectorXd control_lower() const override;
+  Eigen::VectorXd control_upper() const override;
+  void step(const Eigen::Ref<const Eigen::VectorXd>& state,
+            const Eigen::Ref<const Eigen::VectorXd>& control, double dt_s,
+            Eigen::Ref<Eigen::VectorXd> next) const override;
+  Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
+
+  double max_acceleration_mps2() const { return max_acceleration_mps2_; }
+  double max_speed_mps() const { return max_speed_mps_; }
+
+ private:
+  double max_acceleration_mps2_;
+  double max_speed_mps_;
+};
+
+}  // namespace skein::rendezvous

@@ -1,0 +1,51 @@
+#pragma once
+// Classic differential evolution, DE/rand/1/bin (Storn & Price 1997), with the paper's
+// Table 4 settings as defaults: F 0.6, CR 0.6, 30 individuals, at most 300 generations,
+// a fresh random population every solve.
+//
+// Per generation, for each target x_i: three distinct others r1, r2, r3 give the
+// mutant v = x_r1 + F (x_r2 - x_r3); binomial crossover with rate CR (one component
+// always from v) gives the trial; components outside the box are repaired by the
+// bounds policy; the trial replaces x_i if it is no worse. Generations are synchronous.
+#include <string>
+
+#include "skein/framework/options.hpp"
+#include "skein/framework/solver.hpp"
+#include "skein/solvers/stopping_rule.hpp"
+
+namespace skein::solvers {
+
+struct DeOptions {
+  int population = 30;
+  double differential_weight = 0.6;  // F
+  double crossover_rate = 0.6;       // CR
+  std::string bounds = "midpoint";
+  StoppingOptions stopping;
+
+  template <class Visitor>
+  void visit(Visitor& v) {
+    v("population", population, "individuals per generation (>= 4)");
+    v("differential_weight", differential_weight, "F, scale of the difference vector, in (0, 2]");
+    v("crossover_rate", crossover_rate, "CR, probability a component comes from the mutant, [0, 1]");
+    v("bounds", bounds, "repair of out-of-box components: clip, reflect, midpoint, resample");
+    stopping.visit(v);
+  }
+  void validate() const;
+};
+
+class DeSolver final : public Solver {
+ public:
+  explicit DeSolver(DeOptions options = {});
+  std::string name() const override { return "de"; }
+  SolverCapabilities capabilities() const override;
+  const DeOptions& options() const { return options_; }
+
+ protected:
+  SolveResult do_solve(const LocalProblem& problem, const WarmStart& warm_start,
+                       std::uint64_t seed) override;
+
+ private:
+  DeOptions options_;
+};
+
+}  // namespace skein::solvers

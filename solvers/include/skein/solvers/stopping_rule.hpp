@@ -1,0 +1,64 @@
+#pragma once
+// The stopping rule every evolutionary solver shares, and the per-generation log it
+// keeps. A solve stops at the first of:
+//   converged         best cost <= target_cost
+//   evaluation_limit  evaluations >= max_evaluations (checked between generations)
+//   stalled           best cost improved by no more than stall_tolerance * |best|
+//                     over the last stall_generations generations
+//   iteration_limit   max_generations generations done
+// Generation 0 is the initial population; "iterations to best" is the generation at
+// which the final best cost was first reached (Fig. 9b's "iterations").
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "skein/framework/options.hpp"
+#include "skein/framework/solver.hpp"
+
+namespace skein::solvers {
+
+struct StoppingOptions {
+  int max_generations = 300;
+  int stall_generations = 30;
+  double stall_tolerance = 1e-6;
+  long long max_evaluations = 0;  // 0: no budget beyond max_generations
+  double target_cost = -std::numeric_limits<double>::infinity();
+
+  template <class Visitor>
+  void visit(Visitor& v) {
+    v("max_generations", max_generations, "generation cap (paper: 300)");
+    v("stall_generations", stall_generations,
+      "stop when the best cost has not improved over this many generations (0: never)");
+    v("stall_tolerance", stall_tolerance,
+      "relative improvement below which a generation counts as no improvement");
+    v("max_evaluations", max_evaluations, "objective evaluation budget (0: unlimited)");
+    v("target_cost", target_cost, "stop as converged once the best cost is at or below this");
+  }
+  void validate(const std::string& owner) const;
+};
+
+class ConvergenceTracker {
+ public:
+  explicit ConvergenceTracker(const StoppingOptions& options) : options_(options) {}
+
+  // Record the best cost after the initial population, then after each generation.
+  void record(double best_cost, long long evaluations);
+  // The reason to stop now, if any.
+  std::optional<SolveStatus> stop_reason() const;
+
+  int generation() const { return static_cast<int>(log_.size()) - 1; }
+  int iterations_to_best() const { return iterations_to_best_; }
+  const std::vector<double>& log() const { return log_; }
+
+  // Fills status, iterations, iterations_to_best, evaluations and the log.
+  void fill(SolveResult& result, SolveStatus status) const;
+
+ private:
+  StoppingOptions options_;
+  std::vector<double> log_;
+  int iterations_to_best_ = 0;
+  long long evaluations_ = 0;
+};
+
+}  // namespace skein::solvers

@@ -1,0 +1,94 @@
+#include "skein/solvers/de.hpp"
+
+#include "skein/framework/random.hpp"
+#include "skein/solvers/bounds_policy.hpp"
+
+namespace skein::solvers {
+
+void DeOptions::validate() const {
+  const std::string owner = "solver 'de'";
+  if (population < 4) reject_option(owner, "population", ">= 4", std::to_string(population));
+  if (!(differential_weight > 0.0 && differential_weight <= 2.0)) {
+    reject_option(owner, "differential_weight", "in (0, 2]",
+                  format_option_value(differential_weight));
+  }
+  if (!(crossover_rate >= 0.0 && crossover_rate <= 1.0)) {
+    reject_option(owner, "crossover_rate", "in [0, 1]", format_option_value(crossover_rate));
+  }
+  validate_bounds_policy(bounds, owner);
+  stopping.validate(owner);
+}
+
+DeSolver::DeSolver(DeOptions options) : options_(std::move(options)) { options_.validate(); }
+
+SolverCapabilities DeSolver::capabilities() const {
+  SolverCapabilities capabilities;
+  capabilities.stochastic = true;
+  return capabilities;
+}
+
+SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart&, std::uint64_t seed) {
+  const int dim = problem.dimension();
+  const int size = options_.population;
+  const auto& lower = problem.lower_bounds();
+  const auto& upper = problem.upper_bounds();
+  const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver 'de'");
+  Random random(seed);
+
+  // Individuals are columns.
+  Eigen::MatrixXd population(dim, size);
+  Eigen::VectorXd costs(size);
+  long long evaluations = 0;
+  for (int i = 0; i < size; ++i) {
+    sample_uniform(population.col(i), lower, upper, random);
+    costs[i] = problem.evaluate(population.col(i));
+    ++evaluations;
+  }
+  Eigen::Index best = 0;
+  costs.minCoeff(&best);
+
+  ConvergenceTracker tracker(options_.stopping);
+  tracker.record(costs[best], evaluations);
+
+  Eigen::MatrixXd next = population;
+  Eigen::VectorXd next_costs = costs;
+  Eigen::VectorXd trial(dim);
+  std::optional<SolveStatus> stop;
+  while (!(stop = tracker.stop_reason())) {
+    for (int i = 0; i < size; ++i) {
+      int r1, r2, r3;
+      do r1 = static_cast<int>(random.index(size)); while (r1 == i);
+      do r2 = static_cast<int>(random.index(size)); while (r2 == i || r2 == r1);
+      do r3 = static_cast<int>(random.index(size)); while (r3 == i || r3 == r1 || r3 == r2);
+      const auto forced = static_cast<Eigen::Index>(random.index(dim));
+      for (Eigen::Index d = 0; d < dim; ++d) {
+        const bool from_mutant = d == forced || random.uniform() < options_.crossover_rate;
+        trial[d] = from_mutant ? population(d, r1) + options_.differential_weight *
+                                                         (population(d, r2) - population(d, r3))
+                               : population(d, i);
+      }
+      repair(policy, trial, population.col(i), lower, upper, random);
+      const double cost = problem.evaluate(trial);
+      ++evaluations;
+      if (cost <= costs[i]) {
+        next.col(i) = trial;
+        next_costs[i] = cost;
+      } else {
+        next.col(i) = population.col(i);
+        next_costs[i] = costs[i];
+      }
+    }
+    population.swap(next);
+    costs.swap(next_costs);
+    costs.minCoeff(&best);
+    tracker.record(costs[best], evaluations);
+  }
+
+  SolveResult result;
+  tracker.fill(result, *stop);
+  result.best = population.col(best);
+  result.cost = costs[best];
+  return result;
+}
+
+}  // namespace skein::solvers
