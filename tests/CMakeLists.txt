@@ -1,0 +1,35 @@
+include(GoogleTest)
+
+add_library(skein_test_support INTERFACE)
+target_include_directories(skein_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(skein_test_support INTERFACE
+  SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SKEIN_CLI_PATH="$<TARGET_FILE:skein>")
+target_link_libraries(skein_test_support INTERFACE GTest::gtest_main nlohmann_json::nlohmann_json skein_warnings)
+
+function(skein_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE skein_framework skein_solvers skein_rendezvous skein_plugins
+                        skein_test_support)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+skein_test(skein_framework_tests
+  framework/options_test.cpp
+  framework/random_test.cpp
+  framework/rollout_test.cpp
+  framework/cost_test.cpp
+  framework/solver_test.cpp
+  framework/scenario_test.cpp
+  framework/network_test.cpp
+  framework/dmpc_loop_test.cpp
+  framework/recorder_test.cpp)
+skein_test(skein_solver_tests
+  solvers/de_test.cpp
+  solvers/stopping_rule_test.cpp
+  solvers/bounds_policy_test.cpp)
+skein_test(skein_rendezvous_tests
+  rendezvous/rendezvous_test.cpp)
+skein_test(skein_cli_tests
+  cli/cli_test.cpp)
+add_dependencies(skein_cli_tests skein)

@@ -1,0 +1,115 @@
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace skein {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::run_skein;
+
+const std::string kScenario = testing::source_path("scenarios/rendezvous-4.yaml");
+
+TEST(Cli, RunWritesTheRunDirectoryAndPrintsASummary) {
+  testing::TempDir dir;
+  const auto out = dir / "run";
+  const auto result = run_skein(kScenario + " --set duration_s=3 --out " + out.string());
+  // `run` is the subcommand; the scenario path follows it.
+  ASSERT_EQ(result.status, 2) << "a scenario path is not a command";
+  const auto run = run_skein("run " + kScenario + " --set duration_s=3 --out " + out.string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("scenario    rendezvous-4 (plugin rendezvous)"));
+  EXPECT_THAT(run.out, HasSubstr("outputs     " + out.string()));
+  EXPECT_EQ(run.err, "");
+  for (const char* file : {"trajectories.csv", "controls.csv", "solver_stats.csv", "summary.json",
+                           "scenario.yaml"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  }
+  const auto summary = nlohmann::json::parse(testing::read_text(out / "summary.json"));
+  EXPECT_DOUBLE_EQ(summary["duration_s"].get<double>(), 3.0);
+  EXPECT_EQ(summary["ticks"], 31);
+  EXPECT_THAT(summary["command"].get<std::string>(), HasSubstr("--set duration_s=3"));
+}
+
+TEST(Cli, SolverAndSeedFlagsOverrideTheScenario) {
+  testing::TempDir dir;
+  const auto run = run_skein("run " + kScenario +
+                             " --solver de --set solver.options.population=10 --seed 42 "
+                             "--set duration_s=1 --out " + (dir / "r").string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto summary = nlohmann::json::parse(testing::read_text(dir / "r" / "summary.json"));
+  EXPECT_EQ(summary["seed"], 42);
+  EXPECT_EQ(summary["solver_options"]["population"], "10");
+  EXPECT_FALSE(summary["solver_options"].contains("max_generations"));  // --solver reset them
+}
+
+TEST(Cli, AMalformedScenarioExitsTwoNamingItsLine) {
+  testing::TempDir dir;
+  std::string text = testing::read_text(kScenario);
+  text.replace(text.find("steps: 5"), 8, "steps: five");
+  testing::write_text(dir / "bad.yaml", text);
+  const auto result = run_skein("run " + (dir / "bad.yaml").string() + " --out " + (dir / "r").string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.err, HasSubstr("bad.yaml:10: key 'horizon.steps': expected an integer, got 'five'"));
+  EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
+  EXPECT_EQ(result.out, "");
+  EXPECT_FALSE(std::filesystem::exists(dir / "r"));
+}
+
+TEST(Cli, BrokenYamlExitsTwoNamingItsLine) {
+  testing::TempDir dir;
+  testing::write_text(dir / "broken.yaml", "name: x\nplugin: [rendezvous\n");
+  const auto result = run_skein("run " + (dir / "broken.yaml").string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.err, HasSubstr("broken.yaml:"));
+  EXPECT_THAT(result.err, HasSubstr("YAML syntax error"));
+}
+
+TEST(Cli, UnknownSolverExitsTwoListingTheValidOnes) {
+  const auto result = run_skein("run " + kScenario + " --solver simplex --out /tmp/never");
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.err, HasSubstr("unknown solver 'simplex'; valid solvers: de"));
+}
+
+TEST(Cli, MissingFileAndBadFlagsExitTwo) {
+  EXPECT_EQ(run_skein("run /nonexistent.yaml").status, 2);
+  EXPECT_EQ(run_skein("run").status, 2);
+  EXPECT_EQ(run_skein("frobnicate").status, 2);
+  EXPECT_EQ(run_skein("run " + kScenario + " --seed -1").status, 2);
+}
+
+TEST(Cli, RefusesToOverwriteADirectoryThatIsNotARun) {
+  testing::TempDir dir;
+  testing::write_text(dir / "keep.txt", "mine");
+  const auto result = run_skein("run " + kScenario + " --out " + dir.path().string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.err, HasSubstr("not a skein run directory"));
+  EXPECT_EQ(testing::read_text(dir / "keep.txt"), "mine");
+}
+
+TEST(Cli, SolversListsEveryBackendWithOptionsAndDefaults) {
+  const auto result = run_skein("solvers");
+  ASSERT_EQ(result.status, 0);
+  EXPECT_THAT(result.out, HasSubstr("de — classic differential evolution"));
+  EXPECT_THAT(result.out, ::testing::ContainsRegex("population +int +30 +individuals"));
+  EXPECT_THAT(result.out, ::testing::ContainsRegex("max_generations +int +300"));
+}
+
+TEST(Cli, PluginsListsEveryProblemWithItsKeys) {
+  const auto result = run_skein("plugins");
+  ASSERT_EQ(result.status, 0);
+  EXPECT_THAT(result.out, HasSubstr("rendezvous — planar double integrators"));
+  EXPECT_THAT(result.out, HasSubstr("goal.shape"));
+  EXPECT_THAT(result.out, HasSubstr("rendezvous.collision"));
+}
+
+TEST(Cli, HelpAndVersionExitZero) {
+  EXPECT_EQ(run_skein("--help").status, 0);
+  EXPECT_THAT(run_skein("--version").out, HasSubstr("skein 0.1.0"));
+}
+
+}  // namespace
+}  // namespace skein

@@ -1,0 +1,192 @@
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <mutex>
+
+#include "skein/framework/dmpc_loop.hpp"
+#include "skein/framework/error.hpp"
+#include "skein/framework/mpc_controller.hpp"
+#include "skein/framework/random.hpp"
+#include "skein/rendezvous/double_integrator.hpp"
+
+namespace skein {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Broadcasts marker states (1000 * agent + 10 * step + q) and records what it heard,
+// so tests can check exactly which prediction reached whom.
+class MarkerController final : public Controller {
+ public:
+  MarkerController(int agent, double period_s, int steps)
+      : agent_(agent), period_s_(period_s), steps_(steps) {}
+  std::string name() const override { return "marker"; }
+  double period_s() const override { return period_s_; }
+  std::optional<Horizon> prediction_horizon() const override { return Horizon{steps_, period_s_}; }
+  Prediction initial_broadcast(const Eigen::VectorXd&, double time_s) const override {
+    return marker(-1, time_s);
+  }
+  ControlDecision decide(const ControlInput& input) override {
+    heard.push_back(input.neighbours);
+    seeds.push_back(input.seed);
+    ControlDecision decision;
+    decision.control = Eigen::Vector2d(0.1 * (input.step + 1), 0.0);
+    decision.broadcast = marker(input.step, input.time_s);
+    return decision;
+  }
+
+  std::vector<std::vector<NeighbourPrediction>> heard;
+  std::vector<std::uint64_t> seeds;
+
+ private:
+  Prediction marker(int step, double time_s) const {
+    Prediction p;
+    p.start_time_s = time_s;
+    p.dt_s = period_s_;
+    p.states = Eigen::MatrixXd::Zero(4, steps_ + 2);  // N + 1 states plus the held step
+    for (int q = 0; q < steps_ + 2; ++q) p.states(0, q) = 1000.0 * agent_ + 10.0 * step + q;
+    p.controls = ControlSequence(2, steps_ + 1);
+    return p;
+  }
+  int agent_;
+  double period_s_;
+  int steps_;
+};
+
+std::vector<Agent> marker_agents(int count, double period_s, std::vector<MarkerController*>& out) {
+  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  std::vector<Agent> agents;
+  for (int i = 0; i < count; ++i) {
+    auto controller = std::make_unique<MarkerController>(i, period_s, 3);
+    out.push_back(controller.get());
+    agents.push_back({i, "a" + std::to_string(i), "test", dynamics,
+                      Eigen::Vector4d(10.0 * i, 0, 0, 0), std::move(controller)});
+  }
+  return agents;
+}
+
+TEST(DmpcLoop, EveryAgentHearsTheOthersPreviousPredictionsJacobiStyle) {
+  std::vector<MarkerController*> controllers;
+  DmpcLoop loop(marker_agents(3, 0.5, controllers), nullptr, {0.1, 2.0, 1, 1});
+  loop.run();
+  const auto& heard = controllers[0]->heard;
+  ASSERT_EQ(heard.size(), 4u);  // t = 0, 0.5, 1.0, 1.5
+  for (std::size_t k = 0; k < heard.size(); ++k) {
+    ASSERT_EQ(heard[k].size(), 2u);
+    EXPECT_EQ(heard[k][0].agent_id, 1);
+    EXPECT_EQ(heard[k][1].agent_id, 2);
+    ASSERT_EQ(heard[k][0].states.cols(), 4);  // N + 1
+    for (int q = 0; q < 4; ++q) {
+      // Step k sees agent 1's step k-1 broadcast from its second column on (k = 0: the
+      // initial broadcast, step -1, from its first column).
+      const double expected = k == 0 ? 1000.0 - 10.0 + q : 1000.0 + 10.0 * (k - 1) + 1 + q;
+      EXPECT_DOUBLE_EQ(heard[k][0].states(0, q), expected) << "k=" << k << " q=" << q;
+    }
+  }
+}
+
+TEST(DmpcLoop, ControlsAreHeldBetweenDecisions) {
+  std::vector<MarkerController*> controllers;
+  DmpcLoop loop(marker_agents(1, 0.5, controllers), nullptr, {0.1, 2.0, 1, 1});
+  const RunRecord record = loop.run();
+  ASSERT_EQ(record.tick_count(), 21);  // t = 0 .. 2.0 s
+  for (int tick = 0; tick < 20; ++tick) {
+    EXPECT_NEAR(record.controls[0][tick][0], 0.1 * (tick / 5 + 1), 1e-12) << tick;
+  }
+  // The simulation advanced with those controls at the base period: v = sum a dt.
+  EXPECT_NEAR(record.states[0].back()[2], 0.5 * (0.1 + 0.2 + 0.3 + 0.4), 1e-12);
+  EXPECT_EQ(record.decisions.size(), 4u);
+  EXPECT_EQ(record.step_wall_times_s.size(), 4u);
+}
+
+TEST(DmpcLoop, SeedsComeFromScenarioAgentAndStep) {
+  std::vector<MarkerController*> controllers;
+  DmpcLoop loop(marker_agents(2, 0.5, controllers), nullptr, {0.1, 1.0, 99, 1});
+  loop.run();
+  EXPECT_EQ(controllers[1]->seeds[1], derive_seed(99, 1, 1));
+  EXPECT_EQ(controllers[0]->seeds[0], derive_seed(99, 0, 0));
+}
+
+TEST(DmpcLoop, RangeLimitedNetworkFiltersWhatArrives) {
+  std::vector<MarkerController*> controllers;
+  // Agents start 10 m apart on a line: with 15 m range agent 0 hears only agent 1.
+  DmpcLoop loop(marker_agents(3, 0.5, controllers), std::make_unique<RangeLimitedNetwork>(15.0),
+                {0.1, 0.5, 1, 1});
+  loop.run();
+  ASSERT_EQ(controllers[0]->heard[0].size(), 1u);
+  EXPECT_EQ(controllers[0]->heard[0][0].agent_id, 1);
+  EXPECT_EQ(controllers[1]->heard[0].size(), 2u);
+}
+
+TEST(DmpcLoop, RejectsAPeriodThatIsNotAMultipleOfTheBasePeriod) {
+  std::vector<MarkerController*> controllers;
+  try {
+    DmpcLoop loop(marker_agents(1, 0.25, controllers), nullptr, {0.1, 1.0, 1, 1});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("controller period of agent 'a0'"));
+    EXPECT_THAT(error.what(), HasSubstr("whole multiple of the base period"));
+  }
+}
+
+// Fails on chosen calls, otherwise returns a fixed plan.
+class FlakySolver final : public Solver {
+ public:
+  explicit FlakySolver(std::vector<bool> fail) : fail_(std::move(fail)) {}
+  std::string name() const override { return "flaky"; }
+  SolverCapabilities capabilities() const override { return {}; }
+
+ protected:
+  SolveResult do_solve(const LocalProblem& problem, const WarmStart&, std::uint64_t) override {
+    const bool fail = call_ < fail_.size() && fail_[call_];
+    ++call_;
+    if (fail) throw std::runtime_error("no convergence");
+    SolveResult result;
+    result.status = SolveStatus::stalled;
+    result.best = Eigen::VectorXd::LinSpaced(problem.dimension(), 0.1, 0.6);
+    result.cost = problem.evaluate(result.best);
+    return result;
+  }
+
+ private:
+  std::vector<bool> fail_;
+  std::size_t call_ = 0;
+};
+
+class ZeroTerm final : public CostTerm {
+ public:
+  std::string name() const override { return "test.zero"; }
+  std::string description() const override { return "zero"; }
+  double value(const CostContext&) const override { return 0.0; }
+};
+
+TEST(DmpcLoop, AFailedSolveFallsBackToTheShiftedPreviousPlanAndTheRunGoesOn) {
+  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  auto cost = std::make_shared<Cost>();
+  cost->add(std::make_shared<ZeroTerm>());
+  std::vector<Agent> agents;
+  agents.push_back({0, "a0", "test", dynamics, Eigen::Vector4d::Zero(),
+                    std::make_unique<MpcController>(
+                        dynamics, Horizon{3, 0.5}, cost,
+                        std::make_unique<FlakySolver>(std::vector<bool>{true, false, true, true}))});
+  DmpcLoop loop(std::move(agents), nullptr, {0.1, 2.0, 1, 1});
+  const RunRecord record = loop.run();
+  ASSERT_EQ(record.decisions.size(), 4u);
+  // Step 0 fails with no plan yet: neutral control.
+  EXPECT_TRUE(record.decisions[0].fell_back);
+  EXPECT_EQ(record.decisions[0].status, SolveStatus::failed);
+  EXPECT_EQ(record.decisions[0].message, "no convergence");
+  EXPECT_EQ(record.controls[0][0], Eigen::Vector2d::Zero());
+  // Step 1 succeeds: plan (0.1, 0.2), (0.3, 0.4), (0.5, 0.6).
+  EXPECT_FALSE(record.decisions[1].fell_back);
+  EXPECT_NEAR(record.controls[0][5][0], 0.1, 1e-12);
+  // Steps 2 and 3 fail: the plan shifts by one step each time, holding the last.
+  EXPECT_TRUE(record.decisions[2].fell_back);
+  EXPECT_NEAR(record.controls[0][10][0], 0.3, 1e-12);
+  EXPECT_NEAR(record.controls[0][10][1], 0.4, 1e-12);
+  EXPECT_NEAR(record.controls[0][15][0], 0.5, 1e-12);
+  EXPECT_NEAR(record.controls[0][15][1], 0.6, 1e-12);
+}
+
+}  // namespace
+}  // namespace skein

@@ -1,0 +1,148 @@
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/framework/error.hpp"
+#include "skein/framework/recorder.hpp"
+#include "test_support.hpp"
+
+namespace skein {
+namespace {
+
+using ::testing::HasSubstr;
+
+RunOutcome small_outcome() {
+  RunOutcome outcome;
+  outcome.scenario_name = "tiny";
+  outcome.scenario_yaml = "name: tiny\n";
+  outcome.plugin = "test";
+  outcome.solver = "de";
+  outcome.solver_options = {{"population", "8"}};
+  outcome.seed = 5;
+  outcome.base_period_s = 0.1;
+  outcome.duration_s = 0.1;
+  outcome.horizon = {2, 0.1};
+  outcome.network = "all-to-all";
+  RunRecord& r = outcome.record;
+  r.agents = {{0, "a", "leader", {"x_m", "v_mps"}, {"a_mps2"}},
+              {1, "b, the second", "wing", {"x_m", "v_mps"}, {"a_mps2"}}};
+  r.times_s = {0.0, 0.1};
+  r.states = {{Eigen::Vector2d(0.1, 1.0 / 3.0), Eigen::Vector2d(0.2, 2.0 / 3.0)},
+              {Eigen::Vector2d(5.0, -1e-17), Eigen::Vector2d(5.5, 1e300)}};
+  r.controls = {{Eigen::VectorXd::Constant(1, 0.7), Eigen::VectorXd::Constant(1, 0.7)},
+                {Eigen::VectorXd::Constant(1, -0.2), Eigen::VectorXd::Constant(1, -0.2)}};
+  r.positions_m = {{Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0.2, 0, 0)},
+                   {Eigen::Vector3d(5.0, 0, 0), Eigen::Vector3d(5.5, 0, 0)}};
+  DecisionRecord d;
+  d.step = 0;
+  d.agent_id = 1;
+  d.controller = "mpc";
+  d.solved = true;
+  d.status = SolveStatus::stalled;
+  d.cost = 12.25;
+  d.iterations = 40;
+  d.iterations_to_best = 31;
+  d.evaluations = 328;
+  d.wall_time_s = 0.002;
+  r.decisions = {d};
+  r.step_wall_times_s = {0.003};
+  outcome.metrics = {{"score_m", 1.5, "a score"}, {"never_s", std::nan(""), "not reached"}};
+  return outcome;
+}
+
+TEST(Recorder, FilesParseBackToWhatWasRecorded) {
+  testing::TempDir dir;
+  const auto run = dir / "run";
+  const RunOutcome outcome = small_outcome();
+  write_run_directory(run, outcome, "skein run tiny.yaml");
+
+  const auto trajectories = testing::read_csv(run / "trajectories.csv");
+  EXPECT_EQ(trajectories.header, (std::vector<std::string>{"time_s", "agent", "name", "x_m", "v_mps"}));
+  ASSERT_EQ(trajectories.rows.size(), 4u);
+  for (const auto& row : trajectories.rows) {
+    if (row[1] != "0") continue;
+    const int tick = std::stod(row[0]) > 0.05 ? 1 : 0;
+    // Shortest round-trip formatting: the numbers come back exactly.
+    EXPECT_EQ(std::stod(row[3]), outcome.record.states[0][tick][0]);
+    EXPECT_EQ(std::stod(row[4]), outcome.record.states[0][tick][1]);
+  }
+  const auto controls = testing::read_csv(run / "controls.csv");
+  EXPECT_EQ(controls.header.back(), "a_mps2");
+  EXPECT_EQ(std::stod(controls.rows[1][3]), -0.2);
+  EXPECT_EQ(controls.rows[1][2], "b, the second");
+
+  const auto stats = testing::read_csv(run / "solver_stats.csv");
+  ASSERT_EQ(stats.rows.size(), 1u);
+  EXPECT_EQ(stats.rows[0][stats.column("status")], "stalled");
+  EXPECT_EQ(std::stod(stats.rows[0][stats.column("cost")]), 12.25);
+  EXPECT_EQ(stats.rows[0][stats.column("iterations_to_best")], "31");
+  EXPECT_EQ(stats.rows[0][stats.column("evaluations")], "328");
+
+  const auto summary = nlohmann::json::parse(testing::read_text(run / "summary.json"));
+  EXPECT_EQ(summary["scenario"], "tiny");
+  EXPECT_EQ(summary["seed"], 5);
+  EXPECT_EQ(summary["command"], "skein run tiny.yaml");
+  EXPECT_EQ(summary["solver_options"]["population"], "8");
+  EXPECT_DOUBLE_EQ(summary["metrics"]["score_m"].get<double>(), 1.5);
+  EXPECT_TRUE(summary["metrics"]["never_s"].is_null());
+  EXPECT_DOUBLE_EQ(summary["min_separation"]["distance_m"].get<double>(), 4.9);
+  EXPECT_EQ(summary["decisions"]["solves"], 1);
+  EXPECT_EQ(summary["final_states"][1]["name"], "b, the second");
+  EXPECT_EQ(testing::read_text(run / "scenario.yaml"), "name: tiny\n");
+}
+
+TEST(Recorder, QuotesNamesThatContainCommas) {
+  testing::TempDir dir;
+  write_run_directory(dir / "run", small_outcome(), "");
+  EXPECT_THAT(testing::read_text(dir / "run" / "trajectories.csv"), HasSubstr(",\"b, the second\","));
+}
+
+TEST(Recorder, ReplacesAPreviousRunAndLeavesNoStagingBehind) {
+  testing::TempDir dir;
+  const auto run = dir / "run";
+  write_run_directory(run, small_outcome(), "first");
+  write_run_directory(run, small_outcome(), "second");
+  const auto summary = nlohmann::json::parse(testing::read_text(run / "summary.json"));
+  EXPECT_EQ(summary["command"], "second");
+  int entries = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    ++entries;
+    EXPECT_EQ(entry.path().filename(), "run");
+  }
+  EXPECT_EQ(entries, 1);
+}
+
+TEST(Recorder, RefusesToReplaceADirectoryThatIsNotARun) {
+  testing::TempDir dir;
+  const auto precious = dir / "precious";
+  std::filesystem::create_directories(precious);
+  testing::write_text(precious / "notes.txt", "keep me");
+  try {
+    write_run_directory(precious, small_outcome(), "");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("is not a skein run directory"));
+  }
+  EXPECT_EQ(testing::read_text(precious / "notes.txt"), "keep me");
+  EXPECT_FALSE(std::filesystem::exists(precious / "summary.json"));
+}
+
+TEST(RunRecord, SpreadUsesNearestRank) {
+  const Spread s = spread_of({5, 1, 4, 2, 3, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20});
+  EXPECT_DOUBLE_EQ(s.median, 10.0);
+  EXPECT_DOUBLE_EQ(s.p95, 19.0);
+  EXPECT_DOUBLE_EQ(s.max, 20.0);
+  EXPECT_DOUBLE_EQ(spread_of({}).max, 0.0);
+}
+
+TEST(RunRecord, MinSeparationFindsTheClosestPairAndTick) {
+  RunOutcome outcome = small_outcome();
+  const SeparationSummary s = min_separation(outcome.record);
+  EXPECT_DOUBLE_EQ(s.min_distance_m, 4.9);
+  EXPECT_DOUBLE_EQ(s.time_s, 0.0);
+  EXPECT_EQ(ticks_closer_than(outcome.record, 5.0), 1);
+}
+
+}  // namespace
+}  // namespace skein

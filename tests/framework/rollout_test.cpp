@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+
+#include "skein/framework/error.hpp"
+#include "skein/framework/prediction.hpp"
+#include "skein/rendezvous/double_integrator.hpp"
+
+namespace skein {
+namespace {
+
+using rendezvous::DoubleIntegrator;
+
+TEST(Rollout, MatchesStepsComputedByHand) {
+  const DoubleIntegrator dynamics(3.0, 10.0);
+  Eigen::VectorXd x0(4);
+  x0 << 0.0, 0.0, 1.0, 0.0;  // at the origin, 1 m/s east
+  Eigen::MatrixXd u(2, 2);
+  u << 1.0, 0.0,  //
+      0.0, 2.0;   // column 0: (1, 0), column 1: (0, 2)
+  const Prediction p = rollout(dynamics, x0, ControlSequence(u), 0.5, 10.0);
+
+  ASSERT_EQ(p.count(), 3);
+  EXPECT_DOUBLE_EQ(p.start_time_s, 10.0);
+  // Step 1: p = v dt + a dt^2 / 2 = 0.5 + 0.125; v = 1 + 0.5.
+  EXPECT_NEAR(p.states(0, 1), 0.625, 1e-12);
+  EXPECT_NEAR(p.states(1, 1), 0.0, 1e-12);
+  EXPECT_NEAR(p.states(2, 1), 1.5, 1e-12);
+  EXPECT_NEAR(p.states(3, 1), 0.0, 1e-12);
+  // Step 2: x = 0.625 + 1.5 * 0.5; y = 2 * 0.25 / 2; vy = 2 * 0.5.
+  EXPECT_NEAR(p.states(0, 2), 1.375, 1e-12);
+  EXPECT_NEAR(p.states(1, 2), 0.25, 1e-12);
+  EXPECT_NEAR(p.states(2, 2), 1.5, 1e-12);
+  EXPECT_NEAR(p.states(3, 2), 1.0, 1e-12);
+}
+
+TEST(Rollout, IntoAPreallocatedBufferGivesTheSameStates) {
+  const DoubleIntegrator dynamics(3.0, 10.0);
+  const Eigen::VectorXd x0 = Eigen::Vector4d(1.0, -2.0, 0.5, 0.25);
+  const Eigen::MatrixXd u = Eigen::MatrixXd::Constant(2, 4, 0.3);
+  Eigen::MatrixXd states(4, 5);
+  rollout_into(dynamics, x0, u, 0.2, states);
+  const Prediction p = rollout(dynamics, x0, ControlSequence(u), 0.2, 0.0);
+  EXPECT_TRUE(states.isApprox(p.states, 1e-15));
+}
+
+TEST(ControlSequence, ShiftDropsTheFirstAndHoldsTheLast) {
+  Eigen::MatrixXd u(2, 3);
+  u << 1, 2, 3,  //
+      4, 5, 6;
+  const ControlSequence shifted = ControlSequence(u).shifted();
+  Eigen::MatrixXd expected(2, 3);
+  expected << 2, 3, 3,  //
+      5, 6, 6;
+  EXPECT_EQ(shifted.values(), expected);
+}
+
+TEST(ControlSequence, FlatLayoutIsStepAfterStep) {
+  Eigen::VectorXd flat(6);
+  flat << 1, 4, 2, 5, 3, 6;  // u0 = (1, 4), u1 = (2, 5), u2 = (3, 6)
+  const auto sequence = ControlSequence::from_flat(flat, 2);
+  EXPECT_EQ(sequence.steps(), 3);
+  EXPECT_EQ(sequence.at(1), Eigen::Vector2d(2, 5));
+  EXPECT_EQ(sequence.flat(), flat);
+  Eigen::VectorXd expected(6);
+  expected << 2, 5, 3, 6, 3, 6;
+  EXPECT_EQ(shift_held(flat, 2), expected);
+}
+
+TEST(Prediction, ExtendHeldAddsOneStepWithTheLastControl) {
+  const DoubleIntegrator dynamics(3.0, 10.0);
+  const Eigen::VectorXd x0 = Eigen::Vector4d(0.0, 0.0, 0.0, 0.0);
+  Eigen::MatrixXd u(2, 2);
+  u << 1.0, 2.0,  //
+      0.0, 0.0;
+  const Prediction p = rollout(dynamics, x0, ControlSequence(u), 1.0, 0.0);
+  const Prediction extended = extend_held(dynamics, p);
+  ASSERT_EQ(extended.count(), 4);
+  EXPECT_TRUE(extended.states.leftCols(3).isApprox(p.states));
+  // x: 0 -> 0.5 (a = 1) -> 2.5 (v = 1, a = 2); the third step repeats a = 2 from
+  // v = 3: x -> 2.5 + 3 + 1 = 6.5, v -> 5.
+  EXPECT_NEAR(extended.states(0, 2), 2.5, 1e-12);
+  EXPECT_NEAR(extended.states(2, 3), 5.0, 1e-12);
+  EXPECT_NEAR(extended.states(0, 3), 6.5, 1e-12);
+}
+
+TEST(Prediction, WindowAlignsByTime) {
+  Prediction p;
+  p.start_time_s = 1.0;
+  p.dt_s = 0.5;
+  p.states = Eigen::MatrixXd(1, 4);
+  p.states << 10, 11, 12, 13;
+  EXPECT_EQ(p.window(1.5, 3), (Eigen::MatrixXd(1, 3) << 11, 12, 13).finished());
+  EXPECT_THROW(p.window(1.5, 4), Error);   // runs past the end
+  EXPECT_THROW(p.window(1.25, 2), Error);  // between columns
+  EXPECT_THROW(p.window(0.5, 2), Error);   // before the start
+}
+
+TEST(DoubleIntegrator, CapsTheSpeedAndKeepsTheDirection) {
+  const DoubleIntegrator dynamics(3.0, 2.0);
+  Eigen::VectorXd next(4);
+  dynamics.step(Eigen::Vector4d(0, 0, 1.5, 1.5), Eigen::Vector2d(3.0, 3.0), 1.0, next);
+  EXPECT_NEAR(next.tail<2>().norm(), 2.0, 1e-12);
+  EXPECT_NEAR(next[2], next[3], 1e-12);
+}
+
+TEST(Dynamics, NeutralControlIsZeroClampedIntoTheBounds) {
+  const DoubleIntegrator dynamics(3.0, 2.0);
+  EXPECT_EQ(dynamics.neutral_control(), Eigen::Vector2d::Zero());
+}
+
+}  // namespace
+}  // namespace skein

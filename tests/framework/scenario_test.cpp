@@ -1,0 +1,168 @@
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include "skein/framework/error.hpp"
+#include "skein/framework/scenario.hpp"
+#include "test_support.hpp"
+
+namespace skein {
+namespace {
+
+using ::testing::HasSubstr;
+
+const char* const kValid = R"(name: demo
+plugin: rendezvous
+seed: 3
+duration_s: 2
+horizon:
+  steps: 4
+  dt_s: 0.5
+solver:
+  name: de
+  options: {population: 12}
+network: {type: range, range_m: 30}
+costs:
+  rendezvous.effort: 2
+  rendezvous.tracking: {enabled: false}
+  rendezvous:
+    collision: {weight: 50}
+problem:
+  goal: {shape: point, center_m: [0, 0]}
+)";
+
+// Writes `text` to a scenario file and returns the InputError message loading it gives.
+std::string load_error(const std::string& text, const std::vector<std::string>& sets = {}) {
+  testing::TempDir dir;
+  const auto file = dir / "scenario.yaml";
+  testing::write_text(file, text);
+  try {
+    load_scenario(file, sets);
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    // Report relative to the file name so the expectations stay readable.
+    const auto at = message.find(file.string());
+    return at == std::string::npos ? message
+                                   : "scenario.yaml" + message.substr(at + file.string().size());
+  }
+  return "no error";
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(Scenario, ReadsTheCommonKeys) {
+  testing::TempDir dir;
+  testing::write_text(dir / "s.yaml", kValid);
+  const Scenario s = load_scenario(dir / "s.yaml");
+  EXPECT_EQ(s.name, "demo");
+  EXPECT_EQ(s.plugin, "rendezvous");
+  EXPECT_EQ(s.seed, 3u);
+  EXPECT_DOUBLE_EQ(s.duration_s, 2.0);
+  EXPECT_DOUBLE_EQ(s.base_period_s, 0.1);
+  EXPECT_EQ(s.horizon.steps, 4);
+  EXPECT_DOUBLE_EQ(s.horizon.dt_s, 0.5);
+  EXPECT_EQ(s.solver, "de");
+  EXPECT_EQ(s.solver_options.at("population"), "12");
+  EXPECT_EQ(s.network.type, "range");
+  EXPECT_DOUBLE_EQ(s.network.range_m, 30.0);
+  ASSERT_EQ(s.costs.size(), 3u);
+  EXPECT_EQ(s.costs[0].term, "rendezvous.effort");
+  EXPECT_DOUBLE_EQ(*s.costs[0].weight, 2.0);
+  EXPECT_EQ(s.costs[1].term, "rendezvous.tracking");
+  EXPECT_FALSE(*s.costs[1].enabled);
+  EXPECT_EQ(s.costs[2].term, "rendezvous.collision");  // nested form, same name
+  EXPECT_DOUBLE_EQ(*s.costs[2].weight, 50.0);
+  ASSERT_TRUE(s.problem.has_value());
+}
+
+TEST(Scenario, ErrorsNameTheLineAndTheKey) {
+  EXPECT_EQ(load_error(replace(kValid, "steps: 4", "steps: four")),
+            "scenario.yaml:6: key 'horizon.steps': expected an integer, got 'four'");
+  EXPECT_EQ(load_error(replace(kValid, "dt_s: 0.5", "dt_s: -0.5")),
+            "scenario.yaml:7: key 'horizon.dt_s': must be > 0 (got -0.5)");
+  EXPECT_EQ(load_error(replace(kValid, "dt_s: 0.5", "dt_s: 0.25")),
+            "scenario.yaml:7: key 'horizon.dt_s': must be a whole multiple of base_period_s "
+            "(0.100000 s)");
+  EXPECT_EQ(load_error(replace(kValid, "seed: 3", "seed: -3")),
+            "scenario.yaml:3: key 'seed': expected a non-negative integer, got '-3'");
+}
+
+TEST(Scenario, UnknownKeysListTheValidOnes) {
+  const std::string message = load_error(replace(kValid, "seed: 3", "sead: 3"));
+  EXPECT_THAT(message, HasSubstr("scenario.yaml:3: key 'sead': unknown key; valid keys: name, "
+                                 "description, plugin, seed"));
+  EXPECT_THAT(load_error(replace(kValid, "  dt_s: 0.5", "  dt_s: 0.5\n  dt: 1")),
+              HasSubstr("scenario.yaml:8: key 'horizon.dt': unknown key; valid keys here: steps, dt_s"));
+}
+
+TEST(Scenario, MissingKeysAreNamed) {
+  EXPECT_EQ(load_error(replace(kValid, "plugin: rendezvous\n", "")),
+            "scenario.yaml:1: missing required key 'plugin'");
+  EXPECT_THAT(load_error(replace(kValid, "  steps: 4\n", "")),
+              HasSubstr("key 'horizon': missing required key 'steps'"));
+}
+
+TEST(Scenario, BadNetworkTypeListsTheValidOnes) {
+  EXPECT_EQ(load_error(replace(kValid, "type: range, range_m: 30", "type: mesh")),
+            "scenario.yaml:11: key 'network.type': unknown network type 'mesh'; valid types: "
+            "all-to-all, range");
+}
+
+TEST(Scenario, NegativeCostWeightIsRejectedWithItsLine) {
+  EXPECT_EQ(load_error(replace(kValid, "rendezvous.effort: 2", "rendezvous.effort: -2")),
+            "scenario.yaml:13: key 'costs.rendezvous.effort': must be >= 0 (got -2)");
+}
+
+TEST(Scenario, YamlSyntaxErrorsGiveTheLine) {
+  EXPECT_THAT(load_error(replace(kValid, "  options: {population: 12}", "  options: {population: 12")),
+              HasSubstr("scenario.yaml:11: YAML syntax error"));
+}
+
+TEST(Scenario, SetOverridesValuesAndCreatesKeys) {
+  testing::TempDir dir;
+  testing::write_text(dir / "s.yaml", kValid);
+  const Scenario s = load_scenario(
+      dir / "s.yaml", {"horizon.steps=6", "solver.options.max_generations=50", "seed=11",
+                       "costs.rendezvous.terminal=4"});
+  EXPECT_EQ(s.horizon.steps, 6);
+  EXPECT_EQ(s.seed, 11u);
+  EXPECT_EQ(s.solver_options.at("max_generations"), "50");
+  EXPECT_EQ(s.solver_options.at("population"), "12");
+  EXPECT_EQ(s.costs.back().term, "rendezvous.terminal");
+  EXPECT_DOUBLE_EQ(*s.costs.back().weight, 4.0);
+}
+
+TEST(Scenario, ErrorsInSetValuesPointAtTheCommandLine) {
+  EXPECT_EQ(load_error(kValid, {"horizon.steps=lots"}),
+            "scenario.yaml (--set on the command line): key 'horizon.steps': expected an "
+            "integer, got 'lots'");
+  EXPECT_THAT(load_error(kValid, {"horizon"}), HasSubstr("--set expects key=value"));
+  EXPECT_THAT(load_error(kValid, {"seed.x=1"}), HasSubstr("'seed' is not a map of keys"));
+}
+
+TEST(Scenario, AnUnreadableFileIsAnInputError) {
+  EXPECT_THROW(load_scenario("/nonexistent/scenario.yaml"), InputError);
+}
+
+TEST(ScenarioNode, ReadsListsWithTheirSize) {
+  const auto root = ScenarioNode::parse_text("a: [1, 2, 3]\nb: [1, x]\n", "t.yaml");
+  EXPECT_EQ(root["a"].as_doubles(3), (std::vector<double>{1, 2, 3}));
+  try {
+    root["a"].as_doubles(2);
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(), "t.yaml:1: key 'a': expected a list of 2 numbers, got 3");
+  }
+  try {
+    root["b"].as_doubles();
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(), "t.yaml:2: key 'b[1]': expected a real number, got 'x'");
+  }
+}
+
+}  // namespace
+}  // namespace skein

@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <cmath>
+
+#include "skein/framework/error.hpp"
+#include "skein/framework/scenario_run.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
+#include "skein/rendezvous/double_integrator.hpp"
+#include "skein/rendezvous/rendezvous_costs.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
+#include "test_support.hpp"
+
+namespace skein::rendezvous {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Own plan: at rest at the origin then (1, 0), (2, 0); one neighbour predicted at
+// (3, 0) throughout. Horizon N = 2.
+struct TinyCase {
+  Horizon horizon{2, 1.0};
+  DoubleIntegrator dynamics{5.0, 10.0};
+  Eigen::MatrixXd states = (Eigen::MatrixXd(4, 3) << 0, 1, 2,  //
+                            0, 0, 0,                           //
+                            0, 1, 1,                           //
+                            0, 0, 0)
+                               .finished();
+  Eigen::MatrixXd controls = (Eigen::MatrixXd(2, 2) << 1, 0,  //
+                              0.5, 0)
+                                 .finished();
+  std::vector<NeighbourPrediction> neighbours{
+      {1, Eigen::MatrixXd::Zero(4, 3), (Eigen::Matrix3Xd(3, 3) << 3, 3, 3, 0, 0, 0, 0, 0, 0).finished()}};
+  Eigen::MatrixXd previous = (Eigen::MatrixXd(4, 3) << 0, 1, 1,  //
+                              0, 1, 0,                           //
+                              0, 0, 0,                           //
+                              0, 0, 0)
+                                 .finished();
+  Eigen::Ref<const Eigen::MatrixXd> states_view{states};
+  Eigen::Ref<const Eigen::MatrixXd> controls_view{controls};
+  CostContext context(bool with_previous) const {
+    return {0, 0.0, horizon, dynamics, states_view, controls_view, neighbours,
+            with_previous ? &previous : nullptr};
+  }
+};
+
+TEST(RendezvousCosts, EachTermMatchesAHandComputedValue) {
+  const TinyCase c;
+  const Eigen::Vector2d goal(2.0, 1.0);
+  EXPECT_DOUBLE_EQ(TerminalTerm(goal).value(c.context(false)), 1.0);            // (2,0)->(2,1)
+  EXPECT_DOUBLE_EQ(TerminalSpeedTerm().value(c.context(false)), 1.0);           // v = (1, 0)
+  EXPECT_DOUBLE_EQ(TrackingTerm(goal).value(c.context(false)), 2.0 + 1.0);      // q = 1, 2
+  EXPECT_DOUBLE_EQ(EffortTerm().value(c.context(false)), 1.0 + 0.25);
+  // Distances to the neighbour at (3, 0): 2 after q = 1, 1 after q = 2; activation 2.5
+  // gives intrusions 0.5 and 1.5.
+  EXPECT_DOUBLE_EQ(CollisionTerm(2.5).value(c.context(false)), 0.25 + 2.25);
+  EXPECT_DOUBLE_EQ(CollisionTerm(0.5).value(c.context(false)), 0.0);
+  // Deviation from the previous prediction: (1,0) vs (1,1) and (2,0) vs (1,0).
+  EXPECT_DOUBLE_EQ(ConsistencyTerm().value(c.context(true)), 1.0 + 1.0);
+  EXPECT_DOUBLE_EQ(ConsistencyTerm().value(c.context(false)), 0.0);
+}
+
+TEST(RendezvousCosts, ClosestApproachSeesPassingBetweenSamples) {
+  // Offsets (-2, 0.5) then (2, 0.5): the pair passes 0.5 m apart halfway.
+  EXPECT_NEAR(closest_approach_m({-2.0, 0.5}, {2.0, 0.5}), 0.5, 1e-12);
+  EXPECT_NEAR(closest_approach_m({3.0, 4.0}, {6.0, 8.0}), 5.0, 1e-12);  // receding
+  EXPECT_NEAR(closest_approach_m({1.0, 0.0}, {1.0, 0.0}), 1.0, 1e-12);  // no relative motion
+}
+
+const std::string kScenario = testing::source_path("scenarios/rendezvous-4.yaml");
+
+RunOutcome run_rendezvous(const std::vector<std::string>& sets, int threads = 1) {
+  const Scenario scenario = load_scenario(kScenario, sets);
+  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), threads);
+  return run.run();
+}
+
+double metric(const RunOutcome& outcome, const std::string& name) {
+  for (const auto& m : outcome.metrics) {
+    if (m.name == name) return m.value;
+  }
+  ADD_FAILURE() << "no metric " << name;
+  return std::nan("");
+}
+
+// The paths of all four cross the centre. Measured over seeds 1-12: every run arrives
+// (within 0.5 m) by 30.4 s and no pair comes closer than 4.5 m; the safety distance is 2 m.
+TEST(Rendezvous, FourAgentsSwapCornersWithoutComingCloserThanTheSafetyDistance) {
+  for (const std::string seed : {"1", "4", "7"}) {
+    const RunOutcome outcome = run_rendezvous({"seed=" + seed});
+    EXPECT_LT(metric(outcome, "final_max_goal_error_m"), 0.5) << "seed " << seed;
+    EXPECT_FALSE(std::isnan(metric(outcome, "arrival_time_s"))) << "seed " << seed;
+    EXPECT_LT(metric(outcome, "arrival_time_s"), 35.0) << "seed " << seed;
+    EXPECT_GE(min_separation(outcome.record).min_distance_m, 2.0) << "seed " << seed;
+    EXPECT_EQ(metric(outcome, "ticks_below_safety"), 0.0) << "seed " << seed;
+    for (const auto& d : outcome.record.decisions) EXPECT_FALSE(d.fell_back);
+  }
+}
+
+TEST(Rendezvous, TheSameSeedGivesIdenticalTrajectoriesForAnyThreadCount) {
+  const std::vector<std::string> shorter{"duration_s=6"};
+  const RunOutcome one = run_rendezvous(shorter, 1);
+  const RunOutcome again = run_rendezvous(shorter, 1);
+  const RunOutcome two = run_rendezvous(shorter, 2);
+  ASSERT_EQ(one.record.tick_count(), 61);
+  for (int a = 0; a < one.record.agent_count(); ++a) {
+    for (int t = 0; t < one.record.tick_count(); ++t) {
+      ASSERT_EQ(one.record.states[a][t], again.record.states[a][t]) << a << " " << t;
+      ASSERT_EQ(one.record.states[a][t], two.record.states[a][t]) << a << " " << t;
+    }
+  }
+  std::vector<std::string> other_seed = shorter;
+  other_seed.push_back("seed=8");
+  const RunOutcome different = run_rendezvous(other_seed, 1);
+  EXPECT_NE(one.record.states[0].back(), different.record.states[0].back());
+}
+
+TEST(Rendezvous, ScenarioErrorsNameTheKey) {
+  const auto message = [](const std::vector<std::string>& sets) {
+    try {
+      run_rendezvous(sets);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message({"problem.goal.shape=triangle"}),
+              HasSubstr("key 'problem.goal.shape': unknown shape 'triangle'; valid shapes: point, polygon"));
+  EXPECT_THAT(message({"problem.agents=[{position_m: [0, 0], slot: 0}, {position_m: [5, 0], slot: 0}]"}),
+              HasSubstr("slot 0 is taken by another agent"));
+  EXPECT_THAT(message({"problem.max_speed_mps=0"}), HasSubstr("key 'problem.max_speed_mps': must be > 0"));
+  EXPECT_THAT(message({"problem.speed=3"}), HasSubstr("key 'problem.speed': unknown key"));
+  EXPECT_THAT(message({"costs.rendezvous.colision=3"}),
+              HasSubstr("unknown cost term 'rendezvous.colision'; valid terms: rendezvous.terminal"));
+  EXPECT_THAT(message({"solver.options.population=2"}),
+              HasSubstr("rendezvous-4.yaml:12: key 'solver': option 'population' of solver 'de' must be >= 4"));
+  EXPECT_THAT(message({"plugin=formation"}),
+              HasSubstr("key 'plugin': unknown plugin 'formation'; valid plugins: rendezvous"));
+}
+
+}  // namespace
+}  // namespace skein::rendezvous

@@ -1,0 +1,132 @@
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include "skein/framework/error.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
+#include "skein/solvers/de.hpp"
+#include "test_support.hpp"
+
+namespace skein::solvers {
+namespace {
+
+using ::testing::HasSubstr;
+
+DeSolver de_with(int population, int generations) {
+  DeOptions options;
+  options.population = population;
+  options.stopping.max_generations = generations;
+  options.stopping.stall_generations = 0;  // run the full budget
+  return DeSolver(options);
+}
+
+// Budget: 30 x 1000 generations = 30 030 evaluations. Measured: worst of seeds 1-5 is
+// about 3e-21, so 1e-12 leaves nine orders of margin.
+TEST(De, ReachesTheOptimumOf15DSphere) {
+  auto de = de_with(30, 1000);
+  const auto problem = testing::sphere(15);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto result = de.solve(problem, {}, seed);
+    EXPECT_EQ(result.status, SolveStatus::iteration_limit);
+    EXPECT_LT(result.cost, 1e-12) << "seed " << seed;
+    EXPECT_LT(result.best.norm(), 1e-6) << "seed " << seed;
+    EXPECT_EQ(result.evaluations, 30 + 30 * 1000);
+  }
+}
+
+// Budget: 50 x 5000 generations = 250 050 evaluations. Measured: worst of seeds 1-5 at
+// 4000 generations is about 2e-7; the optimum is x = 1, f = 0.
+TEST(De, ReachesTheOptimumOf15DRosenbrock) {
+  auto de = de_with(50, 5000);
+  const auto problem = testing::rosenbrock(15);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto result = de.solve(problem, {}, seed);
+    EXPECT_LT(result.cost, 1e-6) << "seed " << seed;
+    EXPECT_LT((result.best - Eigen::VectorXd::Ones(15)).cwiseAbs().maxCoeff(), 1e-3)
+        << "seed " << seed;
+  }
+}
+
+TEST(De, SameSeedGivesAnIdenticalLogAndAnswer) {
+  auto de = de_with(20, 200);
+  const auto problem = testing::rosenbrock(6);
+  const auto a = de.solve(problem, {}, 17);
+  const auto b = de.solve(problem, {}, 17);
+  EXPECT_EQ(a.best_cost_log, b.best_cost_log);
+  EXPECT_EQ(a.best, b.best);
+  const auto c = de.solve(problem, {}, 18);
+  EXPECT_NE(a.best_cost_log, c.best_cost_log);
+}
+
+TEST(De, AnswersStayInsideTheBoxOverManySeeds) {
+  // An optimum outside the box: the answer must sit on the bound, never beyond it.
+  const FunctionProblem shifted("shifted", Eigen::VectorXd::Constant(4, -1.0),
+                                Eigen::VectorXd::Constant(4, 1.0),
+                                [](const Eigen::Ref<const Eigen::VectorXd>& x) {
+                                  return (x.array() - 3.0).square().sum();
+                                });
+  for (const std::string policy : {"clip", "reflect", "midpoint", "resample"}) {
+    DeOptions options;
+    options.bounds = policy;
+    options.stopping.max_generations = 150;
+    DeSolver de(options);
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      const auto result = de.solve(shifted, {}, seed);
+      EXPECT_LE(result.best.maxCoeff(), 1.0) << policy;
+      EXPECT_GE(result.best.minCoeff(), -1.0) << policy;
+      EXPECT_NEAR(result.best.minCoeff(), 1.0, 1e-3) << policy << " seed " << seed;
+    }
+  }
+}
+
+TEST(De, LogIsNonIncreasingAndIterationsToBestPointsAtTheFinalBest) {
+  auto de = de_with(20, 100);
+  const auto result = de.solve(testing::rosenbrock(5), {}, 3);
+  ASSERT_EQ(result.best_cost_log.size(), 101u);
+  for (std::size_t g = 1; g < result.best_cost_log.size(); ++g) {
+    EXPECT_LE(result.best_cost_log[g], result.best_cost_log[g - 1]);
+  }
+  EXPECT_DOUBLE_EQ(result.best_cost_log[result.iterations_to_best], result.cost);
+  if (result.iterations_to_best > 0) {
+    EXPECT_GT(result.best_cost_log[result.iterations_to_best - 1], result.cost);
+  }
+}
+
+TEST(De, StallRuleStopsEarlyOnAFlatProblem) {
+  const FunctionProblem flat("flat", Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3),
+                             [](const Eigen::Ref<const Eigen::VectorXd>&) { return 1.0; });
+  DeSolver de;  // paper defaults: 300 generations, stall window 30
+  const auto result = de.solve(flat, {}, 1);
+  EXPECT_EQ(result.status, SolveStatus::stalled);
+  EXPECT_EQ(result.iterations, 30);
+  EXPECT_EQ(result.iterations_to_best, 0);
+}
+
+TEST(De, DefaultsAreThePapersTable4) {
+  const DeOptions options;
+  EXPECT_EQ(options.population, 30);
+  EXPECT_DOUBLE_EQ(options.differential_weight, 0.6);
+  EXPECT_DOUBLE_EQ(options.crossover_rate, 0.6);
+  EXPECT_EQ(options.stopping.max_generations, 300);
+}
+
+TEST(De, InvalidOptionsAreRejectedByName) {
+  const auto& registry = builtin_solvers();
+  const auto message = [&](const OptionMap& options) {
+    try {
+      registry.make("de", options);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message({{"population", "3"}}), "option 'population' of solver 'de' must be >= 4 (got 3)");
+  EXPECT_THAT(message({{"crossover_rate", "1.5"}}), HasSubstr("'crossover_rate' of solver 'de' must be in [0, 1]"));
+  EXPECT_THAT(message({{"differential_weight", "0"}}), HasSubstr("must be in (0, 2]"));
+  EXPECT_THAT(message({{"bounds", "wrap"}}), HasSubstr("one of clip, reflect, midpoint, resample"));
+  EXPECT_THAT(message({{"max_generations", "0"}}), HasSubstr("'max_generations' of solver 'de' must be >= 1"));
+  EXPECT_THAT(message({{"stall_tolerance", "-1"}}), HasSubstr("must be >= 0"));
+  EXPECT_EQ(message({{"population", "40"}, {"bounds", "clip"}}), "no error");
+}
+
+}  // namespace
+}  // namespace skein::solvers

@@ -1,0 +1,153 @@
+#pragma once
+// Helpers shared by the test suites: test functions, temporary directories, CSV
+// reading and running the `skein` binary.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "skein/framework/function_problem.hpp"
+
+namespace skein::testing {
+
+inline FunctionProblem sphere(int dim, double bound = 5.0) {
+  return FunctionProblem("sphere-" + std::to_string(dim), Eigen::VectorXd::Constant(dim, -bound),
+                         Eigen::VectorXd::Constant(dim, bound),
+                         [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); });
+}
+
+inline FunctionProblem rosenbrock(int dim) {
+  return FunctionProblem("rosenbrock-" + std::to_string(dim), Eigen::VectorXd::Constant(dim, -5.0),
+                         Eigen::VectorXd::Constant(dim, 10.0),
+                         [](const Eigen::Ref<const Eigen::VectorXd>& x) {
+                           double sum = 0.0;
+                           for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
+                             const double a = x[i + 1] - x[i] * x[i];
+                             const double b = 1.0 - x[i];
+                             sum += 100.0 * a * a + b * b;
+                           }
+                           return sum;
+                         });
+}
+
+// A fresh directory under the system temp dir, removed with the object.
+class TempDir {
+ public:
+  TempDir() {
+    std::random_device device;
+    path_ = std::filesystem::temp_directory_path() /
+            ("skein-test-" + std::to_string(device()) + "-" + std::to_string(device()));
+    std::filesystem::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+inline std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline void write_text(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file);
+  out << text;
+}
+
+// A CSV as skein writes it (RFC 4180 quoting, no newlines inside fields).
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    return -1;
+  }
+};
+
+inline std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+inline Csv read_csv(const std::filesystem::path& file) {
+  Csv csv;
+  std::ifstream in(file);
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    auto fields = split_csv_line(line);
+    if (first) {
+      csv.header = std::move(fields);
+      first = false;
+    } else {
+      csv.rows.push_back(std::move(fields));
+    }
+  }
+  return csv;
+}
+
+struct CommandResult {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs the skein binary with `arguments` (shell words), capturing stdout and stderr.
+inline CommandResult run_skein(const std::string& arguments) {
+  TempDir capture;
+  const auto out_file = capture / "stdout";
+  const auto err_file = capture / "stderr";
+  const std::string command = std::string(SKEIN_CLI_PATH) + " " + arguments + " >" +
+                              out_file.string() + " 2>" + err_file.string();
+  const int raw = std::system(command.c_str());
+  CommandResult result;
+  result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  result.out = read_text(out_file);
+  result.err = read_text(err_file);
+  return result;
+}
+
+inline std::string source_path(const std::string& relative) {
+  return std::string(SKEIN_SOURCE_DIR) + "/" + relative;
+}
+
+}  // namespace skein::testing
