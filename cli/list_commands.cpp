@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/options.hpp"
 #include "skein/framework/scenario.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
@@ -40,8 +41,11 @@ Action add_plugins_command(CLI::App& app) {
       for (const auto& key : plugin->keys()) {
         std::cout << "    " << std::left << std::setw(26) << key.key << key.meaning << "\n";
       }
-      std::cout << "  cost terms (reweight or disable under costs:)\n";
-      for (const auto& term : plugin->cost_terms()) std::cout << "    " << term << "\n";
+      std::cout << "  cost terms (reweight or disable under costs:), default weight, meaning\n";
+      for (const auto& term : plugin->cost_terms()) {
+        std::cout << "    " << std::left << std::setw(26) << term.name << std::setw(10)
+                  << format_option_value(term.default_weight) << term.meaning << "\n";
+      }
       std::cout << "\n";
     }
     return exit_ok;

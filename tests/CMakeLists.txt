@@ -31,5 +31,12 @@ skein_test(skein_solver_tests
 skein_test(skein_rendezvous_tests
   rendezvous/rendezvous_test.cpp)
 skein_test(skein_cli_tests
-  cli/cli_test.cpp)
+  cli/cli_test.cpp
+  docs_test.cpp)
 add_dependencies(skein_cli_tests skein)
+
+# find_package(skein CONFIG) from a separate project against an installed tree.
+add_test(NAME install.find_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)

@@ -4,6 +4,14 @@
 
 namespace skein {
 
+std::vector<CostTermInfo> describe_cost(const Cost& cost) {
+  std::vector<CostTermInfo> out;
+  for (const auto& entry : cost.entries()) {
+    out.push_back({entry.term->name(), entry.weight, entry.term->description()});
+  }
+  return out;
+}
+
 void PluginRegistry::add(std::shared_ptr<const ProblemPlugin> plugin) {
   SKEIN_ASSERT(plugin != nullptr, "PluginRegistry::add needs a plugin");
   for (const auto& existing : plugins_) {

@@ -106,6 +106,18 @@ Config read_config(const ScenarioNode& problem) {
   return c;
 }
 
+// An agent's cost with the default weights; the scenario's costs: settings apply on top.
+std::shared_ptr<Cost> default_cost(const Eigen::Vector2d& goal_m, double collision_activation_m) {
+  auto cost = std::make_shared<Cost>();
+  cost->add(std::make_shared<TerminalTerm>(goal_m), 10.0);
+  cost->add(std::make_shared<TerminalSpeedTerm>(), 10.0);
+  cost->add(std::make_shared<TrackingTerm>(goal_m), 1.0);
+  cost->add(std::make_shared<EffortTerm>(), 1.0);
+  cost->add(std::make_shared<ConsistencyTerm>(), 5.0);
+  cost->add(std::make_shared<CollisionTerm>(collision_activation_m), 1.0e4);
+  return cost;
+}
+
 class RendezvousInstance final : public ProblemInstance {
  public:
   explicit RendezvousInstance(Config config) : config_(std::move(config)) {}
@@ -115,14 +127,8 @@ class RendezvousInstance final : public ProblemInstance {
         std::make_shared<DoubleIntegrator>(config_.max_acceleration_mps2, config_.max_speed_mps);
     std::vector<AgentSetup> out;
     for (std::size_t i = 0; i < config_.starts.size(); ++i) {
-      auto cost = std::make_shared<Cost>();
-      cost->add(std::make_shared<TerminalTerm>(config_.goals[i]), 10.0);
-      cost->add(std::make_shared<TerminalSpeedTerm>(), 10.0);
-      cost->add(std::make_shared<TrackingTerm>(config_.goals[i]), 1.0);
-      cost->add(std::make_shared<EffortTerm>(), 1.0);
-      cost->add(std::make_shared<ConsistencyTerm>(), 5.0);
-      cost->add(std::make_shared<CollisionTerm>(config_.collision_activation_m), 1.0e4);
-      out.push_back({config_.names[i], "robot", dynamics, config_.starts[i], cost});
+      out.push_back({config_.names[i], "robot", dynamics, config_.starts[i],
+                     default_cost(config_.goals[i], config_.collision_activation_m)});
     }
     return out;
   }
@@ -171,9 +177,8 @@ class RendezvousPlugin final : public ProblemPlugin {
            "collision penalty";
   }
   std::vector<ScenarioKey> keys() const override { return rendezvous_keys(); }
-  std::vector<std::string> cost_terms() const override {
-    return {"rendezvous.terminal", "rendezvous.terminal_speed", "rendezvous.tracking",
-            "rendezvous.effort", "rendezvous.consistency", "rendezvous.collision"};
+  std::vector<CostTermInfo> cost_terms() const override {
+    return describe_cost(*default_cost(Eigen::Vector2d::Zero(), 4.0));
   }
   std::unique_ptr<ProblemInstance> build(const ScenarioNode& problem,
                                          const PluginContext&) const override {

@@ -22,6 +22,14 @@ struct ScenarioKey {
   std::string meaning;  // with unit and default
 };
 
+struct CostTermInfo {
+  std::string name;
+  double default_weight = 1.0;
+  std::string meaning;
+};
+// The terms of a cost with their weights, as a plugin lists its defaults.
+std::vector<CostTermInfo> describe_cost(const Cost& cost);
+
 struct AgentSetup {
   std::string name;
   std::string role;
@@ -56,8 +64,8 @@ class ProblemPlugin {
   virtual std::string name() const = 0;
   virtual std::string summary() const = 0;
   virtual std::vector<ScenarioKey> keys() const = 0;
-  // Every cost term name its agents may carry, for `skein plugins`.
-  virtual std::vector<std::string> cost_terms() const = 0;
+  // Every cost term its agents may carry, with default weights, for `skein plugins`.
+  virtual std::vector<CostTermInfo> cost_terms() const = 0;
   // Throws InputError naming the file, line and key of any bad `problem:` entry.
   virtual std::unique_ptr<ProblemInstance> build(const ScenarioNode& problem,
                                                  const PluginContext& context) const = 0;

@@ -1,0 +1,15 @@
+# Every example is a program the docs include; ctest builds and runs each one and
+# checks what it prints.
+function(skein_example name)
+  add_executable(example_${name} ${name}.cpp)
+  target_link_libraries(example_${name} PRIVATE skein_framework skein_solvers skein_warnings)
+  add_test(NAME example.${name} COMMAND example_${name})
+endfunction()
+
+skein_example(minimise_function)
+set_tests_properties(example.minimise_function PROPERTIES
+  PASS_REGULAR_EXPRESSION "rosenbrock-6: cost [0-9.e-]+ after [0-9]+ generations .*x = \\(1\\.000")
+
+skein_example(two_cart_mpc)
+set_tests_properties(example.two_cart_mpc PROPERTIES
+  PASS_REGULAR_EXPRESSION "cart 0 ends at -?[0-9.]+ m, cart 1 at [0-9.]+ m; closest approach [0-9.]+ m \\(kept apart: yes\\)")
