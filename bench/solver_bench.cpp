@@ -61,9 +61,9 @@ void BM_DeSolveRendezvousPaperBudget(benchmark::State& state) {
 BENCHMARK(BM_DeSolveRendezvousPaperBudget)->Unit(benchmark::kMillisecond);
 
 void BM_DeSphere15(benchmark::State& state) {
-  const FunctionProblem sphere("sphere-15", Eigen::VectorXd::Constant(15, -5.0),
-                               Eigen::VectorXd::Constant(15, 5.0),
-                               [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); });
+  const FunctionProblem sphere(
+      "sphere-15", Eigen::VectorXd::Constant(15, -5.0), Eigen::VectorXd::Constant(15, 5.0),
+      [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); });
   solvers::DeOptions options;
   options.stopping.stall_generations = 0;
   solvers::DeSolver de(options);
@@ -74,8 +74,8 @@ BENCHMARK(BM_DeSphere15)->Unit(benchmark::kMillisecond);
 
 // rendezvous-4 for 5 simulated seconds (10 decision steps of 4 agents), threads = arg.
 void BM_RendezvousClosedLoop(benchmark::State& state) {
-  const Scenario scenario =
-      load_scenario(std::string(SKEIN_SOURCE_DIR) + "/scenarios/rendezvous-4.yaml", {"duration_s=5"});
+  const Scenario scenario = load_scenario(
+      std::string(SKEIN_SOURCE_DIR) + "/scenarios/rendezvous-4.yaml", {"duration_s=5"});
   for (auto _ : state) {
     ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(),
                     static_cast<int>(state.range(0)));

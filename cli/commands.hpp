@@ -9,8 +9,8 @@ namespace skein::cli {
 
 // Exit statuses of the tool.
 inline constexpr int exit_ok = 0;
-inline constexpr int exit_failure = 1;     // a run failed for a reason other than input
-inline constexpr int exit_bad_input = 2;   // bad scenario, option or command line
+inline constexpr int exit_failure = 1;    // a run failed for a reason other than input
+inline constexpr int exit_bad_input = 2;  // bad scenario, option or command line
 
 using Action = std::function<int()>;
 

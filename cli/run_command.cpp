@@ -73,7 +73,7 @@ int run(const RunArguments& a) {
   std::vector<double> solve_times;
   int fallbacks = 0;
   for (const auto& d : record.decisions) {
-    if (d.solved) solve_times.push_back(d.wall_time_s);
+    if (d.solve) solve_times.push_back(d.solve->wall_time_s);
     fallbacks += d.fell_back ? 1 : 0;
   }
   const Spread per_agent = spread_of(solve_times);
@@ -116,14 +116,16 @@ Action add_run_command(CLI::App& app) {
   command->add_option("scenario", arguments->scenario, "Scenario YAML file")->required();
   command->add_option("--solver", arguments->solver,
                       "Solver backend by name (replaces the scenario's solver and its options)");
-  command->add_option("--set", arguments->sets,
-                      "Override a scenario key: --set horizon.steps=10 (repeatable)")
+  command
+      ->add_option("--set", arguments->sets,
+                   "Override a scenario key: --set horizon.steps=10 (repeatable)")
       ->allow_extra_args(false);
   command->add_option("--seed", arguments->seed, "Scenario seed (replaces the file's)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--out", arguments->out, "Run directory (default runs/<scenario name>)");
-  command->add_option("--threads", arguments->threads,
-                      "Agents solved in parallel (default: all cores); results do not depend on it")
+  command
+      ->add_option("--threads", arguments->threads,
+                   "Agents solved in parallel (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   return [arguments] { return run(*arguments); };
 }

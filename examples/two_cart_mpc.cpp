@@ -60,7 +60,8 @@ class ClearanceTerm final : public skein::CostTerm {
       for (Eigen::Index q = 1; q < c.states.cols(); ++q) {
         const double before = c.states(0, q - 1) - other.positions_m(0, q - 1);
         const double after = c.states(0, q) - other.positions_m(0, q);
-        const double gap = before * after <= 0.0 ? 0.0 : std::min(std::abs(before), std::abs(after));
+        const double gap =
+            before * after <= 0.0 ? 0.0 : std::min(std::abs(before), std::abs(after));
         sum += gap < 3.0 ? std::pow(3.0 - gap, 2) : 0.0;
       }
     }
@@ -94,10 +95,10 @@ int main() {
     cost->add(std::make_shared<ConsistencyTerm>(), 5.0);
     skein::solvers::DeOptions options;
     options.stopping.max_generations = 150;
-    agents.push_back({i, "cart" + std::to_string(i), "cart", cart,
-                      Eigen::Vector2d(starts_m[i], 0.0),
-                      std::make_unique<skein::MpcController>(
-                          cart, horizon, cost, std::make_unique<skein::solvers::DeSolver>(options))});
+    agents.push_back(
+        {i, "cart" + std::to_string(i), "cart", cart, Eigen::Vector2d(starts_m[i], 0.0),
+         std::make_unique<skein::MpcController>(
+             cart, horizon, cost, std::make_unique<skein::solvers::DeSolver>(options))});
   }
 
   skein::LoopSettings settings;

@@ -25,7 +25,8 @@ TEST(Docs, EveryCppSnippetIsQuotedFromATestedExample) {
       ASSERT_NE(end, std::string::npos) << entry.path() << ": unclosed code block";
       const std::string snippet = text.substr(begin, end - begin);
       EXPECT_NE(examples.find(snippet), std::string::npos)
-          << entry.path().filename() << " quotes code that is in no example:\n" << snippet;
+          << entry.path().filename() << " quotes code that is in no example:\n"
+          << snippet;
       ++snippets;
       at = end + 3;
     }

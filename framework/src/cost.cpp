@@ -61,7 +61,8 @@ double Cost::evaluate(const CostContext& context) const {
 std::vector<std::pair<std::string, double>> Cost::breakdown(const CostContext& context) const {
   std::vector<std::pair<std::string, double>> out;
   for (const auto& entry : entries_) {
-    if (entry.enabled) out.emplace_back(entry.term->name(), entry.weight * entry.term->value(context));
+    if (entry.enabled)
+      out.emplace_back(entry.term->name(), entry.weight * entry.term->value(context));
   }
   return out;
 }

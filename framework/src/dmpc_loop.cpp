@@ -60,8 +60,7 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
     SKEIN_ASSERT(agent.id == static_cast<int>(i), "agent ids must be 0..n-1 in order");
     SKEIN_ASSERT(agent.dynamics && agent.controller, "agent needs dynamics and a controller");
     SKEIN_ASSERT(agent.state.size() == agent.dynamics->state_dim(), "agent state dimension");
-    ticks_per_decision_.push_back(whole_ratio(agent.controller->period_s(),
-                                              settings_.base_period_s,
+    ticks_per_decision_.push_back(whole_ratio(agent.controller->period_s(), settings_.base_period_s,
                                               "controller period of agent '" + agent.name + "'"));
   }
 }
@@ -80,12 +79,13 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   for (const Agent& agent : agents_) {
     record.agents.push_back({agent.id, agent.name, agent.role, agent.dynamics->state_names(),
                              agent.dynamics->control_names()});
-    mailboxes.push_back(post(*agent.dynamics, agent.controller->initial_broadcast(agent.state, 0.0)));
+    mailboxes.push_back(
+        post(*agent.dynamics, agent.controller->initial_broadcast(agent.state, 0.0)));
     held[agent.id] = agent.dynamics->neutral_control();
   }
 
-  const int threads = settings_.threads > 0 ? settings_.threads
-                                            : tbb::this_task_arena::max_concurrency();
+  const int threads =
+      settings_.threads > 0 ? settings_.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   std::vector<int> due;
   std::vector<ControlInput> inputs(n);
@@ -157,19 +157,8 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       entry.time_s = time_s;
       entry.agent_id = i;
       entry.controller = agents_[i].controller->name();
+      entry.solve = std::move(decision.solve);
       entry.fell_back = decision.fell_back;
-      if (decision.solve) {
-        const SolveResult& solve = *decision.solve;
-        entry.solved = true;
-        entry.status = solve.status;
-        entry.cost = solve.cost;
-        entry.iterations = solve.iterations;
-        entry.iterations_to_best = solve.iterations_to_best;
-        entry.evaluations = solve.evaluations;
-        entry.wall_time_s = solve.wall_time_s;
-        entry.message = solve.message;
-        entry.best_cost_log = solve.best_cost_log;
-      }
       record.decisions.push_back(std::move(entry));
     }
 

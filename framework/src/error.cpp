@@ -11,10 +11,9 @@ std::string join(const std::vector<std::string>& items, std::string_view separat
   return out;
 }
 
-void invariant_failed(const char* condition, const char* file, int line,
-                      std::string_view message) {
-  throw Error(std::string("internal error: ") + std::string(message) + " [" + condition +
-              " at " + file + ":" + std::to_string(line) + "]");
+void invariant_failed(const char* condition, const char* file, int line, std::string_view message) {
+  throw Error(std::string("internal error: ") + std::string(message) + " [" + condition + " at " +
+              file + ":" + std::to_string(line) + "]");
 }
 
 }  // namespace skein

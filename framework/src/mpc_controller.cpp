@@ -28,7 +28,8 @@ Prediction MpcController::initial_broadcast(const Eigen::VectorXd& state, double
 
 ControlDecision MpcController::decide(const ControlInput& input) {
   std::optional<Eigen::MatrixXd> own_previous;
-  if (previous_broadcast_) own_previous = previous_broadcast_->window(input.time_s, horizon_.steps + 1);
+  if (previous_broadcast_)
+    own_previous = previous_broadcast_->window(input.time_s, horizon_.steps + 1);
   const MpcProblem problem(input.agent_id, input.time_s, dynamics_, horizon_, input.state, cost_,
                            input.neighbours, std::move(own_previous));
   WarmStart warm;
@@ -41,9 +42,9 @@ ControlDecision MpcController::decide(const ControlInput& input) {
     plan = decision.solve->best;
   } else {
     decision.fell_back = true;
-    plan = warm.previous_best ? *warm.previous_best
-                              : Eigen::VectorXd(dynamics_->neutral_control().replicate(
-                                    horizon_.steps, 1));
+    plan = warm.previous_best
+               ? *warm.previous_best
+               : Eigen::VectorXd(dynamics_->neutral_control().replicate(horizon_.steps, 1));
   }
   previous_plan_ = plan;
   decision.control = plan.head(dynamics_->control_dim());

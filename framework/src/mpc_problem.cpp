@@ -38,9 +38,9 @@ double MpcProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) c
   const Eigen::Ref<const Eigen::MatrixXd> controls(controls_view);
   rollout_into(*dynamics_, state_, controls, horizon_.dt_s, states);
   const Eigen::Ref<const Eigen::MatrixXd> states_view(states);
-  const CostContext context{agent_id_,   time_s_,  horizon_,    *dynamics_,
-                            states_view, controls, neighbours_,
-                            own_previous_states_ ? &*own_previous_states_ : nullptr};
+  const CostContext context{
+      agent_id_,   time_s_,  horizon_,    *dynamics_,
+      states_view, controls, neighbours_, own_previous_states_ ? &*own_previous_states_ : nullptr};
   return cost_->evaluate(context);
 }
 

@@ -14,8 +14,8 @@ Eigen::MatrixXd Prediction::window(double time_s, int window_count) const {
       offset + window_count > count()) {
     throw Error("prediction made for t = " + std::to_string(start_time_s) + " s with " +
                 std::to_string(count()) + " states every " + std::to_string(dt_s) +
-                " s does not cover " + std::to_string(window_count) + " states from t = " +
-                std::to_string(time_s) + " s");
+                " s does not cover " + std::to_string(window_count) +
+                " states from t = " + std::to_string(time_s) + " s");
   }
   return states.middleCols(offset, window_count);
 }

@@ -14,8 +14,7 @@ std::uint64_t mix_seed(std::uint64_t value) {
   return value ^ (value >> 31);
 }
 
-std::uint64_t derive_seed(std::uint64_t scenario_seed, std::uint64_t agent_id,
-                          std::uint64_t step) {
+std::uint64_t derive_seed(std::uint64_t scenario_seed, std::uint64_t agent_id, std::uint64_t step) {
   return mix_seed(mix_seed(mix_seed(scenario_seed) ^ agent_id) ^ step);
 }
 

@@ -1,10 +1,10 @@
 #include "skein/framework/recorder.hpp"
 
+#include <unistd.h>
 #include <charconv>
 #include <fstream>
 #include <limits>
 #include <system_error>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -80,11 +80,15 @@ void write_solver_stats(const fs::path& file, const RunRecord& record) {
   out << "step,time_s,agent,controller,status,cost,iterations,iterations_to_best,evaluations,"
          "wall_time_s,fell_back,message\n";
   for (const auto& d : record.decisions) {
-    out << d.step << ',' << number(d.time_s) << ',' << d.agent_id << ',' << field(d.controller)
-        << ',' << (d.solved ? std::string(to_string(d.status)) : std::string("none")) << ','
-        << number(d.cost) << ',' << d.iterations << ',' << d.iterations_to_best << ','
-        << d.evaluations << ',' << number(d.wall_time_s) << ',' << (d.fell_back ? 1 : 0) << ','
-        << field(d.message) << '\n';
+    out << d.step << ',' << number(d.time_s) << ',' << d.agent_id << ',' << field(d.controller);
+    if (d.solve) {
+      const SolveResult& s = *d.solve;
+      out << ',' << to_string(s.status) << ',' << number(s.cost) << ',' << s.iterations << ','
+          << s.iterations_to_best << ',' << s.evaluations << ',' << number(s.wall_time_s);
+    } else {
+      out << ",none,,,,,";
+    }
+    out << ',' << (d.fell_back ? 1 : 0) << ',' << field(d.solve ? d.solve->message : "") << '\n';
   }
   finish(out, file);
 }
@@ -140,11 +144,11 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   long long fallbacks = 0;
   long long evaluations = 0;
   for (const auto& d : record.decisions) {
-    if (!d.solved) continue;
-    solve_times.push_back(d.wall_time_s);
-    failed += d.status == SolveStatus::failed ? 1 : 0;
     fallbacks += d.fell_back ? 1 : 0;
-    evaluations += d.evaluations;
+    if (!d.solve) continue;
+    solve_times.push_back(d.solve->wall_time_s);
+    failed += d.solve->status == SolveStatus::failed ? 1 : 0;
+    evaluations += d.solve->evaluations;
   }
   summary["decisions"] = {{"count", record.decisions.size()},
                           {"solves", solve_times.size()},
@@ -171,8 +175,8 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
         state[agent.state_names[c]] = x[static_cast<Eigen::Index>(c)];
       }
     }
-    final_states.push_back({{"agent", agent.id}, {"name", agent.name}, {"role", agent.role},
-                            {"state", state}});
+    final_states.push_back(
+        {{"agent", agent.id}, {"name", agent.name}, {"role", agent.role}, {"state", state}});
   }
   summary["final_states"] = final_states;
   return summary.dump(2) + "\n";
@@ -211,7 +215,8 @@ void write_run_directory(const fs::path& directory, const RunOutcome& outcome,
   } catch (...) {
     std::error_code ignored;
     fs::remove_all(staging, ignored);
-    if (fs::exists(retired, ignored) && !fs::exists(target, ignored)) fs::rename(retired, target, ignored);
+    if (fs::exists(retired, ignored) && !fs::exists(target, ignored))
+      fs::rename(retired, target, ignored);
     throw;
   }
 }

@@ -7,9 +7,9 @@
 namespace skein {
 
 const std::vector<std::string>& Scenario::top_level_keys() {
-  static const std::vector<std::string> keys{
-      "name",   "description", "plugin",  "seed",  "duration_s", "base_period_s",
-      "horizon", "solver",     "network", "costs", "problem"};
+  static const std::vector<std::string> keys{"name",       "description",   "plugin",  "seed",
+                                             "duration_s", "base_period_s", "horizon", "solver",
+                                             "network",    "costs",         "problem"};
   return keys;
 }
 
@@ -73,7 +73,8 @@ Scenario read_scenario(ScenarioNode root) {
   const ScenarioNode horizon = root["horizon"];
   horizon.expect_only({"steps", "dt_s"});
   const long long steps = horizon["steps"].as_int();
-  if (steps < 1 || steps > 1000) horizon["steps"].fail("must be in [1, 1000] (got " + std::to_string(steps) + ")");
+  if (steps < 1 || steps > 1000)
+    horizon["steps"].fail("must be in [1, 1000] (got " + std::to_string(steps) + ")");
   s.horizon.steps = static_cast<int>(steps);
   s.horizon.dt_s = horizon.positive_double("dt_s");
   const double ratio = s.horizon.dt_s / s.base_period_s;
@@ -105,7 +106,8 @@ Scenario read_scenario(ScenarioNode root) {
     if (s.network.type == "range") {
       s.network.range_m = network->positive_double("range_m");
     } else if (s.network.type == "all-to-all") {
-      if (network->has("range_m")) (*network)["range_m"].fail("only a 'range' network takes range_m");
+      if (network->has("range_m"))
+        (*network)["range_m"].fail("only a 'range' network takes range_m");
     } else {
       (*network)["type"].fail("unknown network type '" + s.network.type +
                               "'; valid types: all-to-all, range");

@@ -81,10 +81,10 @@ std::string ScenarioNode::where() const {
   bool from_command_line = false;
   for (const auto& set_path : *impl_->overridden) {
     const auto& path = impl_->path;
-    from_command_line = from_command_line ||
-                        (path.compare(0, set_path.size(), set_path) == 0 &&
-                         (path.size() == set_path.size() || path[set_path.size()] == '.' ||
-                          path[set_path.size()] == '['));
+    from_command_line =
+        from_command_line || (path.compare(0, set_path.size(), set_path) == 0 &&
+                              (path.size() == set_path.size() || path[set_path.size()] == '.' ||
+                               path[set_path.size()] == '['));
   }
   std::string out = *impl_->source;
   if (from_command_line) {
@@ -109,8 +109,8 @@ std::optional<ScenarioNode> ScenarioNode::find(std::string_view key) const {
   const YAML::Node& node = impl_->node;
   const YAML::Node value = node[std::string(key)];
   if (!value) return std::nullopt;
-  const std::string key_path = impl_->path.empty() ? std::string(key)
-                                                   : impl_->path + "." + std::string(key);
+  const std::string key_path =
+      impl_->path.empty() ? std::string(key) : impl_->path + "." + std::string(key);
   return child(key_path, &value);
 }
 
@@ -135,8 +135,8 @@ void ScenarioNode::expect_only(const std::vector<std::string>& allowed) const {
     if (!known) {
       const std::string key_path = impl_->path.empty() ? key : impl_->path + "." + key;
       child(key_path, &entry.first)
-          .fail("unknown key; valid keys" + (impl_->path.empty() ? std::string() : " here") +
-                ": " + join(allowed));
+          .fail("unknown key; valid keys" + (impl_->path.empty() ? std::string() : " here") + ": " +
+                join(allowed));
     }
   }
 }
@@ -179,7 +179,8 @@ long long ScenarioNode::as_int() const {
   long long value = 0;
   const char* end = text.data() + text.size();
   const auto result = std::from_chars(text.data(), end, value);
-  if (result.ec != std::errc() || result.ptr != end) fail("expected an integer, got '" + text + "'");
+  if (result.ec != std::errc() || result.ptr != end)
+    fail("expected an integer, got '" + text + "'");
   return value;
 }
 
@@ -259,8 +260,8 @@ void ScenarioNode::set_path(const std::string& dotted_path, const std::string& v
   try {
     parsed = YAML::Load(value);
   } catch (const YAML::Exception& error) {
-    throw InputError("--set " + dotted_path + "=" + value + ": not a valid YAML value: " +
-                     error.msg);
+    throw InputError("--set " + dotted_path + "=" + value +
+                     ": not a valid YAML value: " + error.msg);
   }
   std::vector<std::string> parts;
   std::string part;

@@ -11,8 +11,8 @@ namespace {
 void apply_cost_settings(const std::vector<CostSetting>& settings, Cost& cost) {
   for (const auto& setting : settings) {
     if (!cost.contains(setting.term)) {
-      setting.node.fail("unknown cost term '" + setting.term + "'; valid terms: " +
-                        join(cost.names()));
+      setting.node.fail("unknown cost term '" + setting.term +
+                        "'; valid terms: " + join(cost.names()));
     }
     if (setting.weight) cost.set_weight(setting.term, *setting.weight);
     if (setting.enabled) cost.set_enabled(setting.term, *setting.enabled);
@@ -58,9 +58,9 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
     agent.role = setup.role;
     agent.dynamics = setup.dynamics;
     agent.state = setup.initial_state;
-    agent.controller = std::make_unique<MpcController>(
-        setup.dynamics, scenario.horizon, setup.cost,
-        solvers.make(scenario.solver, scenario.solver_options));
+    agent.controller =
+        std::make_unique<MpcController>(setup.dynamics, scenario.horizon, setup.cost,
+                                        solvers.make(scenario.solver, scenario.solver_options));
     agents.push_back(std::move(agent));
   }
   if (agents.empty()) scenario.problem->fail("the problem defines no agents");

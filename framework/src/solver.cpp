@@ -10,12 +10,18 @@ namespace skein {
 
 std::string_view to_string(SolveStatus status) {
   switch (status) {
-    case SolveStatus::converged: return "converged";
-    case SolveStatus::stalled: return "stalled";
-    case SolveStatus::iteration_limit: return "iteration_limit";
-    case SolveStatus::evaluation_limit: return "evaluation_limit";
-    case SolveStatus::time_limit: return "time_limit";
-    case SolveStatus::failed: return "failed";
+    case SolveStatus::converged:
+      return "converged";
+    case SolveStatus::stalled:
+      return "stalled";
+    case SolveStatus::iteration_limit:
+      return "iteration_limit";
+    case SolveStatus::evaluation_limit:
+      return "evaluation_limit";
+    case SolveStatus::time_limit:
+      return "time_limit";
+    case SolveStatus::failed:
+      return "failed";
   }
   return "unknown";
 }
@@ -73,8 +79,8 @@ SolveResult Solver::solve(const LocalProblem& problem, const WarmStart& warm_sta
     if (result.best.size() != problem.dimension() || !result.best.allFinite() ||
         std::isnan(result.cost)) {
       result.status = SolveStatus::failed;
-      result.message = "backend returned no finite answer of dimension " +
-                       std::to_string(problem.dimension());
+      result.message =
+          "backend returned no finite answer of dimension " + std::to_string(problem.dimension());
     }
   }
   return result;

@@ -57,9 +57,12 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
   while (!(stop = tracker.stop_reason())) {
     for (int i = 0; i < size; ++i) {
       int r1, r2, r3;
-      do r1 = static_cast<int>(random.index(size)); while (r1 == i);
-      do r2 = static_cast<int>(random.index(size)); while (r2 == i || r2 == r1);
-      do r3 = static_cast<int>(random.index(size)); while (r3 == i || r3 == r1 || r3 == r2);
+      do r1 = static_cast<int>(random.index(size));
+      while (r1 == i);
+      do r2 = static_cast<int>(random.index(size));
+      while (r2 == i || r2 == r1);
+      do r3 = static_cast<int>(random.index(size));
+      while (r3 == i || r3 == r1 || r3 == r2);
       const auto forced = static_cast<Eigen::Index>(random.index(dim));
       for (Eigen::Index d = 0; d < dim; ++d) {
         const bool from_mutant = d == forced || random.uniform() < options_.crossover_rate;

@@ -1,5 +1,5 @@
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
@@ -24,8 +24,8 @@ TEST(Cli, RunWritesTheRunDirectoryAndPrintsASummary) {
   EXPECT_THAT(run.out, HasSubstr("scenario    rendezvous-4 (plugin rendezvous)"));
   EXPECT_THAT(run.out, HasSubstr("outputs     " + out.string()));
   EXPECT_EQ(run.err, "");
-  for (const char* file : {"trajectories.csv", "controls.csv", "solver_stats.csv", "summary.json",
-                           "scenario.yaml"}) {
+  for (const char* file :
+       {"trajectories.csv", "controls.csv", "solver_stats.csv", "summary.json", "scenario.yaml"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
   const auto summary = nlohmann::json::parse(testing::read_text(out / "summary.json"));
@@ -38,7 +38,8 @@ TEST(Cli, SolverAndSeedFlagsOverrideTheScenario) {
   testing::TempDir dir;
   const auto run = run_skein("run " + kScenario +
                              " --solver de --set solver.options.population=10 --seed 42 "
-                             "--set duration_s=1 --out " + (dir / "r").string());
+                             "--set duration_s=1 --out " +
+                             (dir / "r").string());
   ASSERT_EQ(run.status, 0) << run.err;
   const auto summary = nlohmann::json::parse(testing::read_text(dir / "r" / "summary.json"));
   EXPECT_EQ(summary["seed"], 42);
@@ -51,9 +52,11 @@ TEST(Cli, AMalformedScenarioExitsTwoNamingItsLine) {
   std::string text = testing::read_text(kScenario);
   text.replace(text.find("steps: 5"), 8, "steps: five");
   testing::write_text(dir / "bad.yaml", text);
-  const auto result = run_skein("run " + (dir / "bad.yaml").string() + " --out " + (dir / "r").string());
+  const auto result =
+      run_skein("run " + (dir / "bad.yaml").string() + " --out " + (dir / "r").string());
   EXPECT_EQ(result.status, 2);
-  EXPECT_THAT(result.err, HasSubstr("bad.yaml:10: key 'horizon.steps': expected an integer, got 'five'"));
+  EXPECT_THAT(result.err,
+              HasSubstr("bad.yaml:10: key 'horizon.steps': expected an integer, got 'five'"));
   EXPECT_EQ(std::count(result.err.begin(), result.err.end(), '\n'), 1) << result.err;
   EXPECT_EQ(result.out, "");
   EXPECT_FALSE(std::filesystem::exists(dir / "r"));

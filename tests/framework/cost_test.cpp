@@ -1,5 +1,5 @@
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "skein/framework/cost.hpp"
 #include "skein/framework/error.hpp"
@@ -29,9 +29,7 @@ class EffortTerm final : public CostTerm {
  public:
   std::string name() const override { return "test.effort"; }
   std::string description() const override { return "sum of squared controls"; }
-  double value(const CostContext& context) const override {
-    return context.controls.squaredNorm();
-  }
+  double value(const CostContext& context) const override { return context.controls.squaredNorm(); }
 };
 
 struct Fixture {

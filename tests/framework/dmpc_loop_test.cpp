@@ -1,5 +1,5 @@
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <mutex>
 
@@ -166,16 +166,17 @@ TEST(DmpcLoop, AFailedSolveFallsBackToTheShiftedPreviousPlanAndTheRunGoesOn) {
   cost->add(std::make_shared<ZeroTerm>());
   std::vector<Agent> agents;
   agents.push_back({0, "a0", "test", dynamics, Eigen::Vector4d::Zero(),
-                    std::make_unique<MpcController>(
-                        dynamics, Horizon{3, 0.5}, cost,
-                        std::make_unique<FlakySolver>(std::vector<bool>{true, false, true, true}))});
+                    std::make_unique<MpcController>(dynamics, Horizon{3, 0.5}, cost,
+                                                    std::make_unique<FlakySolver>(std::vector<bool>{
+                                                        true, false, true, true}))});
   DmpcLoop loop(std::move(agents), nullptr, {0.1, 2.0, 1, 1});
   const RunRecord record = loop.run();
   ASSERT_EQ(record.decisions.size(), 4u);
   // Step 0 fails with no plan yet: neutral control.
   EXPECT_TRUE(record.decisions[0].fell_back);
-  EXPECT_EQ(record.decisions[0].status, SolveStatus::failed);
-  EXPECT_EQ(record.decisions[0].message, "no convergence");
+  ASSERT_TRUE(record.decisions[0].solve.has_value());
+  EXPECT_EQ(record.decisions[0].solve->status, SolveStatus::failed);
+  EXPECT_EQ(record.decisions[0].solve->message, "no convergence");
   EXPECT_EQ(record.controls[0][0], Eigen::Vector2d::Zero());
   // Step 1 succeeds: plan (0.1, 0.2), (0.3, 0.4), (0.5, 0.6).
   EXPECT_FALSE(record.decisions[1].fell_back);

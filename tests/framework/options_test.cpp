@@ -1,5 +1,5 @@
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/options.hpp"
@@ -30,10 +30,12 @@ struct SampleOptions {
 };
 
 TEST(Options, ParsesEveryTypeFromTheMap) {
-  const auto options = parse_options<SampleOptions>(
-      {{"count", "7"}, {"budget", "123456789012"}, {"rate", "-inf"}, {"verbose", "true"},
-       {"mode", "slow"}},
-      "sample");
+  const auto options = parse_options<SampleOptions>({{"count", "7"},
+                                                     {"budget", "123456789012"},
+                                                     {"rate", "-inf"},
+                                                     {"verbose", "true"},
+                                                     {"mode", "slow"}},
+                                                    "sample");
   EXPECT_EQ(options.count, 7);
   EXPECT_EQ(options.budget, 123456789012LL);
   EXPECT_TRUE(std::isinf(options.rate) && options.rate < 0);
@@ -63,7 +65,8 @@ TEST(Options, BadValuesNameTheOptionAndTheExpectedType) {
         try {
           parse_options<SampleOptions>({{"count", "2.5"}}, "sample");
         } catch (const InputError& error) {
-          EXPECT_THAT(error.what(), HasSubstr("option 'count' of sample: expected an integer, got '2.5'"));
+          EXPECT_THAT(error.what(),
+                      HasSubstr("option 'count' of sample: expected an integer, got '2.5'"));
           throw;
         }
       },

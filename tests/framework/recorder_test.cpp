@@ -1,5 +1,5 @@
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
@@ -38,13 +38,14 @@ RunOutcome small_outcome() {
   d.step = 0;
   d.agent_id = 1;
   d.controller = "mpc";
-  d.solved = true;
-  d.status = SolveStatus::stalled;
-  d.cost = 12.25;
-  d.iterations = 40;
-  d.iterations_to_best = 31;
-  d.evaluations = 328;
-  d.wall_time_s = 0.002;
+  SolveResult solve;
+  solve.status = SolveStatus::stalled;
+  solve.cost = 12.25;
+  solve.iterations = 40;
+  solve.iterations_to_best = 31;
+  solve.evaluations = 328;
+  solve.wall_time_s = 0.002;
+  d.solve = solve;
   r.decisions = {d};
   r.step_wall_times_s = {0.003};
   outcome.metrics = {{"score_m", 1.5, "a score"}, {"never_s", std::nan(""), "not reached"}};
@@ -58,7 +59,8 @@ TEST(Recorder, FilesParseBackToWhatWasRecorded) {
   write_run_directory(run, outcome, "skein run tiny.yaml");
 
   const auto trajectories = testing::read_csv(run / "trajectories.csv");
-  EXPECT_EQ(trajectories.header, (std::vector<std::string>{"time_s", "agent", "name", "x_m", "v_mps"}));
+  EXPECT_EQ(trajectories.header,
+            (std::vector<std::string>{"time_s", "agent", "name", "x_m", "v_mps"}));
   ASSERT_EQ(trajectories.rows.size(), 4u);
   for (const auto& row : trajectories.rows) {
     if (row[1] != "0") continue;
@@ -95,7 +97,8 @@ TEST(Recorder, FilesParseBackToWhatWasRecorded) {
 TEST(Recorder, QuotesNamesThatContainCommas) {
   testing::TempDir dir;
   write_run_directory(dir / "run", small_outcome(), "");
-  EXPECT_THAT(testing::read_text(dir / "run" / "trajectories.csv"), HasSubstr(",\"b, the second\","));
+  EXPECT_THAT(testing::read_text(dir / "run" / "trajectories.csv"),
+              HasSubstr(",\"b, the second\","));
 }
 
 TEST(Recorder, ReplacesAPreviousRunAndLeavesNoStagingBehind) {
@@ -129,7 +132,8 @@ TEST(Recorder, RefusesToReplaceADirectoryThatIsNotARun) {
 }
 
 TEST(RunRecord, SpreadUsesNearestRank) {
-  const Spread s = spread_of({5, 1, 4, 2, 3, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20});
+  const Spread s =
+      spread_of({5, 1, 4, 2, 3, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20});
   EXPECT_DOUBLE_EQ(s.median, 10.0);
   EXPECT_DOUBLE_EQ(s.p95, 19.0);
   EXPECT_DOUBLE_EQ(s.max, 20.0);

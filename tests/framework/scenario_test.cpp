@@ -1,5 +1,5 @@
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/scenario.hpp"
@@ -94,8 +94,9 @@ TEST(Scenario, UnknownKeysListTheValidOnes) {
   const std::string message = load_error(replace(kValid, "seed: 3", "sead: 3"));
   EXPECT_THAT(message, HasSubstr("scenario.yaml:3: key 'sead': unknown key; valid keys: name, "
                                  "description, plugin, seed"));
-  EXPECT_THAT(load_error(replace(kValid, "  dt_s: 0.5", "  dt_s: 0.5\n  dt: 1")),
-              HasSubstr("scenario.yaml:8: key 'horizon.dt': unknown key; valid keys here: steps, dt_s"));
+  EXPECT_THAT(
+      load_error(replace(kValid, "  dt_s: 0.5", "  dt_s: 0.5\n  dt: 1")),
+      HasSubstr("scenario.yaml:8: key 'horizon.dt': unknown key; valid keys here: steps, dt_s"));
 }
 
 TEST(Scenario, MissingKeysAreNamed) {
@@ -117,16 +118,17 @@ TEST(Scenario, NegativeCostWeightIsRejectedWithItsLine) {
 }
 
 TEST(Scenario, YamlSyntaxErrorsGiveTheLine) {
-  EXPECT_THAT(load_error(replace(kValid, "  options: {population: 12}", "  options: {population: 12")),
-              HasSubstr("scenario.yaml:11: YAML syntax error"));
+  EXPECT_THAT(
+      load_error(replace(kValid, "  options: {population: 12}", "  options: {population: 12")),
+      HasSubstr("scenario.yaml:11: YAML syntax error"));
 }
 
 TEST(Scenario, SetOverridesValuesAndCreatesKeys) {
   testing::TempDir dir;
   testing::write_text(dir / "s.yaml", kValid);
-  const Scenario s = load_scenario(
-      dir / "s.yaml", {"horizon.steps=6", "solver.options.max_generations=50", "seed=11",
-                       "costs.rendezvous.terminal=4"});
+  const Scenario s =
+      load_scenario(dir / "s.yaml", {"horizon.steps=6", "solver.options.max_generations=50",
+                                     "seed=11", "costs.rendezvous.terminal=4"});
   EXPECT_EQ(s.horizon.steps, 6);
   EXPECT_EQ(s.seed, 11u);
   EXPECT_EQ(s.solver_options.at("max_generations"), "50");

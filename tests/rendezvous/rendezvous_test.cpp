@@ -1,5 +1,5 @@
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -30,7 +30,8 @@ struct TinyCase {
                               0.5, 0)
                                  .finished();
   std::vector<NeighbourPrediction> neighbours{
-      {1, Eigen::MatrixXd::Zero(4, 3), (Eigen::Matrix3Xd(3, 3) << 3, 3, 3, 0, 0, 0, 0, 0, 0).finished()}};
+      {1, Eigen::MatrixXd::Zero(4, 3),
+       (Eigen::Matrix3Xd(3, 3) << 3, 3, 3, 0, 0, 0, 0, 0, 0).finished()}};
   Eigen::MatrixXd previous = (Eigen::MatrixXd(4, 3) << 0, 1, 1,  //
                               0, 1, 0,                           //
                               0, 0, 0,                           //
@@ -39,17 +40,17 @@ struct TinyCase {
   Eigen::Ref<const Eigen::MatrixXd> states_view{states};
   Eigen::Ref<const Eigen::MatrixXd> controls_view{controls};
   CostContext context(bool with_previous) const {
-    return {0, 0.0, horizon, dynamics, states_view, controls_view, neighbours,
-            with_previous ? &previous : nullptr};
+    return {0,           0.0,           horizon,    dynamics,
+            states_view, controls_view, neighbours, with_previous ? &previous : nullptr};
   }
 };
 
 TEST(RendezvousCosts, EachTermMatchesAHandComputedValue) {
   const TinyCase c;
   const Eigen::Vector2d goal(2.0, 1.0);
-  EXPECT_DOUBLE_EQ(TerminalTerm(goal).value(c.context(false)), 1.0);            // (2,0)->(2,1)
-  EXPECT_DOUBLE_EQ(TerminalSpeedTerm().value(c.context(false)), 1.0);           // v = (1, 0)
-  EXPECT_DOUBLE_EQ(TrackingTerm(goal).value(c.context(false)), 2.0 + 1.0);      // q = 1, 2
+  EXPECT_DOUBLE_EQ(TerminalTerm(goal).value(c.context(false)), 1.0);        // (2,0)->(2,1)
+  EXPECT_DOUBLE_EQ(TerminalSpeedTerm().value(c.context(false)), 1.0);       // v = (1, 0)
+  EXPECT_DOUBLE_EQ(TrackingTerm(goal).value(c.context(false)), 2.0 + 1.0);  // q = 1, 2
   EXPECT_DOUBLE_EQ(EffortTerm().value(c.context(false)), 1.0 + 0.25);
   // Distances to the neighbour at (3, 0): 2 after q = 1, 1 after q = 2; activation 2.5
   // gives intrusions 0.5 and 1.5.
@@ -124,16 +125,23 @@ TEST(Rendezvous, ScenarioErrorsNameTheKey) {
     }
     return std::string("no error");
   };
-  EXPECT_THAT(message({"problem.goal.shape=triangle"}),
-              HasSubstr("key 'problem.goal.shape': unknown shape 'triangle'; valid shapes: point, polygon"));
-  EXPECT_THAT(message({"problem.agents=[{position_m: [0, 0], slot: 0}, {position_m: [5, 0], slot: 0}]"}),
-              HasSubstr("slot 0 is taken by another agent"));
-  EXPECT_THAT(message({"problem.max_speed_mps=0"}), HasSubstr("key 'problem.max_speed_mps': must be > 0"));
+  EXPECT_THAT(
+      message({"problem.goal.shape=triangle"}),
+      HasSubstr(
+          "key 'problem.goal.shape': unknown shape 'triangle'; valid shapes: point, polygon"));
+  EXPECT_THAT(
+      message({"problem.agents=[{position_m: [0, 0], slot: 0}, {position_m: [5, 0], slot: 0}]"}),
+      HasSubstr("slot 0 is taken by another agent"));
+  EXPECT_THAT(message({"problem.max_speed_mps=0"}),
+              HasSubstr("key 'problem.max_speed_mps': must be > 0"));
   EXPECT_THAT(message({"problem.speed=3"}), HasSubstr("key 'problem.speed': unknown key"));
-  EXPECT_THAT(message({"costs.rendezvous.colision=3"}),
-              HasSubstr("unknown cost term 'rendezvous.colision'; valid terms: rendezvous.terminal"));
-  EXPECT_THAT(message({"solver.options.population=2"}),
-              HasSubstr("rendezvous-4.yaml:12: key 'solver': option 'population' of solver 'de' must be >= 4"));
+  EXPECT_THAT(
+      message({"costs.rendezvous.colision=3"}),
+      HasSubstr("unknown cost term 'rendezvous.colision'; valid terms: rendezvous.terminal"));
+  EXPECT_THAT(
+      message({"solver.options.population=2"}),
+      HasSubstr(
+          "rendezvous-4.yaml:12: key 'solver': option 'population' of solver 'de' must be >= 4"));
   EXPECT_THAT(message({"plugin=formation"}),
               HasSubstr("key 'plugin': unknown plugin 'formation'; valid plugins: rendezvous"));
 }

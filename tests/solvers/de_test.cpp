@@ -1,5 +1,5 @@
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
@@ -59,11 +59,9 @@ TEST(De, SameSeedGivesAnIdenticalLogAndAnswer) {
 
 TEST(De, AnswersStayInsideTheBoxOverManySeeds) {
   // An optimum outside the box: the answer must sit on the bound, never beyond it.
-  const FunctionProblem shifted("shifted", Eigen::VectorXd::Constant(4, -1.0),
-                                Eigen::VectorXd::Constant(4, 1.0),
-                                [](const Eigen::Ref<const Eigen::VectorXd>& x) {
-                                  return (x.array() - 3.0).square().sum();
-                                });
+  const FunctionProblem shifted(
+      "shifted", Eigen::VectorXd::Constant(4, -1.0), Eigen::VectorXd::Constant(4, 1.0),
+      [](const Eigen::Ref<const Eigen::VectorXd>& x) { return (x.array() - 3.0).square().sum(); });
   for (const std::string policy : {"clip", "reflect", "midpoint", "resample"}) {
     DeOptions options;
     options.bounds = policy;
@@ -119,11 +117,14 @@ TEST(De, InvalidOptionsAreRejectedByName) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message({{"population", "3"}}), "option 'population' of solver 'de' must be >= 4 (got 3)");
-  EXPECT_THAT(message({{"crossover_rate", "1.5"}}), HasSubstr("'crossover_rate' of solver 'de' must be in [0, 1]"));
+  EXPECT_EQ(message({{"population", "3"}}),
+            "option 'population' of solver 'de' must be >= 4 (got 3)");
+  EXPECT_THAT(message({{"crossover_rate", "1.5"}}),
+              HasSubstr("'crossover_rate' of solver 'de' must be in [0, 1]"));
   EXPECT_THAT(message({{"differential_weight", "0"}}), HasSubstr("must be in (0, 2]"));
   EXPECT_THAT(message({{"bounds", "wrap"}}), HasSubstr("one of clip, reflect, midpoint, resample"));
-  EXPECT_THAT(message({{"max_generations", "0"}}), HasSubstr("'max_generations' of solver 'de' must be >= 1"));
+  EXPECT_THAT(message({{"max_generations", "0"}}),
+              HasSubstr("'max_generations' of solver 'de' must be >= 1"));
   EXPECT_THAT(message({{"stall_tolerance", "-1"}}), HasSubstr("must be >= 0"));
   EXPECT_EQ(message({{"population", "40"}, {"bounds", "clip"}}), "no error");
 }

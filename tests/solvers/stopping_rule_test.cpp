@@ -30,11 +30,11 @@ TEST(StoppingRule, StallNeedsAWholeWindowWithoutRelativeImprovement) {
   options.stall_tolerance = 1e-3;
   ConvergenceTracker tracker(options);
   tracker.record(100.0, 1);
-  tracker.record(99.0, 2);    // improves by 1 %
+  tracker.record(99.0, 2);  // improves by 1 %
   EXPECT_FALSE(tracker.stop_reason());
-  tracker.record(98.95, 3);   // 1.05 over the window of two: still more than 0.1 %
+  tracker.record(98.95, 3);  // 1.05 over the window of two: still more than 0.1 %
   EXPECT_FALSE(tracker.stop_reason());
-  tracker.record(98.94, 4);   // 0.06 over the last two generations: below 0.1 % of 99
+  tracker.record(98.94, 4);  // 0.06 over the last two generations: below 0.1 % of 99
   EXPECT_EQ(tracker.stop_reason(), SolveStatus::stalled);
 }
 

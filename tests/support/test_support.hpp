@@ -18,9 +18,10 @@
 namespace skein::testing {
 
 inline FunctionProblem sphere(int dim, double bound = 5.0) {
-  return FunctionProblem("sphere-" + std::to_string(dim), Eigen::VectorXd::Constant(dim, -bound),
-                         Eigen::VectorXd::Constant(dim, bound),
-                         [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); });
+  return FunctionProblem(
+      "sphere-" + std::to_string(dim), Eigen::VectorXd::Constant(dim, -bound),
+      Eigen::VectorXd::Constant(dim, bound),
+      [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); });
 }
 
 inline FunctionProblem rosenbrock(int dim) {

@@ -14,9 +14,7 @@ std::vector<std::string> DoubleIntegrator::state_names() const {
   return {"x_m", "y_m", "vx_mps", "vy_mps"};
 }
 
-std::vector<std::string> DoubleIntegrator::control_names() const {
-  return {"ax_mps2", "ay_mps2"};
-}
+std::vector<std::string> DoubleIntegrator::control_names() const { return {"ax_mps2", "ay_mps2"}; }
 
 Eigen::VectorXd DoubleIntegrator::control_lower() const {
   return Eigen::VectorXd::Constant(2, -max_acceleration_mps2_);

@@ -93,14 +93,14 @@ Config read_config(const ScenarioNode& problem) {
       agent["slot"].fail("must be in [0, " + std::to_string(count - 1) + "]");
     }
     if (taken[static_cast<std::size_t>(slot)]) {
-      agent[agent.has("slot") ? "slot" : "position_m"].fail(
-          "slot " + std::to_string(slot) + " is taken by another agent");
+      agent[agent.has("slot") ? "slot" : "position_m"].fail("slot " + std::to_string(slot) +
+                                                            " is taken by another agent");
     }
     taken[static_cast<std::size_t>(slot)] = true;
     const double radius = goal.positive_double("radius_m");
-    const double angle = goal.get_double("rotation_deg", 0.0) * std::numbers::pi / 180.0 +
-                         2.0 * std::numbers::pi * static_cast<double>(slot) /
-                             static_cast<double>(count);
+    const double angle =
+        goal.get_double("rotation_deg", 0.0) * std::numbers::pi / 180.0 +
+        2.0 * std::numbers::pi * static_cast<double>(slot) / static_cast<double>(count);
     c.goals.push_back(center + radius * Eigen::Vector2d(std::cos(angle), std::sin(angle)));
   }
   return c;
@@ -160,7 +160,8 @@ class RendezvousInstance final : public ProblemInstance {
          "first time from which every agent stays within arrival_tolerance_m (null: never)"},
         {"min_separation_m", min_separation(record).min_distance_m,
          "closest approach of any two agents"},
-        {"ticks_below_safety", static_cast<double>(ticks_closer_than(record, config_.safety_distance_m)),
+        {"ticks_below_safety",
+         static_cast<double>(ticks_closer_than(record, config_.safety_distance_m)),
          "recorded ticks with a pair closer than safety_distance_m"},
     };
   }

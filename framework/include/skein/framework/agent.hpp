@@ -12,9 +12,9 @@
 namespace skein {
 
 struct Agent {
-  int id = -1;            // index in the run, 0-based; seeds and records use it
-  std::string name;       // "uav1", "r2": for people
-  std::string role;       // plugin-defined ("leader", "wing", "robot")
+  int id = -1;       // index in the run, 0-based; seeds and records use it
+  std::string name;  // "uav1", "r2": for people
+  std::string role;  // plugin-defined ("leader", "wing", "robot")
   std::shared_ptr<const Dynamics> dynamics;
   Eigen::VectorXd state;
   std::unique_ptr<Controller> controller;

@@ -14,8 +14,7 @@ class ControlSequence {
   ControlSequence(int control_dim, int steps);  // zeros
   explicit ControlSequence(Eigen::MatrixXd values);
   // Reads a flat decision vector of length control_dim * steps.
-  static ControlSequence from_flat(const Eigen::Ref<const Eigen::VectorXd>& flat,
-                                   int control_dim);
+  static ControlSequence from_flat(const Eigen::Ref<const Eigen::VectorXd>& flat, int control_dim);
 
   int control_dim() const { return static_cast<int>(values_.rows()); }
   int steps() const { return static_cast<int>(values_.cols()); }

@@ -15,19 +15,19 @@ namespace skein {
 
 struct ControlInput {
   int agent_id = -1;
-  int step = 0;          // this controller's step index k
-  double time_s = 0.0;   // time of step k
-  Eigen::VectorXd state; // x(k)
+  int step = 0;                                 // this controller's step index k
+  double time_s = 0.0;                          // time of step k
+  Eigen::VectorXd state;                        // x(k)
   std::vector<NeighbourPrediction> neighbours;  // aligned with prediction_horizon()
   std::uint64_t seed = 0;                       // derive_seed(scenario seed, agent, k)
 };
 
 struct ControlDecision {
-  Eigen::VectorXd control;          // applied, and held until the next decision
-  Prediction broadcast;             // what the neighbours will see at step k+1
-  std::optional<SolveResult> solve; // present when an optimiser ran
-  bool fell_back = false;           // true when the optimiser failed and the plan is the
-                                    // shifted previous one
+  Eigen::VectorXd control;           // applied, and held until the next decision
+  Prediction broadcast;              // what the neighbours will see at step k+1
+  std::optional<SolveResult> solve;  // present when an optimiser ran
+  bool fell_back = false;            // true when the optimiser failed and the plan is the
+                                     // shifted previous one
 };
 
 class Controller {

@@ -14,14 +14,14 @@ namespace skein {
 // the neighbour's predicted state at k + q as broadcast at step k-1 (x_j(k+q|k-1)).
 struct NeighbourPrediction {
   int agent_id = -1;
-  Eigen::MatrixXd states;       // n_j x (N + 1)
-  Eigen::Matrix3Xd positions_m; // 3 x (N + 1), world frame, from the neighbour's dynamics
+  Eigen::MatrixXd states;        // n_j x (N + 1)
+  Eigen::Matrix3Xd positions_m;  // 3 x (N + 1), world frame, from the neighbour's dynamics
 };
 
 // Everything a term may look at. Views only: building one allocates nothing.
 struct CostContext {
   int agent_id;
-  double time_s;                                  // time of step k
+  double time_s;  // time of step k
   const Horizon& horizon;
   const Dynamics& dynamics;
   const Eigen::Ref<const Eigen::MatrixXd>& states;    // n x (N + 1); column 0 is x(k)

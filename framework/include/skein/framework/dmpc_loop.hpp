@@ -50,8 +50,8 @@ class DmpcLoop {
   std::vector<Agent> agents_;
   std::unique_ptr<Network> network_;
   LoopSettings settings_;
-  int tick_count_ = 0;                    // ticks after t = 0
-  std::vector<int> ticks_per_decision_;   // per agent
+  int tick_count_ = 0;                   // ticks after t = 0
+  std::vector<int> ticks_per_decision_;  // per agent
 };
 
 }  // namespace skein

@@ -14,8 +14,8 @@ namespace skein {
 
 class MpcProblem final : public LocalProblem {
  public:
-  MpcProblem(int agent_id, double time_s, std::shared_ptr<const Dynamics> dynamics,
-             Horizon horizon, Eigen::VectorXd state, std::shared_ptr<const Cost> cost,
+  MpcProblem(int agent_id, double time_s, std::shared_ptr<const Dynamics> dynamics, Horizon horizon,
+             Eigen::VectorXd state, std::shared_ptr<const Cost> cost,
              std::vector<NeighbourPrediction> neighbours,
              std::optional<Eigen::MatrixXd> own_previous_states = std::nullopt);
 

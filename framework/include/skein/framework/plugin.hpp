@@ -39,7 +39,7 @@ struct AgentSetup {
 };
 
 struct Metric {
-  std::string name;     // with unit: "final_max_slot_error_m"
+  std::string name;  // with unit: "final_max_slot_error_m"
   double value = 0.0;
   std::string meaning;
 };

@@ -11,8 +11,7 @@ namespace skein {
 std::uint64_t mix_seed(std::uint64_t value);
 
 // Seed of the stream agent `agent_id` uses at its controller step `step`.
-std::uint64_t derive_seed(std::uint64_t scenario_seed, std::uint64_t agent_id,
-                          std::uint64_t step);
+std::uint64_t derive_seed(std::uint64_t scenario_seed, std::uint64_t agent_id, std::uint64_t step);
 
 // A portable random stream: the mt19937_64 engine is specified bit-for-bit by the
 // standard; the conversions below are ours (std:: distributions differ between

@@ -1,6 +1,7 @@
 #pragma once
 // RunRecord: everything a run produced, in memory; the Recorder writes it to a run
 // directory and plugins compute their metrics from it.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,29 +21,21 @@ struct AgentRecordInfo {
 
 // One controller decision of one agent.
 struct DecisionRecord {
-  int step = 0;          // the agent's controller step
+  int step = 0;  // the agent's controller step
   double time_s = 0.0;
   int agent_id = -1;
   std::string controller;
-  bool solved = false;   // an optimiser ran; the fields below describe it
-  SolveStatus status = SolveStatus::failed;
-  double cost = 0.0;
-  int iterations = 0;
-  int iterations_to_best = 0;
-  long long evaluations = 0;
-  double wall_time_s = 0.0;
-  bool fell_back = false;
-  std::string message;
-  std::vector<double> best_cost_log;
+  std::optional<SolveResult> solve;  // present when an optimiser ran
+  bool fell_back = false;            // the optimiser failed; the shifted previous plan ran
 };
 
 struct RunRecord {
   std::vector<AgentRecordInfo> agents;
-  std::vector<double> times_s;                          // one per recorded tick
-  std::vector<std::vector<Eigen::VectorXd>> states;     // [agent][tick]
-  std::vector<std::vector<Eigen::VectorXd>> controls;   // [agent][tick]: applied from that tick
+  std::vector<double> times_s;                            // one per recorded tick
+  std::vector<std::vector<Eigen::VectorXd>> states;       // [agent][tick]
+  std::vector<std::vector<Eigen::VectorXd>> controls;     // [agent][tick]: applied from that tick
   std::vector<std::vector<Eigen::Vector3d>> positions_m;  // [agent][tick]
-  std::vector<DecisionRecord> decisions;                // in (time, agent) order
+  std::vector<DecisionRecord> decisions;                  // in (time, agent) order
   // Wall time of each tick at which some controller decided: the whole system's
   // decision step, agents solved in parallel.
   std::vector<double> step_times_s;

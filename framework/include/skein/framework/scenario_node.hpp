@@ -41,7 +41,7 @@ class ScenarioNode {
 
   // Scalars.
   std::string as_string() const;
-  double as_double() const;           // finite
+  double as_double() const;  // finite
   long long as_int() const;
   std::uint64_t as_uint64() const;
   bool as_bool() const;

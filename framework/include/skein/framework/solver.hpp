@@ -29,13 +29,13 @@ std::string_view to_string(SolveStatus status);
 // The whole story of one solve.
 struct SolveResult {
   SolveStatus status = SolveStatus::failed;
-  Eigen::VectorXd best;              // best decision found (empty when failed)
-  double cost = 0.0;                 // objective at `best`
-  int iterations = 0;                // generations / iterations performed
-  int iterations_to_best = 0;        // iteration at which `cost` was first reached
-  long long evaluations = 0;         // objective evaluations spent
-  double wall_time_s = 0.0;          // measured by Solver::solve
-  std::vector<double> best_cost_log; // best cost after each iteration (index 0: start)
+  Eigen::VectorXd best;               // best decision found (empty when failed)
+  double cost = 0.0;                  // objective at `best`
+  int iterations = 0;                 // generations / iterations performed
+  int iterations_to_best = 0;         // iteration at which `cost` was first reached
+  long long evaluations = 0;          // objective evaluations spent
+  double wall_time_s = 0.0;           // measured by Solver::solve
+  std::vector<double> best_cost_log;  // best cost after each iteration (index 0: start)
   std::string message;
 
   bool usable() const { return status != SolveStatus::failed && best.size() > 0; }

@@ -29,7 +29,7 @@ class SolverRegistry {
   void add(SolverInfo info, Factory factory);
   bool contains(const std::string& name) const;
   const SolverInfo& info(const std::string& name) const;
-  std::vector<SolverInfo> list() const;   // sorted by name
+  std::vector<SolverInfo> list() const;  // sorted by name
   std::vector<std::string> names() const;
 
   std::unique_ptr<Solver> make(const std::string& name, const OptionMap& options = {}) const;

@@ -26,7 +26,8 @@ struct DeOptions {
   void visit(Visitor& v) {
     v("population", population, "individuals per generation (>= 4)");
     v("differential_weight", differential_weight, "F, scale of the difference vector, in (0, 2]");
-    v("crossover_rate", crossover_rate, "CR, probability a component comes from the mutant, [0, 1]");
+    v("crossover_rate", crossover_rate,
+      "CR, probability a component comes from the mutant, [0, 1]");
     v("bounds", bounds, "repair of out-of-box components: clip, reflect, midpoint, resample");
     stopping.visit(v);
   }

@@ -1,0 +1,20 @@
+# skein_add_library(<target> EXPORT_NAME <name> INCLUDE_DIRS <dir>... SOURCES <file>...)
+#
+# One skein library: a static library `<target>` with the alias `skein::<name>`,
+# exported under that name, its public headers from INCLUDE_DIRS (each holding a
+# `skein/` tree), installed with the headers. Dependencies are added by the caller.
+function(skein_add_library target)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "EXPORT_NAME" "INCLUDE_DIRS;SOURCES")
+  add_library(${target} ${arg_SOURCES})
+  add_library(skein::${arg_EXPORT_NAME} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${arg_EXPORT_NAME} OUTPUT_NAME ${target})
+  foreach(dir IN LISTS arg_INCLUDE_DIRS)
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${dir}>)
+    install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endforeach()
+  target_include_directories(${target} PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:skein_warnings>)
+  install(TARGETS ${target} EXPORT skeinTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
