@@ -66,6 +66,8 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
 }
 
 RunRecord DmpcLoop::run(LoopObserver* observer) {
+  if (has_run_) throw Error("DmpcLoop::run was already called; build a new loop for another run");
+  has_run_ = true;
   const auto wall_start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(agents_.size());
   const double base = settings_.base_period_s;

@@ -97,6 +97,7 @@ TEST(DmpcLoop, ControlsAreHeldBetweenDecisions) {
   EXPECT_NEAR(record.states[0].back()[2], 0.5 * (0.1 + 0.2 + 0.3 + 0.4), 1e-12);
   EXPECT_EQ(record.decisions.size(), 4u);
   EXPECT_EQ(record.step_wall_times_s.size(), 4u);
+  EXPECT_THROW(loop.run(), Error);  // the agents are at their final states now
 }
 
 TEST(DmpcLoop, SeedsComeFromScenarioAgentAndStep) {

@@ -41,6 +41,8 @@ class DmpcLoop {
   // or settings are invalid.
   DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network, LoopSettings settings);
 
+  // Runs the whole simulation once; the agents end in their final states, so a second
+  // call is an error (build a new loop).
   RunRecord run(LoopObserver* observer = nullptr);
 
   int tick_count() const { return tick_count_; }
@@ -52,6 +54,7 @@ class DmpcLoop {
   LoopSettings settings_;
   int tick_count_ = 0;                   // ticks after t = 0
   std::vector<int> ticks_per_decision_;  // per agent
+  bool has_run_ = false;
 };
 
 }  // namespace skein
