@@ -52,6 +52,7 @@ endif()
 
 add_subdirectory(framework)
 add_subdirectory(solvers)
+add_subdirectory(formation)
 add_subdirectory(plugins)
 add_subdirectory(cli)
 

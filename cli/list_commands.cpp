@@ -1,4 +1,5 @@
 // skein solvers | skein plugins: what this build offers, with options and keys.
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 
@@ -38,8 +39,11 @@ Action add_plugins_command(CLI::App& app) {
               << "\n\n";
     for (const auto& plugin : plugins::builtin_plugins().list()) {
       std::cout << plugin->name() << " — " << plugin->summary() << "\n  problem: keys\n";
+      std::size_t width = 0;
+      for (const auto& key : plugin->keys()) width = std::max(width, key.key.size() + 2);
       for (const auto& key : plugin->keys()) {
-        std::cout << "    " << std::left << std::setw(26) << key.key << key.meaning << "\n";
+        std::cout << "    " << std::left << std::setw(static_cast<int>(width)) << key.key
+                  << key.meaning << "\n";
       }
       std::cout << "  cost terms (reweight or disable under costs:), default weight, meaning\n";
       for (const auto& term : plugin->cost_terms()) {

@@ -10,4 +10,4 @@ target_link_libraries(skein_rendezvous PUBLIC skein_framework)
 skein_add_library(skein_plugins EXPORT_NAME plugins
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES builtin_plugins.cpp)
-target_link_libraries(skein_plugins PUBLIC skein_framework PRIVATE skein_rendezvous)
+target_link_libraries(skein_plugins PUBLIC skein_framework PRIVATE skein_rendezvous skein_formation)

@@ -9,7 +9,7 @@ target_link_libraries(skein_test_support INTERFACE GTest::gtest_main nlohmann_js
 
 function(skein_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE skein_framework skein_solvers skein_rendezvous skein_plugins
+  target_link_libraries(${name} PRIVATE skein_framework skein_solvers skein_rendezvous skein_formation skein_plugins
                         skein_test_support)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -30,6 +30,8 @@ skein_test(skein_solver_tests
   solvers/bounds_policy_test.cpp)
 skein_test(skein_rendezvous_tests
   rendezvous/rendezvous_test.cpp)
+skein_test(skein_formation_tests
+  formation/formation_test.cpp)
 skein_test(skein_cli_tests
   cli/cli_test.cpp
   docs_test.cpp)

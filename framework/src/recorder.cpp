@@ -93,6 +93,18 @@ void write_solver_stats(const fs::path& file, const RunRecord& record) {
   finish(out, file);
 }
 
+void write_metric_table(const fs::path& file, const MetricTable& table) {
+  auto out = open_for_writing(file);
+  for (std::size_t c = 0; c < table.columns.size(); ++c)
+    out << (c ? "," : "") << field(table.columns[c]);
+  out << '\n';
+  for (const auto& row : table.rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << number(row[c]);
+    out << '\n';
+  }
+  finish(out, file);
+}
+
 nlohmann::json spread_json(const Spread& s) {
   return {{"median", s.median}, {"p95", s.p95}, {"max", s.max}};
 }
@@ -198,6 +210,9 @@ void write_run_directory(const fs::path& directory, const RunOutcome& outcome,
     write_series(staging / "trajectories.csv", outcome.record, outcome.record.states, true);
     write_series(staging / "controls.csv", outcome.record, outcome.record.controls, false);
     write_solver_stats(staging / "solver_stats.csv", outcome.record);
+    if (!outcome.step_metrics.columns.empty()) {
+      write_metric_table(staging / "metrics.csv", outcome.step_metrics);
+    }
     {
       auto out = open_for_writing(staging / "scenario.yaml");
       out << outcome.scenario_yaml;

@@ -1,5 +1,7 @@
 #include "skein/framework/scenario_run.hpp"
 
+#include <algorithm>
+
 #include "skein/framework/error.hpp"
 #include "skein/framework/mpc_controller.hpp"
 
@@ -7,15 +9,28 @@ namespace skein {
 
 namespace {
 
-// Applies the scenario's `costs:` settings, naming the line of an unknown term.
-void apply_cost_settings(const std::vector<CostSetting>& settings, Cost& cost) {
+// Applies the scenario's `costs:` settings to every agent whose cost has the term
+// (a leader may carry fewer terms than its wings); a term no agent carries is an error
+// naming its line and listing every valid term.
+void apply_cost_settings(const std::vector<CostSetting>& settings,
+                         std::vector<AgentSetup>& agents) {
   for (const auto& setting : settings) {
-    if (!cost.contains(setting.term)) {
-      setting.node.fail("unknown cost term '" + setting.term +
-                        "'; valid terms: " + join(cost.names()));
+    bool applied = false;
+    for (AgentSetup& agent : agents) {
+      if (!agent.cost->contains(setting.term)) continue;
+      if (setting.weight) agent.cost->set_weight(setting.term, *setting.weight);
+      if (setting.enabled) agent.cost->set_enabled(setting.term, *setting.enabled);
+      applied = true;
     }
-    if (setting.weight) cost.set_weight(setting.term, *setting.weight);
-    if (setting.enabled) cost.set_enabled(setting.term, *setting.enabled);
+    if (!applied) {
+      std::vector<std::string> valid;
+      for (const AgentSetup& agent : agents) {
+        for (const auto& name : agent.cost->names()) {
+          if (std::find(valid.begin(), valid.end(), name) == valid.end()) valid.push_back(name);
+        }
+      }
+      setting.node.fail("unknown cost term '" + setting.term + "'; valid terms: " + join(valid));
+    }
   }
 }
 
@@ -49,9 +64,11 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   if (!scenario.problem) scenario.root.fail("missing required key 'problem'");
   instance_ = plugin->build(*scenario.problem, context);
 
+  std::vector<AgentSetup> setups = instance_->agents();
+  if (setups.empty()) scenario.problem->fail("the problem defines no agents");
+  apply_cost_settings(scenario.costs, setups);
   std::vector<Agent> agents;
-  for (AgentSetup& setup : instance_->agents()) {
-    apply_cost_settings(scenario.costs, *setup.cost);
+  for (AgentSetup& setup : setups) {
     Agent agent;
     agent.id = static_cast<int>(agents.size());
     agent.name = setup.name;
@@ -63,7 +80,6 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
                                         solvers.make(scenario.solver, scenario.solver_options));
     agents.push_back(std::move(agent));
   }
-  if (agents.empty()) scenario.problem->fail("the problem defines no agents");
 
   LoopSettings settings;
   settings.base_period_s = scenario.base_period_s;
@@ -89,6 +105,7 @@ RunOutcome ScenarioRun::run(LoopObserver* observer) {
   RunOutcome outcome = outcome_;
   outcome.record = loop_->run(observer);
   outcome.metrics = instance_->metrics(outcome.record);
+  outcome.step_metrics = instance_->step_metrics(outcome.record);
   return outcome;
 }
 

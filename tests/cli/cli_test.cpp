@@ -107,6 +107,8 @@ TEST(Cli, PluginsListsEveryProblemWithItsKeys) {
   EXPECT_THAT(result.out, HasSubstr("rendezvous — planar double integrators"));
   EXPECT_THAT(result.out, HasSubstr("goal.shape"));
   EXPECT_THAT(result.out, HasSubstr("rendezvous.collision"));
+  EXPECT_THAT(result.out, HasSubstr("formation — fixed-wing UAVs"));
+  EXPECT_THAT(result.out, ::testing::ContainsRegex("formation.slot_tracking +100 "));
 }
 
 TEST(Cli, HelpAndVersionExitZero) {

@@ -142,8 +142,8 @@ TEST(Rendezvous, ScenarioErrorsNameTheKey) {
       message({"solver.options.population=2"}),
       HasSubstr(
           "rendezvous-4.yaml:12: key 'solver': option 'population' of solver 'de' must be >= 4"));
-  EXPECT_THAT(message({"plugin=formation"}),
-              HasSubstr("key 'plugin': unknown plugin 'formation'; valid plugins: rendezvous"));
+  EXPECT_THAT(message({"plugin=swarm"}),
+              HasSubstr("key 'plugin': unknown plugin 'swarm'; valid plugins: formation, rendezvous"));
 }
 
 }  // namespace

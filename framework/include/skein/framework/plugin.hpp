@@ -44,6 +44,12 @@ struct Metric {
   std::string meaning;
 };
 
+// Per-tick metrics, one row per recorded tick; written as metrics.csv.
+struct MetricTable {
+  std::vector<std::string> columns;  // with units; the first is usually time_s
+  std::vector<std::vector<double>> rows;
+};
+
 // What the plugin is told about the run it is set up for.
 struct PluginContext {
   Horizon horizon;
@@ -56,6 +62,8 @@ class ProblemInstance {
   virtual ~ProblemInstance() = default;
   virtual std::vector<AgentSetup> agents() const = 0;
   virtual std::vector<Metric> metrics(const RunRecord& record) const = 0;
+  // Optional per-tick metrics; none by default.
+  virtual MetricTable step_metrics(const RunRecord&) const { return {}; }
 };
 
 class ProblemPlugin {

@@ -5,6 +5,7 @@
 //   controls.csv       time_s, agent, name, then the control held from that tick
 //   solver_stats.csv   one row per controller decision: status, cost, iterations,
 //                      iterations_to_best, evaluations, wall time, fallback
+//   metrics.csv        the plugin's per-tick metrics, when it has any
 //   summary.json       scenario, solver, seed, timing, separation, plugin metrics
 //   scenario.yaml      the scenario exactly as run (overrides applied)
 //

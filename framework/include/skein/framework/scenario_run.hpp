@@ -25,6 +25,7 @@ struct RunOutcome {
   std::string network;
   RunRecord record;
   std::vector<Metric> metrics;  // the plugin's
+  MetricTable step_metrics;     // the plugin's per-tick metrics (metrics.csv), maybe empty
 };
 
 // Builds everything first (so that every input error surfaces before any solve), then

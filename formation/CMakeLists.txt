@@ -1,0 +1,9 @@
+skein_add_library(skein_formation EXPORT_NAME formation
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include
+  SOURCES
+    src/fixed_wing.cpp
+    src/formation_geometry.cpp
+    src/formation_costs.cpp
+    src/random_start.cpp
+    src/formation_plugin.cpp)
+target_link_libraries(skein_formation PUBLIC skein_framework)

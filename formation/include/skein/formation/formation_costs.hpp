@@ -1,0 +1,112 @@
+#pragma once
+// The cost of eq. 3-10 as named terms. For vehicle i at step k, with q over the horizon,
+// p the position (x, y, h), and the leader's step-(k-1) prediction giving the slots
+// slot_i(k+q) = p_1(k+q|k-1) + R(chi_1(k+q|k-1)) L_i:
+//
+//   formation.terminal       ||p_i(k+N|k) - slot_i(k+N)||^2                    (weight 1)
+//   formation.slot_tracking  sum_{q=0}^{N-1} ||p_i(k+q|k) - slot_i(k+q)||^2     (alpha)
+//   formation.effort         sum_{q=0}^{N-1} ||u_i(k+q|k)||^2                   (beta)
+//   formation.heading        sum_{q=0}^{N-1} wrap(chi_i(k+q|k) - bearing to the
+//                            destination from p_i(k+q|k))^2                     (r)
+//   formation.speed          sum_{q=0}^{N-1} (V_i(k+q|k) - V_0)^2               (h)
+//   formation.collision      sum_{j != i} [len(p_i(k), p_j(k|k-1))
+//                            + sum_{m=1}^{N-2} len(p_i(k+m|k), p_j(k+m|k-1))]   (eta)
+//                            len(d) = 2D - d if d < 2D, else 0                  (eq. 3-9)
+//
+// The leader carries no slot terms. Readings (SPEC, docs/formation.md): the terminal
+// slot is built on the leader's prediction at k+N (its step-(k-1) prediction extended by
+// one held step), not on its state at k; the effort term sums the controls in their SI
+// units (m/s^2, rad/s) unscaled; a wing that does not hear the leader has slot terms 0.
+#include <Eigen/Core>
+
+#include "skein/framework/cost_term.hpp"
+
+namespace skein::formation {
+
+// The slot terms share how a slot is found from the leader's prediction.
+class SlotTerm : public CostTerm {
+ public:
+  SlotTerm(int leader_id, Eigen::Vector3d offset_m) : leader_id_(leader_id), offset_m_(offset_m) {}
+
+ protected:
+  // The leader's prediction as this vehicle heard it, or null if it did not.
+  const NeighbourPrediction* leader(const CostContext& context) const;
+  Eigen::Vector3d slot(const NeighbourPrediction& leader, Eigen::Index q) const;
+
+ private:
+  int leader_id_;
+  Eigen::Vector3d offset_m_;
+};
+
+class TerminalSlotTerm final : public SlotTerm {
+ public:
+  using SlotTerm::SlotTerm;
+  std::string name() const override { return "formation.terminal"; }
+  std::string description() const override {
+    return "squared distance to the slot at k+N (eq. 3-10, first term)";
+  }
+  double value(const CostContext& context) const override;
+};
+
+class SlotTrackingTerm final : public SlotTerm {
+ public:
+  using SlotTerm::SlotTerm;
+  std::string name() const override { return "formation.slot_tracking"; }
+  std::string description() const override {
+    return "squared distance to the slot on the leader's k-1 prediction, q = 0..N-1 (alpha)";
+  }
+  double value(const CostContext& context) const override;
+};
+
+class EffortTerm final : public CostTerm {
+ public:
+  std::string name() const override { return "formation.effort"; }
+  std::string description() const override {
+    return "sum of squared controls (m/s^2, rad/s, rad/s), q = 0..N-1 (beta)";
+  }
+  double value(const CostContext& context) const override;
+};
+
+class HeadingTerm final : public CostTerm {
+ public:
+  explicit HeadingTerm(Eigen::Vector2d destination_m) : destination_m_(destination_m) {}
+  std::string name() const override { return "formation.heading"; }
+  std::string description() const override {
+    return "squared heading error to the destination bearing, rad, q = 0..N-1 (r)";
+  }
+  double value(const CostContext& context) const override;
+
+ private:
+  Eigen::Vector2d destination_m_;
+};
+
+class SpeedTerm final : public CostTerm {
+ public:
+  explicit SpeedTerm(double expected_speed_mps) : expected_speed_mps_(expected_speed_mps) {}
+  std::string name() const override { return "formation.speed"; }
+  std::string description() const override {
+    return "squared deviation from the expected speed V_0, q = 0..N-1 (h)";
+  }
+  double value(const CostContext& context) const override;
+
+ private:
+  double expected_speed_mps_;
+};
+
+class CollisionTerm final : public CostTerm {
+ public:
+  explicit CollisionTerm(double collision_radius_m) : collision_radius_m_(collision_radius_m) {}
+  std::string name() const override { return "formation.collision"; }
+  std::string description() const override {
+    return "sum of 2D - d inside 2D of the others' k-1 predictions (eq. 3-8, 3-9; eta)";
+  }
+  double value(const CostContext& context) const override;
+
+  // len(d) of eq. 3-9 without eta: 2D - d inside 2D, else 0.
+  double intrusion_m(double distance_m) const;
+
+ private:
+  double collision_radius_m_;  // D
+};
+
+}  // namespace skein::formation

@@ -1,0 +1,71 @@
+#include "skein/formation/fixed_wing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "skein/framework/error.hpp"
+
+namespace skein::formation {
+
+void VehicleLimits::validate() const {
+  const auto positive = [](double value, const char* name) {
+    if (!std::isfinite(value) || value <= 0.0) {
+      throw InputError(std::string(name) + " must be > 0 (got " + std::to_string(value) + ")");
+    }
+  };
+  positive(max_speed_mps, "max_speed_mps");
+  positive(max_acceleration_mps2, "max_acceleration_mps2");
+  positive(max_heading_rate_radps, "max_heading_rate");
+  positive(max_flight_path_rate_radps, "max_flight_path_rate");
+  positive(max_flight_path_angle_rad, "max_flight_path_angle");
+  if (!(min_speed_mps >= 0.0 && min_speed_mps < max_speed_mps)) {
+    throw InputError("min_speed_mps must be in [0, max_speed_mps) (got " +
+                     std::to_string(min_speed_mps) + ")");
+  }
+}
+
+double wrap_angle(double angle_rad) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  double wrapped = std::fmod(angle_rad + std::numbers::pi, two_pi);
+  if (wrapped < 0.0) wrapped += two_pi;
+  return wrapped - std::numbers::pi;
+}
+
+FixedWing::FixedWing(VehicleLimits limits) : limits_(limits) { limits_.validate(); }
+
+std::vector<std::string> FixedWing::state_names() const {
+  return {"x_m", "y_m", "h_m", "speed_mps", "heading_rad", "flight_path_rad"};
+}
+
+std::vector<std::string> FixedWing::control_names() const {
+  return {"accel_mps2", "heading_rate_radps", "flight_path_rate_radps"};
+}
+
+Eigen::VectorXd FixedWing::control_upper() const {
+  return Eigen::Vector3d(limits_.max_acceleration_mps2, limits_.max_heading_rate_radps,
+                         limits_.max_flight_path_rate_radps);
+}
+
+Eigen::VectorXd FixedWing::control_lower() const { return -control_upper(); }
+
+void FixedWing::step(const Eigen::Ref<const Eigen::VectorXd>& s,
+                     const Eigen::Ref<const Eigen::VectorXd>& u, double dt_s,
+                     Eigen::Ref<Eigen::VectorXd> next) const {
+  const double v = s[speed];
+  const double horizontal = v * std::cos(s[flight_path]);
+  next[x] = s[x] + horizontal * std::cos(s[heading]) * dt_s;
+  next[y] = s[y] + horizontal * std::sin(s[heading]) * dt_s;
+  next[h] = s[h] + v * std::sin(s[flight_path]) * dt_s;
+  next[speed] = std::clamp(v + u[accel] * dt_s, limits_.min_speed_mps, limits_.max_speed_mps);
+  next[heading] = wrap_angle(s[heading] + u[heading_rate] * dt_s);
+  next[flight_path] =
+      std::clamp(s[flight_path] + u[flight_path_rate] * dt_s, -limits_.max_flight_path_angle_rad,
+                 limits_.max_flight_path_angle_rad);
+}
+
+Eigen::Vector3d FixedWing::position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const {
+  return {state[x], state[y], state[h]};
+}
+
+}  // namespace skein::formation

@@ -1,0 +1,376 @@
+#include "skein/formation/formation_plugin.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "skein/formation/fixed_wing.hpp"
+#include "skein/formation/formation_costs.hpp"
+#include "skein/formation/formation_geometry.hpp"
+#include "skein/formation/random_start.hpp"
+#include "skein/framework/error.hpp"
+
+namespace skein::formation {
+
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+// Keys a vehicle may set, under vehicle_defaults: or per vehicle.
+const std::vector<ScenarioKey>& vehicle_parameter_keys() {
+  static const std::vector<ScenarioKey> keys{
+      {"expected_speed_mps", "V_0, the speed the cost asks for, m/s (default 80)"},
+      {"speed_mps", "initial speed, m/s (default: expected_speed_mps)"},
+      {"min_speed_mps", "V_min, m/s (default 0; a stall speed if set)"},
+      {"max_speed_mps", "V_max_i, m/s (default 80)"},
+      {"max_acceleration_mps2", "|a| limit, m/s^2 (default 5)"},
+      {"max_heading_rate_dps", "|chi_dot| limit, deg/s (default 36)"},
+      {"max_flight_path_rate_dps", "|gamma_dot| limit, deg/s (default 15)"},
+      {"max_flight_path_angle_deg", "|gamma| limit, deg (default 45)"},
+  };
+  return keys;
+}
+
+const std::vector<ScenarioKey>& formation_keys() {
+  static const std::vector<ScenarioKey> keys = [] {
+    std::vector<ScenarioKey> k{
+        {"destination_m", "[x, y] the formation heads for, m"},
+        {"collision_radius_m", "D of eq. 3-9, m (default 5, a reading)"},
+        {"formation_threshold_m", "summed wing error counted as formed, m (default 30, Fig. 11)"},
+        {"formation.shape", "gable (v), wedge, diamond, line_abreast, column, circle"},
+        {"formation.spacing_m", "spacing of a named shape, m"},
+        {"formation.slots",
+         "explicit wing offsets [[x, y, z], ...] in the leader's frame "
+         "(x forward, y left, z up), one per wing in order"},
+        {"vehicles[].name", "vehicle name (default uav1, uav2, ...); the first is the leader"},
+        {"vehicles[].start_m", "[x, y, h] start, m"},
+        {"vehicles[].heading_deg", "initial heading, deg from east, counter-clockwise (default 0)"},
+        {"random_start.count", "vehicles, the leader included, instead of a vehicles list"},
+        {"random_start.leader_start_m",
+         "[x, y, h] of the leader, heading east (default [0, 0, 60])"},
+        {"random_start.x_m", "[min, max] east range of the wings' starts, m"},
+        {"random_start.y_m", "[min, max] north range, m"},
+        {"random_start.h_m", "[min, max] altitude range, m (default [60, 60])"},
+        {"random_start.heading_deg", "[min, max] initial headings, deg (default [0, 0])"},
+        {"random_start.min_separation_m", "least distance between any two starts, m (default 30)"},
+    };
+    for (const auto& p : vehicle_parameter_keys()) {
+      k.push_back({"vehicle_defaults." + p.key, p.meaning});
+      k.push_back({"vehicles[]." + p.key, "per-vehicle override"});
+    }
+    return k;
+  }();
+  return keys;
+}
+
+struct Vehicle {
+  std::string name;
+  Eigen::Vector3d start_m = Eigen::Vector3d::Zero();
+  double heading_rad = 0.0;
+  double expected_speed_mps = 80.0;
+  std::optional<double> speed_mps;
+  VehicleLimits limits;
+};
+
+struct Config {
+  Eigen::Vector2d destination_m;
+  double collision_radius_m = 5.0;
+  double formation_threshold_m = 30.0;
+  std::vector<Vehicle> vehicles;              // [0] is the leader
+  std::vector<Eigen::Vector3d> wing_slots_m;  // offset of wing i at [i - 1]
+};
+
+Eigen::Vector2d range(const ScenarioNode& node) {
+  const auto values = node.as_doubles(2);
+  if (values[0] > values[1]) node.fail("expected [min, max] with min <= max");
+  return {values[0], values[1]};
+}
+
+Eigen::Vector3d triple(const ScenarioNode& node) {
+  const auto values = node.as_doubles(3);
+  return {values[0], values[1], values[2]};
+}
+
+// Applies the vehicle parameter keys present in `node` on top of `vehicle`.
+void read_vehicle_parameters(const ScenarioNode& node, Vehicle& vehicle) {
+  vehicle.expected_speed_mps =
+      node.positive_double("expected_speed_mps", vehicle.expected_speed_mps);
+  if (node.has("speed_mps")) vehicle.speed_mps = node.nonnegative_double("speed_mps");
+  VehicleLimits& l = vehicle.limits;
+  l.min_speed_mps = node.nonnegative_double("min_speed_mps", l.min_speed_mps);
+  l.max_speed_mps = node.positive_double("max_speed_mps", l.max_speed_mps);
+  l.max_acceleration_mps2 = node.positive_double("max_acceleration_mps2", l.max_acceleration_mps2);
+  l.max_heading_rate_radps =
+      node.positive_double("max_heading_rate_dps", l.max_heading_rate_radps / kDegree) * kDegree;
+  l.max_flight_path_rate_radps =
+      node.positive_double("max_flight_path_rate_dps", l.max_flight_path_rate_radps / kDegree) *
+      kDegree;
+  l.max_flight_path_angle_rad =
+      node.positive_double("max_flight_path_angle_deg", l.max_flight_path_angle_rad / kDegree) *
+      kDegree;
+  try {
+    l.validate();
+  } catch (const InputError& error) {
+    node.fail(error.what());
+  }
+}
+
+void check_speed(const ScenarioNode& where, const Vehicle& v) {
+  const double speed = v.speed_mps.value_or(v.expected_speed_mps);
+  if (speed < v.limits.min_speed_mps || speed > v.limits.max_speed_mps) {
+    where.fail("vehicle '" + v.name + "' starts at " + std::to_string(speed) +
+               " m/s, outside its speed range [" + std::to_string(v.limits.min_speed_mps) + ", " +
+               std::to_string(v.limits.max_speed_mps) + "]");
+  }
+}
+
+Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
+  expect_keys(problem, formation_keys());
+  Config c;
+  const auto destination = problem["destination_m"].as_doubles(2);
+  c.destination_m = {destination[0], destination[1]};
+  c.collision_radius_m = problem.positive_double("collision_radius_m", 5.0);
+  c.formation_threshold_m = problem.positive_double("formation_threshold_m", 30.0);
+
+  Vehicle defaults;
+  if (const auto node = problem.find("vehicle_defaults")) {
+    expect_keys(*node, formation_keys(), "vehicle_defaults.");
+    read_vehicle_parameters(*node, defaults);
+  }
+
+  const auto listed = problem.find("vehicles");
+  const auto random = problem.find("random_start");
+  if (listed.has_value() == random.has_value()) {
+    problem.fail("give exactly one of 'vehicles' (a list) and 'random_start'");
+  }
+  if (listed) {
+    if (listed->size() < 1) listed->fail("needs at least one vehicle");
+    for (std::size_t i = 0; i < listed->size(); ++i) {
+      const ScenarioNode node = listed->at(i);
+      expect_keys(node, formation_keys(), "vehicles[].");
+      Vehicle v = defaults;
+      v.name = node.get_string("name", "uav" + std::to_string(i + 1));
+      v.start_m = triple(node["start_m"]);
+      v.heading_rad = node.get_double("heading_deg", 0.0) * kDegree;
+      read_vehicle_parameters(node, v);
+      check_speed(node, v);
+      c.vehicles.push_back(v);
+    }
+  } else {
+    expect_keys(*random, formation_keys(), "random_start.");
+    const long long count = (*random)["count"].as_int();
+    if (count < 1 || count > 1000) (*random)["count"].fail("must be in [1, 1000]");
+    RandomStartBox box;
+    box.x_m = range((*random)["x_m"]);
+    box.y_m = range((*random)["y_m"]);
+    if (random->has("h_m")) box.h_m = range((*random)["h_m"]);
+    if (random->has("heading_deg")) box.heading_rad = range((*random)["heading_deg"]) * kDegree;
+    box.min_separation_m = random->positive_double("min_separation_m", 30.0);
+    const Eigen::Vector3d leader = random->has("leader_start_m")
+                                       ? triple((*random)["leader_start_m"])
+                                       : Eigen::Vector3d(0, 0, 60);
+    Vehicle lead = defaults;
+    lead.name = "uav1";
+    lead.start_m = leader;
+    c.vehicles.push_back(lead);
+    std::vector<StartPose> poses;
+    try {
+      poses = random_starts(static_cast<int>(count) - 1, box, {leader}, seed);
+    } catch (const InputError& error) {
+      random->fail(error.what());
+    }
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      Vehicle v = defaults;
+      v.name = "uav" + std::to_string(i + 2);
+      v.start_m = poses[i].position_m;
+      v.heading_rad = poses[i].heading_rad;
+      c.vehicles.push_back(v);
+    }
+    for (const auto& v : c.vehicles) check_speed(*random, v);
+  }
+
+  const int wings = static_cast<int>(c.vehicles.size()) - 1;
+  const ScenarioNode formation = problem["formation"];
+  expect_keys(formation, formation_keys(), "formation.");
+  if (const auto slots = formation.find("slots")) {
+    if (formation.has("shape") || formation.has("spacing_m")) {
+      formation.fail("give either 'slots' or 'shape' with 'spacing_m', not both");
+    }
+    if (static_cast<int>(slots->size()) != wings) {
+      slots->fail("has " + std::to_string(slots->size()) + " slots for " + std::to_string(wings) +
+                  " wings");
+    }
+    for (const auto& slot : slots->items()) c.wing_slots_m.push_back(triple(slot));
+  } else {
+    Shape shape = Shape::gable;
+    try {
+      shape = parse_shape(formation["shape"].as_string());
+    } catch (const InputError& error) {
+      formation["shape"].fail(error.what());
+    }
+    const auto generated = make_slots(shape, wings, formation.positive_double("spacing_m"));
+    if (listed) {
+      c.wing_slots_m = generated;
+    } else {
+      // Random starts: assign slots to wings to minimise the summed squared distance.
+      std::vector<Eigen::Vector3d> offsets;
+      for (int w = 1; w <= wings; ++w)
+        offsets.push_back(c.vehicles[w].start_m - c.vehicles[0].start_m);
+      const auto slot_of = assign_slots(offsets, generated);
+      for (int w = 0; w < wings; ++w) c.wing_slots_m.push_back(generated[slot_of[w]]);
+    }
+  }
+  return c;
+}
+
+std::shared_ptr<Cost> leader_cost(const Config& c, const Vehicle& v) {
+  auto cost = std::make_shared<Cost>();
+  cost->add(std::make_shared<EffortTerm>(), 10.0);                          // beta
+  cost->add(std::make_shared<HeadingTerm>(c.destination_m), 50.0);          // r
+  cost->add(std::make_shared<SpeedTerm>(v.expected_speed_mps), 50.0);       // h
+  cost->add(std::make_shared<CollisionTerm>(c.collision_radius_m), 1.0e4);  // eta
+  return cost;
+}
+
+// Weights: Table 5 (alpha, beta, r, h = 100, 10, 50, 50), eta = 1e4 (a reading).
+std::shared_ptr<Cost> wing_cost(const Config& c, const Vehicle& v, const Eigen::Vector3d& slot_m) {
+  auto cost = std::make_shared<Cost>();
+  cost->add(std::make_shared<TerminalSlotTerm>(0, slot_m), 1.0);
+  cost->add(std::make_shared<SlotTrackingTerm>(0, slot_m), 100.0);  // alpha
+  const auto shared = leader_cost(c, v);  // the terms every vehicle carries
+  for (const auto& entry : shared->entries()) cost->add(entry.term, entry.weight);
+  return cost;
+}
+
+class FormationInstance final : public ProblemInstance {
+ public:
+  explicit FormationInstance(Config config) : config_(std::move(config)) {}
+
+  std::vector<AgentSetup> agents() const override {
+    std::vector<AgentSetup> out;
+    for (std::size_t i = 0; i < config_.vehicles.size(); ++i) {
+      const Vehicle& v = config_.vehicles[i];
+      Eigen::VectorXd state(6);
+      state << v.start_m, v.speed_mps.value_or(v.expected_speed_mps), v.heading_rad, 0.0;
+      out.push_back(
+          {v.name, i == 0 ? "leader" : "wing", std::make_shared<FixedWing>(v.limits), state,
+           i == 0 ? leader_cost(config_, v) : wing_cost(config_, v, config_.wing_slots_m[i - 1])});
+    }
+    return out;
+  }
+
+  // Distance of every wing to its slot around the leader's actual state, per tick.
+  std::vector<std::vector<double>> wing_errors(const RunRecord& record) const {
+    std::vector<std::vector<double>> errors(record.tick_count());
+    for (int t = 0; t < record.tick_count(); ++t) {
+      const Eigen::VectorXd& leader = record.states[0][t];
+      for (int w = 1; w < record.agent_count(); ++w) {
+        const Eigen::Vector3d slot = slot_position(
+            record.positions_m[0][t], leader[FixedWing::heading], config_.wing_slots_m[w - 1]);
+        errors[t].push_back((record.positions_m[w][t] - slot).norm());
+      }
+    }
+    return errors;
+  }
+
+  static double sum(const std::vector<double>& values) {
+    double total = 0.0;
+    for (const double v : values) total += v;
+    return total;
+  }
+
+  std::vector<Metric> metrics(const RunRecord& record) const override {
+    const auto errors = wing_errors(record);
+    const int ticks = record.tick_count();
+    double formed_s = std::numeric_limits<double>::quiet_NaN();
+    for (int t = ticks - 1; t >= 0 && sum(errors[t]) < config_.formation_threshold_m; --t) {
+      formed_s = record.times_s[t];
+    }
+    const double d = config_.collision_radius_m;
+    std::vector<Metric> out{
+        {"initial_summed_error_m", ticks ? sum(errors.front()) : 0.0,
+         "sum of wing-to-slot distances at t = 0"},
+        {"formation_time_s", formed_s,
+         "first time from which the summed wing error stays below formation_threshold_m (Fig. 11)"},
+        {"final_summed_error_m", ticks ? sum(errors.back()) : 0.0, "summed wing error at the end"},
+        {"final_max_wing_error_m", 0.0, "largest wing-to-slot distance at the end"},
+        {"min_separation_m", min_separation(record).min_distance_m, "closest approach of any two"},
+        {"ticks_below_2D", static_cast<double>(ticks_closer_than(record, 2.0 * d)),
+         "recorded ticks with a pair closer than 2D"},
+        {"ticks_below_D", static_cast<double>(ticks_closer_than(record, d)),
+         "recorded ticks with a pair closer than D"},
+    };
+    for (const double e : ticks ? errors.back() : std::vector<double>{}) {
+      out[3].value = std::max(out[3].value, e);
+    }
+    if (ticks > 0) {
+      const Eigen::VectorXd& leader = record.states[0].back();
+      const Eigen::Vector2d to_go = config_.destination_m - leader.head<2>();
+      out.push_back({"leader_distance_to_destination_m", to_go.norm(), "at the end"});
+      out.push_back(
+          {"leader_heading_error_deg",
+           std::abs(wrap_angle(leader[FixedWing::heading] - std::atan2(to_go.y(), to_go.x()))) /
+               kDegree,
+           "leader heading against the bearing to the destination, at the end"});
+    }
+    for (int a = 0; a < record.agent_count(); ++a) {
+      double length = 0.0;
+      for (int t = 1; t < ticks; ++t)
+        length += (record.positions_m[a][t] - record.positions_m[a][t - 1]).norm();
+      out.push_back({"path_length_m." + record.agents[a].name, length, "distance flown"});
+    }
+    return out;
+  }
+
+  MetricTable step_metrics(const RunRecord& record) const override {
+    MetricTable table;
+    table.columns = {"time_s", "summed_error_m", "max_wing_error_m", "min_separation_m"};
+    for (int w = 1; w < record.agent_count(); ++w)
+      table.columns.push_back("error_m." + record.agents[w].name);
+    const auto errors = wing_errors(record);
+    for (int t = 0; t < record.tick_count(); ++t) {
+      double closest = std::numeric_limits<double>::infinity();
+      for (int a = 0; a < record.agent_count(); ++a) {
+        for (int b = a + 1; b < record.agent_count(); ++b) {
+          closest = std::min(closest, (record.positions_m[a][t] - record.positions_m[b][t]).norm());
+        }
+      }
+      double largest = 0.0;
+      for (const double e : errors[t]) largest = std::max(largest, e);
+      std::vector<double> row{record.times_s[t], sum(errors[t]), largest, closest};
+      row.insert(row.end(), errors[t].begin(), errors[t].end());
+      table.rows.push_back(std::move(row));
+    }
+    return table;
+  }
+
+ private:
+  Config config_;
+};
+
+class FormationPlugin final : public ProblemPlugin {
+ public:
+  std::string name() const override { return "formation"; }
+  std::string summary() const override {
+    return "fixed-wing UAVs reconfiguring into a formation behind a leader heading for a "
+           "destination (Bian, Sun & Sun 2019, eq. 3-10)";
+  }
+  std::vector<ScenarioKey> keys() const override { return formation_keys(); }
+  std::vector<CostTermInfo> cost_terms() const override {
+    Config sample;
+    sample.destination_m = Eigen::Vector2d::Zero();
+    return describe_cost(*wing_cost(sample, Vehicle{}, Eigen::Vector3d::Zero()));
+  }
+  std::unique_ptr<ProblemInstance> build(const ScenarioNode& problem,
+                                         const PluginContext& context) const override {
+    return std::make_unique<FormationInstance>(read_config(problem, context.seed));
+  }
+};
+
+}  // namespace
+
+std::shared_ptr<const ProblemPlugin> make_formation_plugin() {
+  return std::make_shared<FormationPlugin>();
+}
+
+}  // namespace skein::formation

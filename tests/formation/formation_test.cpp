@@ -1,0 +1,378 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "skein/formation/fixed_wing.hpp"
+#include "skein/formation/formation_costs.hpp"
+#include "skein/formation/formation_geometry.hpp"
+#include "skein/formation/random_start.hpp"
+#include "skein/framework/error.hpp"
+#include "skein/framework/random.hpp"
+#include "skein/framework/recorder.hpp"
+#include "skein/framework/scenario_run.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
+#include "test_support.hpp"
+
+namespace skein::formation {
+namespace {
+
+using ::testing::HasSubstr;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Eigen::VectorXd state(double x, double y, double h, double v, double chi, double gamma) {
+  Eigen::VectorXd s(6);
+  s << x, y, h, v, chi, gamma;
+  return s;
+}
+
+Eigen::VectorXd step(const FixedWing& plane, const Eigen::VectorXd& s, const Eigen::Vector3d& u,
+                     double dt) {
+  Eigen::VectorXd next(6);
+  plane.step(s, u, dt, next);
+  return next;
+}
+
+VehicleLimits limits_with_max_speed(double max_speed_mps) {
+  VehicleLimits limits;
+  limits.max_speed_mps = max_speed_mps;
+  return limits;
+}
+
+TEST(FixedWing, OneStepMatchesHandComputedValues) {
+  const FixedWing plane(limits_with_max_speed(90.0));
+  // V = 50, heading 0 (east), gamma = 0.1 rad; a = 2, chi_dot = 0.2, gamma_dot = 0.1; dt 0.5.
+  const auto next = step(plane, state(0, 0, 100, 50, 0, 0.1), {2.0, 0.2, 0.1}, 0.5);
+  EXPECT_NEAR(next[0], 24.875104131950646, 1e-12);  // 50 cos(0.1) cos(0) 0.5
+  EXPECT_NEAR(next[1], 0.0, 1e-12);                 // 50 cos(0.1) sin(0) 0.5
+  EXPECT_NEAR(next[2], 102.49583541617071, 1e-12);  // 100 + 50 sin(0.1) 0.5
+  EXPECT_NEAR(next[3], 51.0, 1e-12);
+  EXPECT_NEAR(next[4], 0.1, 1e-12);
+  EXPECT_NEAR(next[5], 0.15, 1e-12);
+  // Heading north: all the horizontal motion goes to y.
+  const auto north = step(plane, state(0, 0, 0, 40, std::numbers::pi / 2, 0), {0, 0, 0}, 1.0);
+  EXPECT_NEAR(north[0], 0.0, 1e-12);
+  EXPECT_NEAR(north[1], 40.0, 1e-12);
+}
+
+TEST(FixedWing, EnforcesEveryLimit) {
+  VehicleLimits limits = limits_with_max_speed(90.0);
+  limits.min_speed_mps = 30.0;
+  const FixedWing plane(limits);
+  EXPECT_DOUBLE_EQ(step(plane, state(0, 0, 0, 89, 0, 0), {5, 0, 0}, 1.0)[3], 90.0);   // V_max
+  EXPECT_DOUBLE_EQ(step(plane, state(0, 0, 0, 31, 0, 0), {-5, 0, 0}, 1.0)[3], 30.0);  // V_min
+  const double gamma_max = 45 * kDeg;
+  EXPECT_DOUBLE_EQ(step(plane, state(0, 0, 0, 50, 0, 0.7), {0, 0, 0.26}, 1.0)[5], gamma_max);
+  EXPECT_DOUBLE_EQ(step(plane, state(0, 0, 0, 50, 0, -0.7), {0, 0, -0.26}, 1.0)[5], -gamma_max);
+  // Heading wraps into [-pi, pi).
+  const double wrapped = step(plane, state(0, 0, 0, 50, 3.0, 0), {0, 0.6, 0}, 1.0)[4];
+  EXPECT_NEAR(wrapped, 3.6 - 2 * std::numbers::pi, 1e-12);
+  // Control bounds: Table 1 in SI units.
+  const Eigen::VectorXd upper = plane.control_upper();
+  ASSERT_EQ(upper.size(), 3);
+  EXPECT_DOUBLE_EQ(upper[0], 5.0);
+  EXPECT_DOUBLE_EQ(upper[1], 36 * kDeg);
+  EXPECT_DOUBLE_EQ(upper[2], 15 * kDeg);
+  EXPECT_TRUE(plane.control_lower().isApprox(-plane.control_upper()));
+}
+
+TEST(FixedWing, RejectsInconsistentLimits) {
+  VehicleLimits limits;
+  limits.min_speed_mps = 100.0;  // above the 80 m/s default maximum
+  EXPECT_THROW(FixedWing{limits}, InputError);
+  limits = VehicleLimits{};
+  limits.max_acceleration_mps2 = 0.0;
+  EXPECT_THROW(FixedWing{limits}, InputError);
+}
+
+TEST(WrapAngle, MapsIntoHalfOpenInterval) {
+  EXPECT_NEAR(wrap_angle(0.5), 0.5, 1e-15);
+  EXPECT_NEAR(wrap_angle(std::numbers::pi), -std::numbers::pi, 1e-12);
+  EXPECT_NEAR(wrap_angle(-std::numbers::pi - 0.1), std::numbers::pi - 0.1, 1e-12);
+  EXPECT_NEAR(wrap_angle(7 * std::numbers::pi / 2), -std::numbers::pi / 2, 1e-12);
+}
+
+TEST(FormationGeometry, SlotsRotateWithTheLeadersHeading) {
+  const Eigen::Vector3d leader(100, 200, 60);
+  const Eigen::Vector3d offset(-50, 50, 0);  // behind and to the left
+  EXPECT_TRUE(slot_position(leader, 0.0, offset).isApprox(Eigen::Vector3d(50, 250, 60)));
+  // Heading north: behind is south, left is west.
+  EXPECT_TRUE(
+      slot_position(leader, std::numbers::pi / 2, offset).isApprox(Eigen::Vector3d(50, 150, 60)));
+  // Heading west: behind is east, left is south.
+  EXPECT_TRUE(
+      slot_position(leader, std::numbers::pi, offset).isApprox(Eigen::Vector3d(150, 150, 60)));
+  EXPECT_NEAR(slot_position(leader, 0.3, Eigen::Vector3d(0, 0, 7)).z(), 67.0, 1e-12);
+}
+
+TEST(FormationGeometry, GableReproducesTable6) {
+  const auto slots = make_slots(Shape::gable, 4, 50.0);
+  ASSERT_EQ(slots.size(), 4u);
+  EXPECT_EQ(slots[0], Eigen::Vector3d(-50, 50, 0));
+  EXPECT_EQ(slots[1], Eigen::Vector3d(-50, -50, 0));
+  EXPECT_EQ(slots[2], Eigen::Vector3d(-100, 100, 0));
+  EXPECT_EQ(slots[3], Eigen::Vector3d(-100, -100, 0));
+}
+
+TEST(FormationGeometry, EveryShapeGivesDistinctSlotsSpacedApart) {
+  for (const auto& name : shape_names()) {
+    for (const int wings : {1, 4, 9, 39}) {
+      const auto slots = make_slots(parse_shape(name), wings, 50.0);
+      ASSERT_EQ(static_cast<int>(slots.size()), wings) << name;
+      for (int a = 0; a < wings; ++a) {
+        EXPECT_GE(slots[a].norm(), 49.9) << name << ": slot on the leader";
+        for (int b = a + 1; b < wings; ++b) {
+          EXPECT_GT((slots[a] - slots[b]).norm(), 1.0)
+              << name << " " << wings << ": " << a << "," << b;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(make_slots(Shape::column, 2, 30.0)[1], Eigen::Vector3d(-60, 0, 0));
+  EXPECT_EQ(make_slots(Shape::line_abreast, 2, 30.0)[1], Eigen::Vector3d(0, -30, 0));
+  EXPECT_EQ(make_slots(Shape::diamond, 3, 50.0)[2], Eigen::Vector3d(-100, 0, 0));
+  EXPECT_EQ(make_slots(Shape::wedge, 4, 50.0)[3], Eigen::Vector3d(-100, 0, 0));
+  EXPECT_NEAR(make_slots(Shape::circle, 4, 50.0)[0].x(), -50.0, 1e-12);
+  EXPECT_EQ(parse_shape("v"), Shape::gable);
+  try {
+    parse_shape("arrow");
+    FAIL();
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(),
+                HasSubstr("valid shapes: gable, wedge, diamond, line_abreast, column, circle"));
+  }
+}
+
+// A wing with horizon N = 2, and the leader's prediction it heard.
+struct TinyCase {
+  Horizon horizon{2, 1.0};
+  FixedWing plane{limits_with_max_speed(90.0)};
+  // Own plan: (0,0,60) -> (10,0,60) -> (20,0,60), V 10 -> 12 -> 14, heading 0, 0, 0.5.
+  Eigen::MatrixXd states = (Eigen::MatrixXd(6, 3) << 0, 10, 20,  //
+                            0, 0, 0,                             //
+                            60, 60, 60,                          //
+                            10, 12, 14,                          //
+                            0, 0, 0.5,                           //
+                            0, 0, 0)
+                               .finished();
+  Eigen::MatrixXd controls = (Eigen::MatrixXd(3, 2) << 2, 2,  //
+                              0, 0.5,                         //
+                              0.1, 0)
+                                 .finished();
+  std::vector<NeighbourPrediction> neighbours;
+  Eigen::Ref<const Eigen::MatrixXd> states_view{states};
+  Eigen::Ref<const Eigen::MatrixXd> controls_view{controls};
+
+  TinyCase() {
+    // The leader (agent 0) predicted at (50, 0, 60), (60, 0, 60), (70, 0, 60) heading east.
+    NeighbourPrediction leader;
+    leader.agent_id = 0;
+    leader.states = Eigen::MatrixXd::Zero(6, 3);
+    leader.positions_m = (Eigen::Matrix3Xd(3, 3) << 50, 60, 70, 0, 0, 0, 60, 60, 60).finished();
+    neighbours.push_back(leader);
+  }
+  CostContext context() const {
+    return {1, 0.0, horizon, plane, states_view, controls_view, neighbours};
+  }
+};
+
+TEST(FormationCosts, EachTermMatchesAHandComputedValue) {
+  const TinyCase c;
+  const Eigen::Vector3d slot(-40, 0, 0);  // 40 m behind the leader
+  // Slots: (10,0,60), (20,0,60), (30,0,60). Terminal: (20,0,60) vs (30,0,60).
+  EXPECT_DOUBLE_EQ(TerminalSlotTerm(0, slot).value(c.context()), 100.0);
+  // Tracking, q = 0, 1: (0 - 10)^2 + (10 - 20)^2.
+  EXPECT_DOUBLE_EQ(SlotTrackingTerm(0, slot).value(c.context()), 200.0);
+  // A wing that hears no leader has no slot terms.
+  EXPECT_DOUBLE_EQ(SlotTrackingTerm(7, slot).value(c.context()), 0.0);
+  EXPECT_DOUBLE_EQ(EffortTerm().value(c.context()), 4 + 4 + 0.25 + 0.01);
+  // Speed, q = 0, 1 against V_0 = 11: 1 + 1.
+  EXPECT_DOUBLE_EQ(SpeedTerm(11.0).value(c.context()), 2.0);
+  // Heading: the destination due north-east of both q = 0, 1 positions? (0,0) -> (100,100)
+  // is 45 deg; (10,0) -> (100,100) is atan2(100, 90).
+  const double e0 = std::numbers::pi / 4;
+  const double e1 = std::atan2(100.0, 90.0);
+  EXPECT_NEAR(HeadingTerm(Eigen::Vector2d(100, 100)).value(c.context()), e0 * e0 + e1 * e1, 1e-12);
+}
+
+TEST(FormationCosts, HeadingErrorWrapsTheShortWayRound) {
+  TinyCase c;
+  c.states.row(4).setConstant(std::numbers::pi - 0.1);  // heading nearly west
+  // Destination due west-south-west: bearing -pi + 0.1, so the error is 0.2, not 2 pi - 0.2.
+  const Eigen::Vector2d destination(-1000.0, -1000.0 * std::tan(0.1));
+  const double q0 =
+      wrap_angle(std::numbers::pi - 0.1 - std::atan2(destination.y(), destination.x()));
+  EXPECT_NEAR(std::abs(q0), 0.2, 1e-9);
+  EXPECT_LT(HeadingTerm(destination).value(c.context()), 2 * 0.21 * 0.21);
+}
+
+TEST(FormationCosts, CollisionIsZeroBeyondTwoDAndLinearInside) {
+  const CollisionTerm term(5.0);  // D = 5: acts inside 10 m
+  EXPECT_DOUBLE_EQ(term.intrusion_m(10.0), 0.0);
+  EXPECT_DOUBLE_EQ(term.intrusion_m(25.0), 0.0);
+  EXPECT_DOUBLE_EQ(term.intrusion_m(9.0), 1.0);
+  EXPECT_DOUBLE_EQ(term.intrusion_m(4.0), 6.0);
+  EXPECT_DOUBLE_EQ(term.intrusion_m(0.0), 10.0);
+  // Linear: equal steps in distance give equal steps in cost.
+  EXPECT_DOUBLE_EQ(term.intrusion_m(2.0) - term.intrusion_m(3.0),
+                   term.intrusion_m(7.0) - term.intrusion_m(8.0));
+}
+
+TEST(FormationCosts, CollisionSumsTheCurrentAndPredictedStepsOfEq38) {
+  const Horizon horizon{4, 1.0};
+  const FixedWing plane(limits_with_max_speed(90.0));
+  const Eigen::MatrixXd states = Eigen::MatrixXd::Zero(6, 5);  // own positions: the origin
+  const Eigen::MatrixXd controls = Eigen::MatrixXd::Zero(3, 4);
+  const Eigen::Ref<const Eigen::MatrixXd> states_view(states);
+  const Eigen::Ref<const Eigen::MatrixXd> controls_view(controls);
+  NeighbourPrediction other;
+  other.agent_id = 2;
+  other.states = Eigen::MatrixXd::Zero(6, 5);
+  other.positions_m = Eigen::Matrix3Xd::Zero(3, 5);
+  other.positions_m.row(0) << 4, 6, 8, 3, 1;  // along x
+  const std::vector<NeighbourPrediction> neighbours{other};
+  const CostContext context{1, 0.0, horizon, plane, states_view, controls_view, neighbours};
+  // m = 0 (current) and m = 1 .. N-2 = 2: intrusions 6, 4, 2; m = 3, 4 are not counted.
+  EXPECT_DOUBLE_EQ(CollisionTerm(5.0).value(context), 12.0);
+}
+
+TEST(SlotAssignment, IsOptimalAgainstBruteForce) {
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    Random random(seed);
+    std::vector<Eigen::Vector3d> wings, slots;
+    for (int i = 0; i < 6; ++i) {
+      wings.emplace_back(random.uniform(-300, 0), random.uniform(-300, 300), 0);
+      slots.emplace_back(random.uniform(-300, 0), random.uniform(-300, 300), 0);
+    }
+    const auto total = [&](const std::vector<int>& slot_of) {
+      double sum = 0.0;
+      for (int w = 0; w < 6; ++w) sum += (wings[w] - slots[slot_of[w]]).squaredNorm();
+      return sum;
+    };
+    const auto assigned = assign_slots(wings, slots);
+    std::vector<int> check = assigned;
+    std::sort(check.begin(), check.end());
+    EXPECT_EQ(check, (std::vector<int>{0, 1, 2, 3, 4, 5})) << "not a permutation";
+    std::vector<int> permutation{0, 1, 2, 3, 4, 5};
+    double best = std::numeric_limits<double>::infinity();
+    do best = std::min(best, total(permutation));
+    while (std::next_permutation(permutation.begin(), permutation.end()));
+    EXPECT_NEAR(total(assigned), best, 1e-6 * best) << "seed " << seed;
+  }
+}
+
+std::vector<AgentSetup> build_agents(const std::string& scenario_file,
+                                     const std::vector<std::string>& sets) {
+  const Scenario scenario = load_scenario(testing::source_path(scenario_file), sets);
+  const auto& plugin = plugins::builtin_plugins().get("formation");
+  return plugin.build(*scenario.problem, {scenario.horizon, scenario.duration_s, scenario.seed})
+      ->agents();
+}
+
+TEST(Table7, StartsAreCollisionFreeAndTheSameForTheSameSeed) {
+  for (const std::string n : {"5", "10", "20", "40"}) {
+    const auto agents = build_agents("scenarios/table7-" + n + ".yaml", {});
+    ASSERT_EQ(std::to_string(agents.size()), n);
+    for (std::size_t a = 0; a < agents.size(); ++a) {
+      for (std::size_t b = a + 1; b < agents.size(); ++b) {
+        EXPECT_GE((agents[a].initial_state.head<3>() - agents[b].initial_state.head<3>()).norm(),
+                  30.0)
+            << n << ": " << a << ", " << b;
+      }
+    }
+    const auto again = build_agents("scenarios/table7-" + n + ".yaml", {});
+    const auto other = build_agents("scenarios/table7-" + n + ".yaml", {"seed=2"});
+    bool differs = false;
+    for (std::size_t a = 0; a < agents.size(); ++a) {
+      EXPECT_EQ(agents[a].initial_state, again[a].initial_state);
+      differs = differs || agents[a].initial_state != other[a].initial_state;
+    }
+    EXPECT_TRUE(differs) << "seed 2 gave the same starts as seed 1";
+  }
+}
+
+TEST(FormationScenario, ErrorsNameTheKey) {
+  const auto message = [](const std::vector<std::string>& sets) {
+    try {
+      build_agents("scenarios/paper-sim2.yaml", sets);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(message({"problem.formation.slots=[[-50, 50, 0]]"}),
+              HasSubstr("has 1 slots for 4 wings"));
+  EXPECT_THAT(message({"problem.formation={shape: arrow, spacing_m: 50}"}),
+              HasSubstr("key 'problem.formation.shape': unknown formation shape 'arrow'"));
+  EXPECT_THAT(message({"problem.random_start={count: 3, x_m: [-100, 0], y_m: [-100, 100]}"}),
+              HasSubstr("give exactly one of 'vehicles' (a list) and 'random_start'"));
+  EXPECT_THAT(message({"problem.vehicle_defaults.max_speed_mps=70"}),
+              HasSubstr("starts at 80.000000 m/s, outside its speed range"));
+  EXPECT_THAT(message({"problem.vehicle_defaults.max_heading_rate_dps=-1"}),
+              HasSubstr("key 'problem.vehicle_defaults.max_heading_rate_dps': must be > 0"));
+  EXPECT_THAT(message({"problem.vehicles=[{start_m: [0, 0]}]"}),
+              HasSubstr("key 'problem.vehicles[0].start_m': expected a list of 3 numbers, got 2"));
+  EXPECT_EQ(message({"problem.formation={shape: gable, spacing_m: 50}"}), "no error");
+}
+
+TEST(FormationScenario, GableShapeGivesTheSameSlotsAsTable6) {
+  const auto listed = build_agents("scenarios/paper-sim2.yaml", {});
+  const auto shaped = build_agents("scenarios/paper-sim2.yaml",
+                                   {"problem.formation={shape: gable, spacing_m: 50}"});
+  ASSERT_EQ(listed.size(), shaped.size());
+  EXPECT_EQ(listed[0].role, "leader");
+  EXPECT_EQ(listed[1].role, "wing");
+  EXPECT_FALSE(listed[0].cost->contains("formation.slot_tracking"));
+  EXPECT_DOUBLE_EQ(listed[1].cost->weight("formation.slot_tracking"), 100.0);  // alpha
+  EXPECT_DOUBLE_EQ(listed[1].cost->weight("formation.collision"), 1e4);        // eta
+}
+
+RunOutcome run_sim2(const std::vector<std::string>& sets) {
+  const Scenario scenario = load_scenario(testing::source_path("scenarios/paper-sim2.yaml"), sets);
+  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2);
+  return run.run();
+}
+
+double metric(const RunOutcome& outcome, const std::string& name) {
+  for (const auto& m : outcome.metrics) {
+    if (m.name == name) return m.value;
+  }
+  ADD_FAILURE() << "no metric " << name;
+  return std::nan("");
+}
+
+// Measured with DE, seeds 1-3: formed (summed wing error below 30 m and staying) at
+// 10.9-11.9 s, closest pair about 70 m; the test allows up to 25 s and asserts D.
+TEST(PaperSim2, DeBuildsTheFormationBefore25SecondsWithoutASeparationBelowD) {
+  for (const std::string seed : {"1", "2", "3"}) {
+    const RunOutcome outcome = run_sim2({"seed=" + seed});
+    const double formed = metric(outcome, "formation_time_s");
+    EXPECT_FALSE(std::isnan(formed)) << "seed " << seed;
+    EXPECT_LT(formed, 25.0) << "seed " << seed;
+    EXPECT_EQ(metric(outcome, "ticks_below_D"), 0.0) << "seed " << seed;
+    EXPECT_GE(min_separation(outcome.record).min_distance_m, 5.0) << "seed " << seed;
+    EXPECT_LT(metric(outcome, "final_summed_error_m"), 30.0) << "seed " << seed;
+    EXPECT_LT(metric(outcome, "leader_heading_error_deg"), 2.0) << "seed " << seed;
+  }
+}
+
+TEST(PaperSim2, RunDirectoryHoldsTheFormationMetrics) {
+  const RunOutcome outcome = run_sim2({"duration_s=5"});
+  testing::TempDir dir;
+  write_run_directory(dir / "run", outcome, "test");
+  const auto table = testing::read_csv(dir / "run" / "metrics.csv");
+  ASSERT_EQ(table.header.size(), 8u);
+  EXPECT_EQ(table.header[1], "summed_error_m");
+  EXPECT_EQ(table.header[4], "error_m.uav2");
+  ASSERT_EQ(table.rows.size(), 51u);
+  EXPECT_NEAR(std::stod(table.rows[0][1]), 2 * std::sqrt(5000.0) + 2 * std::sqrt(20000.0), 1e-9);
+  const std::string summary = testing::read_text(dir / "run" / "summary.json");
+  EXPECT_THAT(summary, HasSubstr("\"path_length_m.uav5\""));
+  EXPECT_THAT(summary, HasSubstr("\"formation_time_s\""));
+}
+
+}  // namespace
+}  // namespace skein::formation
