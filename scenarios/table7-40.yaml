@@ -6,7 +6,7 @@ name: table7-40
 description: Table 7 scaling - 40 UAVs into a gable
 plugin: formation
 seed: 1
-duration_s: 50
+duration_s: 80                 # the farthest wings close at 10 m/s (90 vs 80 m/s): 50 s is too short
 base_period_s: 0.1
 horizon: {steps: 5, dt_s: 0.5}
 solver: {name: de}
@@ -16,7 +16,7 @@ costs:
   formation.heading: 50
   formation.speed: 50
 problem:
-  destination_m: [5000, 0]
+  destination_m: [10000, 0]     # far enough that no run reaches it (eq. 3-10 has no arrival behaviour)
   collision_radius_m: 5
   formation_threshold_m: 292.5        # 7.5 m per wing (30 m for 4 wings, Fig. 11)
   vehicle_defaults: {expected_speed_mps: 80, max_speed_mps: 90}

@@ -303,6 +303,16 @@ class FormationInstance final : public ProblemInstance {
     for (const double e : ticks ? errors.back() : std::vector<double>{}) {
       out[3].value = std::max(out[3].value, e);
     }
+    // Eq. 3-10 has no arrival behaviour: past the destination the leader turns back to it
+    // and may climb (altitude is free). Runs should end before this time.
+    double arrival_s = std::numeric_limits<double>::quiet_NaN();
+    for (int t = 0; t < ticks && std::isnan(arrival_s); ++t) {
+      if ((record.positions_m[0][t].head<2>() - config_.destination_m).norm() < 100.0) {
+        arrival_s = record.times_s[t];
+      }
+    }
+    out.push_back({"leader_arrival_time_s", arrival_s,
+                   "first time the leader is within 100 m of the destination (null: never)"});
     if (ticks > 0) {
       const Eigen::VectorXd& leader = record.states[0].back();
       const Eigen::Vector2d to_go = config_.destination_m - leader.head<2>();
