@@ -336,26 +336,18 @@ RunOutcome run_sim2(const std::vector<std::string>& sets) {
   return run.run();
 }
 
-double metric(const RunOutcome& outcome, const std::string& name) {
-  for (const auto& m : outcome.metrics) {
-    if (m.name == name) return m.value;
-  }
-  ADD_FAILURE() << "no metric " << name;
-  return std::nan("");
-}
-
 // Measured with DE, seeds 1-3: formed (summed wing error below 30 m and staying) at
 // 10.9-11.9 s, closest pair about 70 m; the test allows up to 25 s and asserts D.
 TEST(PaperSim2, DeBuildsTheFormationBefore25SecondsWithoutASeparationBelowD) {
   for (const std::string seed : {"1", "2", "3"}) {
     const RunOutcome outcome = run_sim2({"seed=" + seed});
-    const double formed = metric(outcome, "formation_time_s");
+    const double formed = testing::metric(outcome, "formation_time_s");
     EXPECT_FALSE(std::isnan(formed)) << "seed " << seed;
     EXPECT_LT(formed, 25.0) << "seed " << seed;
-    EXPECT_EQ(metric(outcome, "ticks_below_D"), 0.0) << "seed " << seed;
+    EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0) << "seed " << seed;
     EXPECT_GE(min_separation(outcome.record).min_distance_m, 5.0) << "seed " << seed;
-    EXPECT_LT(metric(outcome, "final_summed_error_m"), 30.0) << "seed " << seed;
-    EXPECT_LT(metric(outcome, "leader_heading_error_deg"), 2.0) << "seed " << seed;
+    EXPECT_LT(testing::metric(outcome, "final_summed_error_m"), 30.0) << "seed " << seed;
+    EXPECT_LT(testing::metric(outcome, "leader_heading_error_deg"), 2.0) << "seed " << seed;
   }
 }
 

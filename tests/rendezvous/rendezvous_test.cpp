@@ -76,24 +76,16 @@ RunOutcome run_rendezvous(const std::vector<std::string>& sets, int threads = 1)
   return run.run();
 }
 
-double metric(const RunOutcome& outcome, const std::string& name) {
-  for (const auto& m : outcome.metrics) {
-    if (m.name == name) return m.value;
-  }
-  ADD_FAILURE() << "no metric " << name;
-  return std::nan("");
-}
-
 // The paths of all four cross the centre. Measured over seeds 1-12: every run arrives
 // (within 0.5 m) by 30.4 s and no pair comes closer than 4.5 m; the safety distance is 2 m.
 TEST(Rendezvous, FourAgentsSwapCornersWithoutComingCloserThanTheSafetyDistance) {
   for (const std::string seed : {"1", "4", "7"}) {
     const RunOutcome outcome = run_rendezvous({"seed=" + seed});
-    EXPECT_LT(metric(outcome, "final_max_goal_error_m"), 0.5) << "seed " << seed;
-    EXPECT_FALSE(std::isnan(metric(outcome, "arrival_time_s"))) << "seed " << seed;
-    EXPECT_LT(metric(outcome, "arrival_time_s"), 35.0) << "seed " << seed;
+    EXPECT_LT(testing::metric(outcome, "final_max_goal_error_m"), 0.5) << "seed " << seed;
+    EXPECT_FALSE(std::isnan(testing::metric(outcome, "arrival_time_s"))) << "seed " << seed;
+    EXPECT_LT(testing::metric(outcome, "arrival_time_s"), 35.0) << "seed " << seed;
     EXPECT_GE(min_separation(outcome.record).min_distance_m, 2.0) << "seed " << seed;
-    EXPECT_EQ(metric(outcome, "ticks_below_safety"), 0.0) << "seed " << seed;
+    EXPECT_EQ(testing::metric(outcome, "ticks_below_safety"), 0.0) << "seed " << seed;
     for (const auto& d : outcome.record.decisions) EXPECT_FALSE(d.fell_back);
   }
 }

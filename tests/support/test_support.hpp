@@ -2,6 +2,7 @@
 // Helpers shared by the test suites: test functions, temporary directories, CSV
 // reading and running the `skein` binary.
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,7 +14,10 @@
 
 #include <Eigen/Core>
 
+#include <gtest/gtest.h>
+
 #include "skein/framework/function_problem.hpp"
+#include "skein/framework/scenario_run.hpp"
 
 namespace skein::testing {
 
@@ -124,6 +128,15 @@ inline Csv read_csv(const std::filesystem::path& file) {
     }
   }
   return csv;
+}
+
+// The value of a plugin metric of a run, by name (a test failure if there is none).
+inline double metric(const RunOutcome& outcome, const std::string& name) {
+  for (const auto& m : outcome.metrics) {
+    if (m.name == name) return m.value;
+  }
+  ADD_FAILURE() << "no metric " << name;
+  return std::nan("");
 }
 
 struct CommandResult {
