@@ -13,6 +13,8 @@ function(skein_add_library target)
     install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endforeach()
   target_include_directories(${target} PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # Public headers use C++20: consumers of the exported targets need it too.
+  target_compile_features(${target} PUBLIC cxx_std_20)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:skein_warnings>)
   install(TARGETS ${target} EXPORT skeinTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -4,5 +4,7 @@ skein_add_library(skein_solvers EXPORT_NAME solvers
     src/stopping_rule.cpp
     src/bounds_policy.cpp
     src/de.cpp
+    src/pso.cpp
+    src/ga.cpp
     src/builtin_solvers.cpp)
 target_link_libraries(skein_solvers PUBLIC skein_framework)

@@ -33,15 +33,22 @@ ControlDecision MpcController::decide(const ControlInput& input) {
   const MpcProblem problem(input.agent_id, input.time_s, dynamics_, horizon_, input.state, cost_,
                            input.neighbours, std::move(own_previous));
   WarmStart warm;
-  if (previous_plan_) warm.previous_best = shift_held(*previous_plan_, dynamics_->control_dim());
+  const int m = dynamics_->control_dim();
+  if (previous_plan_) warm.previous_best = shift_held(*previous_plan_, m);
+  warm.previous_population.resize(previous_population_.rows(), previous_population_.cols());
+  for (Eigen::Index i = 0; i < previous_population_.cols(); ++i) {
+    warm.previous_population.col(i) = shift_held(previous_population_.col(i), m);
+  }
 
   ControlDecision decision;
   decision.solve = solver_->solve(problem, warm, input.seed);
   Eigen::VectorXd plan;
   if (decision.solve->usable()) {
     plan = decision.solve->best;
+    previous_population_ = std::move(decision.solve->final_population);
   } else {
     decision.fell_back = true;
+    previous_population_.resize(0, 0);
     plan = warm.previous_best
                ? *warm.previous_best
                : Eigen::VectorXd(dynamics_->neutral_control().replicate(horizon_.steps, 1));

@@ -52,6 +52,11 @@ void check_input(const Solver& solver, const LocalProblem& problem, const WarmSt
     }
     if (!warm.previous_best->allFinite()) throw InputError(where + "warm start is not finite");
   }
+  if (warm.previous_population.size() > 0 &&
+      (warm.previous_population.rows() != n || !warm.previous_population.allFinite())) {
+    throw InputError(where + "warm-start population must have " + std::to_string(n) +
+                     " finite rows (got " + std::to_string(warm.previous_population.rows()) + ")");
+  }
   if (solver.capabilities().needs_gradient && !problem.has_gradient()) {
     throw InputError(where + "this solver needs gradients and the problem offers none");
   }

@@ -1,19 +1,28 @@
 #include "skein/solvers/builtin_solvers.hpp"
 
 #include "skein/solvers/de.hpp"
+#include "skein/solvers/ga.hpp"
+#include "skein/solvers/pso.hpp"
 
 namespace skein::solvers {
 
 namespace {
 
-// Registers a backend whose options struct and solver class follow the usual shape.
+// Registers a backend from its options struct and a maker taking the parsed options.
+template <class Options, class Make>
+void add_backend(SolverRegistry& registry, const std::string& name, const std::string& summary,
+                 Make make) {
+  registry.add({name, summary, describe_options<Options>(), true, ""},
+               [name, make](const OptionMap& values) -> std::unique_ptr<Solver> {
+                 return make(parse_options<Options>(values, "solver '" + name + "'"));
+               });
+}
+
 template <class SolverType, class Options>
 void add_backend(SolverRegistry& registry, const std::string& name, const std::string& summary) {
-  registry.add({name, summary, describe_options<Options>(), true, ""},
-               [name](const OptionMap& values) -> std::unique_ptr<Solver> {
-                 return std::make_unique<SolverType>(
-                     parse_options<Options>(values, "solver '" + name + "'"));
-               });
+  add_backend<Options>(registry, name, summary, [](Options options) {
+    return std::make_unique<SolverType>(std::move(options));
+  });
 }
 
 }  // namespace
@@ -21,6 +30,16 @@ void add_backend(SolverRegistry& registry, const std::string& name, const std::s
 void register_builtin_solvers(SolverRegistry& registry) {
   add_backend<DeSolver, DeOptions>(
       registry, "de", "classic differential evolution DE/rand/1/bin, fresh population each solve");
+  add_backend<DeOptions>(
+      registry, "pre-dmpc-de",
+      "the paper's DE warm-started with the previous best sequence shifted by one step (eq. 3-11)",
+      [](DeOptions options) {
+        return std::make_unique<DeSolver>(std::move(options), DeSolver::Start::warm);
+      });
+  add_backend<PsoSolver, PsoOptions>(
+      registry, "pso", "global-best particle swarm, constriction form with velocity clamping");
+  add_backend<GaSolver, GaOptions>(
+      registry, "ga", "real-coded GA: tournament selection, arithmetic crossover, uniform reset");
 }
 
 const SolverRegistry& builtin_solvers() {

@@ -5,8 +5,7 @@
 
 namespace skein::solvers {
 
-void DeOptions::validate() const {
-  const std::string owner = "solver 'de'";
+void DeOptions::validate(const std::string& owner) const {
   if (population < 4) reject_option(owner, "population", ">= 4", std::to_string(population));
   if (!(differential_weight > 0.0 && differential_weight <= 2.0)) {
     reject_option(owner, "differential_weight", "in (0, 2]",
@@ -19,20 +18,24 @@ void DeOptions::validate() const {
   stopping.validate(owner);
 }
 
-DeSolver::DeSolver(DeOptions options) : options_(std::move(options)) { options_.validate(); }
+DeSolver::DeSolver(DeOptions options, Start start) : options_(std::move(options)), start_(start) {
+  options_.validate("solver '" + name() + "'");
+}
 
 SolverCapabilities DeSolver::capabilities() const {
   SolverCapabilities capabilities;
   capabilities.stochastic = true;
+  capabilities.uses_previous_best = start_ == Start::warm;
   return capabilities;
 }
 
-SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart&, std::uint64_t seed) {
+SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& warm_start,
+                               std::uint64_t seed) {
   const int dim = problem.dimension();
   const int size = options_.population;
   const auto& lower = problem.lower_bounds();
   const auto& upper = problem.upper_bounds();
-  const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver 'de'");
+  const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver '" + name() + "'");
   Random random(seed);
 
   // Individuals are columns.
@@ -41,6 +44,11 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
   long long evaluations = 0;
   for (int i = 0; i < size; ++i) {
     sample_uniform(population.col(i), lower, upper, random);
+    // eq. 3-11: the shifted previous best takes the place of the first random individual
+    // (drawn all the same, so the random stream is the one `de` sees).
+    if (i == 0 && start_ == Start::warm && warm_start.previous_best) {
+      population.col(0) = warm_start.previous_best->cwiseMax(lower).cwiseMin(upper);
+    }
     costs[i] = problem.evaluate(population.col(i));
     ++evaluations;
   }
@@ -91,6 +99,7 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
   tracker.fill(result, *stop);
   result.best = population.col(best);
   result.cost = costs[best];
+  result.final_population = std::move(population);
   return result;
 }
 

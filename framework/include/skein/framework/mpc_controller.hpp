@@ -4,6 +4,9 @@
 // from its shifted previous plan), applies the first control and broadcasts the plan's
 // predicted states extended by one held step.
 //
+// The warm start holds the previous plan and, for population-based solvers, the last
+// population, each shifted by one step.
+//
 // A solve that fails (status `failed`, or an exception inside the backend) is recorded
 // and the agent follows its shifted previous plan instead; with no previous plan, the
 // neutral control. The run goes on.
@@ -36,6 +39,7 @@ class MpcController final : public Controller {
   std::shared_ptr<const Cost> cost_;
   std::unique_ptr<Solver> solver_;
   std::optional<Eigen::VectorXd> previous_plan_;
+  Eigen::MatrixXd previous_population_;  // the solver's last population, if it has one
   std::optional<Prediction> previous_broadcast_;
 };
 

@@ -10,6 +10,7 @@
 //       v("population", population_size, "individuals per generation");
 //     }
 //     void validate() const;  // throws InputError naming the option and what is valid
+//                             // (or validate(owner), for a struct several backends share)
 //   };
 //
 // From that one list, parse_options() fills the struct from a map (rejecting unknown
@@ -87,7 +88,13 @@ Options parse_options(const OptionMap& values, const std::string& owner) {
   OptionReader reader(values, owner);
   options.visit(reader);
   reader.finish();
-  options.validate();
+  // A struct shared by several backends takes the owner, so its messages name the
+  // backend that was asked for.
+  if constexpr (requires { options.validate(owner); }) {
+    options.validate(owner);
+  } else {
+    options.validate();
+  }
   return options;
 }
 

@@ -37,15 +37,20 @@ struct SolveResult {
   double wall_time_s = 0.0;           // measured by Solver::solve
   std::vector<double> best_cost_log;  // best cost after each iteration (index 0: start)
   std::string message;
+  // A population-based backend's final population, one individual per column (empty
+  // otherwise); the next step's WarmStart::previous_population is made from it.
+  Eigen::MatrixXd final_population;
 
   bool usable() const { return status != SolveStatus::failed && best.size() > 0; }
 };
 
-// What a solver may reuse from the agent's previous step. `previous_best` is already
-// shifted to this step (drop the first control, hold the last). Solvers declare which
-// parts they use in their capabilities; the others are ignored by design.
+// What a solver may reuse from the agent's previous step, already shifted to this step
+// (each sequence drops its first control and holds its last). Every solver receives
+// the whole WarmStart; it declares in its capabilities which parts it uses, and ignores
+// the others by design (`de` uses none: the paper's baseline starts afresh).
 struct WarmStart {
-  std::optional<Eigen::VectorXd> previous_best;
+  std::optional<Eigen::VectorXd> previous_best;  // g_best * A of eq. 3-11
+  Eigen::MatrixXd previous_population;           // one individual per column, or empty
 };
 
 struct SolverCapabilities {
@@ -53,6 +58,7 @@ struct SolverCapabilities {
   bool handles_constraints = false;
   bool stochastic = false;
   bool uses_previous_best = false;
+  bool uses_previous_population = false;
 };
 
 class Solver {

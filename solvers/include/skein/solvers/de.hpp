@@ -3,6 +3,11 @@
 // Table 4 settings as defaults: F 0.6, CR 0.6, 30 individuals, at most 300 generations,
 // a fresh random population every solve.
 //
+// `pre-dmpc-de`, the paper's method, is the same algorithm warm-started (eq. 3-11): its
+// initial population holds the previous step's best sequence shifted by one step
+// (g_best * A), in place of one random individual, so the population stays at 30
+// (a reading, SPEC section 4).
+//
 // Per generation, for each target x_i: three distinct others r1, r2, r3 give the
 // mutant v = x_r1 + F (x_r2 - x_r3); binomial crossover with rate CR (one component
 // always from v) gives the trial; components outside the box are repaired by the
@@ -31,13 +36,14 @@ struct DeOptions {
     v("bounds", bounds, "repair of out-of-box components: clip, reflect, midpoint, resample");
     stopping.visit(v);
   }
-  void validate() const;
+  void validate(const std::string& owner = "solver 'de'") const;
 };
 
 class DeSolver final : public Solver {
  public:
-  explicit DeSolver(DeOptions options = {});
-  std::string name() const override { return "de"; }
+  enum class Start { fresh, warm };  // de | pre-dmpc-de
+  explicit DeSolver(DeOptions options = {}, Start start = Start::fresh);
+  std::string name() const override { return start_ == Start::warm ? "pre-dmpc-de" : "de"; }
   SolverCapabilities capabilities() const override;
   const DeOptions& options() const { return options_; }
 
@@ -47,6 +53,7 @@ class DeSolver final : public Solver {
 
  private:
   DeOptions options_;
+  Start start_;
 };
 
 }  // namespace skein::solvers

@@ -1,0 +1,163 @@
+#include "skein/solvers/glpso.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include "skein/framework/random.hpp"
+#include "skein/solvers/bounds_policy.hpp"
+
+namespace skein::solvers {
+
+void GlpsoOptions::validate() const {
+  const std::string owner = "solver 'glpso'";
+  if (population < 2) reject_option(owner, "population", ">= 2", std::to_string(population));
+  if (!(inertia >= 0.0 && inertia <= 1.0)) {
+    reject_option(owner, "inertia", "in [0, 1]", format_option_value(inertia));
+  }
+  if (!(acceleration > 0.0 && std::isfinite(acceleration))) {
+    reject_option(owner, "acceleration", "finite and > 0", format_option_value(acceleration));
+  }
+  if (!(mutation_probability >= 0.0 && mutation_probability <= 1.0)) {
+    reject_option(owner, "mutation_probability", "in [0, 1]",
+                  format_option_value(mutation_probability));
+  }
+  if (stagnation_generations < 0) {
+    reject_option(owner, "stagnation_generations", ">= 0", std::to_string(stagnation_generations));
+  }
+  if (!(tournament_fraction > 0.0 && tournament_fraction <= 1.0)) {
+    reject_option(owner, "tournament_fraction", "in (0, 1]",
+                  format_option_value(tournament_fraction));
+  }
+  if (!(max_velocity_fraction > 0.0 && max_velocity_fraction <= 1.0)) {
+    reject_option(owner, "max_velocity_fraction", "in (0, 1]",
+                  format_option_value(max_velocity_fraction));
+  }
+  validate_bounds_policy(bounds, owner);
+  stopping.validate(owner);
+}
+
+GlpsoSolver::GlpsoSolver(GlpsoOptions options) : options_(std::move(options)) {
+  options_.validate();
+}
+
+SolverCapabilities GlpsoSolver::capabilities() const {
+  SolverCapabilities capabilities;
+  capabilities.stochastic = true;
+  return capabilities;
+}
+
+SolveResult GlpsoSolver::do_solve(const LocalProblem& problem, const WarmStart&,
+                                  std::uint64_t seed) {
+  const int dim = problem.dimension();
+  const int size = options_.population;
+  const auto& lower = problem.lower_bounds();
+  const auto& upper = problem.upper_bounds();
+  const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver 'glpso'");
+  const double w = options_.inertia;
+  const double c = options_.acceleration;
+  const double pm = options_.mutation_probability;
+  const Eigen::VectorXd max_velocity = options_.max_velocity_fraction * (upper - lower);
+  // A tournament of one would be no selection at all.
+  const int tournament =
+      std::clamp(static_cast<int>(std::lround(options_.tournament_fraction * size)), 2, size);
+  Random random(seed);
+
+  // Particles are columns.
+  Eigen::MatrixXd positions(dim, size);
+  Eigen::MatrixXd velocities = Eigen::MatrixXd::Zero(dim, size);
+  Eigen::VectorXd pbest_costs(size);
+  long long evaluations = 0;
+  for (int i = 0; i < size; ++i) {
+    sample_uniform(positions.col(i), lower, upper, random);
+    pbest_costs[i] = problem.evaluate(positions.col(i));
+    ++evaluations;
+  }
+  Eigen::MatrixXd pbest = positions;
+  Eigen::Index best = 0;
+  pbest_costs.minCoeff(&best);
+  Eigen::VectorXd gbest = pbest.col(best);
+  double gbest_cost = pbest_costs[best];
+
+  Eigen::MatrixXd exemplars = pbest;
+  Eigen::VectorXd exemplar_costs = pbest_costs;
+  std::vector<int> stagnation(static_cast<std::size_t>(size), 0);
+  // Kept across tournaments: a partial shuffle of any permutation draws distinct entrants.
+  std::vector<int> entrants(static_cast<std::size_t>(size));
+  std::iota(entrants.begin(), entrants.end(), 0);
+
+  ConvergenceTracker tracker(options_.stopping);
+  tracker.record(gbest_cost, evaluations);
+
+  Eigen::VectorXd offspring(dim);
+  Eigen::VectorXd previous(dim);
+  std::optional<SolveStatus> stop;
+  while (!(stop = tracker.stop_reason())) {
+    for (int i = 0; i < size; ++i) {
+      for (Eigen::Index d = 0; d < dim; ++d) {
+        const auto k = static_cast<Eigen::Index>(random.index(size));
+        if (pbest_costs[i] < pbest_costs[k]) {
+          const double r = random.uniform();
+          offspring[d] = r * pbest(d, i) + (1.0 - r) * gbest[d];
+        } else {
+          offspring[d] = pbest(d, k);
+        }
+        if (random.uniform() < pm) offspring[d] = random.uniform(lower[d], upper[d]);
+      }
+      const double offspring_cost = problem.evaluate(offspring);
+      ++evaluations;
+      auto& stalled = stagnation[static_cast<std::size_t>(i)];
+      if (offspring_cost < exemplar_costs[i]) {
+        exemplars.col(i) = offspring;
+        exemplar_costs[i] = offspring_cost;
+        stalled = 0;
+      } else if (++stalled > options_.stagnation_generations) {
+        // A stuck exemplar would pin the particle to one basin; a good pbest moves it on.
+        int winner = -1;
+        for (int t = 0; t < tournament; ++t) {
+          const auto pick = static_cast<std::size_t>(t) + random.index(size - t);
+          std::swap(entrants[static_cast<std::size_t>(t)], entrants[pick]);
+          const int entrant = entrants[static_cast<std::size_t>(t)];
+          if (winner < 0 || pbest_costs[entrant] < pbest_costs[winner]) winner = entrant;
+        }
+        exemplars.col(i) = pbest.col(winner);
+        exemplar_costs[i] = pbest_costs[winner];
+        stalled = 0;
+      }
+
+      previous = positions.col(i);
+      for (Eigen::Index d = 0; d < dim; ++d) {
+        double v = w * velocities(d, i) + c * random.uniform() * (exemplars(d, i) - previous[d]);
+        v = std::clamp(v, -max_velocity[d], max_velocity[d]);
+        const double x = previous[d] + v;
+        // Momentum that carried a particle out of the box would carry it out again.
+        if (x < lower[d] || x > upper[d]) v = 0.0;
+        velocities(d, i) = v;
+        positions(d, i) = x;
+      }
+      repair(policy, positions.col(i), previous, lower, upper, random);
+      const double cost = problem.evaluate(positions.col(i));
+      ++evaluations;
+      if (cost < pbest_costs[i]) {
+        pbest.col(i) = positions.col(i);
+        pbest_costs[i] = cost;
+        // Shared at once, so particles later in this generation already breed from it.
+        if (cost < gbest_cost) {
+          gbest = positions.col(i);
+          gbest_cost = cost;
+        }
+      }
+    }
+    tracker.record(gbest_cost, evaluations);
+  }
+
+  SolveResult result;
+  tracker.fill(result, *stop);
+  result.best = gbest;
+  result.cost = gbest_cost;
+  result.final_population = std::move(pbest);
+  return result;
+}
+
+}  // namespace skein::solvers

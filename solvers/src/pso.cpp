@@ -1,0 +1,100 @@
+#include "skein/solvers/pso.hpp"
+
+#include "skein/framework/random.hpp"
+#include "skein/solvers/bounds_policy.hpp"
+
+namespace skein::solvers {
+
+void PsoOptions::validate() const {
+  const std::string owner = "solver 'pso'";
+  if (population < 2) reject_option(owner, "population", ">= 2", std::to_string(population));
+  if (!(inertia >= 0.0 && inertia <= 1.0)) {
+    reject_option(owner, "inertia", "in [0, 1]", format_option_value(inertia));
+  }
+  if (!(cognitive >= 0.0))
+    reject_option(owner, "cognitive", ">= 0", format_option_value(cognitive));
+  if (!(social >= 0.0)) reject_option(owner, "social", ">= 0", format_option_value(social));
+  if (!(max_velocity_fraction > 0.0 && max_velocity_fraction <= 1.0)) {
+    reject_option(owner, "max_velocity_fraction", "in (0, 1]",
+                  format_option_value(max_velocity_fraction));
+  }
+  validate_bounds_policy(bounds, owner);
+  stopping.validate(owner);
+}
+
+PsoSolver::PsoSolver(PsoOptions options) : options_(std::move(options)) { options_.validate(); }
+
+SolverCapabilities PsoSolver::capabilities() const {
+  SolverCapabilities capabilities;
+  capabilities.stochastic = true;
+  return capabilities;
+}
+
+SolveResult PsoSolver::do_solve(const LocalProblem& problem, const WarmStart&, std::uint64_t seed) {
+  const int dim = problem.dimension();
+  const int size = options_.population;
+  const auto& lower = problem.lower_bounds();
+  const auto& upper = problem.upper_bounds();
+  const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver 'pso'");
+  const Eigen::VectorXd max_velocity = options_.max_velocity_fraction * (upper - lower);
+  Random random(seed);
+
+  Eigen::MatrixXd position(dim, size);
+  Eigen::MatrixXd velocity = Eigen::MatrixXd::Zero(dim, size);
+  Eigen::VectorXd cost(size);
+  long long evaluations = 0;
+  for (int i = 0; i < size; ++i) {
+    sample_uniform(position.col(i), lower, upper, random);
+    cost[i] = problem.evaluate(position.col(i));
+    ++evaluations;
+  }
+  Eigen::MatrixXd personal_best = position;
+  Eigen::VectorXd personal_cost = cost;
+  Eigen::Index global = 0;
+  personal_cost.minCoeff(&global);
+  Eigen::VectorXd global_best = personal_best.col(global);
+  double global_cost = personal_cost[global];
+
+  ConvergenceTracker tracker(options_.stopping);
+  tracker.record(global_cost, evaluations);
+  Eigen::VectorXd previous(dim);
+  std::optional<SolveStatus> stop;
+  while (!(stop = tracker.stop_reason())) {
+    for (int i = 0; i < size; ++i) {
+      previous = position.col(i);
+      for (int d = 0; d < dim; ++d) {
+        double v = options_.inertia * velocity(d, i) +
+                   options_.cognitive * random.uniform() * (personal_best(d, i) - position(d, i)) +
+                   options_.social * random.uniform() * (global_best[d] - position(d, i));
+        v = std::clamp(v, -max_velocity[d], max_velocity[d]);
+        velocity(d, i) = v;
+        position(d, i) += v;
+      }
+      repair(policy, position.col(i), previous, lower, upper, random);
+      for (int d = 0; d < dim; ++d) {
+        if (position(d, i) <= lower[d] || position(d, i) >= upper[d]) velocity(d, i) = 0.0;
+      }
+      cost[i] = problem.evaluate(position.col(i));
+      ++evaluations;
+      if (cost[i] < personal_cost[i]) {
+        personal_cost[i] = cost[i];
+        personal_best.col(i) = position.col(i);
+      }
+    }
+    personal_cost.minCoeff(&global);
+    if (personal_cost[global] < global_cost) {
+      global_cost = personal_cost[global];
+      global_best = personal_best.col(global);
+    }
+    tracker.record(global_cost, evaluations);
+  }
+
+  SolveResult result;
+  tracker.fill(result, *stop);
+  result.best = global_best;
+  result.cost = global_cost;
+  result.final_population = std::move(personal_best);
+  return result;
+}
+
+}  // namespace skein::solvers
