@@ -6,5 +6,7 @@ skein_add_library(skein_solvers EXPORT_NAME solvers
     src/de.cpp
     src/pso.cpp
     src/ga.cpp
+    src/glpso.cpp
+    src/shade.cpp
     src/builtin_solvers.cpp)
 target_link_libraries(skein_solvers PUBLIC skein_framework)

@@ -1,6 +1,7 @@
 #include "skein/framework/recorder.hpp"
 
 #include <unistd.h>
+#include <atomic>
 #include <charconv>
 #include <fstream>
 #include <limits>
@@ -105,6 +106,12 @@ void write_metric_table(const fs::path& file, const MetricTable& table) {
   finish(out, file);
 }
 
+void write_text_file(const fs::path& file, const std::string& text) {
+  auto out = open_for_writing(file);
+  out << text;
+  finish(out, file);
+}
+
 nlohmann::json spread_json(const Spread& s) {
   return {{"median", s.median}, {"p95", s.p95}, {"max", s.max}};
 }
@@ -114,23 +121,22 @@ nlohmann::json finite_or_null(double value) {
   return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
-bool is_run_directory(const fs::path& directory) {
-  return fs::is_regular_file(directory / "summary.json");
-}
-
 }  // namespace
 
-void check_run_directory_target(const fs::path& directory) {
+void check_output_directory(const fs::path& directory, const std::string& marker) {
   std::error_code error;
   if (!fs::exists(directory, error)) return;
   if (!fs::is_directory(directory)) {
     throw InputError(directory.string() + ": exists and is not a directory");
   }
-  if (!fs::is_empty(directory) && !is_run_directory(directory)) {
-    throw InputError(directory.string() +
-                     ": exists and is not a skein run directory (no summary.json); "
-                     "refusing to replace it — choose another --out");
+  if (!fs::is_empty(directory) && !fs::is_regular_file(directory / marker)) {
+    throw InputError(directory.string() + ": exists and is not a skein output directory (no " +
+                     marker + "); refusing to replace it — choose another --out");
   }
+}
+
+void check_run_directory_target(const fs::path& directory) {
+  check_output_directory(directory, "summary.json");
 }
 
 std::string summary_json(const RunOutcome& outcome, const std::string& command_line) {
@@ -194,35 +200,31 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   return summary.dump(2) + "\n";
 }
 
-void write_run_directory(const fs::path& directory, const RunOutcome& outcome,
-                         const std::string& command_line) {
-  check_run_directory_target(directory);
+void write_run_files(const fs::path& directory, const RunOutcome& outcome,
+                     const std::string& command_line) {
+  write_series(directory / "trajectories.csv", outcome.record, outcome.record.states, true);
+  write_series(directory / "controls.csv", outcome.record, outcome.record.controls, false);
+  write_solver_stats(directory / "solver_stats.csv", outcome.record);
+  if (!outcome.step_metrics.columns.empty()) {
+    write_metric_table(directory / "metrics.csv", outcome.step_metrics);
+  }
+  write_text_file(directory / "scenario.yaml", outcome.scenario_yaml);
+  write_text_file(directory / "summary.json", summary_json(outcome, command_line));
+}
+
+void write_directory_atomically(const fs::path& directory, const std::string& marker,
+                                const std::function<void(const fs::path&)>& fill) {
+  check_output_directory(directory, marker);
   const fs::path target = fs::absolute(directory).lexically_normal();
   const fs::path parent = target.parent_path();
   fs::create_directories(parent);
-  static int counter = 0;
+  static std::atomic<int> counter = 0;
   const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(++counter);
   const fs::path staging = parent / ("." + target.filename().string() + ".tmp-" + tag);
   const fs::path retired = parent / ("." + target.filename().string() + ".old-" + tag);
-
   try {
     fs::create_directory(staging);
-    write_series(staging / "trajectories.csv", outcome.record, outcome.record.states, true);
-    write_series(staging / "controls.csv", outcome.record, outcome.record.controls, false);
-    write_solver_stats(staging / "solver_stats.csv", outcome.record);
-    if (!outcome.step_metrics.columns.empty()) {
-      write_metric_table(staging / "metrics.csv", outcome.step_metrics);
-    }
-    {
-      auto out = open_for_writing(staging / "scenario.yaml");
-      out << outcome.scenario_yaml;
-      finish(out, staging / "scenario.yaml");
-    }
-    {
-      auto out = open_for_writing(staging / "summary.json");
-      out << summary_json(outcome, command_line);
-      finish(out, staging / "summary.json");
-    }
+    fill(staging);
     const bool replacing = fs::exists(target);
     if (replacing) fs::rename(target, retired);
     fs::rename(staging, target);
@@ -230,10 +232,18 @@ void write_run_directory(const fs::path& directory, const RunOutcome& outcome,
   } catch (...) {
     std::error_code ignored;
     fs::remove_all(staging, ignored);
-    if (fs::exists(retired, ignored) && !fs::exists(target, ignored))
+    if (fs::exists(retired, ignored) && !fs::exists(target, ignored)) {
       fs::rename(retired, target, ignored);
+    }
     throw;
   }
+}
+
+void write_run_directory(const fs::path& directory, const RunOutcome& outcome,
+                         const std::string& command_line) {
+  write_directory_atomically(directory, "summary.json", [&](const fs::path& staging) {
+    write_run_files(staging, outcome, command_line);
+  });
 }
 
 }  // namespace skein

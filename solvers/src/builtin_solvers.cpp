@@ -2,7 +2,9 @@
 
 #include "skein/solvers/de.hpp"
 #include "skein/solvers/ga.hpp"
+#include "skein/solvers/glpso.hpp"
 #include "skein/solvers/pso.hpp"
+#include "skein/solvers/shade.hpp"
 
 namespace skein::solvers {
 
@@ -40,6 +42,12 @@ void register_builtin_solvers(SolverRegistry& registry) {
       registry, "pso", "global-best particle swarm, constriction form with velocity clamping");
   add_backend<GaSolver, GaOptions>(
       registry, "ga", "real-coded GA: tournament selection, arithmetic crossover, uniform reset");
+  add_backend<GlpsoSolver, GlpsoOptions>(
+      registry, "glpso",
+      "genetic-learning PSO (Gong et al. 2016); two evaluations per particle per generation");
+  add_backend<ShadeSolver, ShadeOptions>(
+      registry, "shade",
+      "success-history adaptive DE, current-to-pbest/1 with archive; stands in for HHDE");
 }
 
 const SolverRegistry& builtin_solvers() {

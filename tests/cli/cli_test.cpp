@@ -89,7 +89,7 @@ TEST(Cli, RefusesToOverwriteADirectoryThatIsNotARun) {
   testing::write_text(dir / "keep.txt", "mine");
   const auto result = run_skein("run " + kScenario + " --out " + dir.path().string());
   EXPECT_EQ(result.status, 2);
-  EXPECT_THAT(result.err, HasSubstr("not a skein run directory"));
+  EXPECT_THAT(result.err, HasSubstr("not a skein output directory (no summary.json)"));
   EXPECT_EQ(testing::read_text(dir / "keep.txt"), "mine");
 }
 

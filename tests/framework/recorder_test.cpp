@@ -125,7 +125,7 @@ TEST(Recorder, RefusesToReplaceADirectoryThatIsNotARun) {
     write_run_directory(precious, small_outcome(), "");
     FAIL() << "expected an InputError";
   } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("is not a skein run directory"));
+    EXPECT_THAT(error.what(), HasSubstr("is not a skein output directory (no summary.json)"));
   }
   EXPECT_EQ(testing::read_text(precious / "notes.txt"), "keep me");
   EXPECT_FALSE(std::filesystem::exists(precious / "summary.json"));

@@ -13,15 +13,28 @@
 // into place, so a reader never sees a half-written run, and a failure leaves nothing.
 // An existing run directory at the target is replaced; anything else there is refused.
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "skein/framework/scenario_run.hpp"
 
 namespace skein {
 
-// Throws InputError if `directory` exists and is neither empty nor a run directory.
-// Called before a run so that a long run does not fail at the very end.
-void check_run_directory_target(const std::filesystem::path& directory);
+// Throws InputError if `directory` exists and is neither empty nor a directory skein
+// wrote (one holding `marker`). Called before a run so that a long run does not fail at
+// the very end.
+void check_output_directory(const std::filesystem::path& directory, const std::string& marker);
+void check_run_directory_target(const std::filesystem::path& directory);  // marker summary.json
+
+// Writes a directory atomically: `fill` writes into a hidden sibling staging directory,
+// which then replaces `directory` (an earlier one holding `marker` is swapped out and
+// removed). On any failure the staging directory is removed and nothing changes.
+void write_directory_atomically(const std::filesystem::path& directory, const std::string& marker,
+                                const std::function<void(const std::filesystem::path&)>& fill);
+
+// The files of a run directory, written into an existing directory.
+void write_run_files(const std::filesystem::path& directory, const RunOutcome& outcome,
+                     const std::string& command_line);
 
 // The summary.json document, as text.
 std::string summary_json(const RunOutcome& outcome, const std::string& command_line);
