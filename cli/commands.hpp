@@ -15,6 +15,7 @@ inline constexpr int exit_bad_input = 2;  // bad scenario, option or command lin
 using Action = std::function<int()>;
 
 Action add_run_command(CLI::App& app);
+Action add_compare_command(CLI::App& app);
 Action add_solvers_command(CLI::App& app);
 Action add_plugins_command(CLI::App& app);
 

@@ -19,10 +19,13 @@ Action add_solvers_command(CLI::App& app) {
       std::cout << solver.name << " — " << solver.summary;
       if (!solver.available) std::cout << " [" << solver.unavailable_reason << "]";
       std::cout << "\n";
+      std::size_t name_width = 0;
+      for (const auto& option : solver.options)
+        name_width = std::max(name_width, option.name.size());
       for (const auto& option : solver.options) {
-        std::cout << "    " << std::left << std::setw(22) << option.name << std::setw(8)
-                  << option.type << std::setw(10) << option.default_value << option.description
-                  << "\n";
+        std::cout << "    " << std::left << std::setw(static_cast<int>(name_width + 2))
+                  << option.name << std::setw(8) << option.type << std::setw(10)
+                  << option.default_value << option.description << "\n";
       }
       std::cout << "\n";
     }

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
     commands.emplace_back(app.get_subcommands({}).back(), std::move(action));
   };
   add(add_run_command(app));
+  add(add_compare_command(app));
   add(add_solvers_command(app));
   add(add_plugins_command(app));
 

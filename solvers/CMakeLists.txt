@@ -3,6 +3,7 @@ skein_add_library(skein_solvers EXPORT_NAME solvers
   SOURCES
     src/stopping_rule.cpp
     src/bounds_policy.cpp
+    src/initial_population.cpp
     src/de.cpp
     src/pso.cpp
     src/ga.cpp

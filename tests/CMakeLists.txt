@@ -27,13 +27,15 @@ skein_test(skein_framework_tests
 skein_test(skein_solver_tests
   solvers/de_test.cpp
   solvers/stopping_rule_test.cpp
-  solvers/bounds_policy_test.cpp)
+  solvers/bounds_policy_test.cpp
+  solvers/conformance_test.cpp)
 skein_test(skein_rendezvous_tests
   rendezvous/rendezvous_test.cpp)
 skein_test(skein_formation_tests
   formation/formation_test.cpp)
 skein_test(skein_cli_tests
   cli/cli_test.cpp
+  cli/compare_test.cpp
   docs_test.cpp)
 add_dependencies(skein_cli_tests skein)
 

@@ -2,6 +2,7 @@
 
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
+#include "skein/solvers/initial_population.hpp"
 
 namespace skein::solvers {
 
@@ -38,24 +39,17 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
   const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver '" + name() + "'");
   Random random(seed);
 
-  // Individuals are columns.
-  Eigen::MatrixXd population(dim, size);
-  Eigen::VectorXd costs(size);
-  long long evaluations = 0;
-  for (int i = 0; i < size; ++i) {
-    sample_uniform(population.col(i), lower, upper, random);
-    // eq. 3-11: the shifted previous best takes the place of the first random individual
-    // (drawn all the same, so the random stream is the one `de` sees).
-    if (i == 0 && start_ == Start::warm && warm_start.previous_best) {
-      population.col(0) = warm_start.previous_best->cwiseMax(lower).cwiseMin(upper);
-    }
-    costs[i] = problem.evaluate(population.col(i));
-    ++evaluations;
-  }
-  Eigen::Index best = 0;
-  costs.minCoeff(&best);
+  // eq. 3-11: the shifted previous best takes the place of the first random individual
+  // (drawn all the same, so the random stream is the one `de` sees).
+  InitialPopulation initial = random_population(
+      problem, size, random,
+      start_ == Start::warm ? warm_start.previous_best : std::optional<Eigen::VectorXd>());
+  Eigen::MatrixXd population = std::move(initial.members);  // individuals are columns
+  Eigen::VectorXd costs = std::move(initial.costs);
+  Eigen::Index best = initial.best;
+  long long evaluations = initial.evaluations;
 
-  ConvergenceTracker tracker(options_.stopping);
+  ConvergenceTracker tracker(options_.stopping, size);
   tracker.record(costs[best], evaluations);
 
   Eigen::MatrixXd next = population;
@@ -95,12 +89,8 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
     tracker.record(costs[best], evaluations);
   }
 
-  SolveResult result;
-  tracker.fill(result, *stop);
-  result.best = population.col(best);
-  result.cost = costs[best];
-  result.final_population = std::move(population);
-  return result;
+  Eigen::VectorXd answer = population.col(best);  // before the population moves
+  return tracker.result(*stop, std::move(answer), costs[best], std::move(population));
 }
 
 }  // namespace skein::solvers

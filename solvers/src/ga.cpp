@@ -4,6 +4,7 @@
 
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
+#include "skein/solvers/initial_population.hpp"
 
 namespace skein::solvers {
 
@@ -42,14 +43,10 @@ SolveResult GaSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
   const auto& upper = problem.upper_bounds();
   Random random(seed);
 
-  Eigen::MatrixXd population(dim, size);
-  Eigen::VectorXd cost(size);
-  long long evaluations = 0;
-  for (int i = 0; i < size; ++i) {
-    sample_uniform(population.col(i), lower, upper, random);
-    cost[i] = problem.evaluate(population.col(i));
-    ++evaluations;
-  }
+  InitialPopulation initial = random_population(problem, size, random);
+  Eigen::MatrixXd population = std::move(initial.members);  // individuals are columns
+  Eigen::VectorXd cost = std::move(initial.costs);
+  long long evaluations = initial.evaluations;
   std::vector<int> order(size);
   const auto rank = [&] {
     std::iota(order.begin(), order.end(), 0);
@@ -76,7 +73,7 @@ SolveResult GaSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
   // earlier one.
   Eigen::VectorXd best = population.col(order[0]);
   double best_cost = cost[order[0]];
-  ConvergenceTracker tracker(options_.stopping);
+  ConvergenceTracker tracker(options_.stopping, size - options_.elites);
   tracker.record(best_cost, evaluations);
   Eigen::MatrixXd next(dim, size);
   Eigen::VectorXd next_cost(size);
@@ -114,12 +111,7 @@ SolveResult GaSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
     tracker.record(best_cost, evaluations);
   }
 
-  SolveResult result;
-  tracker.fill(result, *stop);
-  result.best = std::move(best);
-  result.cost = best_cost;
-  result.final_population = std::move(population);
-  return result;
+  return tracker.result(*stop, std::move(best), best_cost, std::move(population));
 }
 
 }  // namespace skein::solvers

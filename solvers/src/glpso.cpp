@@ -7,6 +7,7 @@
 
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
+#include "skein/solvers/initial_population.hpp"
 
 namespace skein::solvers {
 
@@ -64,19 +65,13 @@ SolveResult GlpsoSolver::do_solve(const LocalProblem& problem, const WarmStart&,
       std::clamp(static_cast<int>(std::lround(options_.tournament_fraction * size)), 2, size);
   Random random(seed);
 
-  // Particles are columns.
-  Eigen::MatrixXd positions(dim, size);
+  InitialPopulation initial = random_population(problem, size, random);
+  Eigen::MatrixXd positions = std::move(initial.members);  // particles are columns
   Eigen::MatrixXd velocities = Eigen::MatrixXd::Zero(dim, size);
-  Eigen::VectorXd pbest_costs(size);
-  long long evaluations = 0;
-  for (int i = 0; i < size; ++i) {
-    sample_uniform(positions.col(i), lower, upper, random);
-    pbest_costs[i] = problem.evaluate(positions.col(i));
-    ++evaluations;
-  }
+  Eigen::VectorXd pbest_costs = std::move(initial.costs);
+  long long evaluations = initial.evaluations;
   Eigen::MatrixXd pbest = positions;
-  Eigen::Index best = 0;
-  pbest_costs.minCoeff(&best);
+  Eigen::Index best = initial.best;
   Eigen::VectorXd gbest = pbest.col(best);
   double gbest_cost = pbest_costs[best];
 
@@ -87,7 +82,7 @@ SolveResult GlpsoSolver::do_solve(const LocalProblem& problem, const WarmStart&,
   std::vector<int> entrants(static_cast<std::size_t>(size));
   std::iota(entrants.begin(), entrants.end(), 0);
 
-  ConvergenceTracker tracker(options_.stopping);
+  ConvergenceTracker tracker(options_.stopping, 2LL * size);
   tracker.record(gbest_cost, evaluations);
 
   Eigen::VectorXd offspring(dim);
@@ -152,12 +147,7 @@ SolveResult GlpsoSolver::do_solve(const LocalProblem& problem, const WarmStart&,
     tracker.record(gbest_cost, evaluations);
   }
 
-  SolveResult result;
-  tracker.fill(result, *stop);
-  result.best = gbest;
-  result.cost = gbest_cost;
-  result.final_population = std::move(pbest);
-  return result;
+  return tracker.result(*stop, std::move(gbest), gbest_cost, std::move(pbest));
 }
 
 }  // namespace skein::solvers

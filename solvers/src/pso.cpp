@@ -2,6 +2,7 @@
 
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
+#include "skein/solvers/initial_population.hpp"
 
 namespace skein::solvers {
 
@@ -39,23 +40,18 @@ SolveResult PsoSolver::do_solve(const LocalProblem& problem, const WarmStart&, s
   const Eigen::VectorXd max_velocity = options_.max_velocity_fraction * (upper - lower);
   Random random(seed);
 
-  Eigen::MatrixXd position(dim, size);
+  InitialPopulation initial = random_population(problem, size, random);
+  Eigen::MatrixXd position = std::move(initial.members);  // particles are columns
   Eigen::MatrixXd velocity = Eigen::MatrixXd::Zero(dim, size);
-  Eigen::VectorXd cost(size);
-  long long evaluations = 0;
-  for (int i = 0; i < size; ++i) {
-    sample_uniform(position.col(i), lower, upper, random);
-    cost[i] = problem.evaluate(position.col(i));
-    ++evaluations;
-  }
+  Eigen::VectorXd cost = std::move(initial.costs);
+  long long evaluations = initial.evaluations;
   Eigen::MatrixXd personal_best = position;
   Eigen::VectorXd personal_cost = cost;
-  Eigen::Index global = 0;
-  personal_cost.minCoeff(&global);
+  Eigen::Index global = initial.best;
   Eigen::VectorXd global_best = personal_best.col(global);
   double global_cost = personal_cost[global];
 
-  ConvergenceTracker tracker(options_.stopping);
+  ConvergenceTracker tracker(options_.stopping, size);
   tracker.record(global_cost, evaluations);
   Eigen::VectorXd previous(dim);
   std::optional<SolveStatus> stop;
@@ -89,12 +85,7 @@ SolveResult PsoSolver::do_solve(const LocalProblem& problem, const WarmStart&, s
     tracker.record(global_cost, evaluations);
   }
 
-  SolveResult result;
-  tracker.fill(result, *stop);
-  result.best = global_best;
-  result.cost = global_cost;
-  result.final_population = std::move(personal_best);
-  return result;
+  return tracker.result(*stop, std::move(global_best), global_cost, std::move(personal_best));
 }
 
 }  // namespace skein::solvers

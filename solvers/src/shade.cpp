@@ -9,6 +9,7 @@
 
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
+#include "skein/solvers/initial_population.hpp"
 
 namespace skein::solvers {
 
@@ -53,19 +54,13 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
   const auto capacity = static_cast<int>(std::lround(options_.archive_rate * size));
   Random random(seed);
 
-  // Individuals are columns.
-  Eigen::MatrixXd population(dim, size);
-  Eigen::VectorXd costs(size);
-  long long evaluations = 0;
-  for (int i = 0; i < size; ++i) {
-    sample_uniform(population.col(i), lower, upper, random);
-    costs[i] = problem.evaluate(population.col(i));
-    ++evaluations;
-  }
-  Eigen::Index best = 0;
-  costs.minCoeff(&best);
+  InitialPopulation initial = random_population(problem, size, random);
+  Eigen::MatrixXd population = std::move(initial.members);  // individuals are columns
+  Eigen::VectorXd costs = std::move(initial.costs);
+  Eigen::Index best = initial.best;
+  long long evaluations = initial.evaluations;
 
-  ConvergenceTracker tracker(options_.stopping);
+  ConvergenceTracker tracker(options_.stopping, size);
   tracker.record(costs[best], evaluations);
 
   Eigen::VectorXd memory_cr = Eigen::VectorXd::Constant(memory, 0.5);
@@ -170,12 +165,8 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
     tracker.record(costs[best], evaluations);
   }
 
-  SolveResult result;
-  tracker.fill(result, *stop);
-  result.best = population.col(best);
-  result.cost = costs[best];
-  result.final_population = std::move(population);
-  return result;
+  Eigen::VectorXd answer = population.col(best);  // before the population moves
+  return tracker.result(*stop, std::move(answer), costs[best], std::move(population));
 }
 
 }  // namespace skein::solvers

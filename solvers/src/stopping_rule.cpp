@@ -1,6 +1,7 @@
 #include "skein/solvers/stopping_rule.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace skein::solvers {
 
@@ -31,7 +32,8 @@ std::optional<SolveStatus> ConvergenceTracker::stop_reason() const {
   if (log_.empty()) return std::nullopt;
   const double best = log_.back();
   if (best <= options_.target_cost) return SolveStatus::converged;
-  if (options_.max_evaluations > 0 && evaluations_ >= options_.max_evaluations) {
+  if (options_.max_evaluations > 0 &&
+      evaluations_ + evaluations_per_generation_ > options_.max_evaluations) {
     return SolveStatus::evaluation_limit;
   }
   const int g = generation();
@@ -44,12 +46,18 @@ std::optional<SolveStatus> ConvergenceTracker::stop_reason() const {
   return std::nullopt;
 }
 
-void ConvergenceTracker::fill(SolveResult& result, SolveStatus status) const {
+SolveResult ConvergenceTracker::result(SolveStatus status, Eigen::VectorXd best, double cost,
+                                       Eigen::MatrixXd final_population) const {
+  SolveResult result;
   result.status = status;
+  result.best = std::move(best);
+  result.cost = cost;
+  result.final_population = std::move(final_population);
   result.iterations = generation();
   result.iterations_to_best = iterations_to_best_;
   result.evaluations = evaluations_;
   result.best_cost_log = log_;
+  return result;
 }
 
 }  // namespace skein::solvers

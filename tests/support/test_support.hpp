@@ -42,6 +42,21 @@ inline FunctionProblem rosenbrock(int dim) {
                          });
 }
 
+// Rastrigin on the usual box [-5.12, 5.12]^dim: optimum 0 at the origin, a local
+// minimum near every integer point.
+inline FunctionProblem rastrigin(int dim) {
+  return FunctionProblem("rastrigin-" + std::to_string(dim), Eigen::VectorXd::Constant(dim, -5.12),
+                         Eigen::VectorXd::Constant(dim, 5.12),
+                         [](const Eigen::Ref<const Eigen::VectorXd>& x) {
+                           constexpr double two_pi = 6.283185307179586;
+                           double sum = 10.0 * static_cast<double>(x.size());
+                           for (Eigen::Index i = 0; i < x.size(); ++i) {
+                             sum += x[i] * x[i] - 10.0 * std::cos(two_pi * x[i]);
+                           }
+                           return sum;
+                         });
+}
+
 // A fresh directory under the system temp dir, removed with the object.
 class TempDir {
  public:
@@ -85,6 +100,15 @@ struct Csv {
       if (header[i] == name) return static_cast<int>(i);
     }
     return -1;
+  }
+  // The field of row `row` in column `name`; fails the test if there is none.
+  std::string at(std::size_t row, const std::string& name) const {
+    const int c = column(name);
+    if (c < 0 || row >= rows.size() || static_cast<std::size_t>(c) >= rows[row].size()) {
+      ADD_FAILURE() << "no field '" << name << "' in row " << row;
+      return "";
+    }
+    return rows[row][static_cast<std::size_t>(c)];
   }
 };
 

@@ -2,7 +2,9 @@
 // The stopping rule every evolutionary solver shares, and the per-generation log it
 // keeps. A solve stops at the first of:
 //   converged         best cost <= target_cost
-//   evaluation_limit  evaluations >= max_evaluations (checked between generations)
+//   evaluation_limit  another generation would take evaluations past max_evaluations
+//                     (so the budget is never exceeded; the initial population is
+//                     always evaluated)
 //   stalled           best cost improved by no more than stall_tolerance * |best|
 //                     over the last stall_generations generations
 //   iteration_limit   max_generations generations done
@@ -40,7 +42,9 @@ struct StoppingOptions {
 
 class ConvergenceTracker {
  public:
-  explicit ConvergenceTracker(const StoppingOptions& options) : options_(options) {}
+  // `evaluations_per_generation`: what one more generation costs, for the budget.
+  ConvergenceTracker(const StoppingOptions& options, long long evaluations_per_generation)
+      : options_(options), evaluations_per_generation_(evaluations_per_generation) {}
 
   // Record the best cost after the initial population, then after each generation.
   void record(double best_cost, long long evaluations);
@@ -51,11 +55,14 @@ class ConvergenceTracker {
   int iterations_to_best() const { return iterations_to_best_; }
   const std::vector<double>& log() const { return log_; }
 
-  // Fills status, iterations, iterations_to_best, evaluations and the log.
-  void fill(SolveResult& result, SolveStatus status) const;
+  // The solve's result: the answer and final population the backend hands over, with
+  // status, iterations, iterations_to_best, evaluations and the log from the tracker.
+  SolveResult result(SolveStatus status, Eigen::VectorXd best, double cost,
+                     Eigen::MatrixXd final_population) const;
 
  private:
   StoppingOptions options_;
+  long long evaluations_per_generation_;
   std::vector<double> log_;
   int iterations_to_best_ = 0;
   long long evaluations_ = 0;

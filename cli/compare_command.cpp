@@ -1,0 +1,64 @@
+// skein compare SCENARIO --solvers a,b,... [--runs R] [--out DIR] [--set k=v] [--seed S]
+#include <iostream>
+
+#include "commands.hpp"
+#include "skein/framework/comparison.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
+
+namespace skein::cli {
+
+namespace {
+
+struct CompareArguments {
+  ComparisonSpec spec;
+  std::string solvers;
+  std::string seed;
+  std::string out;
+};
+
+int compare(CompareArguments& a) {
+  std::stringstream list(a.solvers);
+  std::string name;
+  while (std::getline(list, name, ',')) {
+    if (!name.empty()) a.spec.solvers.push_back(name);
+  }
+  if (!a.seed.empty()) a.spec.base_seed = std::stoull(a.seed);
+  const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
+  const std::string out = a.out.empty() ? "runs/compare-" + scenario.name : a.out;
+  a.spec.command_line = "skein compare " + a.spec.scenario_file.string() + " --solvers " +
+                        a.solvers + " --runs " + std::to_string(a.spec.runs) +
+                        (a.seed.empty() ? "" : " --seed " + a.seed);
+  for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + set;
+  a.spec.command_line += " --out " + out;
+  const Comparison comparison =
+      run_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
+  std::cout << comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out
+            << "/ (compare.md, compare.csv, compare_curve.csv, runs/)\n";
+  return exit_ok;
+}
+
+}  // namespace
+
+Action add_compare_command(CLI::App& app) {
+  auto arguments = std::make_shared<CompareArguments>();
+  CLI::App* command = app.add_subcommand(
+      "compare", "Run a scenario with several solvers and seeds; write compare.md and compare.csv");
+  command->add_option("scenario", arguments->spec.scenario_file, "Scenario YAML file")->required();
+  command->add_option("--solvers", arguments->solvers, "Comma-separated solver names")->required();
+  command->add_option("--runs", arguments->spec.runs, "Seeds per solver (default 1)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--seed", arguments->seed, "First seed (default: the scenario's)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--set", arguments->spec.overrides, "Override a scenario key (repeatable)");
+  command
+      ->add_option("--curve-step", arguments->spec.curve_step,
+                   "Controller step whose convergence curves are averaged (default 10)")
+      ->check(CLI::NonNegativeNumber);
+  command->add_option("--out", arguments->out, "Compare directory (default runs/compare-<name>)");
+  command->add_option("--threads", arguments->spec.threads, "Agents solved in parallel")
+      ->check(CLI::NonNegativeNumber);
+  return [arguments] { return compare(*arguments); };
+}
+
+}  // namespace skein::cli

@@ -1,0 +1,72 @@
+#pragma once
+// Comparison: one scenario run with several solvers over several seeds, summarised the
+// way the paper compares its algorithms (Fig. 9, Fig. 11, Table 7).
+//
+// The compare directory holds
+//   compare.csv        one row per (solver, seed): solves, failures, iterations,
+//                      iterations-to-best, step and run times, every plugin metric
+//   compare_curve.csv  mean best cost per generation at one controller step (Fig. 9a)
+//   compare.md         the means per solver, beside the paper's figures
+//   runs/<solver>-seed<S>/   each run's own run directory
+// written atomically like a run directory.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "skein/framework/plugin.hpp"
+#include "skein/framework/scenario.hpp"
+#include "skein/framework/solver_registry.hpp"
+
+namespace skein {
+
+struct ComparisonSpec {
+  std::filesystem::path scenario_file;
+  std::vector<std::string> overrides;  // --set, applied after the solver and seed
+  std::vector<std::string> solvers;
+  int runs = 1;                            // seeds base_seed, base_seed + 1, ...
+  std::optional<std::uint64_t> base_seed;  // default: the scenario's seed
+  int threads = 0;
+  int curve_step = 10;       // controller step whose convergence curves are averaged
+  std::string command_line;  // recorded in compare.md
+};
+
+// One (solver, seed) run, summarised.
+struct ComparisonRow {
+  std::string solver;
+  std::uint64_t seed = 0;
+  int agents = 0;
+  long long solves = 0;
+  long long failed = 0;
+  long long fell_back = 0;
+  double mean_iterations = 0.0;
+  double mean_iterations_to_best = 0.0;
+  double step_time_median_s = 0.0;  // whole-system decision step
+  double step_time_p95_s = 0.0;
+  double solve_time_median_s = 0.0;  // one agent's local solve
+  double run_wall_time_s = 0.0;
+  double min_separation_m = 0.0;
+  std::vector<Metric> metrics;  // the plugin's
+};
+
+struct Comparison {
+  std::string scenario_name;
+  int agents = 0;
+  int curve_step = 0;
+  std::vector<ComparisonRow> rows;
+  // solver -> mean best cost after each generation at curve_step, over agents and runs
+  // (a log that stopped early holds its last value).
+  std::map<std::string, std::vector<double>> curves;
+};
+
+// Runs the comparison and writes the compare directory `out` atomically. Every solver
+// name is checked before anything runs. Throws InputError for bad input.
+Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plugins,
+                          const SolverRegistry& solvers, const std::filesystem::path& out);
+
+// compare.md from a comparison (the paper's figures from the repository's copy).
+std::string comparison_markdown(const Comparison& comparison, const std::string& command_line);
+
+}  // namespace skein

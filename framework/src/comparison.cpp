@@ -1,0 +1,354 @@
+#include "skein/framework/comparison.hpp"
+
+#include <unistd.h>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "paper_results_json.hpp"
+#include "skein/framework/error.hpp"
+#include "skein/framework/recorder.hpp"
+#include "skein/framework/scenario_run.hpp"
+
+namespace skein {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string number(double value) {
+  if (std::isnan(value)) return "";
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+ComparisonRow summarise(const std::string& solver, std::uint64_t seed, const RunOutcome& outcome) {
+  ComparisonRow row;
+  row.solver = solver;
+  row.seed = seed;
+  row.agents = outcome.record.agent_count();
+  std::vector<double> solve_times;
+  double iterations = 0.0;
+  double to_best = 0.0;
+  for (const auto& d : outcome.record.decisions) {
+    row.fell_back += d.fell_back ? 1 : 0;
+    if (!d.solve) continue;
+    ++row.solves;
+    row.failed += d.solve->status == SolveStatus::failed ? 1 : 0;
+    iterations += d.solve->iterations;
+    to_best += d.solve->iterations_to_best;
+    solve_times.push_back(d.solve->wall_time_s);
+  }
+  if (row.solves > 0) {
+    row.mean_iterations = iterations / static_cast<double>(row.solves);
+    row.mean_iterations_to_best = to_best / static_cast<double>(row.solves);
+  }
+  const Spread steps = spread_of(outcome.record.step_wall_times_s);
+  row.step_time_median_s = steps.median;
+  row.step_time_p95_s = steps.p95;
+  row.solve_time_median_s = spread_of(solve_times).median;
+  row.run_wall_time_s = outcome.record.wall_time_s;
+  row.min_separation_m = min_separation(outcome.record).min_distance_m;
+  row.metrics = outcome.metrics;
+  return row;
+}
+
+// The mean of logs of different lengths, each holding its last value past its end.
+std::vector<double> mean_curve(const std::vector<std::vector<double>>& logs) {
+  std::size_t length = 0;
+  for (const auto& log : logs) length = std::max(length, log.size());
+  std::vector<double> curve(length, 0.0);
+  for (const auto& log : logs) {
+    for (std::size_t g = 0; g < length; ++g) curve[g] += log[std::min(g, log.size() - 1)];
+  }
+  for (double& value : curve) value /= static_cast<double>(logs.size());
+  return curve;
+}
+
+void write_csv(const fs::path& file, const Comparison& c) {
+  std::ofstream out(file);
+  // The plugin's metrics follow the fixed columns; one it shares a name with (the
+  // plugin's own min_separation_m) is the same number and is not repeated.
+  std::vector<std::string> metric_names{"min_separation_m"};
+  for (const auto& row : c.rows) {
+    for (const auto& m : row.metrics) {
+      if (std::find(metric_names.begin(), metric_names.end(), m.name) == metric_names.end()) {
+        metric_names.push_back(m.name);
+      }
+    }
+  }
+  out << "solver,seed,agents,solves,failed,fell_back,mean_iterations,mean_iterations_to_best,"
+         "step_time_median_s,step_time_p95_s,solve_time_median_s,run_wall_time_s,min_separation_m";
+  metric_names.erase(metric_names.begin());
+  for (const auto& name : metric_names) out << ',' << name;
+  out << '\n';
+  for (const auto& r : c.rows) {
+    out << r.solver << ',' << r.seed << ',' << r.agents << ',' << r.solves << ',' << r.failed << ','
+        << r.fell_back << ',' << number(r.mean_iterations) << ','
+        << number(r.mean_iterations_to_best) << ',' << number(r.step_time_median_s) << ','
+        << number(r.step_time_p95_s) << ',' << number(r.solve_time_median_s) << ','
+        << number(r.run_wall_time_s) << ',' << number(r.min_separation_m);
+    for (const auto& name : metric_names) {
+      out << ',';
+      for (const auto& m : r.metrics) {
+        if (m.name == name) out << number(m.value);
+      }
+    }
+    out << '\n';
+  }
+  if (!out) throw Error("failed writing " + file.string());
+}
+
+void write_curves(const fs::path& file, const Comparison& c) {
+  std::ofstream out(file);
+  out << "solver,step,generation,mean_best_cost\n";
+  for (const auto& [solver, curve] : c.curves) {
+    for (std::size_t g = 0; g < curve.size(); ++g) {
+      out << solver << ',' << c.curve_step << ',' << g << ',' << number(curve[g]) << '\n';
+    }
+  }
+  if (!out) throw Error("failed writing " + file.string());
+}
+
+}  // namespace
+
+Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plugins,
+                          const SolverRegistry& solvers, const fs::path& out) {
+  if (spec.solvers.empty()) throw InputError("--solvers needs at least one solver name");
+  if (spec.runs < 1)
+    throw InputError("--runs must be >= 1 (got " + std::to_string(spec.runs) + ")");
+  if (spec.curve_step < 0) throw InputError("--curve-step must be >= 0");
+  for (const auto& name : spec.solvers) static_cast<void>(solvers.info(name));  // unknown: error
+  check_output_directory(out, "compare.csv");
+  const Scenario base = load_scenario(spec.scenario_file, spec.overrides);
+  const std::uint64_t first_seed = spec.base_seed.value_or(base.seed);
+
+  Comparison comparison;
+  comparison.scenario_name = base.name;
+  comparison.curve_step = spec.curve_step;
+  const bool show_progress = ::isatty(2) != 0;
+  const int total = static_cast<int>(spec.solvers.size()) * spec.runs;
+  int done = 0;
+  write_directory_atomically(out, "compare.csv", [&](const fs::path& staging) {
+    for (const auto& solver : spec.solvers) {
+      std::vector<std::vector<double>> logs;  // at curve_step, every agent and run
+      for (int r = 0; r < spec.runs; ++r) {
+        const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(r);
+        std::vector<std::string> overrides{"solver={name: " + solver + "}",
+                                           "seed=" + std::to_string(seed)};
+        overrides.insert(overrides.end(), spec.overrides.begin(), spec.overrides.end());
+        const Scenario scenario = load_scenario(spec.scenario_file, overrides);
+        if (show_progress) {
+          std::cerr << "compare: " << solver << " seed " << seed << " (" << ++done << "/" << total
+                    << ")\n";
+        }
+        ScenarioRun run(scenario, plugins, solvers, spec.threads);
+        const RunOutcome outcome = run.run();
+        const std::string run_name = solver + "-seed" + std::to_string(seed);
+        fs::create_directories(staging / "runs" / run_name);
+        std::string command = "skein run " + spec.scenario_file.string() + " --solver " + solver +
+                              " --seed " + std::to_string(seed);
+        for (const auto& set : spec.overrides) command += " --set " + set;
+        write_run_files(staging / "runs" / run_name, outcome, command);
+        comparison.rows.push_back(summarise(solver, seed, outcome));
+        comparison.agents = outcome.record.agent_count();
+        for (const auto& d : outcome.record.decisions) {
+          if (d.step == spec.curve_step && d.solve && !d.solve->best_cost_log.empty()) {
+            logs.push_back(d.solve->best_cost_log);
+          }
+        }
+      }
+      if (!logs.empty()) comparison.curves[solver] = mean_curve(logs);
+    }
+    write_csv(staging / "compare.csv", comparison);
+    write_curves(staging / "compare_curve.csv", comparison);
+    std::ofstream md(staging / "compare.md");
+    md << comparison_markdown(comparison, spec.command_line);
+    if (!md) throw Error("failed writing compare.md");
+  });
+  return comparison;
+}
+
+namespace {
+
+std::string fixed(double value, int digits) {
+  if (std::isnan(value)) return "n/a";
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(digits) << value;
+  return text.str();
+}
+
+// Mean over a solver's rows of a row field or a plugin metric; NaN where undefined (a
+// run whose metric is undefined, e.g. never formed, makes the mean undefined too).
+template <class Get>
+double mean_over(const std::vector<const ComparisonRow*>& rows, Get get) {
+  double sum = 0.0;
+  for (const auto* row : rows) sum += get(*row);
+  return rows.empty() ? std::nan("") : sum / static_cast<double>(rows.size());
+}
+
+// A plugin metric that some runs leave undefined (e.g. a formation never formed): the
+// mean over the runs that define it, and how many do.
+std::string mean_where_defined(const std::vector<const ComparisonRow*>& rows,
+                               const std::string& name, int digits);
+
+double metric_of(const ComparisonRow& row, const std::string& name) {
+  for (const auto& m : row.metrics) {
+    if (m.name == name) return m.value;
+  }
+  return std::nan("");
+}
+
+bool has_metric(const Comparison& c, const std::string& name) {
+  for (const auto& row : c.rows) {
+    for (const auto& m : row.metrics) {
+      if (m.name == name) return true;
+    }
+  }
+  return false;
+}
+
+std::string mean_where_defined(const std::vector<const ComparisonRow*>& rows,
+                               const std::string& name, int digits) {
+  double sum = 0.0;
+  std::size_t defined = 0;
+  for (const auto* row : rows) {
+    const double value = metric_of(*row, name);
+    if (std::isnan(value)) continue;
+    sum += value;
+    ++defined;
+  }
+  if (defined == 0) return "never";
+  const std::string mean = fixed(sum / static_cast<double>(defined), digits);
+  if (defined == rows.size()) return mean;
+  return mean + " (" + std::to_string(defined) + " of " + std::to_string(rows.size()) + ")";
+}
+
+// The paper's name for a solver's figures: SHADE stands in for HHDE.
+std::string paper_key(const std::string& solver) { return solver == "shade" ? "hhde" : solver; }
+
+}  // namespace
+
+std::string comparison_markdown(const Comparison& c, const std::string& command_line) {
+  const nlohmann::json paper = nlohmann::json::parse(kPaperResultsJson);
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const ComparisonRow*>> by_solver;
+  for (const auto& row : c.rows) {
+    if (by_solver[row.solver].empty()) order.push_back(row.solver);
+    by_solver[row.solver].push_back(&row);
+  }
+  const bool formation = has_metric(c, "formation_time_s");
+  std::ostringstream md;
+  md << "# Comparison: " << c.scenario_name << "\n\n";
+  if (!command_line.empty()) md << "Command: `" << command_line << "`\n\n";
+  const std::size_t runs = order.empty() ? 0 : by_solver[order[0]].size();
+  md << c.agents << " agents; " << runs << " run(s) per solver, seeds "
+     << (c.rows.empty() ? 0 : c.rows.front().seed) << " on; means over the runs. Times are "
+     << "wall-clock on the machine that ran this.\n\n";
+
+  md << "| solver | iterations to best | generations run |";
+  if (formation) md << " formed at (s) | final summed error (m) |";
+  md << " closest pair, any run (m) | decision step median / p95 (ms) | one solve, median (ms) | "
+        "run (s) "
+        "| failed / fell back |\n|---|---|---|";
+  if (formation) md << "---|---|";
+  md << "---|---|---|---|---|\n";
+  for (const auto& solver : order) {
+    const auto& rows = by_solver[solver];
+    md << "| " << solver << " | "
+       << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations_to_best; }), 1) << " | "
+       << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations; }), 1) << " |";
+    if (formation) {
+      md << " " << mean_where_defined(rows, "formation_time_s", 1) << " | "
+         << fixed(mean_over(rows, [](auto& r) { return metric_of(r, "final_summed_error_m"); }), 1)
+         << " |";
+    }
+    double closest = std::numeric_limits<double>::infinity();
+    for (const auto* row : rows) closest = std::min(closest, row->min_separation_m);
+    md << " " << fixed(closest, 1) << " | "
+       << fixed(1e3 * mean_over(rows, [](auto& r) { return r.step_time_median_s; }), 1) << " / "
+       << fixed(1e3 * mean_over(rows, [](auto& r) { return r.step_time_p95_s; }), 1) << " | "
+       << fixed(1e3 * mean_over(rows, [](auto& r) { return r.solve_time_median_s; }), 2) << " | "
+       << fixed(mean_over(rows, [](auto& r) { return r.run_wall_time_s; }), 2) << " | "
+       << fixed(mean_over(rows, [](auto& r) { return static_cast<double>(r.failed); }), 0) << " / "
+       << fixed(mean_over(rows, [](auto& r) { return static_cast<double>(r.fell_back); }), 0)
+       << " |\n";
+  }
+  if (formation) {
+    md << "\n\"formed at\" is the mean over the runs that formed; \"(k of R)\" says how many "
+          "did, \"never\" that none did.\n";
+  }
+  if (by_solver.count("de") && by_solver.count("pre-dmpc-de")) {
+    const double de = mean_over(by_solver["de"], [](auto& r) { return r.mean_iterations_to_best; });
+    const double warm =
+        mean_over(by_solver["pre-dmpc-de"], [](auto& r) { return r.mean_iterations_to_best; });
+    md << "\nWarm start: pre-dmpc-de reaches its best after " << fixed(100.0 * (de - warm) / de, 1)
+       << " % fewer generations than de on average (the paper claims 16-30 %).\n";
+  }
+
+  md << "\n## The paper's figures\n\n"
+     << "From `data/paper-results.json` (" << paper["source"].get<std::string>() << "). "
+     << "shade stands in for HHDE, whose internals are unpublished.\n\n";
+  const auto& fleets = paper["table7_computation_ms"]["fleet_sizes"];
+  int fleet_index = -1;
+  for (std::size_t i = 0; i < fleets.size(); ++i) {
+    if (fleets[i].get<int>() == c.agents) fleet_index = static_cast<int>(i);
+  }
+  md << "| solver | Fig. 9b iterations | Fig. 11 below 30 m (s) | Table 7, "
+     << (fleet_index >= 0 ? std::to_string(c.agents) + " UAVs (ms)"
+                          : "no entry for this fleet size")
+     << " |\n|---|---|---|---|\n";
+  const auto& fig9b = paper["fig9b_mean_iterations_to_best"];
+  const auto& fig11 = paper["fig11_time_summed_error_below_30m_s"];
+  for (const auto& solver : order) {
+    const std::string key = paper_key(solver);
+    std::string iterations = "-";
+    if (key == "de")
+      iterations = "~" + fixed(fig9b["de"].get<double>(), 0);
+    else if (key == "pre-dmpc-de")
+      iterations = "< " + fixed(fig9b["pre-dmpc-de_upper_bound"].get<double>(), 0);
+    else if (key == "pso" || key == "ga" || key == "glpso" || key == "hhde")
+      iterations = "~" + fixed(fig9b["other_baselines"].get<double>(), 0) + " (baselines)";
+    std::string formed = "-";
+    if (key == "pre-dmpc-de")
+      formed = fixed(fig11["pre-dmpc-de"].get<double>(), 1);
+    else if (key == "de" || key == "pso" || key == "ga" || key == "glpso" || key == "hhde")
+      formed = ">= " + fixed(fig11["others_at_least"].get<double>(), 0);
+    std::string table7 = "-";
+    if (fleet_index >= 0 && paper["table7_computation_ms"].contains(key)) {
+      table7 = fixed(paper["table7_computation_ms"][key][fleet_index].get<double>(), 0);
+    }
+    md << "| " << solver << " | " << iterations << " | " << formed << " | " << table7 << " |\n";
+  }
+  md << "\nTable 7 does not say whether its times are per MPC step or per run; compare with "
+        "the decision step (per step) and run (per run) columns above.\n";
+
+  md << "\n## Convergence at controller step " << c.curve_step << " (Fig. 9a)\n\n"
+     << "Mean best cost after each generation over every agent and run "
+        "(`compare_curve.csv` has every generation).\n\n| generation |";
+  for (const auto& solver : order) md << " " << solver << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < order.size(); ++i) md << "---|";
+  md << "\n";
+  for (const std::size_t g : {0, 10, 25, 50, 100, 150, 200, 300}) {
+    md << "| " << g << " |";
+    for (const auto& solver : order) {
+      const auto it = c.curves.find(solver);
+      const bool have = it != c.curves.end() && !it->second.empty();
+      md << " " << (have ? fixed(it->second[std::min(g, it->second.size() - 1)], 1) : "n/a")
+         << " |";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace skein

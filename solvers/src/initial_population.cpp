@@ -1,0 +1,24 @@
+#include "skein/solvers/initial_population.hpp"
+
+#include "skein/solvers/bounds_policy.hpp"
+
+namespace skein::solvers {
+
+InitialPopulation random_population(const LocalProblem& problem, int size, Random& random,
+                                    const std::optional<Eigen::VectorXd>& seeded) {
+  const auto& lower = problem.lower_bounds();
+  const auto& upper = problem.upper_bounds();
+  InitialPopulation population;
+  population.members.resize(problem.dimension(), size);
+  population.costs.resize(size);
+  for (int i = 0; i < size; ++i) {
+    sample_uniform(population.members.col(i), lower, upper, random);
+    if (i == 0 && seeded) population.members.col(0) = seeded->cwiseMax(lower).cwiseMin(upper);
+    population.costs[i] = problem.evaluate(population.members.col(i));
+    ++population.evaluations;
+  }
+  population.costs.minCoeff(&population.best);
+  return population;
+}
+
+}  // namespace skein::solvers

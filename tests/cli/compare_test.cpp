@@ -1,0 +1,119 @@
+// `skein compare`: one scenario, several solvers and seeds, one compare directory.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace skein {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::run_skein;
+
+const std::string kRendezvous = testing::source_path("scenarios/rendezvous-4.yaml");
+const std::string kPaperSim2 = testing::source_path("scenarios/paper-sim2.yaml");
+
+TEST(Compare, WritesOneRowAndOneRunDirectoryPerSolverAndSeed) {
+  testing::TempDir dir;
+  const auto out = dir / "cmp";
+  const auto result = run_skein("compare " + kRendezvous +
+                                " --solvers de,pso --runs 2 --seed 7 --curve-step 2"
+                                " --set duration_s=3 --out " +
+                                out.string());
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_EQ(result.err, "");  // progress goes to stderr only on a terminal
+  EXPECT_THAT(result.out, HasSubstr("# Comparison: rendezvous-4"));
+  EXPECT_THAT(result.out, HasSubstr("outputs: " + out.string()));
+
+  const auto csv = testing::read_csv(out / "compare.csv");
+  ASSERT_EQ(csv.rows.size(), 4u);
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"de", "7"}, {"de", "8"}, {"pso", "7"}, {"pso", "8"}};
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(csv.at(i, "solver"), expected[i].first);
+    EXPECT_EQ(csv.at(i, "seed"), expected[i].second);
+    EXPECT_EQ(csv.at(i, "agents"), "4");
+    EXPECT_EQ(csv.at(i, "failed"), "0");
+    EXPECT_GT(std::stod(csv.at(i, "mean_iterations_to_best")), 0.0);
+    EXPECT_LE(std::stod(csv.at(i, "mean_iterations_to_best")),
+              std::stod(csv.at(i, "mean_iterations")));
+    const auto run = out / "runs" / (expected[i].first + "-seed" + expected[i].second);
+    const auto summary = nlohmann::json::parse(testing::read_text(run / "summary.json"));
+    EXPECT_EQ(summary["solver"], expected[i].first);
+    EXPECT_EQ(summary["seed"].get<int>(), std::stoi(expected[i].second));
+    EXPECT_THAT(summary["command"].get<std::string>(),
+                HasSubstr("--solver " + expected[i].first + " --seed " + expected[i].second));
+  }
+  // Different seeds are different runs.
+  EXPECT_NE(csv.at(0, "mean_iterations_to_best"), csv.at(1, "mean_iterations_to_best"));
+
+  const auto curve = testing::read_csv(out / "compare_curve.csv");
+  ASSERT_FALSE(curve.rows.empty());
+  EXPECT_EQ(curve.at(0, "solver"), "de");
+  EXPECT_EQ(curve.at(0, "step"), "2");
+  EXPECT_EQ(curve.at(0, "generation"), "0");
+  const auto md = testing::read_text(out / "compare.md");
+  EXPECT_THAT(md, HasSubstr("Command: `skein compare "));
+  EXPECT_THAT(md, ::testing::ContainsRegex("\\| de \\| [0-9.]+ \\| [0-9.]+ \\|"));
+  EXPECT_THAT(md, HasSubstr("## Convergence at controller step 2 (Fig. 9a)"));
+}
+
+TEST(Compare, TheSameSeedsGiveTheSameComparison) {
+  testing::TempDir dir;
+  for (const char* name : {"a", "b"}) {
+    const auto result =
+        run_skein("compare " + kRendezvous + " --solvers shade --runs 1 --set duration_s=2 --out " +
+                  (dir / name).string());
+    ASSERT_EQ(result.status, 0) << result.err;
+  }
+  EXPECT_EQ(testing::read_text(dir / "a" / "compare_curve.csv"),
+            testing::read_text(dir / "b" / "compare_curve.csv"));
+  EXPECT_EQ(testing::read_text(dir / "a" / "runs" / "shade-seed1" / "trajectories.csv"),
+            testing::read_text(dir / "b" / "runs" / "shade-seed1" / "trajectories.csv"));
+}
+
+TEST(Compare, AFormationComparisonPrintsThePapersFiguresBesideOurs) {
+  testing::TempDir dir;
+  const auto out = dir / "cmp";
+  const auto result =
+      run_skein("compare " + kPaperSim2 +
+                " --solvers de,pre-dmpc-de,shade --set duration_s=3 --out " + out.string());
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto md = testing::read_text(out / "compare.md");
+  EXPECT_THAT(md, HasSubstr("formed at (s)"));
+  EXPECT_THAT(md, HasSubstr("| de | ~200 | >= 14 | 82 |"));
+  EXPECT_THAT(md, HasSubstr("| pre-dmpc-de | < 150 | 12.5 | 51 |"));
+  EXPECT_THAT(md, HasSubstr("| shade | ~170 (baselines) | >= 14 | 61 |"));
+  EXPECT_THAT(md, HasSubstr("shade stands in for HHDE"));
+  EXPECT_THAT(md, ::testing::ContainsRegex("Warm start: pre-dmpc-de reaches its best after "
+                                           "-?[0-9.]+ % fewer generations than de"));
+  const auto csv = testing::read_csv(out / "compare.csv");
+  EXPECT_GE(csv.column("final_summed_error_m"), 0);
+}
+
+TEST(Compare, BadInputExitsTwoAndWritesNothing) {
+  testing::TempDir dir;
+  const auto out = dir / "cmp";
+  const auto unknown =
+      run_skein("compare " + kRendezvous + " --solvers de,simplex --out " + out.string());
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("unknown solver 'simplex'; valid solvers: de"));
+  EXPECT_EQ(std::count(unknown.err.begin(), unknown.err.end(), '\n'), 1) << unknown.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  const auto bad_key = run_skein("compare " + kRendezvous +
+                                 " --solvers de --set horizon.steps=five --out " + out.string());
+  EXPECT_EQ(bad_key.status, 2);
+  EXPECT_THAT(bad_key.err, HasSubstr("key 'horizon.steps': expected an integer, got 'five'"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  EXPECT_EQ(run_skein("compare " + kRendezvous + " --solvers de --runs 0").status, 2);
+  EXPECT_EQ(run_skein("compare " + kRendezvous).status, 2);  // --solvers is required
+  EXPECT_EQ(run_skein("compare " + kRendezvous + " --solvers , --out " + out.string()).status, 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace skein
