@@ -21,7 +21,10 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/run_record.cpp
     src/recorder.cpp
     src/scenario_run.cpp
-    src/comparison.cpp)
+    src/comparison.cpp
+    src/dual.cpp
+    src/dynamics.cpp
+    src/cost_term.cpp)
 # The core API exposes Eigen only; YAML, JSON and TBB stay behind the sources.
 target_link_libraries(skein_framework
   PUBLIC Eigen3::Eigen

@@ -2,7 +2,6 @@ skein_add_library(skein_rendezvous EXPORT_NAME rendezvous
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/rendezvous/include
   SOURCES
     rendezvous/src/double_integrator.cpp
-    rendezvous/src/rendezvous_costs.cpp
     rendezvous/src/rendezvous_plugin.cpp)
 target_link_libraries(skein_rendezvous PUBLIC skein_framework)
 

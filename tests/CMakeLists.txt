@@ -23,7 +23,8 @@ skein_test(skein_framework_tests
   framework/scenario_test.cpp
   framework/network_test.cpp
   framework/dmpc_loop_test.cpp
-  framework/recorder_test.cpp)
+  framework/recorder_test.cpp
+  framework/derivatives_test.cpp)
 skein_test(skein_solver_tests
   solvers/de_test.cpp
   solvers/stopping_rule_test.cpp

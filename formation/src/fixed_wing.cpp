@@ -49,21 +49,6 @@ Eigen::VectorXd FixedWing::control_upper() const {
 
 Eigen::VectorXd FixedWing::control_lower() const { return -control_upper(); }
 
-void FixedWing::step(const Eigen::Ref<const Eigen::VectorXd>& s,
-                     const Eigen::Ref<const Eigen::VectorXd>& u, double dt_s,
-                     Eigen::Ref<Eigen::VectorXd> next) const {
-  const double v = s[speed];
-  const double horizontal = v * std::cos(s[flight_path]);
-  next[x] = s[x] + horizontal * std::cos(s[heading]) * dt_s;
-  next[y] = s[y] + horizontal * std::sin(s[heading]) * dt_s;
-  next[h] = s[h] + v * std::sin(s[flight_path]) * dt_s;
-  next[speed] = std::clamp(v + u[accel] * dt_s, limits_.min_speed_mps, limits_.max_speed_mps);
-  next[heading] = wrap_angle(s[heading] + u[heading_rate] * dt_s);
-  next[flight_path] =
-      std::clamp(s[flight_path] + u[flight_path_rate] * dt_s, -limits_.max_flight_path_angle_rad,
-                 limits_.max_flight_path_angle_rad);
-}
-
 Eigen::Vector3d FixedWing::position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const {
   return {state[x], state[y], state[h]};
 }

@@ -58,6 +58,36 @@ double Cost::evaluate(const CostContext& context) const {
   return total;
 }
 
+bool Cost::differentiable() const {
+  for (const auto& entry : entries_) {
+    if (entry.enabled && entry.weight != 0.0 && !entry.term->differentiable()) return false;
+  }
+  return true;
+}
+
+namespace {
+
+template <class T, class Entries>
+T weighted_sum(const Entries& entries, const DualCostContext<T>& context) {
+  T total = constant_like(context.controls(0, 0), 0.0);
+  for (const auto& entry : entries) {
+    if (entry.enabled && entry.weight != 0.0) {
+      total += entry.weight * entry.term->value_dual(context);
+    }
+  }
+  return total;
+}
+
+}  // namespace
+
+Dual Cost::evaluate_dual(const DualCostContext<Dual>& context) const {
+  return weighted_sum(entries_, context);
+}
+
+Dual2 Cost::evaluate_dual(const DualCostContext<Dual2>& context) const {
+  return weighted_sum(entries_, context);
+}
+
 std::vector<std::pair<std::string, double>> Cost::breakdown(const CostContext& context) const {
   std::vector<std::pair<std::string, double>> out;
   for (const auto& entry : entries_) {

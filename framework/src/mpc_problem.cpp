@@ -44,6 +44,49 @@ double MpcProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) c
   return cost_->evaluate(context);
 }
 
+bool MpcProblem::has_gradient() const {
+  return dynamics_->differentiable() && cost_->differentiable();
+}
+
+template <class T>
+T MpcProblem::evaluate_dual(const VectorX<T>& decision) const {
+  const int n = dynamics_->state_dim();
+  const int m = dynamics_->control_dim();
+  const MatrixX<T> controls = Eigen::Map<const MatrixX<T>>(decision.data(), m, horizon_.steps);
+  MatrixX<T> states(n, horizon_.steps + 1);
+  for (int i = 0; i < n; ++i) states(i, 0) = constant_like(decision[0], state_[i]);
+  VectorX<T> state(n);
+  VectorX<T> control(m);
+  VectorX<T> next(n);
+  for (int q = 0; q < horizon_.steps; ++q) {
+    state = states.col(q);
+    control = controls.col(q);
+    dynamics_->step_dual(state, control, horizon_.dt_s, next);
+    states.col(q + 1) = next;
+  }
+  const DualCostContext<T> context{
+      agent_id_, time_s_,  horizon_,    *dynamics_,
+      states,    controls, neighbours_, own_previous_states_ ? &*own_previous_states_ : nullptr};
+  return cost_->evaluate_dual(context);
+}
+
+double MpcProblem::evaluate_with_gradient(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                          Eigen::Ref<Eigen::VectorXd> gradient) const {
+  if (!has_gradient()) return LocalProblem::evaluate_with_gradient(decision, gradient);
+  const Dual value = evaluate_dual(dual_variables(decision));
+  extract_gradient(value, decision.size(), gradient);
+  return value.value();
+}
+
+double MpcProblem::evaluate_with_hessian(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                         Eigen::Ref<Eigen::VectorXd> gradient,
+                                         Eigen::Ref<Eigen::MatrixXd> hessian) const {
+  if (!has_hessian()) return LocalProblem::evaluate_with_hessian(decision, gradient, hessian);
+  const Dual2 value = evaluate_dual(dual2_variables(decision));
+  extract_hessian(value, decision.size(), gradient, hessian);
+  return value_of(value);
+}
+
 Prediction MpcProblem::predict(const Eigen::Ref<const Eigen::VectorXd>& decision) const {
   return rollout(*dynamics_, state_, ControlSequence::from_flat(decision, dynamics_->control_dim()),
                  horizon_.dt_s, time_s_);

@@ -12,9 +12,10 @@
 //   y' = y + V cos(gamma) sin(chi) dt     chi'   = wrap(chi + chi_dot dt)
 //   h' = h + V sin(gamma) dt              gamma' = clamp(gamma + gamma_dot dt, +-gamma_max)
 // (reading: altitude up, so gamma > 0 climbs; the paper's minus sign is a down axis.)
+#include <cmath>
 #include <numbers>
 
-#include "skein/framework/dynamics.hpp"
+#include "skein/framework/differentiable_dynamics.hpp"
 
 namespace skein::formation {
 
@@ -31,10 +32,18 @@ struct VehicleLimits {
   void validate() const;
 };
 
-// Wraps an angle to [-pi, pi).
+// Wraps an angle to [-pi, pi). On dual numbers the shift by whole turns is found from
+// the value and the derivative passes through unchanged.
 double wrap_angle(double angle_rad);
+inline Dual wrap_angle(const Dual& angle_rad) {
+  return angle_rad - (angle_rad.value() - wrap_angle(angle_rad.value()));
+}
+inline Dual2 wrap_angle(const Dual2& angle_rad) {
+  const double plain = value_of(angle_rad);
+  return angle_rad - (plain - wrap_angle(plain));
+}
 
-class FixedWing final : public Dynamics {
+class FixedWing final : public DifferentiableDynamics<FixedWing> {
  public:
   enum State { x, y, h, speed, heading, flight_path };
   enum Control { accel, heading_rate, flight_path_rate };
@@ -47,12 +56,27 @@ class FixedWing final : public Dynamics {
   std::vector<std::string> control_names() const override;
   Eigen::VectorXd control_lower() const override;
   Eigen::VectorXd control_upper() const override;
-  void step(const Eigen::Ref<const Eigen::VectorXd>& state,
-            const Eigen::Ref<const Eigen::VectorXd>& control, double dt_s,
-            Eigen::Ref<Eigen::VectorXd> next) const override;
   Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
 
   const VehicleLimits& limits() const { return limits_; }
+
+  // One step on any scalar (DifferentiableDynamics makes step() and step_dual() of it).
+  template <class State, class Control, class Next>
+  void advance(const State& s, const Control& u, double dt_s, Next& next) const {
+    using std::cos;
+    using std::sin;
+    using T = typename State::Scalar;  // never `auto`: AutoDiff yields expression types
+    const T v = s[speed];
+    const T horizontal = v * cos(s[flight_path]);
+    next[x] = s[x] + horizontal * cos(s[heading]) * dt_s;
+    next[y] = s[y] + horizontal * sin(s[heading]) * dt_s;
+    next[h] = s[h] + v * sin(s[flight_path]) * dt_s;
+    next[speed] = clamp_to(v + u[accel] * dt_s, limits_.min_speed_mps, limits_.max_speed_mps);
+    next[heading] = wrap_angle(s[heading] + u[heading_rate] * dt_s);
+    next[flight_path] =
+        clamp_to(s[flight_path] + u[flight_path_rate] * dt_s, -limits_.max_flight_path_angle_rad,
+                 limits_.max_flight_path_angle_rad);
+  }
 
  private:
   VehicleLimits limits_;

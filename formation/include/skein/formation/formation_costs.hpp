@@ -17,9 +17,13 @@
 // slot is built on the leader's prediction at k+N (its step-(k-1) prediction extended by
 // one held step), not on its state at k; the effort term sums the controls in their SI
 // units (m/s^2, rad/s) unscaled; a wing that does not hear the leader has slot terms 0.
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Core>
 
-#include "skein/framework/cost_term.hpp"
+#include "skein/formation/fixed_wing.hpp"
+#include "skein/framework/differentiable_term.hpp"
 
 namespace skein::formation {
 
@@ -30,7 +34,7 @@ class SlotTerm : public CostTerm {
 
  protected:
   // The leader's prediction as this vehicle heard it, or null if it did not.
-  const NeighbourPrediction* leader(const CostContext& context) const;
+  const NeighbourPrediction* leader(std::span<const NeighbourPrediction> neighbours) const;
   Eigen::Vector3d slot(const NeighbourPrediction& leader, Eigen::Index q) const;
 
  private:
@@ -38,72 +42,130 @@ class SlotTerm : public CostTerm {
   Eigen::Vector3d offset_m_;
 };
 
-class TerminalSlotTerm final : public SlotTerm {
+class TerminalSlotTerm final : public DifferentiableTerm<TerminalSlotTerm, SlotTerm> {
  public:
-  using SlotTerm::SlotTerm;
+  using DifferentiableTerm::DifferentiableTerm;
   std::string name() const override { return "formation.terminal"; }
   std::string description() const override {
     return "squared distance to the slot at k+N (eq. 3-10, first term)";
   }
-  double value(const CostContext& context) const override;
+  template <class Context>
+  typename Context::Scalar compute(const Context& c) const {
+    const NeighbourPrediction* lead = leader(c.neighbours);
+    if (lead == nullptr) return constant_like(c.controls(0, 0), 0.0);
+    const Eigen::Index last = c.states.cols() - 1;
+    return squared_distance(c.states.col(last).template head<3>(), slot(*lead, last));
+  }
 };
 
-class SlotTrackingTerm final : public SlotTerm {
+class SlotTrackingTerm final : public DifferentiableTerm<SlotTrackingTerm, SlotTerm> {
  public:
-  using SlotTerm::SlotTerm;
+  using DifferentiableTerm::DifferentiableTerm;
   std::string name() const override { return "formation.slot_tracking"; }
   std::string description() const override {
     return "squared distance to the slot on the leader's k-1 prediction, q = 0..N-1 (alpha)";
   }
-  double value(const CostContext& context) const override;
+  template <class Context>
+  typename Context::Scalar compute(const Context& c) const {
+    typename Context::Scalar sum = constant_like(c.controls(0, 0), 0.0);
+    const NeighbourPrediction* lead = leader(c.neighbours);
+    if (lead == nullptr) return sum;
+    for (Eigen::Index q = 0; q + 1 < c.states.cols(); ++q) {
+      sum += squared_distance(c.states.col(q).template head<3>(), slot(*lead, q));
+    }
+    return sum;
+  }
 };
 
-class EffortTerm final : public CostTerm {
+class EffortTerm final : public DifferentiableTerm<EffortTerm> {
  public:
   std::string name() const override { return "formation.effort"; }
   std::string description() const override {
     return "sum of squared controls (m/s^2, rad/s, rad/s), q = 0..N-1 (beta)";
   }
-  double value(const CostContext& context) const override;
+  template <class Context>
+  typename Context::Scalar compute(const Context& c) const {
+    return c.controls.squaredNorm();
+  }
 };
 
-class HeadingTerm final : public CostTerm {
+class HeadingTerm final : public DifferentiableTerm<HeadingTerm> {
  public:
   explicit HeadingTerm(Eigen::Vector2d destination_m) : destination_m_(destination_m) {}
   std::string name() const override { return "formation.heading"; }
   std::string description() const override {
     return "squared heading error to the destination bearing, rad, q = 0..N-1 (r)";
   }
-  double value(const CostContext& context) const override;
+  template <class Context>
+  typename Context::Scalar compute(const Context& c) const {
+    using T = typename Context::Scalar;
+    using std::atan2;
+    T sum = constant_like(c.controls(0, 0), 0.0);
+    for (Eigen::Index q = 0; q + 1 < c.states.cols(); ++q) {
+      const T east = destination_m_.x() - c.states(FixedWing::x, q);
+      const T north = destination_m_.y() - c.states(FixedWing::y, q);
+      const T bearing = atan2(north, east);
+      const T raw = c.states(FixedWing::heading, q) - bearing;
+      const T error = wrap_angle(raw);
+      sum += error * error;
+    }
+    return sum;
+  }
 
  private:
   Eigen::Vector2d destination_m_;
 };
 
-class SpeedTerm final : public CostTerm {
+class SpeedTerm final : public DifferentiableTerm<SpeedTerm> {
  public:
   explicit SpeedTerm(double expected_speed_mps) : expected_speed_mps_(expected_speed_mps) {}
   std::string name() const override { return "formation.speed"; }
   std::string description() const override {
     return "squared deviation from the expected speed V_0, q = 0..N-1 (h)";
   }
-  double value(const CostContext& context) const override;
+  template <class Context>
+  typename Context::Scalar compute(const Context& c) const {
+    using T = typename Context::Scalar;
+    T sum = constant_like(c.controls(0, 0), 0.0);
+    for (Eigen::Index q = 0; q + 1 < c.states.cols(); ++q) {
+      const T error = c.states(FixedWing::speed, q) - expected_speed_mps_;
+      sum += error * error;
+    }
+    return sum;
+  }
 
  private:
   double expected_speed_mps_;
 };
 
-class CollisionTerm final : public CostTerm {
+class CollisionTerm final : public DifferentiableTerm<CollisionTerm> {
  public:
   explicit CollisionTerm(double collision_radius_m) : collision_radius_m_(collision_radius_m) {}
   std::string name() const override { return "formation.collision"; }
   std::string description() const override {
     return "sum of 2D - d inside 2D of the others' k-1 predictions (eq. 3-8, 3-9; eta)";
   }
-  double value(const CostContext& context) const override;
+  template <class Context>
+  typename Context::Scalar compute(const Context& c) const {
+    // m = 0 is the current state (constant in the plan; kept for eq. 3-8's value), then
+    // m = 1 .. N-2 as the paper writes it.
+    const Eigen::Index last = std::max<Eigen::Index>(0, c.horizon.steps - 2);
+    typename Context::Scalar sum = constant_like(c.controls(0, 0), 0.0);
+    for (const auto& other : c.neighbours) {
+      for (Eigen::Index m = 0; m <= last; ++m) {
+        sum += intrusion_m(distance(c.states.col(m).template head<3>(), other.positions_m.col(m)));
+      }
+    }
+    return sum;
+  }
 
   // len(d) of eq. 3-9 without eta: 2D - d inside 2D, else 0.
-  double intrusion_m(double distance_m) const;
+  template <class T>
+  T intrusion_m(const T& distance_m) const {
+    const double reach = 2.0 * collision_radius_m_;
+    if (value_of(distance_m) < reach) return T(reach - distance_m);
+    return constant_like(distance_m, 0.0);
+  }
 
  private:
   double collision_radius_m_;  // D

@@ -30,6 +30,11 @@ class Cost {
   void set_enabled(const std::string& name, bool enabled);
 
   double evaluate(const CostContext& context) const;
+  // True when every enabled term of non-zero weight offers derivatives.
+  bool differentiable() const;
+  // The weighted sum on dual numbers; only for a differentiable() cost.
+  Dual evaluate_dual(const DualCostContext<Dual>& context) const;
+  Dual2 evaluate_dual(const DualCostContext<Dual2>& context) const;
   // Weighted value of each enabled term, in insertion order.
   std::vector<std::pair<std::string, double>> breakdown(const CostContext& context) const;
 

@@ -20,6 +20,7 @@ struct NeighbourPrediction {
 
 // Everything a term may look at. Views only: building one allocates nothing.
 struct CostContext {
+  using Scalar = double;
   int agent_id;
   double time_s;  // time of step k
   const Horizon& horizon;
@@ -33,6 +34,21 @@ struct CostContext {
   const Eigen::MatrixXd* own_previous_states = nullptr;
 };
 
+// The same context on dual numbers (dual.hpp): the plan and its states carry
+// derivatives with respect to the decision; what the neighbours said is data.
+template <class T>
+struct DualCostContext {
+  using Scalar = T;
+  int agent_id;
+  double time_s;
+  const Horizon& horizon;
+  const Dynamics& dynamics;
+  const MatrixX<T>& states;    // n x (N + 1)
+  const MatrixX<T>& controls;  // m x N
+  std::span<const NeighbourPrediction> neighbours;
+  const Eigen::MatrixXd* own_previous_states = nullptr;
+};
+
 class CostTerm {
  public:
   virtual ~CostTerm() = default;
@@ -42,6 +58,13 @@ class CostTerm {
   // The unweighted value; the Cost multiplies by the term's weight. Must be const and
   // thread-safe: solvers evaluate candidates concurrently.
   virtual double value(const CostContext& context) const = 0;
+
+  // Exact derivatives: the value on dual numbers. Terms written once as a template on
+  // the context get all three from DifferentiableTerm (differentiable_term.hpp); the
+  // default declines, and gradient backends refuse a cost holding such a term.
+  virtual bool differentiable() const { return false; }
+  virtual Dual value_dual(const DualCostContext<Dual>& context) const;
+  virtual Dual2 value_dual(const DualCostContext<Dual2>& context) const;
 };
 
 }  // namespace skein

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "skein/framework/dual.hpp"
+
 namespace skein {
 
 class Dynamics {
@@ -30,6 +32,15 @@ class Dynamics {
   // Position in metres in a common world frame (east, north, up); planar models
   // report up = 0. The network's range model and collision metrics use it.
   virtual Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const = 0;
+
+  // Exact derivatives: the same step on dual numbers (dual.hpp). Models written once
+  // as a template on the scalar get all three steps from DifferentiableDynamics
+  // (differentiable_dynamics.hpp); others decline, and gradient backends refuse them.
+  virtual bool differentiable() const { return false; }
+  virtual void step_dual(const VectorX<Dual>& state, const VectorX<Dual>& control, double dt_s,
+                         VectorX<Dual>& next) const;
+  virtual void step_dual(const VectorX<Dual2>& state, const VectorX<Dual2>& control, double dt_s,
+                         VectorX<Dual2>& next) const;
 
   // The control a controller falls back to when it has no plan at all: zero, clamped
   // into the bounds.

@@ -27,6 +27,12 @@ class LocalProblem {
   virtual bool has_gradient() const { return false; }
   virtual double evaluate_with_gradient(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                         Eigen::Ref<Eigen::VectorXd> gradient) const;
+  // Second derivatives for Newton-type backends: value, gradient and the (symmetric)
+  // Hessian, dimension() x dimension(). Same contract as the gradient hook.
+  virtual bool has_hessian() const { return false; }
+  virtual double evaluate_with_hessian(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                       Eigen::Ref<Eigen::VectorXd> gradient,
+                                       Eigen::Ref<Eigen::MatrixXd> hessian) const;
 
   // A short description for error messages ("agent 3 at t = 2.5 s", "sphere-15").
   virtual std::string label() const { return "problem"; }

@@ -27,6 +27,16 @@ class MpcProblem final : public LocalProblem {
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) const override;
   std::string label() const override;
 
+  // Exact derivatives when the dynamics and every active cost term offer them: the
+  // plan is rolled out on dual numbers (dual.hpp), never finite differences.
+  bool has_gradient() const override;
+  double evaluate_with_gradient(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                Eigen::Ref<Eigen::VectorXd> gradient) const override;
+  bool has_hessian() const override { return has_gradient(); }
+  double evaluate_with_hessian(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                               Eigen::Ref<Eigen::VectorXd> gradient,
+                               Eigen::Ref<Eigen::MatrixXd> hessian) const override;
+
   // The predicted states of a plan, as broadcast to the neighbours.
   Prediction predict(const Eigen::Ref<const Eigen::VectorXd>& decision) const;
 
@@ -38,6 +48,9 @@ class MpcProblem final : public LocalProblem {
   const std::vector<NeighbourPrediction>& neighbours() const { return neighbours_; }
 
  private:
+  template <class T>
+  T evaluate_dual(const VectorX<T>& decision) const;
+
   int agent_id_;
   double time_s_;
   std::shared_ptr<const Dynamics> dynamics_;

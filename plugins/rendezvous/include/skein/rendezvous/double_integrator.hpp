@@ -3,11 +3,11 @@
 // [ax_mps2, ay_mps2] in a box. Exact zero-order-hold discretisation:
 //   p' = p + v dt + a dt^2 / 2,   v' = v + a dt,
 // then the speed |v'| is capped at max_speed_mps (direction kept).
-#include "skein/framework/dynamics.hpp"
+#include "skein/framework/differentiable_dynamics.hpp"
 
 namespace skein::rendezvous {
 
-class DoubleIntegrator final : public Dynamics {
+class DoubleIntegrator final : public DifferentiableDynamics<DoubleIntegrator> {
  public:
   DoubleIntegrator(double max_acceleration_mps2, double max_speed_mps);
 
@@ -17,13 +17,21 @@ class DoubleIntegrator final : public Dynamics {
   std::vector<std::string> control_names() const override;
   Eigen::VectorXd control_lower() const override;
   Eigen::VectorXd control_upper() const override;
-  void step(const Eigen::Ref<const Eigen::VectorXd>& state,
-            const Eigen::Ref<const Eigen::VectorXd>& control, double dt_s,
-            Eigen::Ref<Eigen::VectorXd> next) const override;
   Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
 
   double max_acceleration_mps2() const { return max_acceleration_mps2_; }
   double max_speed_mps() const { return max_speed_mps_; }
+
+  // One step on any scalar (DifferentiableDynamics makes step() and step_dual() of it).
+  template <class State, class Control, class Next>
+  void advance(const State& state, const Control& control, double dt_s, Next& next) const {
+    next.template head<2>() =
+        state.template head<2>() + state.template tail<2>() * dt_s + 0.5 * control * dt_s * dt_s;
+    next.template tail<2>() = state.template tail<2>() + control * dt_s;
+    using T = typename State::Scalar;  // never `auto`: AutoDiff yields expression types
+    const T speed = next.template tail<2>().norm();
+    if (value_of(speed) > max_speed_mps_) next.template tail<2>() *= max_speed_mps_ / speed;
+  }
 
  private:
   double max_acceleration_mps2_;

@@ -1,0 +1,116 @@
+#pragma once
+// Dual numbers for exact derivatives, from Eigen's AutoDiff module (forward mode).
+//
+//   Dual   carries a value and its gradient with respect to the decision vector;
+//   Dual2  carries a Dual and the gradient of that Dual: value, gradient and Hessian.
+//
+// Dynamics and cost terms that offer derivatives write their arithmetic once, as a
+// template on the scalar, and are instantiated for double, Dual and Dual2
+// (differentiable_dynamics.hpp, differentiable_term.hpp). Gradient backends then get
+// exact first and second derivatives, never finite differences.
+#include <algorithm>
+#include <type_traits>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+namespace skein {
+
+using Dual = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+using Dual2 = Eigen::AutoDiffScalar<Eigen::Matrix<Dual, Eigen::Dynamic, 1>>;
+
+}  // namespace skein
+
+// Eigen lets vectors of Dual mix with double, but for the nested Dual2 only with Dual;
+// the scalar operators with double exist, so vectors may mix too.
+namespace Eigen {
+template <typename BinaryOp>
+struct ScalarBinaryOpTraits<skein::Dual2, double, BinaryOp> {
+  using ReturnType = skein::Dual2;
+};
+template <typename BinaryOp>
+struct ScalarBinaryOpTraits<double, skein::Dual2, BinaryOp> {
+  using ReturnType = skein::Dual2;
+};
+}  // namespace Eigen
+
+namespace skein {
+
+template <class T>
+using VectorX = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+template <class T>
+using MatrixX = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+
+// The plain value of a scalar at any level, for branches (limits, wrap-around,
+// activation thresholds): a branch picks a piece, the piece is differentiated.
+inline double value_of(double x) { return x; }
+inline double value_of(const Dual& x) { return x.value(); }
+inline double value_of(const Dual2& x) { return x.value().value(); }
+
+// A constant with derivatives of the same size as `like`, all zero. Eigen resizes
+// empty derivative vectors on the fly, but not reliably for nested duals, so skein
+// never makes an empty one.
+inline double constant_like(double, double value) { return value; }
+inline Dual constant_like(const Dual& like, double value) {
+  return Dual(value, Eigen::VectorXd::Zero(like.derivatives().size()));
+}
+inline Dual2 constant_like(const Dual2& like, double value) {
+  const Eigen::Index n = like.derivatives().size();
+  VectorX<Dual> derivatives(n);
+  for (Eigen::Index i = 0; i < n; ++i) derivatives[i] = constant_like(like.value(), 0.0);
+  return Dual2(constant_like(like.value(), value), derivatives);
+}
+
+// x limited to [lower, upper]; outside, a constant (zero derivative). The double case
+// is std::clamp exactly.
+// (Overloads, not a template: Eigen's AutoDiff arithmetic yields expression types,
+// which convert to Dual or Dual2 here.)
+inline double clamp_to(double x, double lower, double upper) { return std::clamp(x, lower, upper); }
+inline Dual clamp_to(const Dual& x, double lower, double upper) {
+  if (x.value() < lower) return constant_like(x, lower);
+  if (x.value() > upper) return constant_like(x, upper);
+  return x;
+}
+inline Dual2 clamp_to(const Dual2& x, double lower, double upper) {
+  if (value_of(x) < lower) return constant_like(x, lower);
+  if (value_of(x) > upper) return constant_like(x, upper);
+  return x;
+}
+
+// ||a - b||^2 and ||a - b|| for a vector expression `a` of any scalar and a plain point
+// `b` of the same size (Eigen does not mix scalar types in one expression). The double
+// case is Eigen's own, so plain evaluations are unchanged by the dual path.
+template <class A, class B>
+typename A::Scalar squared_distance(const A& a, const B& b) {
+  using T = typename A::Scalar;
+  if constexpr (std::is_same_v<T, double>) {
+    return (a - b).squaredNorm();
+  } else {
+    T sum = (a[0] - b[0]) * (a[0] - b[0]);
+    for (Eigen::Index i = 1; i < a.size(); ++i) {
+      const T d = a[i] - b[i];
+      sum += d * d;
+    }
+    return sum;
+  }
+}
+template <class A, class B>
+typename A::Scalar distance(const A& a, const B& b) {
+  if constexpr (std::is_same_v<typename A::Scalar, double>) {
+    return (a - b).norm();
+  } else {
+    using std::sqrt;
+    return sqrt(squared_distance(a, b));
+  }
+}
+
+// The decision vector as independent variables: entry i has unit derivative i.
+VectorX<Dual> dual_variables(const Eigen::Ref<const Eigen::VectorXd>& x);
+VectorX<Dual2> dual2_variables(const Eigen::Ref<const Eigen::VectorXd>& x);
+
+// Value, gradient (size n) and Hessian (n x n, symmetric) out of a result.
+void extract_gradient(const Dual& y, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> gradient);
+void extract_hessian(const Dual2& y, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> gradient,
+                     Eigen::Ref<Eigen::MatrixXd> hessian);
+
+}  // namespace skein

@@ -1,0 +1,16 @@
+#include "skein/framework/dynamics.hpp"
+
+#include "skein/framework/error.hpp"
+
+namespace skein {
+
+void Dynamics::step_dual(const VectorX<Dual>&, const VectorX<Dual>&, double, VectorX<Dual>&) const {
+  throw Error("these dynamics offer no derivatives (differentiable() is false)");
+}
+
+void Dynamics::step_dual(const VectorX<Dual2>&, const VectorX<Dual2>&, double,
+                         VectorX<Dual2>&) const {
+  throw Error("these dynamics offer no derivatives (differentiable() is false)");
+}
+
+}  // namespace skein

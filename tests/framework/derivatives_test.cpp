@@ -1,0 +1,222 @@
+// Exact derivatives: every cost term of every built-in plugin, as the plugin builds it
+// from a real scenario, has a gradient that matches central differences of its plain
+// values and a Hessian that matches central differences of that gradient. Terms are
+// checked one at a time (all others switched off) at several random plans.
+#include <set>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "skein/framework/dual.hpp"
+#include "skein/framework/error.hpp"
+#include "skein/framework/mpc_problem.hpp"
+#include "skein/framework/random.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
+#include "test_support.hpp"
+
+namespace skein {
+namespace {
+
+using ::testing::HasSubstr;
+
+// The agents of a scenario, as its plugin builds them.
+std::vector<AgentSetup> agents_of(const std::string& scenario_file, Horizon* horizon) {
+  const Scenario scenario = load_scenario(testing::source_path(scenario_file));
+  const PluginContext context{scenario.horizon, scenario.duration_s, scenario.seed};
+  auto instance = plugins::builtin_plugins().get(scenario.plugin).build(*scenario.problem, context);
+  *horizon = scenario.horizon;
+  return instance->agents();
+}
+
+// What agent `self` hears from the others: their states held under neutral controls,
+// moved `offset_m` towards it so that proximity terms are active.
+std::vector<NeighbourPrediction> neighbours_of(const std::vector<AgentSetup>& agents, int self,
+                                               const Horizon& horizon) {
+  std::vector<NeighbourPrediction> out;
+  for (int j = 0; j < static_cast<int>(agents.size()); ++j) {
+    if (j == self) continue;
+    const auto& dynamics = *agents[j].dynamics;
+    const ControlSequence held(dynamics.neutral_control().replicate(1, horizon.steps));
+    Prediction p = rollout(dynamics, agents[j].initial_state, held, horizon.dt_s, 0.0);
+    NeighbourPrediction n;
+    n.agent_id = j;
+    n.states = p.states;
+    n.positions_m.resize(3, p.states.cols());
+    for (Eigen::Index q = 0; q < p.states.cols(); ++q) {
+      n.positions_m.col(q) = dynamics.position_m(p.states.col(q));
+    }
+    out.push_back(std::move(n));
+  }
+  return out;
+}
+
+// Largest entry-wise difference, relative to the larger magnitude (floor 1).
+double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  const double scale = std::max({1.0, a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff()});
+  return (a - b).cwiseAbs().maxCoeff() / scale;
+}
+
+struct Check {
+  std::string scenario;
+  int agent;
+  std::string term;
+};
+
+void check_term(const MpcProblem& problem, const std::string& what, std::uint64_t seed) {
+  ASSERT_TRUE(problem.has_gradient()) << what;
+  ASSERT_TRUE(problem.has_hessian()) << what;
+  const int n = problem.dimension();
+  // A plan inside the middle of the box, away from the models' limits.
+  Random random(seed);
+  Eigen::VectorXd z(n);
+  for (int i = 0; i < n; ++i) {
+    const double mid = 0.5 * (problem.lower_bounds()[i] + problem.upper_bounds()[i]);
+    const double half = 0.5 * (problem.upper_bounds()[i] - problem.lower_bounds()[i]);
+    z[i] = mid + 0.3 * half * (2.0 * random.uniform() - 1.0);
+  }
+  Eigen::VectorXd gradient(n);
+  const double value = problem.evaluate_with_gradient(z, gradient);
+  EXPECT_NEAR(value, problem.evaluate(z), 1e-12 * std::max(1.0, std::abs(value))) << what;
+
+  Eigen::VectorXd fd_gradient(n);
+  Eigen::MatrixXd fd_hessian(n, n);
+  for (int i = 0; i < n; ++i) {
+    const double h = 1e-6 * std::max(1.0, problem.upper_bounds()[i] - problem.lower_bounds()[i]);
+    Eigen::VectorXd up = z, down = z;
+    up[i] += h;
+    down[i] -= h;
+    fd_gradient[i] = (problem.evaluate(up) - problem.evaluate(down)) / (2.0 * h);
+    Eigen::VectorXd g_up(n), g_down(n);
+    const double hh = 1e3 * h;
+    up = z;
+    down = z;
+    up[i] += hh;
+    down[i] -= hh;
+    problem.evaluate_with_gradient(up, g_up);
+    problem.evaluate_with_gradient(down, g_down);
+    fd_hessian.col(i) = (g_up - g_down) / (2.0 * hh);
+  }
+  EXPECT_LT(relative_error(gradient, fd_gradient), 1e-6)
+      << what << "\nAD " << gradient.transpose() << "\nFD " << fd_gradient.transpose();
+
+  Eigen::VectorXd hessian_gradient(n);
+  Eigen::MatrixXd hessian(n, n);
+  const double hessian_value = problem.evaluate_with_hessian(z, hessian_gradient, hessian);
+  EXPECT_NEAR(hessian_value, value, 1e-12 * std::max(1.0, std::abs(value))) << what;
+  EXPECT_LT(relative_error(hessian_gradient, gradient), 1e-12) << what;
+  EXPECT_LT(relative_error(hessian, hessian.transpose()), 1e-14) << what;
+  EXPECT_LT(relative_error(hessian, fd_hessian), 1e-4) << what << "\nAD\n"
+                                                       << hessian << "\nFD\n"
+                                                       << fd_hessian;
+}
+
+TEST(Derivatives, EveryPluginTermMatchesFiniteDifferences) {
+  int checked = 0;
+  std::set<std::string> terms_seen;
+  for (const std::string file : {"scenarios/paper-sim2.yaml", "scenarios/rendezvous-4.yaml"}) {
+    Horizon horizon;
+    auto agents = agents_of(file, &horizon);
+    for (int self = 0; self < static_cast<int>(agents.size()); ++self) {
+      const auto neighbours = neighbours_of(agents, self, horizon);
+      // The agent's own previous broadcast, offset a little, for consistency terms.
+      const Prediction own = rollout(
+          *agents[self].dynamics, agents[self].initial_state,
+          ControlSequence(agents[self].dynamics->control_dim(), horizon.steps), horizon.dt_s, 0.0);
+      Eigen::MatrixXd own_previous = own.states;
+      own_previous.topRows(2).array() += 0.7;
+      for (const auto& name : agents[self].cost->names()) {
+        auto single = std::make_shared<Cost>(*agents[self].cost);
+        for (const auto& other : single->names()) single->set_enabled(other, other == name);
+        single->set_weight(name, 1.0);
+        const MpcProblem problem(self, 0.0, agents[self].dynamics, horizon,
+                                 agents[self].initial_state, single, neighbours, own_previous);
+        for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+          check_term(problem, file + " agent " + std::to_string(self) + " " + name, seed);
+        }
+        terms_seen.insert(name);
+        ++checked;
+      }
+    }
+  }
+  // Every term each plugin documents was among those checked.
+  for (const auto& plugin : plugins::builtin_plugins().list()) {
+    for (const auto& info : plugin->cost_terms()) {
+      EXPECT_TRUE(terms_seen.count(info.name)) << info.name << " was not checked";
+    }
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(Derivatives, TheCollisionTermsAreDifferentiatedWhereTheyAreActive) {
+  // The check above is only worth something if the proximity terms are non-zero there.
+  Horizon horizon;
+  auto agents = agents_of("scenarios/rendezvous-4.yaml", &horizon);
+  auto single = std::make_shared<Cost>(*agents[0].cost);
+  for (const auto& other : single->names()) {
+    single->set_enabled(other, other == "rendezvous.collision");
+  }
+  // A neighbour sitting on agent 0's path.
+  NeighbourPrediction n;
+  n.agent_id = 1;
+  n.states = Eigen::MatrixXd::Zero(4, horizon.steps + 1);
+  n.positions_m = Eigen::MatrixXd::Zero(3, horizon.steps + 1);
+  for (int q = 0; q <= horizon.steps; ++q) {
+    n.positions_m.col(q).head<2>() = agents[0].initial_state.head<2>() + Eigen::Vector2d(0.3, 0.2);
+    n.states.col(q).head<2>() = n.positions_m.col(q).head<2>();
+  }
+  const MpcProblem problem(0, 0.0, agents[0].dynamics, horizon, agents[0].initial_state, single,
+                           {n});
+  Eigen::VectorXd z = Eigen::VectorXd::Constant(problem.dimension(), 0.1);
+  Eigen::VectorXd gradient(problem.dimension());
+  EXPECT_GT(problem.evaluate_with_gradient(z, gradient), 0.0);
+  EXPECT_GT(gradient.norm(), 0.0);
+  check_term(problem, "rendezvous.collision near a neighbour", 4);
+}
+
+class PlainTerm final : public CostTerm {
+ public:
+  std::string name() const override { return "test.plain"; }
+  std::string description() const override { return "no derivatives"; }
+  double value(const CostContext& c) const override { return c.controls.squaredNorm(); }
+};
+
+TEST(Derivatives, ACostWithAPlainTermOffersNone) {
+  Horizon horizon;
+  auto agents = agents_of("scenarios/rendezvous-4.yaml", &horizon);
+  auto cost = std::make_shared<Cost>(*agents[0].cost);
+  cost->add(std::make_shared<PlainTerm>(), 1.0);
+  const MpcProblem problem(0, 0.0, agents[0].dynamics, horizon, agents[0].initial_state, cost, {});
+  EXPECT_FALSE(problem.has_gradient());
+  EXPECT_FALSE(problem.has_hessian());
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(problem.dimension());
+  Eigen::VectorXd gradient(problem.dimension());
+  try {
+    problem.evaluate_with_gradient(z, gradient);
+    FAIL() << "no error";
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), HasSubstr("agent 0 at t = 0"));
+    EXPECT_THAT(error.what(), HasSubstr("offers no gradient"));
+  }
+  // Switched off, the plain term no longer stands in the way.
+  cost->set_enabled("test.plain", false);
+  EXPECT_TRUE(problem.has_gradient());
+}
+
+TEST(Derivatives, ExtractingFromAConstantGivesZeros) {
+  const Dual constant = constant_like(dual_variables(Eigen::Vector2d(1.0, 2.0))[0], 3.0);
+  Eigen::VectorXd gradient = Eigen::VectorXd::Constant(2, 9.0);
+  extract_gradient(Dual(3.0), 2, gradient);
+  EXPECT_EQ(gradient, Eigen::VectorXd::Zero(2));
+  extract_gradient(constant, 2, gradient);
+  EXPECT_EQ(gradient, Eigen::VectorXd::Zero(2));
+  // x0^2 x1 at (1, 2): gradient (4, 1), Hessian [[4, 2], [2, 0]].
+  const auto x = dual2_variables(Eigen::Vector2d(1.0, 2.0));
+  const Dual2 y = x[0] * x[0] * x[1];
+  Eigen::MatrixXd hessian(2, 2);
+  extract_hessian(y, 2, gradient, hessian);
+  EXPECT_EQ(gradient, Eigen::Vector2d(4.0, 1.0));
+  EXPECT_EQ(hessian, (Eigen::Matrix2d() << 4.0, 2.0, 2.0, 0.0).finished());
+}
+
+}  // namespace
+}  // namespace skein
