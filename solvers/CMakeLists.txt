@@ -9,5 +9,20 @@ skein_add_library(skein_solvers EXPORT_NAME solvers
     src/ga.cpp
     src/glpso.cpp
     src/shade.cpp
-    src/builtin_solvers.cpp)
+    src/builtin_solvers.cpp
+    src/nlopt_algorithms.cpp)
 target_link_libraries(skein_solvers PUBLIC skein_framework)
+
+# NLopt, through its own CMake package (Debian's libnlopt-dev ships one). Off, the
+# algorithms stay listed and answer "not compiled in".
+if(SKEIN_WITH_NLOPT)
+  find_package(NLopt 2.7 CONFIG)
+  if(NOT NLopt_FOUND)
+    message(FATAL_ERROR "SKEIN_WITH_NLOPT is ON but NLopt was not found: run scripts/setup "
+                        "(it installs libnlopt-dev) or configure with -DSKEIN_WITH_NLOPT=OFF")
+  endif()
+  target_sources(skein_solvers PRIVATE src/nlopt_solver.cpp)
+  target_link_libraries(skein_solvers PRIVATE NLopt::nlopt)
+else()
+  target_sources(skein_solvers PRIVATE src/nlopt_unavailable.cpp)
+endif()

@@ -351,6 +351,23 @@ TEST(PaperSim2, DeBuildsTheFormationBefore25SecondsWithoutASeparationBelowD) {
   }
 }
 
+// Measured: nlopt:slsqp forms at 11.9 s, nlopt:lbfgs at 10.9 s, final errors ~1e-5 m,
+// every solve converged; the closest pair stays at the 70.7 m of the start.
+TEST(PaperSim2, GradientBackendsBuildTheFormationWithoutASeparationBelowD) {
+  for (const std::string solver : {"nlopt:slsqp", "nlopt:lbfgs"}) {
+    const RunOutcome outcome = run_sim2({"solver={name: " + solver + "}"});
+    const double formed = testing::metric(outcome, "formation_time_s");
+    EXPECT_FALSE(std::isnan(formed)) << solver;
+    EXPECT_LT(formed, 15.0) << solver;
+    EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0) << solver;
+    EXPECT_LT(testing::metric(outcome, "final_summed_error_m"), 1e-3) << solver;
+    for (const auto& d : outcome.record.decisions) {
+      ASSERT_TRUE(d.solve.has_value());
+      EXPECT_EQ(d.solve->status, SolveStatus::converged) << solver << " at step " << d.step;
+    }
+  }
+}
+
 TEST(PaperSim2, RunDirectoryHoldsTheFormationMetrics) {
   const RunOutcome outcome = run_sim2({"duration_s=5"});
   testing::TempDir dir;

@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "skein/framework/differentiable_function_problem.hpp"
 #include "skein/framework/function_problem.hpp"
 #include "skein/framework/scenario_run.hpp"
 
@@ -55,6 +56,49 @@ inline FunctionProblem rastrigin(int dim) {
                            }
                            return sum;
                          });
+}
+
+// Sphere and Rosenbrock written once for any scalar, with exact derivatives, for the
+// gradient backends.
+struct RosenbrockFunction {
+  template <class Vector>
+  typename Vector::Scalar operator()(const Vector& x) const {
+    using T = typename Vector::Scalar;
+    T sum = constant_like(x[0], 0.0);
+    for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
+      const T a = x[i + 1] - x[i] * x[i];
+      const T b = 1.0 - x[i];
+      sum += 100.0 * a * a + b * b;
+    }
+    return sum;
+  }
+};
+struct SphereFunction {
+  template <class Vector>
+  typename Vector::Scalar operator()(const Vector& x) const {
+    return x.squaredNorm();
+  }
+};
+inline DifferentiableFunctionProblem<RosenbrockFunction> smooth_rosenbrock(int dim) {
+  return {"rosenbrock-" + std::to_string(dim), Eigen::VectorXd::Constant(dim, -5.0),
+          Eigen::VectorXd::Constant(dim, 10.0), RosenbrockFunction{}};
+}
+// Offset so that the box's middle (where local backends start) is not the optimum.
+struct ShiftedSphereFunction {
+  template <class Vector>
+  typename Vector::Scalar operator()(const Vector& x) const {
+    using T = typename Vector::Scalar;
+    T sum = constant_like(x[0], 0.0);
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      const T d = x[i] - 1.0;
+      sum += d * d;
+    }
+    return sum;
+  }
+};
+inline DifferentiableFunctionProblem<ShiftedSphereFunction> smooth_sphere(int dim) {
+  return {"sphere-" + std::to_string(dim), Eigen::VectorXd::Constant(dim, -5.0),
+          Eigen::VectorXd::Constant(dim, 5.0), ShiftedSphereFunction{}};
 }
 
 // A fresh directory under the system temp dir, removed with the object.

@@ -1,0 +1,186 @@
+// The NLopt backends, through NLopt's C API: its return codes map onto SolveStatus
+// without exceptions crossing NLopt's C frames.
+#include "skein/solvers/nlopt_solver.hpp"
+
+#include <exception>
+#include <limits>
+
+#include <nlopt.h>
+
+#include "skein/framework/error.hpp"
+
+namespace skein::solvers {
+
+namespace {
+
+// What the objective callback keeps between evaluations.
+struct Evaluation {
+  const LocalProblem* problem = nullptr;
+  nlopt_opt optimizer = nullptr;
+  long long max_evaluations = 0;  // 0: unlimited
+  bool budget_spent = false;
+  long long evaluations = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best;
+  std::vector<double> log;
+  int evaluation_of_best = 0;
+  std::exception_ptr error;
+};
+
+double objective(unsigned n, const double* x, double* gradient, void* data) {
+  auto& e = *static_cast<Evaluation*>(data);
+  try {
+    const Eigen::Map<const Eigen::VectorXd> z(x, n);
+    double cost = 0.0;
+    if (gradient != nullptr) {
+      Eigen::Map<Eigen::VectorXd> g(gradient, n);
+      cost = e.problem->evaluate_with_gradient(z, g);
+    } else {
+      cost = e.problem->evaluate(z);
+    }
+    if (cost < e.best_cost) {
+      e.best_cost = cost;
+      e.best = z;
+      e.evaluation_of_best = static_cast<int>(e.evaluations);
+    }
+    ++e.evaluations;
+    e.log.push_back(e.best_cost);
+    // NLopt's own maxeval lets some algorithms (CRS2) overrun by a few; skein's budget
+    // is a hard one.
+    if (e.max_evaluations > 0 && e.evaluations >= e.max_evaluations) {
+      e.budget_spent = true;
+      nlopt_force_stop(e.optimizer);
+    }
+    return cost;
+  } catch (...) {
+    // Nothing may unwind through NLopt; stop it and rethrow once it has returned.
+    e.error = std::current_exception();
+    nlopt_force_stop(e.optimizer);
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+// Owns an nlopt_opt.
+struct Optimizer {
+  nlopt_opt handle;
+  ~Optimizer() { nlopt_destroy(handle); }
+};
+
+class NloptSolver final : public Solver {
+ public:
+  NloptSolver(NloptAlgorithm algorithm, NloptOptions options)
+      : algorithm_(std::move(algorithm)), options_(options) {
+    options_.validate("solver '" + name() + "'");
+    code_ = nlopt_algorithm_from_string(algorithm_.nlopt_name.c_str());
+    if (static_cast<int>(code_) < 0) {
+      int major = 0, minor = 0, bugfix = 0;
+      nlopt_version(&major, &minor, &bugfix);
+      throw Error("NLopt " + std::to_string(major) + "." + std::to_string(minor) + "." +
+                  std::to_string(bugfix) + " has no algorithm " + algorithm_.nlopt_name);
+    }
+  }
+
+  std::string name() const override { return "nlopt:" + algorithm_.name; }
+
+  SolverCapabilities capabilities() const override {
+    SolverCapabilities c;
+    c.needs_gradient = algorithm_.needs_gradient;
+    c.stochastic = algorithm_.stochastic;
+    c.uses_previous_best = true;
+    return c;
+  }
+
+ protected:
+  SolveResult do_solve(const LocalProblem& problem, const WarmStart& warm_start,
+                       std::uint64_t seed) override {
+    const int n = problem.dimension();
+    const Eigen::VectorXd& lower = problem.lower_bounds();
+    const Eigen::VectorXd& upper = problem.upper_bounds();
+    Optimizer optimizer{nlopt_create(code_, static_cast<unsigned>(n))};
+    if (optimizer.handle == nullptr) throw Error("NLopt could not create " + algorithm_.nlopt_name);
+
+    Evaluation evaluation;
+    evaluation.problem = &problem;
+    evaluation.optimizer = optimizer.handle;
+    evaluation.max_evaluations = options_.max_evaluations;
+    nlopt_set_min_objective(optimizer.handle, objective, &evaluation);
+    nlopt_set_lower_bounds(optimizer.handle, lower.data());
+    nlopt_set_upper_bounds(optimizer.handle, upper.data());
+    nlopt_set_ftol_rel(optimizer.handle, options_.ftol_rel);
+    nlopt_set_ftol_abs(optimizer.handle, options_.ftol_abs);
+    nlopt_set_xtol_rel(optimizer.handle, options_.xtol_rel);
+    nlopt_set_maxeval(optimizer.handle, static_cast<int>(options_.max_evaluations));
+    nlopt_set_maxtime(optimizer.handle, options_.max_time_s);
+    if (options_.population > 0) {
+      nlopt_set_population(optimizer.handle, static_cast<unsigned>(options_.population));
+    }
+    // NLopt's generator is per thread; seeding it here makes each solve reproducible.
+    nlopt_srand(static_cast<unsigned long>(seed));
+
+    // The shifted previous plan, or the middle of the box on the first step.
+    Eigen::VectorXd x =
+        warm_start.previous_best
+            ? Eigen::VectorXd(warm_start.previous_best->cwiseMax(lower).cwiseMin(upper))
+            : Eigen::VectorXd(0.5 * (lower + upper));
+    double cost = 0.0;
+    const nlopt_result code = nlopt_optimize(optimizer.handle, x.data(), &cost);
+    if (evaluation.error) std::rethrow_exception(evaluation.error);
+
+    SolveResult result;
+    result.evaluations = evaluation.evaluations;
+    result.iterations = static_cast<int>(std::max<long long>(0, evaluation.evaluations - 1));
+    result.iterations_to_best = evaluation.evaluation_of_best;
+    result.best_cost_log = std::move(evaluation.log);
+    if (evaluation.evaluations == 0) {
+      result.status = SolveStatus::failed;
+      result.message = "NLopt returned " + std::string(nlopt_result_to_string(code)) +
+                       " without evaluating the objective";
+      return result;
+    }
+    result.best = std::move(evaluation.best);
+    result.cost = evaluation.best_cost;
+    switch (code == NLOPT_FORCED_STOP && evaluation.budget_spent ? NLOPT_MAXEVAL_REACHED : code) {
+      case NLOPT_SUCCESS:
+      case NLOPT_STOPVAL_REACHED:
+      case NLOPT_FTOL_REACHED:
+      case NLOPT_XTOL_REACHED:
+        result.status = SolveStatus::converged;
+        break;
+      case NLOPT_MAXEVAL_REACHED:
+        result.status = SolveStatus::evaluation_limit;
+        break;
+      case NLOPT_MAXTIME_REACHED:
+        result.status = SolveStatus::time_limit;
+        break;
+      case NLOPT_ROUNDOFF_LIMITED:
+        // Progress stopped by rounding: the best point is still a usable answer.
+        result.status = SolveStatus::stalled;
+        result.message = "NLopt: roundoff limited";
+        break;
+      default: {
+        result.status = SolveStatus::failed;
+        const char* detail = nlopt_get_errmsg(optimizer.handle);
+        result.message = "NLopt " + algorithm_.nlopt_name +
+                         " failed: " + nlopt_result_to_string(code) +
+                         (detail != nullptr ? std::string(" (") + detail + ")" : "");
+        result.best.resize(0);
+      }
+    }
+    return result;
+  }
+
+ private:
+  NloptAlgorithm algorithm_;
+  NloptOptions options_;
+  nlopt_algorithm code_;
+};
+
+}  // namespace
+
+bool nlopt_compiled_in() { return true; }
+
+std::unique_ptr<Solver> make_nlopt_solver(const NloptAlgorithm& algorithm, NloptOptions options) {
+  return std::make_unique<NloptSolver>(algorithm, options);
+}
+
+}  // namespace skein::solvers
