@@ -35,7 +35,7 @@ find_package(CLI11 REQUIRED)
 # The gradient backends and MPI transport arrive with their own issues; the options
 # exist now so that scripts, CI and users can set them, and so that a compiled-out
 # backend can answer "not compiled in" by name.
-foreach(backend IPOPT MPI)
+foreach(backend MPI)
   if(SKEIN_WITH_${backend})
     message(STATUS "skein: SKEIN_WITH_${backend}=ON (no ${backend} backend exists yet; nothing to build)")
   endif()

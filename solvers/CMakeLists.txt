@@ -10,7 +10,8 @@ skein_add_library(skein_solvers EXPORT_NAME solvers
     src/glpso.cpp
     src/shade.cpp
     src/builtin_solvers.cpp
-    src/nlopt_algorithms.cpp)
+    src/nlopt_algorithms.cpp
+    src/ipopt_options.cpp)
 target_link_libraries(skein_solvers PUBLIC skein_framework)
 
 # NLopt, through its own CMake package (Debian's libnlopt-dev ships one). Off, the
@@ -25,4 +26,18 @@ if(SKEIN_WITH_NLOPT)
   target_link_libraries(skein_solvers PRIVATE NLopt::nlopt)
 else()
   target_sources(skein_solvers PRIVATE src/nlopt_unavailable.cpp)
+endif()
+
+# Ipopt through pkg-config (Debian's coinor-libipopt-dev, Ipopt 3.11 with MUMPS).
+if(SKEIN_WITH_IPOPT)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IPOPT IMPORTED_TARGET ipopt>=3.11)
+  if(NOT IPOPT_FOUND)
+    message(FATAL_ERROR "SKEIN_WITH_IPOPT is ON but Ipopt was not found: run scripts/setup "
+                        "(it installs coinor-libipopt-dev) or configure with -DSKEIN_WITH_IPOPT=OFF")
+  endif()
+  target_sources(skein_solvers PRIVATE src/ipopt_solver.cpp)
+  target_link_libraries(skein_solvers PRIVATE PkgConfig::IPOPT)
+else()
+  target_sources(skein_solvers PRIVATE src/ipopt_unavailable.cpp)
 endif()

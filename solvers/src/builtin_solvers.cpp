@@ -3,6 +3,7 @@
 #include "skein/solvers/de.hpp"
 #include "skein/solvers/ga.hpp"
 #include "skein/solvers/glpso.hpp"
+#include "skein/solvers/ipopt_solver.hpp"
 #include "skein/solvers/nlopt_solver.hpp"
 #include "skein/solvers/pso.hpp"
 #include "skein/solvers/shade.hpp"
@@ -49,6 +50,14 @@ void register_builtin_solvers(SolverRegistry& registry) {
   add_backend<ShadeSolver, ShadeOptions>(
       registry, "shade",
       "success-history adaptive DE, current-to-pbest/1 with archive; stands in for HHDE");
+  registry.add(
+      {"ipopt",
+       "Ipopt interior point, exact gradients and Hessians, warm-started from the shifted plan",
+       describe_options<IpoptOptions>(), ipopt_compiled_in(),
+       "not compiled in (SKEIN_WITH_IPOPT=OFF)"},
+      [](const OptionMap& values) -> std::unique_ptr<Solver> {
+        return make_ipopt_solver(parse_options<IpoptOptions>(values, "solver 'ipopt'"));
+      });
   for (const NloptAlgorithm& algorithm : nlopt_algorithms()) {
     const std::string name = "nlopt:" + algorithm.name;
     registry.add({name, algorithm.summary, describe_options<NloptOptions>(), nlopt_compiled_in(),

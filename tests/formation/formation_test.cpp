@@ -353,7 +353,7 @@ TEST(PaperSim2, DeBuildsTheFormationBefore25SecondsWithoutASeparationBelowD) {
 
 // Measured: nlopt:slsqp forms at 11.9 s, nlopt:lbfgs at 10.9 s, final errors ~1e-5 m,
 // every solve converged; the closest pair stays at the 70.7 m of the start.
-TEST(PaperSim2, GradientBackendsBuildTheFormationWithoutASeparationBelowD) {
+TEST(PaperSim2, NloptBackendsBuildTheFormationWithoutASeparationBelowD) {
   for (const std::string solver : {"nlopt:slsqp", "nlopt:lbfgs"}) {
     const RunOutcome outcome = run_sim2({"solver={name: " + solver + "}"});
     const double formed = testing::metric(outcome, "formation_time_s");
@@ -366,6 +366,19 @@ TEST(PaperSim2, GradientBackendsBuildTheFormationWithoutASeparationBelowD) {
       EXPECT_EQ(d.solve->status, SolveStatus::converged) << solver << " at step " << d.step;
     }
   }
+}
+
+// Measured: ipopt forms at 10.9 s with a final error of 9e-6 m; 442 of 500 solves
+// converge, 58 stop at the iteration cap with a usable plan (their optimum sits on the
+// wings' speed limit, where the cost has a kink).
+TEST(PaperSim2, IpoptBuildsTheFormationWithoutASeparationBelowD) {
+  const RunOutcome outcome = run_sim2({"solver={name: ipopt, options: {max_iterations: 30}}"});
+  EXPECT_LT(testing::metric(outcome, "formation_time_s"), 12.0);
+  EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0);
+  EXPECT_LT(testing::metric(outcome, "final_summed_error_m"), 1e-3);
+  int failed = 0;
+  for (const auto& d : outcome.record.decisions) failed += d.fell_back ? 1 : 0;
+  EXPECT_EQ(failed, 0);
 }
 
 TEST(PaperSim2, RunDirectoryHoldsTheFormationMetrics) {

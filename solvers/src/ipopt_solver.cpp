@@ -1,0 +1,350 @@
+// The Ipopt backend: a TNLP over the box-bounded local problem.
+#include "skein/solvers/ipopt_solver.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <sstream>
+
+#include "skein/framework/error.hpp"
+
+namespace skein::solvers {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+// One solve's view of the problem, in Ipopt's terms. Values, gradients and Hessians
+// at the same point are computed once (Ipopt asks for them separately).
+class LocalTnlp final : public Ipopt::TNLP {
+ public:
+  LocalTnlp(const LocalProblem& problem, Eigen::VectorXd start, bool exact_hessian)
+      : problem_(problem), start_(std::move(start)), exact_hessian_(exact_hessian) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = problem_.dimension();
+    m = 0;
+    nnz_jac_g = 0;
+    nnz_h_lag = exact_hessian_ ? n * (n + 1) / 2 : 0;  // dense lower triangle
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index, Number*, Number*) override {
+    Eigen::Map<Eigen::VectorXd>(x_l, n) = problem_.lower_bounds();
+    Eigen::Map<Eigen::VectorXd>(x_u, n) = problem_.upper_bounds();
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
+                          bool init_lambda, Number*) override {
+    if (!init_x || init_z || init_lambda) return false;  // primal warm start only
+    Eigen::Map<Eigen::VectorXd>(x, n) = start_;
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
+    return guarded([&] {
+      obj_value = problem_.evaluate(Eigen::Map<const Eigen::VectorXd>(x, n));
+      ++evaluations_;
+    });
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
+    return guarded([&] {
+      Eigen::Map<Eigen::VectorXd> gradient(grad_f, n);
+      problem_.evaluate_with_gradient(Eigen::Map<const Eigen::VectorXd>(x, n), gradient);
+    });
+  }
+
+  bool eval_g(Index, const Number*, bool, Index, Number*) override { return true; }
+  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override {
+    return true;
+  }
+
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index,
+              Index* rows, Index* cols, Number* values) override {
+    if (values == nullptr) {  // the structure: the dense lower triangle, row by row
+      Index k = 0;
+      for (Index i = 0; i < n; ++i) {
+        for (Index j = 0; j <= i; ++j, ++k) {
+          rows[k] = i;
+          cols[k] = j;
+        }
+      }
+      return true;
+    }
+    return guarded([&] {
+      Eigen::VectorXd gradient(n);
+      Eigen::MatrixXd hessian(n, n);
+      problem_.evaluate_with_hessian(Eigen::Map<const Eigen::VectorXd>(x, n), gradient, hessian);
+      Index k = 0;
+      for (Index i = 0; i < n; ++i) {
+        for (Index j = 0; j <= i; ++j, ++k) values[k] = obj_factor * hessian(i, j);
+      }
+    });
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iteration, Number obj_value, Number,
+                             Number, Number, Number, Number, Number, Number, Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    static_cast<void>(iteration);
+    log_.push_back(log_.empty() ? obj_value : std::min(log_.back(), obj_value));
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number obj_value,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    solution_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    solution_cost_ = obj_value;
+  }
+
+  const Eigen::VectorXd& solution() const { return solution_; }
+  double solution_cost() const { return solution_cost_; }
+  const std::vector<double>& log() const { return log_; }
+  long long evaluations() const { return evaluations_; }
+  const std::exception_ptr& error() const { return error_; }
+
+ private:
+  // Nothing may unwind through Ipopt: an exception fails the evaluation, Ipopt gives
+  // up, and the solve rethrows it once Ipopt has returned.
+  template <class Body>
+  bool guarded(Body body) {
+    try {
+      body();
+      return true;
+    } catch (...) {
+      if (!error_) error_ = std::current_exception();
+      return false;
+    }
+  }
+
+  const LocalProblem& problem_;
+  Eigen::VectorXd start_;
+  bool exact_hessian_;
+  Eigen::VectorXd solution_;
+  double solution_cost_ = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> log_;
+  long long evaluations_ = 0;
+  std::exception_ptr error_;
+};
+
+std::string status_name(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
+  }
+  return "status " + std::to_string(static_cast<int>(status));
+}
+
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  return text.substr(first, text.find_last_not_of(" \t") - first + 1);
+}
+
+// Applies "name=value; ..." through Ipopt's own option registry: an unknown name, a
+// value of the wrong type or outside the option's range is an InputError.
+void apply_extra_options(Ipopt::IpoptApplication& app, const std::string& extra) {
+  const std::string owner = "option 'extra' of solver 'ipopt'";
+  std::stringstream list(extra);
+  std::string item;
+  while (std::getline(list, item, ';')) {
+    item = trim(item);
+    if (item.empty()) continue;
+    const auto equals = item.find('=');
+    if (equals == std::string::npos) {
+      throw InputError(owner + ": expected name=value, got '" + item + "'");
+    }
+    const std::string name = trim(item.substr(0, equals));
+    const std::string value = trim(item.substr(equals + 1));
+    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option = app.RegOptions()->GetOption(name);
+    if (!Ipopt::IsValid(option)) throw InputError(owner + ": Ipopt has no option '" + name + "'");
+    bool accepted = false;
+    std::size_t used = 0;
+    try {
+      switch (option->Type()) {
+        case Ipopt::OT_Number: {
+          const double number = std::stod(value, &used);
+          accepted = used == value.size() && app.Options()->SetNumericValue(name, number);
+          break;
+        }
+        case Ipopt::OT_Integer: {
+          const int integer = std::stoi(value, &used);
+          accepted = used == value.size() && app.Options()->SetIntegerValue(name, integer);
+          break;
+        }
+        default:
+          accepted = app.Options()->SetStringValue(name, value);
+      }
+    } catch (const std::logic_error&) {
+      accepted = false;
+    }
+    if (!accepted) {
+      throw InputError(owner + ": '" + value + "' is not a valid value for Ipopt's '" + name +
+                       "' (" + option->ShortDescription() + ")");
+    }
+  }
+}
+
+class IpoptSolver final : public Solver {
+ public:
+  explicit IpoptSolver(IpoptOptions options) : options_(std::move(options)) {
+    options_.validate("solver 'ipopt'");
+    // Without a console journal Ipopt prints nothing, not even complaints about an
+    // option (those come back to skein as errors); skein's stdout is for results only.
+    app_ = new Ipopt::IpoptApplication(/*create_console_out=*/options_.print_level > 0);
+    app_->Options()->SetIntegerValue("print_level", options_.print_level);
+    app_->Options()->SetStringValue("sb", "yes");  // no banner
+    app_->Options()->SetNumericValue("tol", options_.tolerance);
+    app_->Options()->SetIntegerValue("max_iter", options_.max_iterations);
+    app_->Options()->SetStringValue("hessian_approximation",
+                                    options_.hessian == "exact" ? "exact" : "limited-memory");
+    if (options_.max_time_s > 0.0) {
+      app_->Options()->SetNumericValue("max_cpu_time", options_.max_time_s);
+    }
+    apply_extra_options(*app_, options_.extra);
+    if (app_->Initialize() != Ipopt::Solve_Succeeded) {
+      throw InputError("solver 'ipopt': Ipopt rejected its options");
+    }
+  }
+
+  std::string name() const override { return "ipopt"; }
+
+  SolverCapabilities capabilities() const override {
+    SolverCapabilities c;
+    c.needs_gradient = true;
+    c.uses_previous_best = true;
+    return c;
+  }
+
+ protected:
+  SolveResult do_solve(const LocalProblem& problem, const WarmStart& warm_start,
+                       std::uint64_t) override {
+    const bool exact = options_.hessian == "exact";
+    if (exact && !problem.has_hessian()) {
+      throw InputError("solver 'ipopt' with hessian=exact needs second derivatives, and " +
+                       problem.label() + " offers none; use hessian=limited-memory");
+    }
+    const Eigen::VectorXd& lower = problem.lower_bounds();
+    const Eigen::VectorXd& upper = problem.upper_bounds();
+    Eigen::VectorXd start =
+        warm_start.previous_best
+            ? Eigen::VectorXd(warm_start.previous_best->cwiseMax(lower).cwiseMin(upper))
+            : Eigen::VectorXd(0.5 * (lower + upper));
+    Ipopt::SmartPtr<LocalTnlp> tnlp = new LocalTnlp(problem, std::move(start), exact);
+    Ipopt::ApplicationReturnStatus status;
+    {
+      // Debian's Ipopt solves its linear systems with sequential MUMPS, which keeps
+      // global state: two solves at once, even in separate applications, crash it.
+      // Ipopt solves are serialised across the process; agents still evaluate in
+      // parallel with every other backend.
+      static std::mutex mumps_mutex;
+      const std::lock_guard<std::mutex> lock(mumps_mutex);
+      status = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+    }
+    if (tnlp->error()) std::rethrow_exception(tnlp->error());
+
+    SolveResult result;
+    result.evaluations = tnlp->evaluations();
+    result.best_cost_log = tnlp->log();
+    result.iterations = std::max(0, static_cast<int>(result.best_cost_log.size()) - 1);
+    const bool has_answer =
+        tnlp->solution().size() == problem.dimension() && std::isfinite(tnlp->solution_cost());
+    switch (status) {
+      case Ipopt::Solve_Succeeded:
+      case Ipopt::Solved_To_Acceptable_Level:
+        result.status = SolveStatus::converged;
+        break;
+      case Ipopt::Maximum_Iterations_Exceeded:
+        result.status = SolveStatus::iteration_limit;
+        break;
+      case Ipopt::Maximum_CpuTime_Exceeded:
+        result.status = SolveStatus::time_limit;
+        break;
+      case Ipopt::Search_Direction_Becomes_Too_Small:
+      case Ipopt::Feasible_Point_Found:
+        result.status = SolveStatus::stalled;
+        result.message = "Ipopt: " + status_name(status);
+        break;
+      default:
+        result.status = SolveStatus::failed;
+        result.message = "Ipopt: " + status_name(status);
+    }
+    if (result.status != SolveStatus::failed && !has_answer) {
+      result.status = SolveStatus::failed;
+      result.message = "Ipopt returned " + status_name(status) + " without a solution";
+    }
+    if (result.status != SolveStatus::failed) {
+      result.best = tnlp->solution();
+      result.cost = tnlp->solution_cost();
+      // The answer is Ipopt's final iterate, whose cost an earlier iterate may have
+      // undercut (the objective alone need not fall monotonically): the log is clipped
+      // at the answer's cost, so that it ends there like every backend's.
+      for (double& entry : result.best_cost_log) entry = std::max(entry, result.cost);
+      if (result.best_cost_log.empty()) result.best_cost_log.push_back(result.cost);
+      result.iterations_to_best = static_cast<int>(
+          std::find(result.best_cost_log.begin(), result.best_cost_log.end(), result.cost) -
+          result.best_cost_log.begin());
+    }
+    return result;
+  }
+
+ private:
+  IpoptOptions options_;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+};
+
+}  // namespace
+
+bool ipopt_compiled_in() { return true; }
+
+std::unique_ptr<Solver> make_ipopt_solver(IpoptOptions options) {
+  return std::make_unique<IpoptSolver>(std::move(options));
+}
+
+}  // namespace skein::solvers
