@@ -152,7 +152,9 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
         }
         ScenarioRun run(scenario, plugins, solvers, spec.threads);
         const RunOutcome outcome = run.run();
-        const std::string run_name = solver + "-seed" + std::to_string(seed);
+        // "nlopt:slsqp" -> "nlopt-slsqp": no colons in file names.
+        std::string run_name = solver + "-seed" + std::to_string(seed);
+        std::replace(run_name.begin(), run_name.end(), ':', '-');
         fs::create_directories(staging / "runs" / run_name);
         std::string command = "skein run " + spec.scenario_file.string() + " --solver " + solver +
                               " --seed " + std::to_string(seed);

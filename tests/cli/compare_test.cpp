@@ -93,6 +93,16 @@ TEST(Compare, AFormationComparisonPrintsThePapersFiguresBesideOurs) {
   EXPECT_GE(csv.column("final_summed_error_m"), 0);
 }
 
+TEST(Compare, SolverNamesWithAColonMakePlainDirectoryNames) {
+  testing::TempDir dir;
+  const auto result = run_skein("compare " + kRendezvous +
+                                " --solvers nlopt:slsqp --seed 1 --set duration_s=1 --out " +
+                                (dir / "cmp").string());
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "cmp" / "runs" / "nlopt-slsqp-seed1" / "summary.json"));
+  EXPECT_EQ(testing::read_csv(dir / "cmp" / "compare.csv").at(0, "solver"), "nlopt:slsqp");
+}
+
 TEST(Compare, BadInputExitsTwoAndWritesNothing) {
   testing::TempDir dir;
   const auto out = dir / "cmp";
