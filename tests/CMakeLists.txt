@@ -35,7 +35,8 @@ skein_test(skein_solver_tests
 skein_test(skein_rendezvous_tests
   rendezvous/rendezvous_test.cpp)
 skein_test(skein_formation_tests
-  formation/formation_test.cpp)
+  formation/formation_test.cpp
+  formation/formation_step_test.cpp)
 skein_test(skein_cli_tests
   cli/cli_test.cpp
   cli/compare_test.cpp
@@ -47,3 +48,10 @@ add_test(NAME install.find_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.cmake)
+
+# The same tree without NLopt and Ipopt: the backends stay listed as not compiled in.
+add_test(NAME build.without_gradient_backends
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/without_gradient_backends
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_without_backends.cmake)
+set_tests_properties(build.without_gradient_backends PROPERTIES TIMEOUT 1200)

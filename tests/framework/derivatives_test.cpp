@@ -19,37 +19,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// The agents of a scenario, as its plugin builds them.
-std::vector<AgentSetup> agents_of(const std::string& scenario_file, Horizon* horizon) {
-  const Scenario scenario = load_scenario(testing::source_path(scenario_file));
-  const PluginContext context{scenario.horizon, scenario.duration_s, scenario.seed};
-  auto instance = plugins::builtin_plugins().get(scenario.plugin).build(*scenario.problem, context);
-  *horizon = scenario.horizon;
-  return instance->agents();
-}
-
-// What agent `self` hears from the others: their states held under neutral controls,
-// moved `offset_m` towards it so that proximity terms are active.
-std::vector<NeighbourPrediction> neighbours_of(const std::vector<AgentSetup>& agents, int self,
-                                               const Horizon& horizon) {
-  std::vector<NeighbourPrediction> out;
-  for (int j = 0; j < static_cast<int>(agents.size()); ++j) {
-    if (j == self) continue;
-    const auto& dynamics = *agents[j].dynamics;
-    const ControlSequence held(dynamics.neutral_control().replicate(1, horizon.steps));
-    Prediction p = rollout(dynamics, agents[j].initial_state, held, horizon.dt_s, 0.0);
-    NeighbourPrediction n;
-    n.agent_id = j;
-    n.states = p.states;
-    n.positions_m.resize(3, p.states.cols());
-    for (Eigen::Index q = 0; q < p.states.cols(); ++q) {
-      n.positions_m.col(q) = dynamics.position_m(p.states.col(q));
-    }
-    out.push_back(std::move(n));
-  }
-  return out;
-}
-
 // Largest entry-wise difference, relative to the larger magnitude (floor 1).
 double relative_error(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   const double scale = std::max({1.0, a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff()});
@@ -115,9 +84,9 @@ TEST(Derivatives, EveryPluginTermMatchesFiniteDifferences) {
   std::set<std::string> terms_seen;
   for (const std::string file : {"scenarios/paper-sim2.yaml", "scenarios/rendezvous-4.yaml"}) {
     Horizon horizon;
-    auto agents = agents_of(file, &horizon);
+    auto agents = testing::agents_of(file, &horizon);
     for (int self = 0; self < static_cast<int>(agents.size()); ++self) {
-      const auto neighbours = neighbours_of(agents, self, horizon);
+      const auto neighbours = testing::neighbours_of(agents, self, horizon);
       // The agent's own previous broadcast, offset a little, for consistency terms.
       const Prediction own = rollout(
           *agents[self].dynamics, agents[self].initial_state,
@@ -150,7 +119,7 @@ TEST(Derivatives, EveryPluginTermMatchesFiniteDifferences) {
 TEST(Derivatives, TheCollisionTermsAreDifferentiatedWhereTheyAreActive) {
   // The check above is only worth something if the proximity terms are non-zero there.
   Horizon horizon;
-  auto agents = agents_of("scenarios/rendezvous-4.yaml", &horizon);
+  auto agents = testing::agents_of("scenarios/rendezvous-4.yaml", &horizon);
   auto single = std::make_shared<Cost>(*agents[0].cost);
   for (const auto& other : single->names()) {
     single->set_enabled(other, other == "rendezvous.collision");
@@ -182,7 +151,7 @@ class PlainTerm final : public CostTerm {
 
 TEST(Derivatives, ACostWithAPlainTermOffersNone) {
   Horizon horizon;
-  auto agents = agents_of("scenarios/rendezvous-4.yaml", &horizon);
+  auto agents = testing::agents_of("scenarios/rendezvous-4.yaml", &horizon);
   auto cost = std::make_shared<Cost>(*agents[0].cost);
   cost->add(std::make_shared<PlainTerm>(), 1.0);
   const MpcProblem problem(0, 0.0, agents[0].dynamics, horizon, agents[0].initial_state, cost, {});

@@ -19,6 +19,7 @@
 #include "skein/framework/differentiable_function_problem.hpp"
 #include "skein/framework/function_problem.hpp"
 #include "skein/framework/scenario_run.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
 
 namespace skein::testing {
 
@@ -230,6 +231,37 @@ inline CommandResult run_skein(const std::string& arguments) {
 
 inline std::string source_path(const std::string& relative) {
   return std::string(SKEIN_SOURCE_DIR) + "/" + relative;
+}
+
+// The agents of a scenario, as its plugin builds them.
+inline std::vector<AgentSetup> agents_of(const std::string& scenario_file, Horizon* horizon) {
+  const Scenario scenario = load_scenario(source_path(scenario_file));
+  const PluginContext context{scenario.horizon, scenario.duration_s, scenario.seed};
+  auto instance = plugins::builtin_plugins().get(scenario.plugin).build(*scenario.problem, context);
+  *horizon = scenario.horizon;
+  return instance->agents();
+}
+
+// What agent `self` hears from the others: each one's state held under neutral
+// controls over the horizon.
+inline std::vector<NeighbourPrediction> neighbours_of(const std::vector<AgentSetup>& agents,
+                                                      int self, const Horizon& horizon) {
+  std::vector<NeighbourPrediction> out;
+  for (int j = 0; j < static_cast<int>(agents.size()); ++j) {
+    if (j == self) continue;
+    const auto& dynamics = *agents[j].dynamics;
+    const ControlSequence held(dynamics.neutral_control().replicate(1, horizon.steps));
+    Prediction p = rollout(dynamics, agents[j].initial_state, held, horizon.dt_s, 0.0);
+    NeighbourPrediction n;
+    n.agent_id = j;
+    n.states = p.states;
+    n.positions_m.resize(3, p.states.cols());
+    for (Eigen::Index q = 0; q < p.states.cols(); ++q) {
+      n.positions_m.col(q) = dynamics.position_m(p.states.col(q));
+    }
+    out.push_back(std::move(n));
+  }
+  return out;
 }
 
 }  // namespace skein::testing

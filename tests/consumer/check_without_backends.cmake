@@ -1,0 +1,29 @@
+# Configures and builds the tool with SKEIN_WITH_NLOPT=OFF and SKEIN_WITH_IPOPT=OFF,
+# then checks that the gradient backends stay listed, answer "not compiled in" and
+# that asking for one is bad input (exit 2) that writes nothing.
+file(REMOVE_RECURSE ${WORK_DIR})
+function(step description)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "${description} failed (${status}):\n${out}\n${err}")
+  endif()
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+step("configure" ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -DCMAKE_BUILD_TYPE=Release
+     -DSKEIN_WITH_NLOPT=OFF -DSKEIN_WITH_IPOPT=OFF -DSKEIN_BUILD_TESTS=OFF
+     -DSKEIN_BUILD_EXAMPLES=OFF -DSKEIN_BUILD_BENCHMARKS=OFF)
+step("build" ${CMAKE_COMMAND} --build ${WORK_DIR} --target skein -j2)
+step("list" ${WORK_DIR}/bin/skein solvers)
+foreach(expected "ipopt — .*\\[not compiled in \\(SKEIN_WITH_IPOPT=OFF\\)\\]"
+                 "nlopt:slsqp — .*\\[not compiled in \\(SKEIN_WITH_NLOPT=OFF\\)\\]")
+  if(NOT last_output MATCHES "${expected}")
+    message(FATAL_ERROR "skein solvers does not show '${expected}':\n${last_output}")
+  endif()
+endforeach()
+execute_process(COMMAND ${WORK_DIR}/bin/skein run ${SOURCE_DIR}/scenarios/rendezvous-4.yaml
+                        --solver nlopt:lbfgs --out ${WORK_DIR}/never
+                RESULT_VARIABLE status ERROR_VARIABLE err)
+if(NOT status EQUAL 2 OR NOT err MATCHES "solver 'nlopt:lbfgs' is not compiled in" OR
+   EXISTS ${WORK_DIR}/never)
+  message(FATAL_ERROR "asking for a compiled-out backend gave status ${status}: ${err}")
+endif()
