@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "skein/framework/error.hpp"
+#include "skein/solvers/starting_point.hpp"
 
 namespace skein::solvers {
 
@@ -270,12 +271,7 @@ class IpoptSolver final : public Solver {
       throw InputError("solver 'ipopt' with hessian=exact needs second derivatives, and " +
                        problem.label() + " offers none; use hessian=limited-memory");
     }
-    const Eigen::VectorXd& lower = problem.lower_bounds();
-    const Eigen::VectorXd& upper = problem.upper_bounds();
-    Eigen::VectorXd start =
-        warm_start.previous_best
-            ? Eigen::VectorXd(warm_start.previous_best->cwiseMax(lower).cwiseMin(upper))
-            : Eigen::VectorXd(0.5 * (lower + upper));
+    Eigen::VectorXd start = starting_point(problem, warm_start);
     Ipopt::SmartPtr<LocalTnlp> tnlp = new LocalTnlp(problem, std::move(start), exact);
     Ipopt::ApplicationReturnStatus status;
     {

@@ -8,6 +8,7 @@
 #include <nlopt.h>
 
 #include "skein/framework/error.hpp"
+#include "skein/solvers/starting_point.hpp"
 
 namespace skein::solvers {
 
@@ -117,11 +118,7 @@ class NloptSolver final : public Solver {
     // NLopt's generator is per thread; seeding it here makes each solve reproducible.
     nlopt_srand(static_cast<unsigned long>(seed));
 
-    // The shifted previous plan, or the middle of the box on the first step.
-    Eigen::VectorXd x =
-        warm_start.previous_best
-            ? Eigen::VectorXd(warm_start.previous_best->cwiseMax(lower).cwiseMin(upper))
-            : Eigen::VectorXd(0.5 * (lower + upper));
+    Eigen::VectorXd x = starting_point(problem, warm_start);
     double cost = 0.0;
     const nlopt_result code = nlopt_optimize(optimizer.handle, x.data(), &cost);
     if (evaluation.error) std::rethrow_exception(evaluation.error);

@@ -2,13 +2,7 @@
 # then checks that the gradient backends stay listed, answer "not compiled in" and
 # that asking for one is bad input (exit 2) that writes nothing.
 file(REMOVE_RECURSE ${WORK_DIR})
-function(step description)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT status EQUAL 0)
-    message(FATAL_ERROR "${description} failed (${status}):\n${out}\n${err}")
-  endif()
-  set(last_output "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/step.cmake)
 step("configure" ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -DCMAKE_BUILD_TYPE=Release
      -DSKEIN_WITH_NLOPT=OFF -DSKEIN_WITH_IPOPT=OFF -DSKEIN_BUILD_TESTS=OFF
      -DSKEIN_BUILD_EXAMPLES=OFF -DSKEIN_BUILD_BENCHMARKS=OFF)
