@@ -108,6 +108,18 @@ TEST(Rendezvous, TheSameSeedGivesIdenticalTrajectoriesForAnyThreadCount) {
   EXPECT_NE(one.record.states[0].back(), different.record.states[0].back());
 }
 
+// NLopt's random generator is per thread and seeded per solve: a stochastic NLopt
+// algorithm repeats for any thread count too.
+TEST(Rendezvous, AStochasticNloptRunIsTheSameForAnyThreadCount) {
+  const std::vector<std::string> sets{
+      "duration_s=3", "solver={name: nlopt:isres, options: {max_evaluations: 400}}"};
+  const RunOutcome one = run_rendezvous(sets, 1);
+  const RunOutcome two = run_rendezvous(sets, 2);
+  for (int a = 0; a < one.record.agent_count(); ++a) {
+    ASSERT_EQ(one.record.states[a].back(), two.record.states[a].back()) << "agent " << a;
+  }
+}
+
 TEST(Rendezvous, ScenarioErrorsNameTheKey) {
   const auto message = [](const std::vector<std::string>& sets) {
     try {
@@ -134,8 +146,9 @@ TEST(Rendezvous, ScenarioErrorsNameTheKey) {
       message({"solver.options.population=2"}),
       HasSubstr(
           "rendezvous-4.yaml:12: key 'solver': option 'population' of solver 'de' must be >= 4"));
-  EXPECT_THAT(message({"plugin=swarm"}),
-              HasSubstr("key 'plugin': unknown plugin 'swarm'; valid plugins: formation, rendezvous"));
+  EXPECT_THAT(
+      message({"plugin=swarm"}),
+      HasSubstr("key 'plugin': unknown plugin 'swarm'; valid plugins: formation, rendezvous"));
 }
 
 }  // namespace
