@@ -256,7 +256,7 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
      << (c.rows.empty() ? 0 : c.rows.front().seed) << " on; means over the runs. Times are "
      << "wall-clock on the machine that ran this.\n\n";
 
-  md << "| solver | iterations to best | generations run |";
+  md << "| solver | iterations to best | iterations run |";
   if (formation) md << " formed at (s) | final summed error (m) |";
   md << " closest pair, any run (m) | decision step median / p95 (ms) | one solve, median (ms) | "
         "run (s) "
@@ -284,6 +284,8 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
        << fixed(mean_over(rows, [](auto& r) { return static_cast<double>(r.fell_back); }), 0)
        << " |\n";
   }
+  md << "\nIterations are means per local solve: generations for the evolutionary backends, "
+        "objective evaluations for nlopt:*, interior-point iterations for ipopt.\n";
   if (formation) {
     md << "\n\"formed at\" is the mean over the runs that formed; \"(k of R)\" says how many "
           "did, \"never\" that none did.\n";

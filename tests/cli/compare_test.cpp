@@ -58,6 +58,7 @@ TEST(Compare, WritesOneRowAndOneRunDirectoryPerSolverAndSeed) {
   EXPECT_THAT(md, HasSubstr("Command: `skein compare "));
   EXPECT_THAT(md, ::testing::ContainsRegex("\\| de \\| [0-9.]+ \\| [0-9.]+ \\|"));
   EXPECT_THAT(md, HasSubstr("## Convergence at controller step 2 (Fig. 9a)"));
+  EXPECT_THAT(md, HasSubstr("objective evaluations for nlopt:*"));
 }
 
 TEST(Compare, TheSameSeedsGiveTheSameComparison) {
