@@ -73,21 +73,29 @@ std::vector<double> mean_curve(const std::vector<std::vector<double>>& logs) {
   return curve;
 }
 
+// A plugin metric of one run; NaN where the run has none or leaves it undefined.
+double metric_of(const ComparisonRow& row, const std::string& name) {
+  for (const auto& m : row.metrics) {
+    if (m.name == name) return m.value;
+  }
+  return std::nan("");
+}
+
 void write_csv(const fs::path& file, const Comparison& c) {
   std::ofstream out(file);
   // The plugin's metrics follow the fixed columns; one it shares a name with (the
   // plugin's own min_separation_m) is the same number and is not repeated.
-  std::vector<std::string> metric_names{"min_separation_m"};
+  std::vector<std::string> metric_names;
   for (const auto& row : c.rows) {
     for (const auto& m : row.metrics) {
-      if (std::find(metric_names.begin(), metric_names.end(), m.name) == metric_names.end()) {
+      if (m.name != "min_separation_m" &&
+          std::find(metric_names.begin(), metric_names.end(), m.name) == metric_names.end()) {
         metric_names.push_back(m.name);
       }
     }
   }
   out << "solver,seed,agents,solves,failed,fell_back,mean_iterations,mean_iterations_to_best,"
          "step_time_median_s,step_time_p95_s,solve_time_median_s,run_wall_time_s,min_separation_m";
-  metric_names.erase(metric_names.begin());
   for (const auto& name : metric_names) out << ',' << name;
   out << '\n';
   for (const auto& r : c.rows) {
@@ -96,12 +104,7 @@ void write_csv(const fs::path& file, const Comparison& c) {
         << number(r.mean_iterations_to_best) << ',' << number(r.step_time_median_s) << ','
         << number(r.step_time_p95_s) << ',' << number(r.solve_time_median_s) << ','
         << number(r.run_wall_time_s) << ',' << number(r.min_separation_m);
-    for (const auto& name : metric_names) {
-      out << ',';
-      for (const auto& m : r.metrics) {
-        if (m.name == name) out << number(m.value);
-      }
-    }
+    for (const auto& name : metric_names) out << ',' << number(metric_of(r, name));
     out << '\n';
   }
   if (!out) throw Error("failed writing " + file.string());
@@ -197,18 +200,6 @@ double mean_over(const std::vector<const ComparisonRow*>& rows, Get get) {
   return rows.empty() ? std::nan("") : sum / static_cast<double>(rows.size());
 }
 
-// A plugin metric that some runs leave undefined (e.g. a formation never formed): the
-// mean over the runs that define it, and how many do.
-std::string mean_where_defined(const std::vector<const ComparisonRow*>& rows,
-                               const std::string& name, int digits);
-
-double metric_of(const ComparisonRow& row, const std::string& name) {
-  for (const auto& m : row.metrics) {
-    if (m.name == name) return m.value;
-  }
-  return std::nan("");
-}
-
 bool has_metric(const Comparison& c, const std::string& name) {
   for (const auto& row : c.rows) {
     for (const auto& m : row.metrics) {
@@ -218,6 +209,8 @@ bool has_metric(const Comparison& c, const std::string& name) {
   return false;
 }
 
+// A plugin metric that some runs leave undefined (e.g. a formation never formed): the
+// mean over the runs that define it, and how many do.
 std::string mean_where_defined(const std::vector<const ComparisonRow*>& rows,
                                const std::string& name, int digits) {
   double sum = 0.0;

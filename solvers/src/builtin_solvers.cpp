@@ -12,14 +12,21 @@ namespace skein::solvers {
 
 namespace {
 
+// Whether a backend was built in, and if not, why (it stays listed either way).
+struct Availability {
+  bool compiled_in = true;
+  std::string reason;
+};
+
 // Registers a backend from its options struct and a maker taking the parsed options.
 template <class Options, class Make>
 void add_backend(SolverRegistry& registry, const std::string& name, const std::string& summary,
-                 Make make) {
-  registry.add({name, summary, describe_options<Options>(), true, ""},
-               [name, make](const OptionMap& values) -> std::unique_ptr<Solver> {
-                 return make(parse_options<Options>(values, "solver '" + name + "'"));
-               });
+                 Make make, Availability availability = {}) {
+  registry.add(
+      {name, summary, describe_options<Options>(), availability.compiled_in, availability.reason},
+      [name, make](const OptionMap& values) -> std::unique_ptr<Solver> {
+        return make(parse_options<Options>(values, "solver '" + name + "'"));
+      });
 }
 
 template <class SolverType, class Options>
@@ -50,22 +57,15 @@ void register_builtin_solvers(SolverRegistry& registry) {
   add_backend<ShadeSolver, ShadeOptions>(
       registry, "shade",
       "success-history adaptive DE, current-to-pbest/1 with archive; stands in for HHDE");
-  registry.add(
-      {"ipopt",
-       "Ipopt interior point, exact gradients and Hessians, warm-started from the shifted plan",
-       describe_options<IpoptOptions>(), ipopt_compiled_in(),
-       "not compiled in (SKEIN_WITH_IPOPT=OFF)"},
-      [](const OptionMap& values) -> std::unique_ptr<Solver> {
-        return make_ipopt_solver(parse_options<IpoptOptions>(values, "solver 'ipopt'"));
-      });
+  add_backend<IpoptOptions>(
+      registry, "ipopt",
+      "Ipopt interior point, exact gradients and Hessians, warm-started from the shifted plan",
+      make_ipopt_solver, {ipopt_compiled_in(), "not compiled in (SKEIN_WITH_IPOPT=OFF)"});
   for (const NloptAlgorithm& algorithm : nlopt_algorithms()) {
-    const std::string name = "nlopt:" + algorithm.name;
-    registry.add({name, algorithm.summary, describe_options<NloptOptions>(), nlopt_compiled_in(),
-                  "not compiled in (SKEIN_WITH_NLOPT=OFF)"},
-                 [name, algorithm](const OptionMap& values) -> std::unique_ptr<Solver> {
-                   return make_nlopt_solver(
-                       algorithm, parse_options<NloptOptions>(values, "solver '" + name + "'"));
-                 });
+    add_backend<NloptOptions>(
+        registry, "nlopt:" + algorithm.name, algorithm.summary,
+        [algorithm](NloptOptions options) { return make_nlopt_solver(algorithm, options); },
+        {nlopt_compiled_in(), "not compiled in (SKEIN_WITH_NLOPT=OFF)"});
   }
 }
 

@@ -13,7 +13,7 @@ InitialPopulation random_population(const LocalProblem& problem, int size, Rando
   population.costs.resize(size);
   for (int i = 0; i < size; ++i) {
     sample_uniform(population.members.col(i), lower, upper, random);
-    if (i == 0 && seeded) population.members.col(0) = seeded->cwiseMax(lower).cwiseMin(upper);
+    if (i == 0 && seeded) population.members.col(0) = clipped_into_box(*seeded, lower, upper);
     population.costs[i] = problem.evaluate(population.members.col(i));
     ++population.evaluations;
   }

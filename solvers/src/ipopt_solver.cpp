@@ -21,8 +21,9 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
-// One solve's view of the problem, in Ipopt's terms. Values, gradients and Hessians
-// at the same point are computed once (Ipopt asks for them separately).
+// One solve's view of the problem, in Ipopt's terms. Ipopt asks for the value, the
+// gradient and the Hessian separately, and each is computed when asked: the plain value
+// is cheap next to the dual-number passes, and nothing is cached between them.
 class LocalTnlp final : public Ipopt::TNLP {
  public:
   LocalTnlp(const LocalProblem& problem, Eigen::VectorXd start, bool exact_hessian)
@@ -93,10 +94,9 @@ class LocalTnlp final : public Ipopt::TNLP {
     });
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index iteration, Number obj_value, Number,
-                             Number, Number, Number, Number, Number, Number, Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    static_cast<void>(iteration);
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number obj_value, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
     log_.push_back(log_.empty() ? obj_value : std::min(log_.back(), obj_value));
     return true;
   }

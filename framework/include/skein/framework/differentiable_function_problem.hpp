@@ -9,33 +9,26 @@
 //     return sum;
 //   };
 //
-// and evaluated on double, Dual and Dual2 vectors (dual.hpp).
+// and evaluated on double vectors (as a FunctionProblem), Dual and Dual2 vectors
+// (dual.hpp).
 #include <string>
 #include <utility>
 
 #include "skein/framework/dual.hpp"
-#include "skein/framework/local_problem.hpp"
+#include "skein/framework/function_problem.hpp"
 
 namespace skein {
 
 template <class Function>
-class DifferentiableFunctionProblem final : public LocalProblem {
+class DifferentiableFunctionProblem final : public FunctionProblem {
  public:
   DifferentiableFunctionProblem(std::string label, Eigen::VectorXd lower, Eigen::VectorXd upper,
                                 Function function)
-      : label_(std::move(label)),
-        lower_(std::move(lower)),
-        upper_(std::move(upper)),
+      : FunctionProblem(
+            std::move(label), std::move(lower), std::move(upper),
+            [function](const Eigen::Ref<const Eigen::VectorXd>& x) { return function(x); }),
         function_(std::move(function)) {}
 
-  int dimension() const override { return static_cast<int>(lower_.size()); }
-  const Eigen::VectorXd& lower_bounds() const override { return lower_; }
-  const Eigen::VectorXd& upper_bounds() const override { return upper_; }
-  std::string label() const override { return label_; }
-
-  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) const override {
-    return function_(Eigen::VectorXd(decision));
-  }
   bool has_gradient() const override { return true; }
   double evaluate_with_gradient(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                 Eigen::Ref<Eigen::VectorXd> gradient) const override {
@@ -53,9 +46,6 @@ class DifferentiableFunctionProblem final : public LocalProblem {
   }
 
  private:
-  std::string label_;
-  Eigen::VectorXd lower_;
-  Eigen::VectorXd upper_;
   Function function_;
 };
 

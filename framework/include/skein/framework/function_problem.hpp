@@ -9,7 +9,8 @@
 
 namespace skein {
 
-class FunctionProblem final : public LocalProblem {
+// Not final: DifferentiableFunctionProblem adds exact derivatives to it.
+class FunctionProblem : public LocalProblem {
  public:
   using Objective = std::function<double(const Eigen::Ref<const Eigen::VectorXd>&)>;
 

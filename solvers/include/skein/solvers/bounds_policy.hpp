@@ -25,6 +25,13 @@ void repair(BoundsPolicy policy, Eigen::Ref<Eigen::VectorXd> trial,
             const Eigen::Ref<const Eigen::VectorXd>& parent, const Eigen::VectorXd& lower,
             const Eigen::VectorXd& upper, Random& random);
 
+// `point` with every component clipped into [lower, upper] (a warm start that left the
+// box, e.g. after the bounds changed).
+inline Eigen::VectorXd clipped_into_box(const Eigen::VectorXd& point, const Eigen::VectorXd& lower,
+                                        const Eigen::VectorXd& upper) {
+  return point.cwiseMax(lower).cwiseMin(upper);
+}
+
 // A point drawn uniformly from the box.
 void sample_uniform(Eigen::Ref<Eigen::VectorXd> point, const Eigen::VectorXd& lower,
                     const Eigen::VectorXd& upper, Random& random);

@@ -5,13 +5,14 @@
 
 #include "skein/framework/local_problem.hpp"
 #include "skein/framework/solver.hpp"
+#include "skein/solvers/bounds_policy.hpp"
 
 namespace skein::solvers {
 
 inline Eigen::VectorXd starting_point(const LocalProblem& problem, const WarmStart& warm_start) {
   const Eigen::VectorXd& lower = problem.lower_bounds();
   const Eigen::VectorXd& upper = problem.upper_bounds();
-  if (warm_start.previous_best) return warm_start.previous_best->cwiseMax(lower).cwiseMin(upper);
+  if (warm_start.previous_best) return clipped_into_box(*warm_start.previous_best, lower, upper);
   return 0.5 * (lower + upper);
 }
 
