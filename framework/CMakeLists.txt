@@ -24,7 +24,8 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/comparison.cpp
     src/dual.cpp
     src/dynamics.cpp
-    src/cost_term.cpp)
+    src/cost_term.cpp
+    src/plan_constraint.cpp)
 # The core API exposes Eigen only; YAML, JSON and TBB stay behind the sources.
 target_link_libraries(skein_framework
   PUBLIC Eigen3::Eigen

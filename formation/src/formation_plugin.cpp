@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "skein/formation/fixed_wing.hpp"
+#include "skein/formation/formation_constraints.hpp"
 #include "skein/formation/formation_costs.hpp"
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/random_start.hpp"
@@ -36,6 +37,10 @@ const std::vector<ScenarioKey>& formation_keys() {
     std::vector<ScenarioKey> k{
         {"destination_m", "[x, y] the formation heads for, m"},
         {"collision_radius_m", "D of eq. 3-9, m (default 5, a reading)"},
+        {"collision",
+         "penalty (eq. 3-9's term formation.collision, default) or constraint "
+         "(formation.separation: d >= 2D at every horizon step, for solvers that take "
+         "constraints)"},
         {"formation_threshold_m", "summed wing error counted as formed, m (default 30, Fig. 11)"},
         {"formation.shape", "gable (v), wedge, diamond, line_abreast, column, circle"},
         {"formation.spacing_m", "spacing of a named shape, m"},
@@ -75,6 +80,7 @@ struct Vehicle {
 struct Config {
   Eigen::Vector2d destination_m;
   double collision_radius_m = 5.0;
+  bool collision_as_constraint = false;
   double formation_threshold_m = 30.0;
   std::vector<Vehicle> vehicles;              // [0] is the leader
   std::vector<Eigen::Vector3d> wing_slots_m;  // offset of wing i at [i - 1]
@@ -130,6 +136,13 @@ Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
   const auto destination = problem["destination_m"].as_doubles(2);
   c.destination_m = {destination[0], destination[1]};
   c.collision_radius_m = problem.positive_double("collision_radius_m", 5.0);
+  if (const auto collision = problem.find("collision")) {
+    const std::string form = collision->as_string();
+    if (form != "penalty" && form != "constraint") {
+      collision->fail("unknown collision handling '" + form + "'; valid: penalty, constraint");
+    }
+    c.collision_as_constraint = form == "constraint";
+  }
   c.formation_threshold_m = problem.positive_double("formation_threshold_m", 30.0);
 
   Vehicle defaults;
@@ -225,10 +238,13 @@ Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
 
 std::shared_ptr<Cost> leader_cost(const Config& c, const Vehicle& v) {
   auto cost = std::make_shared<Cost>();
-  cost->add(std::make_shared<EffortTerm>(), 10.0);                          // beta
-  cost->add(std::make_shared<HeadingTerm>(c.destination_m), 50.0);          // r
-  cost->add(std::make_shared<SpeedTerm>(v.expected_speed_mps), 50.0);       // h
-  cost->add(std::make_shared<CollisionTerm>(c.collision_radius_m), 1.0e4);  // eta
+  cost->add(std::make_shared<EffortTerm>(), 10.0);                     // beta
+  cost->add(std::make_shared<HeadingTerm>(c.destination_m), 50.0);     // r
+  cost->add(std::make_shared<SpeedTerm>(v.expected_speed_mps), 50.0);  // h
+  // With collision: constraint, formation.separation replaces the penalty.
+  if (!c.collision_as_constraint) {
+    cost->add(std::make_shared<CollisionTerm>(c.collision_radius_m), 1.0e4);  // eta
+  }
   return cost;
 }
 
@@ -252,9 +268,18 @@ class FormationInstance final : public ProblemInstance {
       const Vehicle& v = config_.vehicles[i];
       Eigen::VectorXd state(6);
       state << v.start_m, v.speed_mps.value_or(v.expected_speed_mps), v.heading_rad, 0.0;
-      out.push_back(
-          {v.name, i == 0 ? "leader" : "wing", std::make_shared<FixedWing>(v.limits), state,
-           i == 0 ? leader_cost(config_, v) : wing_cost(config_, v, config_.wing_slots_m[i - 1])});
+      AgentSetup agent{
+          v.name,
+          i == 0 ? "leader" : "wing",
+          std::make_shared<FixedWing>(v.limits),
+          state,
+          i == 0 ? leader_cost(config_, v) : wing_cost(config_, v, config_.wing_slots_m[i - 1]),
+          {}};
+      if (config_.collision_as_constraint) {
+        agent.constraints.push_back(
+            std::make_shared<SeparationConstraint>(config_.collision_radius_m));
+      }
+      out.push_back(std::move(agent));
     }
     return out;
   }

@@ -42,7 +42,7 @@ ComparisonRow summarise(const std::string& solver, std::uint64_t seed, const Run
     row.fell_back += d.fell_back ? 1 : 0;
     if (!d.solve) continue;
     ++row.solves;
-    row.failed += d.solve->status == SolveStatus::failed ? 1 : 0;
+    row.failed += d.solve->usable() ? 0 : 1;
     iterations += d.solve->iterations;
     to_best += d.solve->iterations_to_best;
     solve_times.push_back(d.solve->wall_time_s);

@@ -1,5 +1,9 @@
 #include "skein/framework/local_problem.hpp"
 
+#include <cmath>
+#include <limits>
+#include <string>
+
 #include "skein/framework/error.hpp"
 
 namespace skein {
@@ -13,6 +17,47 @@ double LocalProblem::evaluate_with_hessian(const Eigen::Ref<const Eigen::VectorX
                                            Eigen::Ref<Eigen::VectorXd>,
                                            Eigen::Ref<Eigen::MatrixXd>) const {
   throw Error(label() + " offers no Hessian");
+}
+
+void LocalProblem::evaluate_constraints(const Eigen::Ref<const Eigen::VectorXd>&,
+                                        Eigen::Ref<Eigen::VectorXd> values) const {
+  if (constraint_count() > 0) throw Error(label() + " declares constraints but evaluates none");
+  values.resize(0);
+}
+
+void LocalProblem::evaluate_constraint_jacobian(const Eigen::Ref<const Eigen::VectorXd>&,
+                                                Eigen::Ref<Eigen::VectorXd>,
+                                                Eigen::Ref<Eigen::MatrixXd>) const {
+  throw Error(label() + " offers no constraint Jacobian");
+}
+
+void LocalProblem::evaluate_constraint_hessian(const Eigen::Ref<const Eigen::VectorXd>&,
+                                               const Eigen::Ref<const Eigen::VectorXd>&,
+                                               Eigen::Ref<Eigen::MatrixXd>) const {
+  throw Error(label() + " offers no constraint Hessian");
+}
+
+std::string LocalProblem::constraint_label(int index) const {
+  return "constraint " + std::to_string(index);
+}
+
+LocalProblem::Violation LocalProblem::constraint_violation(
+    const Eigen::Ref<const Eigen::VectorXd>& decision) const {
+  Violation worst;
+  const int count = constraint_count();
+  if (count == 0) return worst;
+  Eigen::VectorXd values(count);
+  evaluate_constraints(decision, values);
+  const int inequalities = inequality_constraint_count();
+  for (int i = 0; i < count; ++i) {
+    const double amount = i < inequalities ? values[i] : std::abs(values[i]);
+    // NaN counts as the worst violation there is.
+    if (amount > worst.amount || std::isnan(amount)) {
+      worst = {std::isnan(amount) ? std::numeric_limits<double>::infinity() : amount, i};
+      if (std::isnan(amount)) break;
+    }
+  }
+  return worst;
 }
 
 }  // namespace skein

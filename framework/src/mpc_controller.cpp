@@ -6,11 +6,13 @@
 namespace skein {
 
 MpcController::MpcController(std::shared_ptr<const Dynamics> dynamics, Horizon horizon,
-                             std::shared_ptr<const Cost> cost, std::unique_ptr<Solver> solver)
+                             std::shared_ptr<const Cost> cost, std::unique_ptr<Solver> solver,
+                             std::vector<std::shared_ptr<const PlanConstraint>> constraints)
     : dynamics_(std::move(dynamics)),
       horizon_(horizon),
       cost_(std::move(cost)),
-      solver_(std::move(solver)) {
+      solver_(std::move(solver)),
+      constraints_(std::move(constraints)) {
   SKEIN_ASSERT(dynamics_ && cost_ && solver_, "MpcController needs dynamics, cost and solver");
   horizon_.validate();
 }
@@ -31,7 +33,7 @@ ControlDecision MpcController::decide(const ControlInput& input) {
   if (previous_broadcast_)
     own_previous = previous_broadcast_->window(input.time_s, horizon_.steps + 1);
   const MpcProblem problem(input.agent_id, input.time_s, dynamics_, horizon_, input.state, cost_,
-                           input.neighbours, std::move(own_previous));
+                           input.neighbours, std::move(own_previous), constraints_);
   WarmStart warm;
   const int m = dynamics_->control_dim();
   if (previous_plan_) warm.previous_best = shift_held(*previous_plan_, m);

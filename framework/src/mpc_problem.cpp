@@ -1,5 +1,8 @@
 #include "skein/framework/mpc_problem.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "skein/framework/error.hpp"
@@ -9,7 +12,8 @@ namespace skein {
 MpcProblem::MpcProblem(int agent_id, double time_s, std::shared_ptr<const Dynamics> dynamics,
                        Horizon horizon, Eigen::VectorXd state, std::shared_ptr<const Cost> cost,
                        std::vector<NeighbourPrediction> neighbours,
-                       std::optional<Eigen::MatrixXd> own_previous_states)
+                       std::optional<Eigen::MatrixXd> own_previous_states,
+                       std::vector<std::shared_ptr<const PlanConstraint>> constraints)
     : agent_id_(agent_id),
       time_s_(time_s),
       dynamics_(std::move(dynamics)),
@@ -17,7 +21,8 @@ MpcProblem::MpcProblem(int agent_id, double time_s, std::shared_ptr<const Dynami
       state_(std::move(state)),
       cost_(std::move(cost)),
       neighbours_(std::move(neighbours)),
-      own_previous_states_(std::move(own_previous_states)) {
+      own_previous_states_(std::move(own_previous_states)),
+      constraints_(std::move(constraints)) {
   SKEIN_ASSERT(dynamics_ && cost_, "MpcProblem needs dynamics and a cost");
   SKEIN_ASSERT(state_.size() == dynamics_->state_dim(), "state has the wrong dimension");
   horizon_.validate();
@@ -28,9 +33,15 @@ MpcProblem::MpcProblem(int agent_id, double time_s, std::shared_ptr<const Dynami
   SKEIN_ASSERT(!own_previous_states_ || (own_previous_states_->rows() == state_.size() &&
                                          own_previous_states_->cols() == horizon_.steps + 1),
                "own previous prediction must be n x (N + 1)");
+  for (const auto& family : constraints_) {
+    SKEIN_ASSERT(family != nullptr, "MpcProblem got a null constraint");
+    constraint_counts_.push_back(family->count(horizon_, neighbours_));
+    constraint_total_ += constraint_counts_.back();
+  }
 }
 
-double MpcProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) const {
+template <class Body>
+auto MpcProblem::with_context(const Eigen::Ref<const Eigen::VectorXd>& decision, Body body) const {
   const int m = dynamics_->control_dim();
   thread_local Eigen::MatrixXd states;
   states.resize(dynamics_->state_dim(), horizon_.steps + 1);  // no-op once sized
@@ -41,15 +52,11 @@ double MpcProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) c
   const CostContext context{
       agent_id_,   time_s_,  horizon_,    *dynamics_,
       states_view, controls, neighbours_, own_previous_states_ ? &*own_previous_states_ : nullptr};
-  return cost_->evaluate(context);
+  return body(context);
 }
 
-bool MpcProblem::has_gradient() const {
-  return dynamics_->differentiable() && cost_->differentiable();
-}
-
-template <class T>
-T MpcProblem::evaluate_dual(const VectorX<T>& decision) const {
+template <class T, class Body>
+auto MpcProblem::with_dual_context(const VectorX<T>& decision, Body body) const {
   const int n = dynamics_->state_dim();
   const int m = dynamics_->control_dim();
   const MatrixX<T> controls = Eigen::Map<const MatrixX<T>>(decision.data(), m, horizon_.steps);
@@ -67,13 +74,44 @@ T MpcProblem::evaluate_dual(const VectorX<T>& decision) const {
   const DualCostContext<T> context{
       agent_id_, time_s_,  horizon_,    *dynamics_,
       states,    controls, neighbours_, own_previous_states_ ? &*own_previous_states_ : nullptr};
-  return cost_->evaluate_dual(context);
+  return body(context);
+}
+
+double MpcProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) const {
+  return with_context(decision,
+                      [&](const CostContext& context) { return cost_->evaluate(context); });
+}
+
+bool MpcProblem::has_gradient() const {
+  if (!dynamics_->differentiable() || !cost_->differentiable()) return false;
+  for (const auto& family : constraints_) {
+    if (!family->differentiable()) return false;
+  }
+  return true;
+}
+
+template <class T>
+VectorX<T> MpcProblem::constraints_dual(const VectorX<T>& decision) const {
+  return with_dual_context(decision, [&](const DualCostContext<T>& context) {
+    VectorX<T> values(constraint_total_);
+    VectorX<T> family_values;
+    int offset = 0;
+    for (std::size_t f = 0; f < constraints_.size(); ++f) {
+      family_values.resize(constraint_counts_[f]);
+      constraints_[f]->values_dual(context, family_values);
+      values.segment(offset, constraint_counts_[f]) = family_values;
+      offset += constraint_counts_[f];
+    }
+    return values;
+  });
 }
 
 double MpcProblem::evaluate_with_gradient(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                           Eigen::Ref<Eigen::VectorXd> gradient) const {
   if (!has_gradient()) return LocalProblem::evaluate_with_gradient(decision, gradient);
-  const Dual value = evaluate_dual(dual_variables(decision));
+  const Dual value = with_dual_context(
+      dual_variables(decision),
+      [&](const DualCostContext<Dual>& context) { return cost_->evaluate_dual(context); });
   extract_gradient(value, decision.size(), gradient);
   return value.value();
 }
@@ -82,9 +120,81 @@ double MpcProblem::evaluate_with_hessian(const Eigen::Ref<const Eigen::VectorXd>
                                          Eigen::Ref<Eigen::VectorXd> gradient,
                                          Eigen::Ref<Eigen::MatrixXd> hessian) const {
   if (!has_hessian()) return LocalProblem::evaluate_with_hessian(decision, gradient, hessian);
-  const Dual2 value = evaluate_dual(dual2_variables(decision));
+  const Dual2 value = with_dual_context(
+      dual2_variables(decision),
+      [&](const DualCostContext<Dual2>& context) { return cost_->evaluate_dual(context); });
   extract_hessian(value, decision.size(), gradient, hessian);
   return value_of(value);
+}
+
+// The tightest tolerance among the families that set constraints on this problem.
+double MpcProblem::constraint_tolerance() const {
+  double tightest = std::numeric_limits<double>::infinity();
+  for (std::size_t f = 0; f < constraints_.size(); ++f) {
+    if (constraint_counts_[f] > 0) tightest = std::min(tightest, constraints_[f]->tolerance());
+  }
+  return std::isfinite(tightest) ? tightest : LocalProblem::constraint_tolerance();
+}
+
+void MpcProblem::evaluate_constraints(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                      Eigen::Ref<Eigen::VectorXd> values) const {
+  SKEIN_ASSERT(values.size() == constraint_total_, "constraint vector has the wrong size");
+  if (constraint_total_ == 0) return;
+  with_context(decision, [&](const CostContext& context) {
+    int offset = 0;
+    for (std::size_t f = 0; f < constraints_.size(); ++f) {
+      constraints_[f]->values(context, values.segment(offset, constraint_counts_[f]));
+      offset += constraint_counts_[f];
+    }
+  });
+}
+
+void MpcProblem::evaluate_constraint_jacobian(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                              Eigen::Ref<Eigen::VectorXd> values,
+                                              Eigen::Ref<Eigen::MatrixXd> jacobian) const {
+  if (!has_gradient()) {
+    LocalProblem::evaluate_constraint_jacobian(decision, values, jacobian);
+    return;
+  }
+  const VectorX<Dual> duals = constraints_dual(dual_variables(decision));
+  Eigen::VectorXd row(decision.size());
+  for (int c = 0; c < constraint_total_; ++c) {
+    values[c] = duals[c].value();
+    extract_gradient(duals[c], decision.size(), row);
+    jacobian.row(c) = row.transpose();
+  }
+}
+
+void MpcProblem::evaluate_constraint_hessian(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                             const Eigen::Ref<const Eigen::VectorXd>& multipliers,
+                                             Eigen::Ref<Eigen::MatrixXd> hessian) const {
+  if (!has_hessian()) {
+    LocalProblem::evaluate_constraint_hessian(decision, multipliers, hessian);
+    return;
+  }
+  if (constraint_total_ == 0) {
+    hessian.setZero();
+    return;
+  }
+  const VectorX<Dual2> duals = constraints_dual(dual2_variables(decision));
+  Dual2 weighted = constant_like(duals[0], 0.0);
+  for (int c = 0; c < constraint_total_; ++c) weighted += multipliers[c] * duals[c];
+  Eigen::VectorXd gradient(decision.size());
+  extract_hessian(weighted, decision.size(), gradient, hessian);
+}
+
+std::pair<int, int> MpcProblem::constraint_family(int index) const {
+  for (std::size_t f = 0; f < constraints_.size(); ++f) {
+    if (index < constraint_counts_[f]) return {static_cast<int>(f), index};
+    index -= constraint_counts_[f];
+  }
+  return {-1, index};
+}
+
+std::string MpcProblem::constraint_label(int index) const {
+  const auto [family, within] = constraint_family(index);
+  if (family < 0) return LocalProblem::constraint_label(index);
+  return constraints_[family]->label(within, horizon_, neighbours_) + " of " + label();
 }
 
 Prediction MpcProblem::predict(const Eigen::Ref<const Eigen::VectorXd>& decision) const {

@@ -79,15 +79,16 @@ void write_series(const fs::path& file, const RunRecord& record,
 void write_solver_stats(const fs::path& file, const RunRecord& record) {
   auto out = open_for_writing(file);
   out << "step,time_s,agent,controller,status,cost,iterations,iterations_to_best,evaluations,"
-         "wall_time_s,fell_back,message\n";
+         "wall_time_s,constraint_violation,fell_back,message\n";
   for (const auto& d : record.decisions) {
     out << d.step << ',' << number(d.time_s) << ',' << d.agent_id << ',' << field(d.controller);
     if (d.solve) {
       const SolveResult& s = *d.solve;
       out << ',' << to_string(s.status) << ',' << number(s.cost) << ',' << s.iterations << ','
-          << s.iterations_to_best << ',' << s.evaluations << ',' << number(s.wall_time_s);
+          << s.iterations_to_best << ',' << s.evaluations << ',' << number(s.wall_time_s) << ','
+          << number(s.constraint_violation);
     } else {
-      out << ",none,,,,,";
+      out << ",none,,,,,,";
     }
     out << ',' << (d.fell_back ? 1 : 0) << ',' << field(d.solve ? d.solve->message : "") << '\n';
   }
@@ -165,7 +166,7 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
     fallbacks += d.fell_back ? 1 : 0;
     if (!d.solve) continue;
     solve_times.push_back(d.solve->wall_time_s);
-    failed += d.solve->status == SolveStatus::failed ? 1 : 0;
+    failed += d.solve->usable() ? 0 : 1;
     evaluations += d.solve->evaluations;
   }
   summary["decisions"] = {{"count", record.decisions.size()},

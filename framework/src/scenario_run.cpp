@@ -46,6 +46,32 @@ auto with_solver_context(const Scenario& scenario, Make make) {
   }
 }
 
+// A problem whose agents carry constraints needs a solver that takes them; say so
+// before the run, at the scenario's solver key, naming the solvers that would do.
+void check_constraint_support(const Scenario& scenario, const SolverRegistry& solvers,
+                              const std::vector<AgentSetup>& agents) {
+  std::vector<std::string> families;
+  for (const AgentSetup& agent : agents) {
+    for (const auto& family : agent.constraints) {
+      if (std::find(families.begin(), families.end(), family->name()) == families.end())
+        families.push_back(family->name());
+    }
+  }
+  if (families.empty() || solvers.info(scenario.solver).capabilities.handles_constraints) return;
+  std::vector<std::string> able;
+  for (const SolverInfo& info : solvers.list()) {
+    if (info.capabilities.handles_constraints && info.available) able.push_back(info.name);
+  }
+  const std::string message = "solver '" + scenario.solver +
+                              "' cannot take constraints, and this problem's agents carry " +
+                              join(families) + "; solvers that take constraints: " +
+                              (able.empty() ? std::string("none in this build") : join(able)) +
+                              " (or choose the problem's penalty form)";
+  const auto node = scenario.root.find("solver");
+  if (node) node->fail(message);
+  scenario.root.fail(message);
+}
+
 }  // namespace
 
 ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
@@ -67,6 +93,7 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   std::vector<AgentSetup> setups = instance_->agents();
   if (setups.empty()) scenario.problem->fail("the problem defines no agents");
   apply_cost_settings(scenario.costs, setups);
+  check_constraint_support(scenario, solvers, setups);
   std::vector<Agent> agents;
   for (AgentSetup& setup : setups) {
     Agent agent;
@@ -75,9 +102,9 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
     agent.role = setup.role;
     agent.dynamics = setup.dynamics;
     agent.state = setup.initial_state;
-    agent.controller =
-        std::make_unique<MpcController>(setup.dynamics, scenario.horizon, setup.cost,
-                                        solvers.make(scenario.solver, scenario.solver_options));
+    agent.controller = std::make_unique<MpcController>(
+        setup.dynamics, scenario.horizon, setup.cost,
+        solvers.make(scenario.solver, scenario.solver_options), setup.constraints);
     agents.push_back(std::move(agent));
   }
 

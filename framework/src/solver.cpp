@@ -20,6 +20,8 @@ std::string_view to_string(SolveStatus status) {
       return "evaluation_limit";
     case SolveStatus::time_limit:
       return "time_limit";
+    case SolveStatus::infeasible:
+      return "infeasible";
     case SolveStatus::failed:
       return "failed";
   }
@@ -57,8 +59,19 @@ void check_input(const Solver& solver, const LocalProblem& problem, const WarmSt
     throw InputError(where + "warm-start population must have " + std::to_string(n) +
                      " finite rows (got " + std::to_string(warm.previous_population.rows()) + ")");
   }
-  if (solver.capabilities().needs_gradient && !problem.has_gradient()) {
+  const SolverCapabilities capabilities = solver.capabilities();
+  if (capabilities.needs_gradient && !problem.has_gradient()) {
     throw InputError(where + "this solver needs gradients and the problem offers none");
+  }
+  if (problem.inequality_constraint_count() > 0 && !capabilities.handles_constraints) {
+    throw InputError(where + "the problem has " +
+                     std::to_string(problem.inequality_constraint_count()) +
+                     " inequality constraints and this solver cannot take constraints");
+  }
+  if (problem.equality_constraint_count() > 0 && !capabilities.handles_equality_constraints) {
+    throw InputError(where + "the problem has " +
+                     std::to_string(problem.equality_constraint_count()) +
+                     " equality constraints and this solver cannot take them");
   }
 }
 
@@ -86,6 +99,17 @@ SolveResult Solver::solve(const LocalProblem& problem, const WarmStart& warm_sta
       result.status = SolveStatus::failed;
       result.message =
           "backend returned no finite answer of dimension " + std::to_string(problem.dimension());
+    }
+  }
+  if (result.status != SolveStatus::failed && problem.constraint_count() > 0) {
+    const LocalProblem::Violation violation = problem.constraint_violation(result.best);
+    result.constraint_violation = violation.amount;
+    if (violation.amount > problem.constraint_tolerance()) {
+      result.status = SolveStatus::infeasible;
+      result.message = problem.constraint_label(violation.index) + " violated by " +
+                       std::to_string(violation.amount) + " (tolerance " +
+                       std::to_string(problem.constraint_tolerance()) + ")" +
+                       (result.message.empty() ? "" : "; " + result.message);
     }
   }
   return result;

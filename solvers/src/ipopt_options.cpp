@@ -22,4 +22,13 @@ void IpoptOptions::validate(const std::string& owner) const {
   }
 }
 
+SolverCapabilities ipopt_capabilities() {
+  SolverCapabilities c;
+  c.needs_gradient = true;
+  c.handles_constraints = true;
+  c.handles_equality_constraints = true;
+  c.uses_previous_best = true;
+  return c;
+}
+
 }  // namespace skein::solvers

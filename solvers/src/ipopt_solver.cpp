@@ -32,16 +32,24 @@ class LocalTnlp final : public Ipopt::TNLP {
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
     n = problem_.dimension();
-    m = 0;
-    nnz_jac_g = 0;
+    m = problem_.constraint_count();
+    nnz_jac_g = m * n;                                 // dense, row by row
     nnz_h_lag = exact_hessian_ ? n * (n + 1) / 2 : 0;  // dense lower triangle
     index_style = C_STYLE;
     return true;
   }
 
-  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index, Number*, Number*) override {
+  // Inequalities c <= 0 have no lower bound (Ipopt's default nlp_lower_bound_inf
+  // counts anything at or below -1e19 as none); equalities h = 0.
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
     Eigen::Map<Eigen::VectorXd>(x_l, n) = problem_.lower_bounds();
     Eigen::Map<Eigen::VectorXd>(x_u, n) = problem_.upper_bounds();
+    const Index inequalities = problem_.inequality_constraint_count();
+    for (Index c = 0; c < m; ++c) {
+      g_l[c] = c < inequalities ? -2e19 : 0.0;
+      g_u[c] = 0.0;
+    }
     return true;
   }
 
@@ -66,13 +74,37 @@ class LocalTnlp final : public Ipopt::TNLP {
     });
   }
 
-  bool eval_g(Index, const Number*, bool, Index, Number*) override { return true; }
-  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override {
-    return true;
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    return guarded([&] {
+      Eigen::Map<Eigen::VectorXd> values(g, m);
+      problem_.evaluate_constraints(Eigen::Map<const Eigen::VectorXd>(x, n), values);
+    });
   }
 
-  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index,
-              Index* rows, Index* cols, Number* values) override {
+  bool eval_jac_g(Index n, const Number* x, bool, Index m, Index, Index* rows, Index* cols,
+                  Number* values) override {
+    if (values == nullptr) {  // the structure: dense, row by row
+      Index k = 0;
+      for (Index c = 0; c < m; ++c) {
+        for (Index j = 0; j < n; ++j, ++k) {
+          rows[k] = c;
+          cols[k] = j;
+        }
+      }
+      return true;
+    }
+    return guarded([&] {
+      Eigen::VectorXd g(m);
+      Eigen::MatrixXd jacobian(m, n);
+      problem_.evaluate_constraint_jacobian(Eigen::Map<const Eigen::VectorXd>(x, n), g, jacobian);
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          values, m, n) = jacobian;
+    });
+  }
+
+  // The Hessian of the Lagrangian, obj_factor * f + sum_c lambda_c * c_c.
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
+              bool, Index, Index* rows, Index* cols, Number* values) override {
     if (values == nullptr) {  // the structure: the dense lower triangle, row by row
       Index k = 0;
       for (Index i = 0; i < n; ++i) {
@@ -84,12 +116,22 @@ class LocalTnlp final : public Ipopt::TNLP {
       return true;
     }
     return guarded([&] {
+      const Eigen::Map<const Eigen::VectorXd> z(x, n);
       Eigen::VectorXd gradient(n);
-      Eigen::MatrixXd hessian(n, n);
-      problem_.evaluate_with_hessian(Eigen::Map<const Eigen::VectorXd>(x, n), gradient, hessian);
+      Eigen::MatrixXd hessian = Eigen::MatrixXd::Zero(n, n);
+      if (obj_factor != 0.0) {
+        problem_.evaluate_with_hessian(z, gradient, hessian);
+        hessian *= obj_factor;
+      }
+      if (m > 0) {
+        Eigen::MatrixXd constraint_hessian(n, n);
+        problem_.evaluate_constraint_hessian(z, Eigen::Map<const Eigen::VectorXd>(lambda, m),
+                                             constraint_hessian);
+        hessian += constraint_hessian;
+      }
       Index k = 0;
       for (Index i = 0; i < n; ++i) {
-        for (Index j = 0; j <= i; ++j, ++k) values[k] = obj_factor * hessian(i, j);
+        for (Index j = 0; j <= i; ++j, ++k) values[k] = hessian(i, j);
       }
     });
   }
@@ -248,6 +290,12 @@ class IpoptSolver final : public Solver {
     if (options_.max_time_s > 0.0) {
       app_->Options()->SetNumericValue("max_cpu_time", options_.max_time_s);
     }
+    // Start the constraint multipliers at zero. A formation agent has more separation
+    // constraints than controls, so Ipopt's least-squares guess can cancel the whole
+    // objective gradient with large multipliers of either sign; on paper-sim2 with
+    // collision: constraint that guess left the wings at their iteration cap and two
+    // of them collided, where starting from zero forms as the penalty form does.
+    app_->Options()->SetNumericValue("constr_mult_init_max", 0.0);
     apply_extra_options(*app_, options_.extra);
     if (app_->Initialize() != Ipopt::Solve_Succeeded) {
       throw InputError("solver 'ipopt': Ipopt rejected its options");
@@ -256,12 +304,7 @@ class IpoptSolver final : public Solver {
 
   std::string name() const override { return "ipopt"; }
 
-  SolverCapabilities capabilities() const override {
-    SolverCapabilities c;
-    c.needs_gradient = true;
-    c.uses_previous_best = true;
-    return c;
-  }
+  SolverCapabilities capabilities() const override { return ipopt_capabilities(); }
 
  protected:
   SolveResult do_solve(const LocalProblem& problem, const WarmStart& warm_start,
@@ -270,6 +313,13 @@ class IpoptSolver final : public Solver {
     if (exact && !problem.has_hessian()) {
       throw InputError("solver 'ipopt' with hessian=exact needs second derivatives, and " +
                        problem.label() + " offers none; use hessian=limited-memory");
+    }
+    if (problem.constraint_count() > 0 && !sets_option("constr_viol_tol")) {
+      // A tenth of the problem's tolerance, so that Ipopt's answers pass skein's check;
+      // "acceptable" answers are held to the same bound.
+      const double tolerance = 0.1 * problem.constraint_tolerance();
+      app_->Options()->SetNumericValue("constr_viol_tol", tolerance);
+      app_->Options()->SetNumericValue("acceptable_constr_viol_tol", tolerance);
     }
     Eigen::VectorXd start = starting_point(problem, warm_start);
     Ipopt::SmartPtr<LocalTnlp> tnlp = new LocalTnlp(problem, std::move(start), exact);
@@ -331,6 +381,10 @@ class IpoptSolver final : public Solver {
   }
 
  private:
+  bool sets_option(const std::string& name) const {
+    return options_.extra.find(name) != std::string::npos;
+  }
+
   IpoptOptions options_;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
 };

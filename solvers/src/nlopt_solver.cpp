@@ -2,8 +2,11 @@
 // without exceptions crossing NLopt's C frames.
 #include "skein/solvers/nlopt_solver.hpp"
 
+#include <algorithm>
 #include <exception>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <nlopt.h>
 
@@ -25,7 +28,19 @@ struct Evaluation {
   Eigen::VectorXd best;
   std::vector<double> log;
   int evaluation_of_best = 0;
+  // With constraints the answer is the best point within the problem's tolerance.
+  bool constrained = false;
+  double best_feasible_cost = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_feasible;
+  int evaluation_of_best_feasible = 0;
   std::exception_ptr error;
+};
+
+// One of NLopt's constraint callbacks: rows [first, first + count) of the problem's
+// constraint vector (its inequalities or its equalities).
+struct ConstraintBlock {
+  Evaluation* evaluation = nullptr;
+  int first = 0;
 };
 
 double objective(unsigned n, const double* x, double* gradient, void* data) {
@@ -44,6 +59,12 @@ double objective(unsigned n, const double* x, double* gradient, void* data) {
       e.best = z;
       e.evaluation_of_best = static_cast<int>(e.evaluations);
     }
+    if (e.constrained && cost < e.best_feasible_cost &&
+        e.problem->constraint_violation(z).amount <= e.problem->constraint_tolerance()) {
+      e.best_feasible_cost = cost;
+      e.best_feasible = z;
+      e.evaluation_of_best_feasible = static_cast<int>(e.evaluations);
+    }
     ++e.evaluations;
     e.log.push_back(e.best_cost);
     // NLopt's own maxeval lets some algorithms (CRS2) overrun by a few; skein's budget
@@ -58,6 +79,31 @@ double objective(unsigned n, const double* x, double* gradient, void* data) {
     e.error = std::current_exception();
     nlopt_force_stop(e.optimizer);
     return std::numeric_limits<double>::infinity();
+  }
+}
+
+void constraints(unsigned count, double* result, unsigned n, const double* x, double* gradient,
+                 void* data) {
+  const auto& block = *static_cast<ConstraintBlock*>(data);
+  auto& e = *block.evaluation;
+  try {
+    const Eigen::Map<const Eigen::VectorXd> z(x, n);
+    const int total = e.problem->constraint_count();
+    Eigen::VectorXd values(total);
+    if (gradient != nullptr) {
+      Eigen::MatrixXd jacobian(total, n);
+      e.problem->evaluate_constraint_jacobian(z, values, jacobian);
+      // NLopt's layout: gradient[i * n + j] = d c_i / d z_j.
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          gradient, count, n) = jacobian.middleRows(block.first, count);
+    } else {
+      e.problem->evaluate_constraints(z, values);
+    }
+    Eigen::Map<Eigen::VectorXd>(result, count) = values.segment(block.first, count);
+  } catch (...) {
+    if (!e.error) e.error = std::current_exception();
+    nlopt_force_stop(e.optimizer);
+    Eigen::Map<Eigen::VectorXd>(result, count).setConstant(std::numeric_limits<double>::infinity());
   }
 }
 
@@ -83,13 +129,7 @@ class NloptSolver final : public Solver {
 
   std::string name() const override { return "nlopt:" + algorithm_.name; }
 
-  SolverCapabilities capabilities() const override {
-    SolverCapabilities c;
-    c.needs_gradient = algorithm_.needs_gradient;
-    c.stochastic = algorithm_.stochastic;
-    c.uses_previous_best = true;
-    return c;
-  }
+  SolverCapabilities capabilities() const override { return nlopt_capabilities(algorithm_); }
 
  protected:
   SolveResult do_solve(const LocalProblem& problem, const WarmStart& warm_start,
@@ -115,6 +155,25 @@ class NloptSolver final : public Solver {
     if (options_.population > 0) {
       nlopt_set_population(optimizer.handle, static_cast<unsigned>(options_.population));
     }
+    // Constraints (Solver::solve has checked this algorithm takes them). NLopt's
+    // tolerance is a tenth of the problem's, so its answers pass skein's check.
+    const int inequalities = problem.inequality_constraint_count();
+    const int equalities = problem.equality_constraint_count();
+    evaluation.constrained = inequalities + equalities > 0;
+    ConstraintBlock inequality_block{&evaluation, 0};
+    ConstraintBlock equality_block{&evaluation, inequalities};
+    const std::vector<double> tolerances(static_cast<std::size_t>(inequalities + equalities),
+                                         0.1 * problem.constraint_tolerance());
+    if (inequalities > 0) {
+      check_setup(nlopt_add_inequality_mconstraint(optimizer.handle, inequalities, constraints,
+                                                   &inequality_block, tolerances.data()),
+                  "inequality constraints");
+    }
+    if (equalities > 0) {
+      check_setup(nlopt_add_equality_mconstraint(optimizer.handle, equalities, constraints,
+                                                 &equality_block, tolerances.data()),
+                  "equality constraints");
+    }
     // NLopt's generator is per thread; seeding it here makes each solve reproducible.
     nlopt_srand(static_cast<unsigned long>(seed));
 
@@ -134,8 +193,24 @@ class NloptSolver final : public Solver {
                        " without evaluating the objective";
       return result;
     }
-    result.best = std::move(evaluation.best);
-    result.cost = evaluation.best_cost;
+    if (evaluation.constrained) {
+      // The best point within tolerance; if none was, NLopt's own answer, which
+      // Solver::solve then reports as infeasible.
+      if (evaluation.best_feasible.size() > 0) {
+        result.best = std::move(evaluation.best_feasible);
+        result.cost = evaluation.best_feasible_cost;
+        result.iterations_to_best = evaluation.evaluation_of_best_feasible;
+      } else {
+        result.best = x;
+        result.cost = cost;
+      }
+      // Infeasible points may have cost less: the log is clipped at the answer's cost,
+      // so that it ends there like every backend's.
+      for (double& entry : result.best_cost_log) entry = std::max(entry, result.cost);
+    } else {
+      result.best = std::move(evaluation.best);
+      result.cost = evaluation.best_cost;
+    }
     switch (code == NLOPT_FORCED_STOP && evaluation.budget_spent ? NLOPT_MAXEVAL_REACHED : code) {
       case NLOPT_SUCCESS:
       case NLOPT_STOPVAL_REACHED:
@@ -167,6 +242,13 @@ class NloptSolver final : public Solver {
   }
 
  private:
+  void check_setup(nlopt_result code, const std::string& what) const {
+    if (code < 0) {
+      throw Error("NLopt " + algorithm_.nlopt_name + " refused the " + what + ": " +
+                  nlopt_result_to_string(code));
+    }
+  }
+
   NloptAlgorithm algorithm_;
   NloptOptions options_;
   nlopt_algorithm code_;

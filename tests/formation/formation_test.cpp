@@ -381,6 +381,63 @@ TEST(PaperSim2, IpoptBuildsTheFormationWithoutASeparationBelowD) {
   EXPECT_EQ(failed, 0);
 }
 
+// collision: constraint replaces the penalty with d >= 2D at every horizon step. On
+// paper-sim2 the wings never come near each other (closest pair 70.7 m, as with the
+// penalty), so these runs check that the constrained solves work and keep every plan
+// feasible; measured: both form at 10.9 s (nlopt:slsqp 12.7 s), no solve infeasible.
+TEST(PaperSim2, ConstrainedCollisionHandlingBuildsTheFormationWithoutASeparationBelowD) {
+  for (const std::string solver : {"nlopt:slsqp", "ipopt"}) {
+    SCOPED_TRACE(solver);
+    const RunOutcome outcome =
+        run_sim2({"solver={name: " + solver + "}", "problem.collision=constraint"});
+    EXPECT_LT(testing::metric(outcome, "formation_time_s"), 15.0);
+    EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0);
+    EXPECT_LT(testing::metric(outcome, "final_summed_error_m"), 1e-3);
+    for (const auto& d : outcome.record.decisions) {
+      ASSERT_TRUE(d.solve.has_value());
+      EXPECT_TRUE(d.solve->usable()) << "step " << d.step << ": " << d.solve->message;
+      EXPECT_LE(d.solve->constraint_violation, 1e-3) << "step " << d.step;
+    }
+  }
+}
+
+TEST(FormationPlugin, CollisionHandlingIsPenaltyOrConstraint) {
+  Horizon horizon;
+  const auto penalty = testing::agents_of("scenarios/paper-sim2.yaml", &horizon);
+  EXPECT_TRUE(penalty[1].cost->contains("formation.collision"));
+  EXPECT_TRUE(penalty[1].constraints.empty());
+  const auto constrained =
+      testing::agents_of("scenarios/paper-sim2.yaml", &horizon, {"problem.collision=constraint"});
+  for (const auto& agent : constrained) {
+    EXPECT_FALSE(agent.cost->contains("formation.collision")) << agent.name;
+    ASSERT_EQ(agent.constraints.size(), 1u) << agent.name;
+    EXPECT_EQ(agent.constraints[0]->name(), "formation.separation");
+  }
+  try {
+    testing::agents_of("scenarios/paper-sim2.yaml", &horizon, {"problem.collision=hard"});
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("paper-sim2.yaml"));
+    EXPECT_THAT(error.what(), HasSubstr("collision"));
+    EXPECT_THAT(error.what(), HasSubstr("unknown collision handling 'hard'; valid: penalty, "
+                                        "constraint"));
+  }
+}
+
+TEST(FormationPlugin, ASolverThatCannotTakeConstraintsIsRefusedBeforeTheRun) {
+  try {
+    run_sim2({"problem.collision=constraint", "solver={name: pre-dmpc-de}"});
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("paper-sim2.yaml"));
+    EXPECT_THAT(error.what(), HasSubstr("key 'solver'"));
+    EXPECT_THAT(error.what(), HasSubstr("solver 'pre-dmpc-de' cannot take constraints"));
+    EXPECT_THAT(error.what(), HasSubstr("formation.separation"));
+    EXPECT_THAT(error.what(), HasSubstr("nlopt:slsqp"));
+    EXPECT_THAT(error.what(), HasSubstr("ipopt"));
+  }
+}
+
 TEST(PaperSim2, RunDirectoryHoldsTheFormationMetrics) {
   const RunOutcome outcome = run_sim2({"duration_s=5"});
   testing::TempDir dir;

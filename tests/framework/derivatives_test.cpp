@@ -142,6 +142,73 @@ TEST(Derivatives, TheCollisionTermsAreDifferentiatedWhereTheyAreActive) {
   check_term(problem, "rendezvous.collision near a neighbour", 4);
 }
 
+// The constraint Jacobian matches central differences of the constraint values, and
+// the multiplier-weighted constraint Hessian central differences of lambda^T J.
+TEST(Derivatives, TheSeparationConstraintsMatchFiniteDifferences) {
+  Horizon horizon;
+  auto agents =
+      testing::agents_of("scenarios/paper-sim2.yaml", &horizon, {"problem.collision=constraint"});
+  for (int self = 0; self < static_cast<int>(agents.size()); ++self) {
+    ASSERT_EQ(agents[self].constraints.size(), 1u);
+    auto neighbours = testing::neighbours_of(agents, self, horizon);
+    // Bring one neighbour's prediction close, where the constraint matters.
+    neighbours[0].positions_m.colwise() += agents[self].initial_state.head<3>() -
+                                           neighbours[0].positions_m.col(0) +
+                                           Eigen::Vector3d(8.0, 3.0, 1.0);
+    const MpcProblem problem(self, 0.0, agents[self].dynamics, horizon, agents[self].initial_state,
+                             agents[self].cost, neighbours, std::nullopt, agents[self].constraints);
+    const int n = problem.dimension();
+    const int m = problem.constraint_count();
+    ASSERT_EQ(m, horizon.steps * 4);
+    ASSERT_TRUE(problem.has_hessian());
+    Random random(static_cast<std::uint64_t>(self) + 11);
+    Eigen::VectorXd z(n);
+    for (int i = 0; i < n; ++i) {
+      const double mid = 0.5 * (problem.lower_bounds()[i] + problem.upper_bounds()[i]);
+      const double half = 0.5 * (problem.upper_bounds()[i] - problem.lower_bounds()[i]);
+      z[i] = mid + 0.3 * half * (2.0 * random.uniform() - 1.0);
+    }
+    Eigen::VectorXd lambda(m);
+    for (int c = 0; c < m; ++c) lambda[c] = random.uniform();
+
+    Eigen::VectorXd values(m), jacobian_values(m);
+    Eigen::MatrixXd jacobian(m, n);
+    problem.evaluate_constraints(z, values);
+    problem.evaluate_constraint_jacobian(z, jacobian_values, jacobian);
+    EXPECT_LT(relative_error(values, jacobian_values), 1e-12);
+    Eigen::MatrixXd hessian(n, n);
+    problem.evaluate_constraint_hessian(z, lambda, hessian);
+
+    Eigen::MatrixXd fd_jacobian(m, n), fd_hessian(n, n);
+    for (int i = 0; i < n; ++i) {
+      const double h = 1e-6 * (problem.upper_bounds()[i] - problem.lower_bounds()[i]);
+      Eigen::VectorXd up = z, down = z, v_up(m), v_down(m);
+      up[i] += h;
+      down[i] -= h;
+      problem.evaluate_constraints(up, v_up);
+      problem.evaluate_constraints(down, v_down);
+      fd_jacobian.col(i) = (v_up - v_down) / (2.0 * h);
+      Eigen::MatrixXd j_up(m, n), j_down(m, n);
+      up = z;
+      down = z;
+      up[i] += 1e3 * h;
+      down[i] -= 1e3 * h;
+      problem.evaluate_constraint_jacobian(up, v_up, j_up);
+      problem.evaluate_constraint_jacobian(down, v_down, j_down);
+      fd_hessian.col(i) = (j_up - j_down).transpose() * lambda / (2e3 * h);
+    }
+    const std::string what = "agent " + std::to_string(self);
+    EXPECT_LT(relative_error(jacobian, fd_jacobian), 1e-6) << what;
+    EXPECT_LT(relative_error(hessian, hessian.transpose()), 1e-14) << what;
+    EXPECT_LT(relative_error(hessian, fd_hessian), 1e-4) << what;
+    // The near neighbour intrudes at some step of this plan or is near it.
+    EXPECT_GT(values.head(horizon.steps).maxCoeff(), -40.0) << what;
+    EXPECT_THAT(problem.constraint_label(horizon.steps + 1),
+                HasSubstr("separation from agent " + std::to_string(neighbours[1].agent_id) +
+                          " at k+2 of agent " + std::to_string(self)));
+  }
+}
+
 class PlainTerm final : public CostTerm {
  public:
   std::string name() const override { return "test.plain"; }

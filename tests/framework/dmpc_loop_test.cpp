@@ -190,5 +190,62 @@ TEST(DmpcLoop, AFailedSolveFallsBackToTheShiftedPreviousPlanAndTheRunGoesOn) {
   EXPECT_NEAR(record.controls[0][15][1], 0.6, 1e-12);
 }
 
+// The plan's first control entry is to be at most 0.05.
+class FirstControlAtMost final : public PlanConstraint {
+ public:
+  std::string name() const override { return "test.first_control"; }
+  std::string description() const override { return "u(k)[0] <= 0.05"; }
+  int count(const Horizon&, std::span<const NeighbourPrediction>) const override { return 1; }
+  void values(const CostContext& c, Eigen::Ref<Eigen::VectorXd> out) const override {
+    out[0] = c.controls(0, 0) - 0.05;
+  }
+};
+
+// Answers (0.1, ..., 0.6) whatever the problem, declaring that it takes constraints.
+class OverconfidentSolver final : public Solver {
+ public:
+  std::string name() const override { return "overconfident"; }
+  SolverCapabilities capabilities() const override {
+    SolverCapabilities c;
+    c.handles_constraints = true;
+    return c;
+  }
+
+ protected:
+  SolveResult do_solve(const LocalProblem& problem, const WarmStart&, std::uint64_t) override {
+    SolveResult result;
+    result.status = SolveStatus::converged;
+    result.best = Eigen::VectorXd::LinSpaced(problem.dimension(), 0.1, 0.6);
+    result.cost = problem.evaluate(result.best);
+    return result;
+  }
+};
+
+TEST(DmpcLoop, AnAnswerOutsideTheConstraintsIsRecordedAsInfeasibleAndNotApplied) {
+  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  auto cost = std::make_shared<Cost>();
+  cost->add(std::make_shared<ZeroTerm>());
+  std::vector<Agent> agents;
+  agents.push_back({0, "a0", "test", dynamics, Eigen::Vector4d::Zero(),
+                    std::make_unique<MpcController>(
+                        dynamics, Horizon{3, 0.5}, cost, std::make_unique<OverconfidentSolver>(),
+                        std::vector<std::shared_ptr<const PlanConstraint>>{
+                            std::make_shared<FirstControlAtMost>()})});
+  DmpcLoop loop(std::move(agents), nullptr, {0.1, 1.0, 1, 1});
+  const RunRecord record = loop.run();
+  ASSERT_EQ(record.decisions.size(), 2u);
+  for (const auto& d : record.decisions) {
+    ASSERT_TRUE(d.solve.has_value());
+    EXPECT_EQ(d.solve->status, SolveStatus::infeasible);
+    EXPECT_NEAR(d.solve->constraint_violation, 0.05, 1e-12);
+    EXPECT_THAT(d.solve->message, HasSubstr("test.first_control [0] of agent 0 at t = "));
+    EXPECT_THAT(d.solve->message, HasSubstr("violated by 0.05"));
+    EXPECT_TRUE(d.fell_back);
+  }
+  // No plan was ever usable: the neutral control throughout.
+  EXPECT_EQ(record.controls[0][0], Eigen::Vector2d::Zero());
+  EXPECT_EQ(record.controls[0][5], Eigen::Vector2d::Zero());
+}
+
 }  // namespace
 }  // namespace skein

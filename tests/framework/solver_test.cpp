@@ -128,7 +128,7 @@ TEST(SolverRegistry, ListsEveryBackendWithItsOptionsAndDefaults) {
 
 TEST(SolverRegistry, AnUnavailableBackendSaysWhy) {
   SolverRegistry registry;
-  registry.add({"ipopt", "interior point", {}, false, "not compiled in (SKEIN_WITH_IPOPT=OFF)"},
+  registry.add({"ipopt", "interior point", {}, false, "not compiled in (SKEIN_WITH_IPOPT=OFF)", {}},
                [](const OptionMap&) -> std::unique_ptr<Solver> { return nullptr; });
   try {
     registry.make("ipopt");
@@ -136,7 +136,7 @@ TEST(SolverRegistry, AnUnavailableBackendSaysWhy) {
   } catch (const InputError& error) {
     EXPECT_STREQ(error.what(), "solver 'ipopt' is not compiled in (SKEIN_WITH_IPOPT=OFF)");
   }
-  EXPECT_THROW(registry.add({"ipopt", "", {}, true, ""}, nullptr), Error);
+  EXPECT_THROW(registry.add({"ipopt", "", {}, true, "", {}}, nullptr), Error);
 }
 
 }  // namespace

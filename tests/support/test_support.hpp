@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "skein/framework/constrained_function_problem.hpp"
 #include "skein/framework/differentiable_function_problem.hpp"
 #include "skein/framework/function_problem.hpp"
 #include "skein/framework/scenario_run.hpp"
@@ -100,6 +101,66 @@ struct ShiftedSphereFunction {
 inline DifferentiableFunctionProblem<ShiftedSphereFunction> smooth_sphere(int dim) {
   return {"sphere-" + std::to_string(dim), Eigen::VectorXd::Constant(dim, -5.0),
           Eigen::VectorXd::Constant(dim, 5.0), ShiftedSphereFunction{}};
+}
+
+// HS071 (Hock and Schittkowski problem 71), Ipopt's own example: min x1 x4 (x1 + x2 +
+// x3) + x3 over [1, 5]^4 with x1 x2 x3 x4 >= 25 and sum x_i^2 = 40. Optimum 17.0140173
+// at (1, 4.7429994, 3.8211503, 1.3794082); the classic start is (1, 5, 5, 1).
+struct Hs071Objective {
+  template <class Vector>
+  typename Vector::Scalar operator()(const Vector& x) const {
+    return x[0] * x[3] * (x[0] + x[1] + x[2]) + x[2];
+  }
+};
+struct Hs071Constraints {
+  template <class Vector>
+  VectorX<typename Vector::Scalar> operator()(const Vector& x) const {
+    VectorX<typename Vector::Scalar> c(2);
+    c[0] = 25.0 - x[0] * x[1] * x[2] * x[3];
+    c[1] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3] - 40.0;
+    return c;
+  }
+};
+inline ConstrainedFunctionProblem<Hs071Objective, Hs071Constraints> hs071(double tolerance = 1e-6) {
+  return {"hs071",
+          Eigen::VectorXd::Constant(4, 1.0),
+          Eigen::VectorXd::Constant(4, 5.0),
+          Hs071Objective{},
+          Hs071Constraints{},
+          1,
+          1,
+          tolerance};
+}
+inline const Eigen::Vector4d kHs071Optimum(1.0, 4.7429994, 3.8211503, 1.3794082);
+
+// NLopt's tutorial problem, inequalities only: min sqrt(x2) with x2 >= (2 x1)^3 and
+// x2 >= (1 - x1)^3, optimum sqrt(8/27) = 0.5443311 at (1/3, 8/27), where both bind.
+struct TwoCubicsObjective {
+  template <class Vector>
+  typename Vector::Scalar operator()(const Vector& x) const {
+    using std::sqrt;
+    return sqrt(x[1]);
+  }
+};
+struct TwoCubicsConstraints {
+  template <class Vector>
+  VectorX<typename Vector::Scalar> operator()(const Vector& x) const {
+    VectorX<typename Vector::Scalar> c(2);
+    const auto a = 2.0 * x[0];
+    const auto b = 1.0 - x[0];
+    c[0] = a * a * a - x[1];
+    c[1] = b * b * b - x[1];
+    return c;
+  }
+};
+inline ConstrainedFunctionProblem<TwoCubicsObjective, TwoCubicsConstraints> two_cubics() {
+  return {"two-cubics",
+          Eigen::Vector2d(-1.0, 1e-3),
+          Eigen::Vector2d(2.0, 8.0),
+          TwoCubicsObjective{},
+          TwoCubicsConstraints{},
+          2,
+          0};
 }
 
 // A fresh directory under the system temp dir, removed with the object.
@@ -234,8 +295,9 @@ inline std::string source_path(const std::string& relative) {
 }
 
 // The agents of a scenario, as its plugin builds them.
-inline std::vector<AgentSetup> agents_of(const std::string& scenario_file, Horizon* horizon) {
-  const Scenario scenario = load_scenario(source_path(scenario_file));
+inline std::vector<AgentSetup> agents_of(const std::string& scenario_file, Horizon* horizon,
+                                         const std::vector<std::string>& overrides = {}) {
+  const Scenario scenario = load_scenario(source_path(scenario_file), overrides);
   const PluginContext context{scenario.horizon, scenario.duration_s, scenario.seed};
   auto instance = plugins::builtin_plugins().get(scenario.plugin).build(*scenario.problem, context);
   *horizon = scenario.horizon;

@@ -128,7 +128,7 @@ class RendezvousInstance final : public ProblemInstance {
     std::vector<AgentSetup> out;
     for (std::size_t i = 0; i < config_.starts.size(); ++i) {
       out.push_back({config_.names[i], "robot", dynamics, config_.starts[i],
-                     default_cost(config_.goals[i], config_.collision_activation_m)});
+                     default_cost(config_.goals[i], config_.collision_activation_m), {}});
     }
     return out;
   }

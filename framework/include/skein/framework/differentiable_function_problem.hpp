@@ -10,7 +10,7 @@
 //   };
 //
 // and evaluated on double vectors (as a FunctionProblem), Dual and Dual2 vectors
-// (dual.hpp).
+// (dual.hpp). Not final: ConstrainedFunctionProblem adds constraints to it.
 #include <string>
 #include <utility>
 
@@ -20,7 +20,7 @@
 namespace skein {
 
 template <class Function>
-class DifferentiableFunctionProblem final : public FunctionProblem {
+class DifferentiableFunctionProblem : public FunctionProblem {
  public:
   DifferentiableFunctionProblem(std::string label, Eigen::VectorXd lower, Eigen::VectorXd upper,
                                 Function function)

@@ -1,5 +1,6 @@
 #pragma once
-// LocalProblem: what a solver sees — minimise f(z) over a box lower <= z <= upper.
+// LocalProblem: what a solver sees — minimise f(z) over a box lower <= z <= upper,
+// optionally subject to constraints c(z) <= 0 and h(z) = 0.
 //
 // For an MPC agent z is its flat control sequence (see control_sequence.hpp), but
 // solvers know nothing of that: test functions and user problems implement the same
@@ -33,6 +34,41 @@ class LocalProblem {
   virtual double evaluate_with_hessian(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                        Eigen::Ref<Eigen::VectorXd> gradient,
                                        Eigen::Ref<Eigen::MatrixXd> hessian) const;
+
+  // Constraints, in one vector: the first inequality_constraint_count() entries are to
+  // be kept <= 0, the equality_constraint_count() after them at 0. A problem has none
+  // by default; a backend that cannot take them refuses a problem that has any
+  // (SolverCapabilities), and Solver::solve checks every answer against
+  // constraint_tolerance() (in the constraints' own units).
+  virtual int inequality_constraint_count() const { return 0; }
+  virtual int equality_constraint_count() const { return 0; }
+  int constraint_count() const {
+    return inequality_constraint_count() + equality_constraint_count();
+  }
+  virtual double constraint_tolerance() const { return 1e-6; }
+  // Writes constraint_count() values.
+  virtual void evaluate_constraints(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                    Eigen::Ref<Eigen::VectorXd> values) const;
+  // Values and the Jacobian, constraint_count() x dimension(). A problem with
+  // constraints offers it whenever has_gradient() is true.
+  virtual void evaluate_constraint_jacobian(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                            Eigen::Ref<Eigen::VectorXd> values,
+                                            Eigen::Ref<Eigen::MatrixXd> jacobian) const;
+  // sum_c multipliers[c] * (Hessian of constraint c), dimension() x dimension(), for
+  // the Lagrangian of Newton-type backends; offered whenever has_hessian() is true.
+  virtual void evaluate_constraint_hessian(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                           const Eigen::Ref<const Eigen::VectorXd>& multipliers,
+                                           Eigen::Ref<Eigen::MatrixXd> hessian) const;
+  // Which constraint an index is, for messages ("separation from uav3 at q = 2").
+  virtual std::string constraint_label(int index) const;
+
+  // The worst violation at `decision`: the largest of max(0, c_i) and |h_j| (0 when
+  // there are no constraints), and the index it belongs to (-1 when none is violated).
+  struct Violation {
+    double amount = 0.0;
+    int index = -1;
+  };
+  Violation constraint_violation(const Eigen::Ref<const Eigen::VectorXd>& decision) const;
 
   // A short description for error messages ("agent 3 at t = 2.5 s", "sphere-15").
   virtual std::string label() const { return "problem"; }

@@ -7,20 +7,23 @@
 // The warm start holds the previous plan and, for population-based solvers, the last
 // population, each shifted by one step.
 //
-// A solve that fails (status `failed`, or an exception inside the backend) is recorded
-// and the agent follows its shifted previous plan instead; with no previous plan, the
-// neutral control. The run goes on.
+// A solve without a usable answer (status `failed` or `infeasible`, or an exception
+// inside the backend) is recorded and the agent follows its shifted previous plan
+// instead; with no previous plan, the neutral control. The run goes on.
 #include <memory>
+#include <vector>
 
 #include "skein/framework/controller.hpp"
 #include "skein/framework/cost.hpp"
+#include "skein/framework/plan_constraint.hpp"
 
 namespace skein {
 
 class MpcController final : public Controller {
  public:
   MpcController(std::shared_ptr<const Dynamics> dynamics, Horizon horizon,
-                std::shared_ptr<const Cost> cost, std::unique_ptr<Solver> solver);
+                std::shared_ptr<const Cost> cost, std::unique_ptr<Solver> solver,
+                std::vector<std::shared_ptr<const PlanConstraint>> constraints = {});
 
   std::string name() const override { return "mpc"; }
   double period_s() const override { return horizon_.dt_s; }
@@ -38,6 +41,7 @@ class MpcController final : public Controller {
   Horizon horizon_;
   std::shared_ptr<const Cost> cost_;
   std::unique_ptr<Solver> solver_;
+  std::vector<std::shared_ptr<const PlanConstraint>> constraints_;
   std::optional<Eigen::VectorXd> previous_plan_;
   Eigen::MatrixXd previous_population_;  // the solver's last population, if it has one
   std::optional<Prediction> previous_broadcast_;

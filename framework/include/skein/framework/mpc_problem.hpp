@@ -1,13 +1,15 @@
 #pragma once
 // MpcProblem: one agent's local MPC problem at one step — its state, dynamics,
-// horizon, cost and the neighbours' step-(k-1) predictions — as a LocalProblem over
-// its flat control sequence.
+// horizon, cost, constraints and the neighbours' step-(k-1) predictions — as a
+// LocalProblem over its flat control sequence.
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "skein/framework/cost.hpp"
 #include "skein/framework/local_problem.hpp"
+#include "skein/framework/plan_constraint.hpp"
 #include "skein/framework/prediction.hpp"
 
 namespace skein {
@@ -17,7 +19,8 @@ class MpcProblem final : public LocalProblem {
   MpcProblem(int agent_id, double time_s, std::shared_ptr<const Dynamics> dynamics, Horizon horizon,
              Eigen::VectorXd state, std::shared_ptr<const Cost> cost,
              std::vector<NeighbourPrediction> neighbours,
-             std::optional<Eigen::MatrixXd> own_previous_states = std::nullopt);
+             std::optional<Eigen::MatrixXd> own_previous_states = std::nullopt,
+             std::vector<std::shared_ptr<const PlanConstraint>> constraints = {});
 
   int dimension() const override { return static_cast<int>(lower_.size()); }
   const Eigen::VectorXd& lower_bounds() const override { return lower_; }
@@ -37,6 +40,20 @@ class MpcProblem final : public LocalProblem {
                                Eigen::Ref<Eigen::VectorXd> gradient,
                                Eigen::Ref<Eigen::MatrixXd> hessian) const override;
 
+  // The constraint families' values stacked in order, all inequalities; derivatives
+  // when every family and the dynamics offer them.
+  int inequality_constraint_count() const override { return constraint_total_; }
+  double constraint_tolerance() const override;
+  void evaluate_constraints(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                            Eigen::Ref<Eigen::VectorXd> values) const override;
+  void evaluate_constraint_jacobian(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                    Eigen::Ref<Eigen::VectorXd> values,
+                                    Eigen::Ref<Eigen::MatrixXd> jacobian) const override;
+  void evaluate_constraint_hessian(const Eigen::Ref<const Eigen::VectorXd>& decision,
+                                   const Eigen::Ref<const Eigen::VectorXd>& multipliers,
+                                   Eigen::Ref<Eigen::MatrixXd> hessian) const override;
+  std::string constraint_label(int index) const override;
+
   // The predicted states of a plan, as broadcast to the neighbours.
   Prediction predict(const Eigen::Ref<const Eigen::VectorXd>& decision) const;
 
@@ -48,8 +65,15 @@ class MpcProblem final : public LocalProblem {
   const std::vector<NeighbourPrediction>& neighbours() const { return neighbours_; }
 
  private:
+  // Rolls a plan out (on doubles or dual numbers) and hands `body` the context.
+  template <class Body>
+  auto with_context(const Eigen::Ref<const Eigen::VectorXd>& decision, Body body) const;
+  template <class T, class Body>
+  auto with_dual_context(const VectorX<T>& decision, Body body) const;
   template <class T>
-  T evaluate_dual(const VectorX<T>& decision) const;
+  VectorX<T> constraints_dual(const VectorX<T>& decision) const;
+  // The family a stacked constraint index belongs to, and its index within it.
+  std::pair<int, int> constraint_family(int index) const;
 
   int agent_id_;
   double time_s_;
@@ -59,6 +83,9 @@ class MpcProblem final : public LocalProblem {
   std::shared_ptr<const Cost> cost_;
   std::vector<NeighbourPrediction> neighbours_;
   std::optional<Eigen::MatrixXd> own_previous_states_;
+  std::vector<std::shared_ptr<const PlanConstraint>> constraints_;
+  std::vector<int> constraint_counts_;  // per family, for this horizon and these neighbours
+  int constraint_total_ = 0;
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
 };

@@ -12,6 +12,7 @@
 #include "skein/framework/cost.hpp"
 #include "skein/framework/dynamics.hpp"
 #include "skein/framework/horizon.hpp"
+#include "skein/framework/plan_constraint.hpp"
 #include "skein/framework/run_record.hpp"
 #include "skein/framework/scenario_node.hpp"
 
@@ -36,6 +37,9 @@ struct AgentSetup {
   std::shared_ptr<const Dynamics> dynamics;
   Eigen::VectorXd initial_state;
   std::shared_ptr<Cost> cost;  // the scenario's `costs:` settings are applied to it
+  // Hard constraints on the agent's plans; only solvers that take constraints may be
+  // chosen for a problem whose agents carry any.
+  std::vector<std::shared_ptr<const PlanConstraint>> constraints;
 };
 
 struct Metric {

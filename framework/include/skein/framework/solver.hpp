@@ -22,6 +22,7 @@ enum class SolveStatus {
   iteration_limit,   // stopped at the iteration cap
   evaluation_limit,  // stopped at the evaluation budget
   time_limit,        // stopped at the wall-time limit
+  infeasible,        // the answer violates the constraints beyond their tolerance
   failed,            // no usable answer; `message` says why
 };
 std::string_view to_string(SolveStatus status);
@@ -36,12 +37,18 @@ struct SolveResult {
   long long evaluations = 0;          // objective evaluations spent
   double wall_time_s = 0.0;           // measured by Solver::solve
   std::vector<double> best_cost_log;  // best cost after each iteration (index 0: start)
+  // Worst constraint violation at `best` (0 for a problem without constraints), in the
+  // constraints' units; above the problem's constraint_tolerance() the status is
+  // `infeasible` and the answer is not used.
+  double constraint_violation = 0.0;
   std::string message;
   // A population-based backend's final population, one individual per column (empty
   // otherwise); the next step's WarmStart::previous_population is made from it.
   Eigen::MatrixXd final_population;
 
-  bool usable() const { return status != SolveStatus::failed && best.size() > 0; }
+  bool usable() const {
+    return status != SolveStatus::failed && status != SolveStatus::infeasible && best.size() > 0;
+  }
 };
 
 // What a solver may reuse from the agent's previous step, already shifted to this step
@@ -55,7 +62,8 @@ struct WarmStart {
 
 struct SolverCapabilities {
   bool needs_gradient = false;
-  bool handles_constraints = false;
+  bool handles_constraints = false;           // inequality constraints c(z) <= 0
+  bool handles_equality_constraints = false;  // h(z) = 0
   bool stochastic = false;
   bool uses_previous_best = false;
   bool uses_previous_population = false;
@@ -69,8 +77,10 @@ class Solver {
   virtual SolverCapabilities capabilities() const = 0;
 
   // `seed` feeds every random draw of a stochastic backend: the same problem, warm
-  // start and seed give the same result. Throws InputError for invalid input;
-  // failures inside the backend come back as status `failed`.
+  // start and seed give the same result. Throws InputError for invalid input (a
+  // problem with constraints this backend cannot take among it); failures inside the
+  // backend come back as status `failed`, answers outside the constraints as
+  // `infeasible`.
   SolveResult solve(const LocalProblem& problem, const WarmStart& warm_start = {},
                     std::uint64_t seed = 0);
 

@@ -20,6 +20,9 @@ struct SolverInfo {
   std::vector<OptionInfo> options;
   bool available = true;
   std::string unavailable_reason;  // e.g. "not compiled in (SKEIN_WITH_IPOPT=OFF)"
+  // What the backend declares, known without building one (so also for a backend
+  // compiled out): for listings and for checking a scenario before it runs.
+  SolverCapabilities capabilities;
 };
 
 class SolverRegistry {

@@ -42,6 +42,9 @@ struct IpoptOptions {
 
 bool ipopt_compiled_in();
 
+// What the backend declares: exact gradients needed, constraints of both kinds taken.
+SolverCapabilities ipopt_capabilities();
+
 // Throws InputError for an option Ipopt rejects, Error when Ipopt is not compiled in.
 std::unique_ptr<Solver> make_ipopt_solver(IpoptOptions options);
 

@@ -3,7 +3,9 @@
 // box-bounded local problem. Local algorithms start from the warm start's shifted
 // previous plan (or the middle of the box on the first step); derivative-based ones
 // (LD_*) get exact gradients from the problem (dual.hpp) and refuse a problem that has
-// none. This header does not need NLopt: a build without it (SKEIN_WITH_NLOPT=OFF)
+// none. SLSQP, MMA, CCSAQ, COBYLA and ISRES take the problem's inequality constraints
+// (SLSQP, COBYLA and ISRES its equalities too); the others refuse a problem that has
+// any. This header does not need NLopt: a build without it (SKEIN_WITH_NLOPT=OFF)
 // still lists every algorithm and answers "not compiled in".
 //
 // Log format, shared with the other backends: one entry per objective evaluation, the
@@ -46,7 +48,12 @@ struct NloptAlgorithm {
   std::string summary;
   bool needs_gradient = false;
   bool stochastic = false;
+  bool inequality_constraints = false;  // NLopt takes c(z) <= 0 with this algorithm
+  bool equality_constraints = false;    // ... and h(z) = 0
 };
+
+// What the backend for `algorithm` declares (it starts from the warm start's plan).
+SolverCapabilities nlopt_capabilities(const NloptAlgorithm& algorithm);
 
 // Every algorithm skein offers, in the order `skein solvers` lists them.
 const std::vector<NloptAlgorithm>& nlopt_algorithms();
