@@ -16,6 +16,7 @@ using Action = std::function<int()>;
 
 Action add_run_command(CLI::App& app);
 Action add_compare_command(CLI::App& app);
+Action add_compare_problems_command(CLI::App& app);
 Action add_solvers_command(CLI::App& app);
 Action add_plugins_command(CLI::App& app);
 

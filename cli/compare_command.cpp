@@ -1,8 +1,10 @@
 // skein compare SCENARIO --solvers a,b,... [--runs R] [--out DIR] [--set k=v] [--seed S]
+// skein compare-problems SCENARIO --solvers a,b,... [--reference S] [--every K] [--out DIR]
 #include <iostream>
 
 #include "commands.hpp"
 #include "skein/framework/comparison.hpp"
+#include "skein/framework/problem_comparison.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 
@@ -17,12 +19,18 @@ struct CompareArguments {
   std::string out;
 };
 
-int compare(CompareArguments& a) {
-  std::stringstream list(a.solvers);
+std::vector<std::string> split_names(const std::string& names) {
+  std::vector<std::string> out;
+  std::stringstream list(names);
   std::string name;
   while (std::getline(list, name, ',')) {
-    if (!name.empty()) a.spec.solvers.push_back(name);
+    if (!name.empty()) out.push_back(name);
   }
+  return out;
+}
+
+int compare(CompareArguments& a) {
+  a.spec.solvers = split_names(a.solvers);
   if (!a.seed.empty()) a.spec.base_seed = std::stoull(a.seed);
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
   const std::string out = a.out.empty() ? "runs/compare-" + scenario.name : a.out;
@@ -38,7 +46,54 @@ int compare(CompareArguments& a) {
   return exit_ok;
 }
 
+struct CompareProblemsArguments {
+  ProblemComparisonSpec spec;
+  std::string solvers;
+  std::string out;
+};
+
+int compare_problems(CompareProblemsArguments& a) {
+  a.spec.solvers = split_names(a.solvers);
+  const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
+  const std::string out = a.out.empty() ? "runs/problems-" + scenario.name : a.out;
+  a.spec.command_line = "skein compare-problems " + a.spec.scenario_file.string() + " --solvers " +
+                        a.solvers +
+                        (a.spec.reference.empty() ? "" : " --reference " + a.spec.reference) +
+                        " --every " + std::to_string(a.spec.every);
+  for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + set;
+  a.spec.command_line += " --out " + out;
+  const ProblemComparison comparison =
+      run_problem_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
+  std::cout << problem_comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out
+            << "/ (problems.md, problems.csv, reference/)\n";
+  return exit_ok;
+}
+
 }  // namespace
+
+Action add_compare_problems_command(CLI::App& app) {
+  auto arguments = std::make_shared<CompareProblemsArguments>();
+  CLI::App* command = app.add_subcommand(
+      "compare-problems",
+      "Solve the same local problems with several solvers while one steers the run; write "
+      "problems.md and problems.csv");
+  command->add_option("scenario", arguments->spec.scenario_file, "Scenario YAML file")->required();
+  command
+      ->add_option("--solvers", arguments->solvers,
+                   "Comma-separated solver names, each with its default options")
+      ->required();
+  command->add_option("--reference", arguments->spec.reference,
+                      "Solver that steers the run (default: the scenario's, with its options)");
+  command
+      ->add_option("--every", arguments->spec.every,
+                   "Compare at every K-th controller step (default 1)")
+      ->check(CLI::PositiveNumber);
+  command->add_option("--set", arguments->spec.overrides, "Override a scenario key (repeatable)");
+  command->add_option("--out", arguments->out, "Output directory (default runs/problems-<name>)");
+  command->add_option("--threads", arguments->spec.threads, "Agents solved in parallel")
+      ->check(CLI::NonNegativeNumber);
+  return [arguments] { return compare_problems(*arguments); };
+}
 
 Action add_compare_command(CLI::App& app) {
   auto arguments = std::make_shared<CompareArguments>();

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "skein/framework/error.hpp"
@@ -12,13 +14,43 @@
 
 namespace skein::cli {
 
+namespace {
+
+// "needs exact gradients; takes inequality and equality constraints; ..."
+std::string describe(const SolverCapabilities& c) {
+  std::vector<std::string> parts;
+  if (c.needs_gradient) parts.push_back("needs exact gradients");
+  if (c.handles_equality_constraints) {
+    parts.push_back("takes inequality and equality constraints");
+  } else if (c.handles_constraints) {
+    parts.push_back("takes inequality constraints");
+  } else {
+    parts.push_back("no constraints");
+  }
+  if (c.stochastic) parts.push_back("stochastic (seeded)");
+  if (c.uses_previous_best && c.uses_previous_population) {
+    parts.push_back("warm start: previous plan and population");
+  } else if (c.uses_previous_best) {
+    parts.push_back("warm start: previous plan");
+  } else if (c.uses_previous_population) {
+    parts.push_back("warm start: previous population");
+  } else {
+    parts.push_back("starts afresh");
+  }
+  std::string out;
+  for (const auto& part : parts) out += (out.empty() ? "" : "; ") + part;
+  return out;
+}
+
+}  // namespace
+
 Action add_solvers_command(CLI::App& app) {
   app.add_subcommand("solvers", "List every solver backend with its options and defaults");
   return [] {
     for (const auto& solver : solvers::builtin_solvers().list()) {
       std::cout << solver.name << " — " << solver.summary;
       if (!solver.available) std::cout << " [" << solver.unavailable_reason << "]";
-      std::cout << "\n";
+      std::cout << "\n    " << describe(solver.capabilities) << "\n";
       std::size_t name_width = 0;
       for (const auto& option : solver.options)
         name_width = std::max(name_width, option.name.size());

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   };
   add(add_run_command(app));
   add(add_compare_command(app));
+  add(add_compare_problems_command(app));
   add(add_solvers_command(app));
   add(add_plugins_command(app));
 

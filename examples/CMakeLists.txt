@@ -13,3 +13,7 @@ set_tests_properties(example.minimise_function PROPERTIES
 skein_example(two_cart_mpc)
 set_tests_properties(example.two_cart_mpc PROPERTIES
   PASS_REGULAR_EXPRESSION "cart 0 ends at -?[0-9.]+ m, cart 1 at [0-9.]+ m; closest approach [0-9.]+ m \\(kept apart: yes\\)")
+
+skein_example(constrained_function)
+set_tests_properties(example.constrained_function PROPERTIES
+  PASS_REGULAR_EXPRESSION "ipopt +cost 17\\.01401[78], violation [0-9.e+-]+ \\(converged\\), x = \\(1\\.0000, 4\\.7430, 3\\.821[12], 1\\.3794\\)")

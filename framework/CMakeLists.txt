@@ -25,7 +25,8 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/dual.cpp
     src/dynamics.cpp
     src/cost_term.cpp
-    src/plan_constraint.cpp)
+    src/plan_constraint.cpp
+    src/problem_comparison.cpp)
 # The core API exposes Eigen only; YAML, JSON and TBB stay behind the sources.
 target_link_libraries(skein_framework
   PUBLIC Eigen3::Eigen

@@ -16,6 +16,7 @@
 #include "skein/framework/error.hpp"
 #include "skein/framework/recorder.hpp"
 #include "skein/framework/scenario_run.hpp"
+#include "text_format.hpp"
 
 namespace skein {
 
@@ -23,12 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string number(double value) {
-  if (std::isnan(value)) return "";
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
+std::string number(double value) { return text::csv_number(value); }
 
 ComparisonRow summarise(const std::string& solver, std::uint64_t seed, const RunOutcome& outcome) {
   ComparisonRow row;
@@ -184,12 +180,7 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
 
 namespace {
 
-std::string fixed(double value, int digits) {
-  if (std::isnan(value)) return "n/a";
-  std::ostringstream text;
-  text << std::fixed << std::setprecision(digits) << value;
-  return text.str();
-}
+std::string fixed(double value, int digits) { return text::fixed(value, digits); }
 
 // Mean over a solver's rows of a row field or a plugin metric; NaN where undefined (a
 // run whose metric is undefined, e.g. never formed, makes the mean undefined too).

@@ -44,6 +44,7 @@ ControlDecision MpcController::decide(const ControlInput& input) {
 
   ControlDecision decision;
   decision.solve = solver_->solve(problem, warm, input.seed);
+  if (observer_) observer_(problem, warm, input.seed, input.step, *decision.solve);
   Eigen::VectorXd plan;
   if (decision.solve->usable()) {
     plan = decision.solve->best;

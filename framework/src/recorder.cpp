@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/framework/error.hpp"
+#include "text_format.hpp"
 
 namespace skein {
 
@@ -17,12 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Shortest text that reads back to the same double.
-std::string number(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
+std::string number(double value) { return text::shortest(value); }
 
 // A CSV field: quoted only when it must be.
 std::string field(const std::string& text) {

@@ -75,7 +75,8 @@ void check_constraint_support(const Scenario& scenario, const SolverRegistry& so
 }  // namespace
 
 ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
-                         const SolverRegistry& solvers, int threads) {
+                         const SolverRegistry& solvers, int threads,
+                         const ObserverFactory& observers) {
   const ProblemPlugin* plugin = nullptr;
   try {
     plugin = &plugins.get(scenario.plugin);
@@ -102,9 +103,11 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
     agent.role = setup.role;
     agent.dynamics = setup.dynamics;
     agent.state = setup.initial_state;
-    agent.controller = std::make_unique<MpcController>(
+    auto controller = std::make_unique<MpcController>(
         setup.dynamics, scenario.horizon, setup.cost,
         solvers.make(scenario.solver, scenario.solver_options), setup.constraints);
+    if (observers) controller->observe_problems(observers(agent.id));
+    agent.controller = std::move(controller);
     agents.push_back(std::move(agent));
   }
 

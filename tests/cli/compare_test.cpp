@@ -126,5 +126,68 @@ TEST(Compare, BadInputExitsTwoAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// `skein compare-problems`: the reference steers, every listed solver answers the same
+// problems; the reference rows are the run's own solves.
+TEST(CompareProblems, EverySolverAnswersEverySampledProblem) {
+  testing::TempDir dir;
+  const auto out = dir / "problems";
+  const auto result = run_skein("compare-problems " + kPaperSim2 +
+                                " --reference pre-dmpc-de --solvers de,nlopt:lbfgs --every 2"
+                                " --set duration_s=3 --out " +
+                                out.string());
+  ASSERT_EQ(result.status, 0) << result.err;
+  EXPECT_EQ(result.err, "");
+  EXPECT_THAT(result.out, HasSubstr("# paper-sim2: solvers on the same local problems"));
+  EXPECT_THAT(result.out, HasSubstr("| nlopt:lbfgs | 15/15 |"));
+
+  // Steps 0, 2, 4 of 6 (3 s at 0.5 s), 5 agents, three answers each.
+  const auto csv = testing::read_csv(out / "problems.csv");
+  ASSERT_EQ(csv.rows.size(), 3u * 5u * 3u);
+  const auto stats = testing::read_csv(out / "reference" / "solver_stats.csv");
+  for (std::size_t r = 0; r < csv.rows.size(); r += 3) {
+    const int step = std::stoi(csv.at(r, "step"));
+    EXPECT_EQ(step % 2, 0);
+    EXPECT_EQ(csv.at(r, "solver"), "pre-dmpc-de (reference)");
+    EXPECT_EQ(csv.at(r + 1, "solver"), "de");
+    EXPECT_EQ(csv.at(r + 2, "solver"), "nlopt:lbfgs");
+    // The reference row is the applied solve of that step and agent.
+    bool found = false;
+    for (std::size_t s = 0; s < stats.rows.size(); ++s) {
+      if (stats.at(s, "step") == csv.at(r, "step") && stats.at(s, "agent") == csv.at(r, "agent")) {
+        EXPECT_EQ(std::stod(stats.at(s, "cost")), std::stod(csv.at(r, "cost")));
+        found = true;
+      }
+    }
+    EXPECT_TRUE(found) << "step " << step;
+    // The best answer to each problem has excess 0; none is below it.
+    double least = 1e300;
+    for (std::size_t k = r; k < r + 3; ++k) {
+      const double excess = std::stod(csv.at(k, "excess"));
+      EXPECT_GE(excess, 0.0);
+      least = std::min(least, excess);
+    }
+    EXPECT_EQ(least, 0.0);
+  }
+  EXPECT_TRUE(std::filesystem::exists(out / "problems.md"));
+  EXPECT_TRUE(std::filesystem::exists(out / "reference" / "summary.json"));
+}
+
+TEST(CompareProblems, ASolverThatCannotTakeTheProblemIsRefusedBeforeAnythingRuns) {
+  testing::TempDir dir;
+  const auto out = dir / "problems";
+  const auto result = run_skein("compare-problems " + kPaperSim2 +
+                                " --reference nlopt:slsqp --solvers ipopt,pso"
+                                " --set problem.collision=constraint --out " +
+                                out.string());
+  EXPECT_EQ(result.status, 2);
+  EXPECT_THAT(result.err, HasSubstr("solver 'pso' cannot take constraints"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(run_skein("compare-problems " + kPaperSim2 + " --solvers simplex --out " + out.string())
+                .status,
+            2);
+  EXPECT_EQ(run_skein("compare-problems " + kPaperSim2 + " --solvers de --every 0").status, 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace
 }  // namespace skein

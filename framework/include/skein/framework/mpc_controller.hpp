@@ -10,11 +10,14 @@
 // A solve without a usable answer (status `failed` or `infeasible`, or an exception
 // inside the backend) is recorded and the agent follows its shifted previous plan
 // instead; with no previous plan, the neutral control. The run goes on.
+#include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
 #include "skein/framework/controller.hpp"
 #include "skein/framework/cost.hpp"
+#include "skein/framework/mpc_problem.hpp"
 #include "skein/framework/plan_constraint.hpp"
 
 namespace skein {
@@ -33,6 +36,15 @@ class MpcController final : public Controller {
 
   const Solver& solver() const { return *solver_; }
 
+  // Sees every local problem this controller solves, with the warm start and seed it
+  // was solved from and the solver's answer, after the solve; for comparing other
+  // solvers on the very same problems (problem_comparison.hpp). It cannot change what
+  // the controller applies. Called on the thread that runs this agent's step.
+  using ProblemObserver =
+      std::function<void(const MpcProblem& problem, const WarmStart& warm, std::uint64_t seed,
+                         int step, const SolveResult& answer)>;
+  void observe_problems(ProblemObserver observer) { observer_ = std::move(observer); }
+
  private:
   Prediction broadcast_of(const Eigen::VectorXd& state, const Eigen::VectorXd& plan,
                           double time_s) const;
@@ -45,6 +57,7 @@ class MpcController final : public Controller {
   std::optional<Eigen::VectorXd> previous_plan_;
   Eigen::MatrixXd previous_population_;  // the solver's last population, if it has one
   std::optional<Prediction> previous_broadcast_;
+  ProblemObserver observer_;
 };
 
 }  // namespace skein

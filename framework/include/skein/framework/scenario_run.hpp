@@ -2,10 +2,12 @@
 // Running a scenario: plugin + solver + network + DMPC loop, composed from a Scenario.
 // The `skein run` command is this plus writing the run directory; library users call
 // it the same way.
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "skein/framework/dmpc_loop.hpp"
+#include "skein/framework/mpc_controller.hpp"
 #include "skein/framework/plugin.hpp"
 #include "skein/framework/scenario.hpp"
 #include "skein/framework/solver_registry.hpp"
@@ -32,8 +34,12 @@ struct RunOutcome {
 // runs. Throws InputError for bad input.
 class ScenarioRun {
  public:
+  // `observers`, if given, makes a ProblemObserver for each agent's controller (by
+  // agent id) to see the local problems the run solves.
+  using ObserverFactory = std::function<MpcController::ProblemObserver(int agent_id)>;
   ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
-              const SolverRegistry& solvers, int threads = 0);
+              const SolverRegistry& solvers, int threads = 0,
+              const ObserverFactory& observers = {});
   RunOutcome run(LoopObserver* observer = nullptr);
 
   int agent_count() const { return static_cast<int>(loop_->agents().size()); }
