@@ -44,4 +44,27 @@ void extract_hessian(const Dual2& y, Eigen::Index n, Eigen::Ref<Eigen::VectorXd>
   hessian = (0.5 * (hessian + hessian.transpose())).eval();
 }
 
+void extract_jacobian(const VectorX<Dual>& ys, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> values,
+                      Eigen::Ref<Eigen::MatrixXd> jacobian) {
+  Eigen::VectorXd row(n);
+  for (Eigen::Index c = 0; c < ys.size(); ++c) {
+    values[c] = ys[c].value();
+    extract_gradient(ys[c], n, row);
+    jacobian.row(c) = row.transpose();
+  }
+}
+
+void extract_weighted_hessian(const VectorX<Dual2>& ys,
+                              const Eigen::Ref<const Eigen::VectorXd>& weights, Eigen::Index n,
+                              Eigen::Ref<Eigen::MatrixXd> hessian) {
+  if (ys.size() == 0) {
+    hessian.setZero();
+    return;
+  }
+  Dual2 weighted = constant_like(ys[0], 0.0);
+  for (Eigen::Index c = 0; c < ys.size(); ++c) weighted += weights[c] * ys[c];
+  Eigen::VectorXd gradient(n);
+  extract_hessian(weighted, n, gradient, hessian);
+}
+
 }  // namespace skein

@@ -156,13 +156,7 @@ void MpcProblem::evaluate_constraint_jacobian(const Eigen::Ref<const Eigen::Vect
     LocalProblem::evaluate_constraint_jacobian(decision, values, jacobian);
     return;
   }
-  const VectorX<Dual> duals = constraints_dual(dual_variables(decision));
-  Eigen::VectorXd row(decision.size());
-  for (int c = 0; c < constraint_total_; ++c) {
-    values[c] = duals[c].value();
-    extract_gradient(duals[c], decision.size(), row);
-    jacobian.row(c) = row.transpose();
-  }
+  extract_jacobian(constraints_dual(dual_variables(decision)), decision.size(), values, jacobian);
 }
 
 void MpcProblem::evaluate_constraint_hessian(const Eigen::Ref<const Eigen::VectorXd>& decision,
@@ -172,15 +166,8 @@ void MpcProblem::evaluate_constraint_hessian(const Eigen::Ref<const Eigen::Vecto
     LocalProblem::evaluate_constraint_hessian(decision, multipliers, hessian);
     return;
   }
-  if (constraint_total_ == 0) {
-    hessian.setZero();
-    return;
-  }
-  const VectorX<Dual2> duals = constraints_dual(dual2_variables(decision));
-  Dual2 weighted = constant_like(duals[0], 0.0);
-  for (int c = 0; c < constraint_total_; ++c) weighted += multipliers[c] * duals[c];
-  Eigen::VectorXd gradient(decision.size());
-  extract_hessian(weighted, decision.size(), gradient, hessian);
+  extract_weighted_hessian(constraints_dual(dual2_variables(decision)), multipliers,
+                           decision.size(), hessian);
 }
 
 std::pair<int, int> MpcProblem::constraint_family(int index) const {

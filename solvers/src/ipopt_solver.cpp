@@ -9,6 +9,7 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include "skein/framework/error.hpp"
@@ -24,10 +25,21 @@ using Ipopt::Number;
 // One solve's view of the problem, in Ipopt's terms. Ipopt asks for the value, the
 // gradient and the Hessian separately, and each is computed when asked: the plain value
 // is cheap next to the dual-number passes, and nothing is cached between them.
+// Ipopt's multipliers at a solution: bounds below and above, and the constraints'.
+struct Multipliers {
+  Eigen::VectorXd lower;
+  Eigen::VectorXd upper;
+  Eigen::VectorXd constraints;
+};
+
 class LocalTnlp final : public Ipopt::TNLP {
  public:
-  LocalTnlp(const LocalProblem& problem, Eigen::VectorXd start, bool exact_hessian)
-      : problem_(problem), start_(std::move(start)), exact_hessian_(exact_hessian) {}
+  LocalTnlp(const LocalProblem& problem, Eigen::VectorXd start, bool exact_hessian,
+            const Multipliers* start_multipliers)
+      : problem_(problem),
+        start_(std::move(start)),
+        exact_hessian_(exact_hessian),
+        start_multipliers_(start_multipliers) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -53,10 +65,17 @@ class LocalTnlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
-                          bool init_lambda, Number*) override {
-    if (!init_x || init_z || init_lambda) return false;  // primal warm start only
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (!init_x) return false;
     Eigen::Map<Eigen::VectorXd>(x, n) = start_;
+    // Ipopt asks for multipliers only with warm_start_init_point, set when they exist.
+    if (init_z || init_lambda) {
+      if (start_multipliers_ == nullptr) return false;
+      Eigen::Map<Eigen::VectorXd>(z_L, n) = start_multipliers_->lower;
+      Eigen::Map<Eigen::VectorXd>(z_U, n) = start_multipliers_->upper;
+      Eigen::Map<Eigen::VectorXd>(lambda, m) = start_multipliers_->constraints;
+    }
     return true;
   }
 
@@ -143,14 +162,19 @@ class LocalTnlp final : public Ipopt::TNLP {
     return true;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
-                         const Number*, Index, const Number*, const Number*, Number obj_value,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
+                         const Number* z_U, Index m, const Number*, const Number* lambda,
+                         Number obj_value, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
     solution_ = Eigen::Map<const Eigen::VectorXd>(x, n);
     solution_cost_ = obj_value;
+    multipliers_.lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    multipliers_.upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
+    multipliers_.constraints = Eigen::Map<const Eigen::VectorXd>(lambda, m);
   }
 
   const Eigen::VectorXd& solution() const { return solution_; }
+  const Multipliers& multipliers() const { return multipliers_; }
   double solution_cost() const { return solution_cost_; }
   const std::vector<double>& log() const { return log_; }
   long long evaluations() const { return evaluations_; }
@@ -173,7 +197,9 @@ class LocalTnlp final : public Ipopt::TNLP {
   const LocalProblem& problem_;
   Eigen::VectorXd start_;
   bool exact_hessian_;
+  const Multipliers* start_multipliers_;  // null: Ipopt's own initial multipliers
   Eigen::VectorXd solution_;
+  Multipliers multipliers_;
   double solution_cost_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> log_;
   long long evaluations_ = 0;
@@ -322,7 +348,23 @@ class IpoptSolver final : public Solver {
       app_->Options()->SetNumericValue("acceptable_constr_viol_tol", tolerance);
     }
     Eigen::VectorXd start = starting_point(problem, warm_start);
-    Ipopt::SmartPtr<LocalTnlp> tnlp = new LocalTnlp(problem, std::move(start), exact);
+    // The previous solve's multipliers, if asked for and of this problem's shape (they
+    // belong to the previous step's plan, unshifted: the solver does not know which
+    // entries are which step).
+    const bool reuse = options_.warm_start_multipliers && last_multipliers_ &&
+                       warm_start.previous_best &&
+                       last_multipliers_->lower.size() == problem.dimension() &&
+                       last_multipliers_->constraints.size() == problem.constraint_count();
+    if (options_.warm_start_multipliers) {
+      // A warm start pays only if Ipopt neither pushes the point and multipliers away
+      // from their bounds nor restarts the barrier high; Ipopt's defaults otherwise.
+      app_->Options()->SetStringValue("warm_start_init_point", reuse ? "yes" : "no");
+      set_unless_given("warm_start_bound_push", reuse ? 1e-9 : 1e-3);
+      set_unless_given("warm_start_mult_bound_push", reuse ? 1e-9 : 1e-3);
+      set_unless_given("mu_init", reuse ? 1e-6 : 0.1);
+    }
+    Ipopt::SmartPtr<LocalTnlp> tnlp =
+        new LocalTnlp(problem, std::move(start), exact, reuse ? &*last_multipliers_ : nullptr);
     Ipopt::ApplicationReturnStatus status;
     {
       // Debian's Ipopt solves its linear systems with sequential MUMPS, which keeps
@@ -365,7 +407,9 @@ class IpoptSolver final : public Solver {
       result.status = SolveStatus::failed;
       result.message = "Ipopt returned " + status_name(status) + " without a solution";
     }
+    if (result.status == SolveStatus::failed) last_multipliers_.reset();
     if (result.status != SolveStatus::failed) {
+      last_multipliers_ = tnlp->multipliers();
       result.best = tnlp->solution();
       result.cost = tnlp->solution_cost();
       // The answer is Ipopt's final iterate, whose cost an earlier iterate may have
@@ -384,9 +428,14 @@ class IpoptSolver final : public Solver {
   bool sets_option(const std::string& name) const {
     return options_.extra.find(name) != std::string::npos;
   }
+  // Per-solve settings give way to the same option given in `extra`.
+  void set_unless_given(const std::string& name, double value) {
+    if (!sets_option(name)) app_->Options()->SetNumericValue(name, value);
+  }
 
   IpoptOptions options_;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  std::optional<Multipliers> last_multipliers_;
 };
 
 }  // namespace

@@ -424,6 +424,21 @@ TEST(FormationPlugin, CollisionHandlingIsPenaltyOrConstraint) {
   }
 }
 
+// crossing-wings is paper-sim2 with the wings' slots mirrored: the same vehicles and
+// starts, every slot on the other side of the leader.
+TEST(FormationPlugin, CrossingWingsStartsAsPaperSim2AndTakesBothCollisionForms) {
+  Horizon horizon;
+  const auto sim2 = testing::agents_of("scenarios/paper-sim2.yaml", &horizon);
+  const auto crossing = testing::agents_of("scenarios/crossing-wings.yaml", &horizon);
+  ASSERT_EQ(crossing.size(), sim2.size());
+  for (std::size_t i = 0; i < sim2.size(); ++i) {
+    EXPECT_EQ(crossing[i].initial_state, sim2[i].initial_state) << crossing[i].name;
+  }
+  const auto constrained = testing::agents_of("scenarios/crossing-wings.yaml", &horizon,
+                                              {"problem.collision=constraint"});
+  EXPECT_EQ(constrained[1].constraints.size(), 1u);
+}
+
 TEST(FormationPlugin, ASolverThatCannotTakeConstraintsIsRefusedBeforeTheRun) {
   try {
     run_sim2({"problem.collision=constraint", "solver={name: pre-dmpc-de}"});

@@ -31,18 +31,23 @@ struct Check {
   std::string term;
 };
 
-void check_term(const MpcProblem& problem, const std::string& what, std::uint64_t seed) {
-  ASSERT_TRUE(problem.has_gradient()) << what;
-  ASSERT_TRUE(problem.has_hessian()) << what;
-  const int n = problem.dimension();
-  // A plan inside the middle of the box, away from the models' limits.
-  Random random(seed);
-  Eigen::VectorXd z(n);
-  for (int i = 0; i < n; ++i) {
+// A plan inside the middle of the box, away from the models' limits.
+Eigen::VectorXd plan_near_the_middle(const LocalProblem& problem, Random& random) {
+  Eigen::VectorXd z(problem.dimension());
+  for (int i = 0; i < problem.dimension(); ++i) {
     const double mid = 0.5 * (problem.lower_bounds()[i] + problem.upper_bounds()[i]);
     const double half = 0.5 * (problem.upper_bounds()[i] - problem.lower_bounds()[i]);
     z[i] = mid + 0.3 * half * (2.0 * random.uniform() - 1.0);
   }
+  return z;
+}
+
+void check_term(const MpcProblem& problem, const std::string& what, std::uint64_t seed) {
+  ASSERT_TRUE(problem.has_gradient()) << what;
+  ASSERT_TRUE(problem.has_hessian()) << what;
+  const int n = problem.dimension();
+  Random random(seed);
+  const Eigen::VectorXd z = plan_near_the_middle(problem, random);
   Eigen::VectorXd gradient(n);
   const double value = problem.evaluate_with_gradient(z, gradient);
   EXPECT_NEAR(value, problem.evaluate(z), 1e-12 * std::max(1.0, std::abs(value))) << what;
@@ -162,12 +167,7 @@ TEST(Derivatives, TheSeparationConstraintsMatchFiniteDifferences) {
     ASSERT_EQ(m, horizon.steps * 4);
     ASSERT_TRUE(problem.has_hessian());
     Random random(static_cast<std::uint64_t>(self) + 11);
-    Eigen::VectorXd z(n);
-    for (int i = 0; i < n; ++i) {
-      const double mid = 0.5 * (problem.lower_bounds()[i] + problem.upper_bounds()[i]);
-      const double half = 0.5 * (problem.upper_bounds()[i] - problem.lower_bounds()[i]);
-      z[i] = mid + 0.3 * half * (2.0 * random.uniform() - 1.0);
-    }
+    const Eigen::VectorXd z = plan_near_the_middle(problem, random);
     Eigen::VectorXd lambda(m);
     for (int c = 0; c < m; ++c) lambda[c] = random.uniform();
 

@@ -38,15 +38,40 @@ TEST(Ipopt, SolvesRosenbrockWithExactHessiansInFewerIterationsThanLbfgs) {
 }
 
 TEST(Ipopt, StartsFromTheShiftedPreviousPlanAndRepeats) {
-  const auto solver = builtin_solvers().make("ipopt");
+  const auto solver = builtin_solvers().make("ipopt", {{"warm_start_multipliers", "false"}});
   WarmStart warm;
   warm.previous_best = Eigen::VectorXd::Constant(15, 0.9);  // near the optimum
   const auto cold = solver->solve(testing::smooth_rosenbrock(15));
   const auto warmed = solver->solve(testing::smooth_rosenbrock(15), warm);
   const auto again = solver->solve(testing::smooth_rosenbrock(15), warm);
   EXPECT_LT(warmed.iterations, cold.iterations);
-  EXPECT_EQ(warmed.best_cost_log, again.best_cost_log);  // the reused application keeps no state
+  // Without the multipliers the reused application carries nothing between solves.
+  EXPECT_EQ(warmed.best_cost_log, again.best_cost_log);
   EXPECT_EQ(warmed.best, again.best);
+}
+
+// With the previous solve's multipliers (the default), a solve that starts where the
+// last one ended needs fewer iterations; HS071's multipliers are all non-trivial.
+TEST(Ipopt, ThePreviousMultipliersShortenTheNextSolve) {
+  const auto hs071 = testing::hs071();
+  WarmStart at_optimum;
+  at_optimum.previous_best = testing::kHs071Optimum;
+  WarmStart classic;
+  classic.previous_best = Eigen::Vector4d(1.0, 5.0, 5.0, 1.0);
+  // Measured: 8 then 7 iterations primal only, 8 then 2 with the multipliers.
+  std::vector<int> second_iterations;
+  for (const bool reuse : {false, true}) {
+    SCOPED_TRACE(reuse ? "with multipliers" : "primal only");
+    const auto solver =
+        builtin_solvers().make("ipopt", {{"warm_start_multipliers", reuse ? "true" : "false"}});
+    const auto first = solver->solve(hs071, classic);
+    const auto second = solver->solve(hs071, at_optimum);
+    ASSERT_TRUE(first.usable() && second.usable());
+    EXPECT_NEAR(second.cost, 17.0140173, 1e-6);
+    second_iterations.push_back(second.iterations);
+  }
+  EXPECT_LE(second_iterations[1], 3);
+  EXPECT_LT(second_iterations[1], second_iterations[0]);
 }
 
 TEST(Ipopt, NeedsDerivativesAndSaysWhichOnes) {

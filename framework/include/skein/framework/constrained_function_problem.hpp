@@ -54,27 +54,15 @@ class ConstrainedFunctionProblem final : public DifferentiableFunctionProblem<Ob
   void evaluate_constraint_jacobian(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                     Eigen::Ref<Eigen::VectorXd> values,
                                     Eigen::Ref<Eigen::MatrixXd> jacobian) const override {
-    const VectorX<Dual> duals = checked(constraints_(dual_variables(decision)));
-    Eigen::VectorXd row(decision.size());
-    for (Eigen::Index c = 0; c < duals.size(); ++c) {
-      values[c] = duals[c].value();
-      extract_gradient(duals[c], decision.size(), row);
-      jacobian.row(c) = row.transpose();
-    }
+    extract_jacobian(checked(constraints_(dual_variables(decision))), decision.size(), values,
+                     jacobian);
   }
 
   void evaluate_constraint_hessian(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                    const Eigen::Ref<const Eigen::VectorXd>& multipliers,
                                    Eigen::Ref<Eigen::MatrixXd> hessian) const override {
-    const VectorX<Dual2> duals = checked(constraints_(dual2_variables(decision)));
-    if (duals.size() == 0) {
-      hessian.setZero();
-      return;
-    }
-    Dual2 weighted = constant_like(duals[0], 0.0);
-    for (Eigen::Index c = 0; c < duals.size(); ++c) weighted += multipliers[c] * duals[c];
-    Eigen::VectorXd gradient(decision.size());
-    extract_hessian(weighted, decision.size(), gradient, hessian);
+    extract_weighted_hessian(checked(constraints_(dual2_variables(decision))), multipliers,
+                             decision.size(), hessian);
   }
 
  private:

@@ -112,5 +112,12 @@ VectorX<Dual2> dual2_variables(const Eigen::Ref<const Eigen::VectorXd>& x);
 void extract_gradient(const Dual& y, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> gradient);
 void extract_hessian(const Dual2& y, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> gradient,
                      Eigen::Ref<Eigen::MatrixXd> hessian);
+// For a vector result (constraints): values and the Jacobian, ys.size() x n.
+void extract_jacobian(const VectorX<Dual>& ys, Eigen::Index n, Eigen::Ref<Eigen::VectorXd> values,
+                      Eigen::Ref<Eigen::MatrixXd> jacobian);
+// sum_c weights[c] * (Hessian of ys[c]), n x n; zero for an empty ys.
+void extract_weighted_hessian(const VectorX<Dual2>& ys,
+                              const Eigen::Ref<const Eigen::VectorXd>& weights, Eigen::Index n,
+                              Eigen::Ref<Eigen::MatrixXd> hessian);
 
 }  // namespace skein

@@ -25,7 +25,12 @@ struct IpoptOptions {
   std::string hessian = "exact";  // exact | limited-memory
   double max_time_s = 0.0;        // Ipopt's max_cpu_time (0: unlimited)
   int print_level = 0;            // Ipopt's print_level, 0-12
-  std::string extra;              // further Ipopt options: "name=value; name=value"
+  // Start each solve from the previous solve's bound and constraint multipliers too
+  // (Ipopt's warm_start_init_point, with its pushes at 1e-9 and mu_init 1e-6), when
+  // the problem has the same shape. On paper-sim2 that cut Ipopt's iterations by about
+  // a quarter and its solve time by a fifth (docs/solvers.md).
+  bool warm_start_multipliers = true;
+  std::string extra;  // further Ipopt options: "name=value; name=value"
 
   template <class Visitor>
   void visit(Visitor& v) {
@@ -34,6 +39,8 @@ struct IpoptOptions {
     v("hessian", hessian, "exact (second derivatives of the cost) or limited-memory (L-BFGS)");
     v("max_time_s", max_time_s, "CPU time per solve in seconds (0: unlimited), >= 0");
     v("print_level", print_level, "Ipopt's output on stdout, 0 (none) to 12");
+    v("warm_start_multipliers", warm_start_multipliers,
+      "also start from the previous solve's multipliers (Ipopt warm_start_init_point)");
     v("extra", extra,
       "further Ipopt options as 'name=value; ...', checked against Ipopt's own option list");
   }
