@@ -5,5 +5,7 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/formation_geometry.cpp
     src/formation_costs.cpp
     src/random_start.cpp
-    src/formation_plugin.cpp)
+    src/formation_plugin.cpp
+    src/circle_guidance.cpp
+    src/circle_controller.cpp)
 target_link_libraries(skein_formation PUBLIC skein_framework)

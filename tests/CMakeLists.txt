@@ -37,7 +37,8 @@ skein_test(skein_rendezvous_tests
   rendezvous/rendezvous_test.cpp)
 skein_test(skein_formation_tests
   formation/formation_test.cpp
-  formation/formation_step_test.cpp)
+  formation/formation_step_test.cpp
+  formation/circle_guidance_test.cpp)
 skein_test(skein_cli_tests
   cli/cli_test.cpp
   cli/compare_test.cpp

@@ -3,7 +3,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
+#include "skein/formation/circle_controller.hpp"
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/formation/formation_constraints.hpp"
 #include "skein/formation/formation_costs.hpp"
@@ -47,6 +50,16 @@ const std::vector<ScenarioKey>& formation_keys() {
         {"formation.slots",
          "explicit wing offsets [[x, y, z], ...] in the leader's frame "
          "(x forward, y left, z up), one per wing in order"},
+        {"assembly.orbit.centre_m", "[x, y] of the assembly circle, m (default [0, 0])"},
+        {"assembly.orbit.radius_m", "R of the assembly circle, m (default 100)"},
+        {"assembly.orbit.altitude_m", "altitude of the assembly circle, m (default 100)"},
+        {"assembly.orbit.direction", "ccw (default) or cw"},
+        {"assembly.lambda",
+         "adaptive (CTFAP, default) or a fixed lead angle in rad (the carrot-chasing baseline)"},
+        {"assembly.tolerance", "a of the adaptive lambda, as a fraction of R (default 0.01)"},
+        {"assembly.guidance_period_s", "guidance period, s (default 0.1)"},
+        {"assembly.aim_ahead",
+         "aim from the position one guidance step ahead (default false: the paper's law)"},
         {"vehicles[].name", "vehicle name (default uav1, uav2, ...); the first is the leader"},
         {"vehicles[].start_m", "[x, y, h] start, m"},
         {"vehicles[].heading_deg", "initial heading, deg from east, counter-clockwise (default 0)"},
@@ -78,7 +91,9 @@ struct Vehicle {
 };
 
 struct Config {
-  Eigen::Vector2d destination_m;
+  // With `assembly`, every vehicle flies CTFAP circle guidance for the whole run.
+  std::optional<CircleGuidanceSettings> assembly;
+  Eigen::Vector2d destination_m = Eigen::Vector2d::Zero();
   double collision_radius_m = 5.0;
   bool collision_as_constraint = false;
   double formation_threshold_m = 30.0;
@@ -130,11 +145,62 @@ void check_speed(const ScenarioNode& where, const Vehicle& v) {
   }
 }
 
+CircleGuidanceSettings read_assembly(const ScenarioNode& node) {
+  expect_keys(node, formation_keys(), "assembly.");
+  CircleGuidanceSettings g;
+  if (const auto orbit = node.find("orbit")) {
+    expect_keys(*orbit, formation_keys(), "assembly.orbit.");
+    if (orbit->has("centre_m")) {
+      const auto centre = (*orbit)["centre_m"].as_doubles(2);
+      g.orbit.centre_m = {centre[0], centre[1]};
+    }
+    g.orbit.radius_m = orbit->positive_double("radius_m", 100.0);
+    g.orbit.altitude_m = orbit->get_double("altitude_m", 100.0);
+    const std::string direction = orbit->get_string("direction", "ccw");
+    if (direction != "ccw" && direction != "cw") {
+      (*orbit)["direction"].fail("unknown direction '" + direction + "'; valid: ccw, cw");
+    }
+    g.orbit.counter_clockwise = direction == "ccw";
+  }
+  if (const auto lambda = node.find("lambda")) {
+    const std::string text = lambda->as_string();
+    if (text != "adaptive") {
+      try {
+        std::size_t used = 0;
+        g.fixed_lambda_rad = std::stod(text, &used);
+        if (used != text.size()) throw std::invalid_argument(text);
+      } catch (const std::logic_error&) {
+        lambda->fail("expected 'adaptive' or a lead angle in rad, got '" + text + "'");
+      }
+      if (!(*g.fixed_lambda_rad > 0.0 && *g.fixed_lambda_rad < std::numbers::pi)) {
+        lambda->fail("a fixed lambda must be in (0, pi) rad, got " + text);
+      }
+    }
+  }
+  g.tolerance = node.positive_double("tolerance", 0.01);
+  if (g.tolerance >= 1.0) node["tolerance"].fail("must be in (0, 1)");
+  g.period_s = node.positive_double("guidance_period_s", 0.1);
+  g.aim_ahead = node.get_bool("aim_ahead", false);
+  return g;
+}
+
 Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
   expect_keys(problem, formation_keys());
   Config c;
-  const auto destination = problem["destination_m"].as_doubles(2);
-  c.destination_m = {destination[0], destination[1]};
+  if (const auto assembly = problem.find("assembly")) {
+    c.assembly = read_assembly(*assembly);
+    for (const char* key : {"formation", "destination_m", "collision"}) {
+      if (problem.has(key)) {
+        problem[key].fail(std::string("'") + key +
+                          "' does not apply with 'assembly': every vehicle flies circle "
+                          "guidance for the whole run (the mission that leaves the orbit for "
+                          "DMPC reconfiguration is not built yet)");
+      }
+    }
+  } else {
+    const auto destination = problem["destination_m"].as_doubles(2);
+    c.destination_m = {destination[0], destination[1]};
+  }
   c.collision_radius_m = problem.positive_double("collision_radius_m", 5.0);
   if (const auto collision = problem.find("collision")) {
     const std::string form = collision->as_string();
@@ -202,6 +268,7 @@ Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
     for (const auto& v : c.vehicles) check_speed(*random, v);
   }
 
+  if (c.assembly) return c;
   const int wings = static_cast<int>(c.vehicles.size()) - 1;
   const ScenarioNode formation = problem["formation"];
   expect_keys(formation, formation_keys(), "formation.");
@@ -268,13 +335,25 @@ class FormationInstance final : public ProblemInstance {
       const Vehicle& v = config_.vehicles[i];
       Eigen::VectorXd state(6);
       state << v.start_m, v.speed_mps.value_or(v.expected_speed_mps), v.heading_rad, 0.0;
-      AgentSetup agent{
-          v.name,
-          i == 0 ? "leader" : "wing",
-          std::make_shared<FixedWing>(v.limits),
-          state,
-          i == 0 ? leader_cost(config_, v) : wing_cost(config_, v, config_.wing_slots_m[i - 1]),
-          {}};
+      auto vehicle = std::make_shared<FixedWing>(v.limits);
+      AgentSetup agent;
+      agent.name = v.name;
+      agent.dynamics = vehicle;
+      agent.initial_state = state;
+      if (config_.assembly) {
+        agent.role = "orbiter";
+        CircleGuidanceSettings guidance = *config_.assembly;
+        guidance.expected_speed_mps = v.expected_speed_mps;
+        agent.controller = [vehicle, guidance](std::unique_ptr<MpcController>) {
+          return std::unique_ptr<Controller>(
+              std::make_unique<CircleController>(vehicle, CircleGuidance(guidance)));
+        };
+        out.push_back(std::move(agent));
+        continue;
+      }
+      agent.role = i == 0 ? "leader" : "wing";
+      agent.cost =
+          i == 0 ? leader_cost(config_, v) : wing_cost(config_, v, config_.wing_slots_m[i - 1]);
       if (config_.collision_as_constraint) {
         agent.constraints.push_back(
             std::make_shared<SeparationConstraint>(config_.collision_radius_m));
@@ -305,6 +384,7 @@ class FormationInstance final : public ProblemInstance {
   }
 
   std::vector<Metric> metrics(const RunRecord& record) const override {
+    if (config_.assembly) return assembly_metrics(record);
     const auto errors = wing_errors(record);
     const int ticks = record.tick_count();
     double formed_s = std::numeric_limits<double>::quiet_NaN();
@@ -358,6 +438,7 @@ class FormationInstance final : public ProblemInstance {
   }
 
   MetricTable step_metrics(const RunRecord& record) const override {
+    if (config_.assembly) return assembly_step_metrics(record);
     MetricTable table;
     table.columns = {"time_s", "summed_error_m", "max_wing_error_m", "min_separation_m"};
     for (int w = 1; w < record.agent_count(); ++w)
@@ -380,6 +461,68 @@ class FormationInstance final : public ProblemInstance {
   }
 
  private:
+  // Circle tracking (Fig. 2, Fig. 7): |distance to the centre - R| / R per vehicle.
+  std::vector<std::vector<double>> tracking_errors(const RunRecord& record) const {
+    std::vector<std::vector<double>> errors(record.agent_count());
+    for (int a = 0; a < record.agent_count(); ++a) {
+      for (int t = 0; t < record.tick_count(); ++t) {
+        errors[a].push_back(tracking_error(record.positions_m[a][t], config_.assembly->orbit));
+      }
+    }
+    return errors;
+  }
+
+  std::vector<Metric> assembly_metrics(const RunRecord& record) const {
+    const CircleGuidanceSettings& g = *config_.assembly;
+    const auto errors = tracking_errors(record);
+    std::vector<Metric> out;
+    const int ticks = record.tick_count();
+    for (int a = 0; a < record.agent_count(); ++a) {
+      const std::string& name = record.agents[a].name;
+      const auto& e = errors[a];
+      // Converged: below the tolerance from some time on, to the end of the run.
+      double converged_s = std::numeric_limits<double>::quiet_NaN();
+      for (int t = ticks - 1; t >= 0 && e[t] < g.tolerance; --t) converged_s = record.times_s[t];
+      // Spread over the last 10 s: large for an oscillation, small once settled.
+      double low = std::numeric_limits<double>::infinity();
+      double high = 0.0;
+      int empty_ticks = 0;
+      for (int t = 0; t < ticks; ++t) {
+        if (record.times_s[t] >= record.times_s.back() - 10.0) {
+          low = std::min(low, e[t]);
+          high = std::max(high, e[t]);
+        }
+        const double speed = record.states[a][t][FixedWing::speed];
+        if (lambda_interval(speed, g.period_s, g.orbit.radius_m, g.tolerance).empty()) {
+          ++empty_ticks;
+        }
+      }
+      out.push_back({"circle_converged_time_s." + name, converged_s,
+                     "first time from which the tracking error stays below the tolerance "
+                     "(null: never)"});
+      out.push_back({"tracking_error_final." + name, ticks ? e.back() : 0.0,
+                     "|distance to the centre - R| / R at the end"});
+      out.push_back({"tracking_error_spread_last_10s." + name, ticks ? high - low : 0.0,
+                     "largest minus smallest tracking error over the last 10 s (oscillation)"});
+      out.push_back({"lambda_interval_empty_ticks." + name, static_cast<double>(empty_ticks),
+                     "ticks at which the adaptive lambda interval was empty (lower bound used)"});
+    }
+    return out;
+  }
+
+  MetricTable assembly_step_metrics(const RunRecord& record) const {
+    MetricTable table;
+    table.columns = {"time_s"};
+    for (const auto& agent : record.agents) table.columns.push_back("tracking_error." + agent.name);
+    const auto errors = tracking_errors(record);
+    for (int t = 0; t < record.tick_count(); ++t) {
+      std::vector<double> row{record.times_s[t]};
+      for (const auto& e : errors) row.push_back(e[t]);
+      table.rows.push_back(std::move(row));
+    }
+    return table;
+  }
+
   Config config_;
 };
 

@@ -17,7 +17,7 @@ void apply_cost_settings(const std::vector<CostSetting>& settings,
   for (const auto& setting : settings) {
     bool applied = false;
     for (AgentSetup& agent : agents) {
-      if (!agent.cost->contains(setting.term)) continue;
+      if (!agent.cost || !agent.cost->contains(setting.term)) continue;
       if (setting.weight) agent.cost->set_weight(setting.term, *setting.weight);
       if (setting.enabled) agent.cost->set_enabled(setting.term, *setting.enabled);
       applied = true;
@@ -25,6 +25,7 @@ void apply_cost_settings(const std::vector<CostSetting>& settings,
     if (!applied) {
       std::vector<std::string> valid;
       for (const AgentSetup& agent : agents) {
+        if (!agent.cost) continue;
         for (const auto& name : agent.cost->names()) {
           if (std::find(valid.begin(), valid.end(), name) == valid.end()) valid.push_back(name);
         }
@@ -103,11 +104,21 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
     agent.role = setup.role;
     agent.dynamics = setup.dynamics;
     agent.state = setup.initial_state;
-    auto controller = std::make_unique<MpcController>(
-        setup.dynamics, scenario.horizon, setup.cost,
-        solvers.make(scenario.solver, scenario.solver_options), setup.constraints);
-    if (observers) controller->observe_problems(observers(agent.id));
-    agent.controller = std::move(controller);
+    std::unique_ptr<MpcController> mpc;
+    if (setup.cost) {
+      mpc = std::make_unique<MpcController>(setup.dynamics, scenario.horizon, setup.cost,
+                                            solvers.make(scenario.solver, scenario.solver_options),
+                                            setup.constraints);
+      if (observers) mpc->observe_problems(observers(agent.id));
+    }
+    if (setup.controller) {
+      agent.controller = setup.controller(std::move(mpc));
+    } else if (mpc) {
+      agent.controller = std::move(mpc);
+    }
+    if (!agent.controller) {
+      scenario.problem->fail("agent '" + setup.name + "' has neither a cost nor a controller");
+    }
     agents.push_back(std::move(agent));
   }
 

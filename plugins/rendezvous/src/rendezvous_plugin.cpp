@@ -127,8 +127,13 @@ class RendezvousInstance final : public ProblemInstance {
         std::make_shared<DoubleIntegrator>(config_.max_acceleration_mps2, config_.max_speed_mps);
     std::vector<AgentSetup> out;
     for (std::size_t i = 0; i < config_.starts.size(); ++i) {
-      out.push_back({config_.names[i], "robot", dynamics, config_.starts[i],
-                     default_cost(config_.goals[i], config_.collision_activation_m), {}});
+      out.push_back({config_.names[i],
+                     "robot",
+                     dynamics,
+                     config_.starts[i],
+                     default_cost(config_.goals[i], config_.collision_activation_m),
+                     {},
+                     {}});
     }
     return out;
   }

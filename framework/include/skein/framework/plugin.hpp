@@ -3,6 +3,7 @@
 // initial state, role, cost) and computes the problem's metrics from a finished run.
 // Built-in plugins link into the `skein` tool and register by name.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "skein/framework/cost.hpp"
 #include "skein/framework/dynamics.hpp"
 #include "skein/framework/horizon.hpp"
+#include "skein/framework/mpc_controller.hpp"
 #include "skein/framework/plan_constraint.hpp"
 #include "skein/framework/run_record.hpp"
 #include "skein/framework/scenario_node.hpp"
@@ -36,10 +38,17 @@ struct AgentSetup {
   std::string role;
   std::shared_ptr<const Dynamics> dynamics;
   Eigen::VectorXd initial_state;
-  std::shared_ptr<Cost> cost;  // the scenario's `costs:` settings are applied to it
+  // The DMPC cost; the scenario's `costs:` settings are applied to it. Null for an agent
+  // that never runs MPC (a guidance law throughout).
+  std::shared_ptr<Cost> cost;
   // Hard constraints on the agent's plans; only solvers that take constraints may be
   // chosen for a problem whose agents carry any.
   std::vector<std::shared_ptr<const PlanConstraint>> constraints;
+  // The agent's controller when it is not DMPC alone: given the MPC controller the
+  // scenario's solver drives (null without a cost), the plugin returns the controller
+  // to run: a guidance law, or a mission that hands over to the MPC controller. Unset:
+  // the MPC controller itself.
+  std::function<std::unique_ptr<Controller>(std::unique_ptr<MpcController> mpc)> controller;
 };
 
 struct Metric {

@@ -1,0 +1,31 @@
+#pragma once
+// CircleController: a vehicle flying CTFAP circle guidance (circle_guidance.hpp) at the
+// guidance period, listening to no one. Its broadcast is its state held one guidance
+// step ahead under its current command.
+#include <memory>
+
+#include "skein/formation/circle_guidance.hpp"
+#include "skein/formation/fixed_wing.hpp"
+#include "skein/framework/controller.hpp"
+
+namespace skein::formation {
+
+class CircleController final : public Controller {
+ public:
+  CircleController(std::shared_ptr<const FixedWing> vehicle, CircleGuidance guidance);
+
+  std::string name() const override { return "ctfap"; }
+  double period_s() const override { return guidance_.settings().period_s; }
+  std::optional<Horizon> prediction_horizon() const override { return std::nullopt; }
+  Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override;
+  ControlDecision decide(const ControlInput& input) override;
+
+ private:
+  Prediction held(const Eigen::VectorXd& state, const Eigen::Vector3d& control,
+                  double time_s) const;
+
+  std::shared_ptr<const FixedWing> vehicle_;
+  CircleGuidance guidance_;
+};
+
+}  // namespace skein::formation

@@ -1,0 +1,96 @@
+#include "skein/formation/circle_guidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "skein/framework/error.hpp"
+
+namespace skein::formation {
+
+double tracking_error(const Eigen::Vector3d& position_m, const Orbit& orbit) {
+  return std::abs((position_m.head<2>() - orbit.centre_m).norm() - orbit.radius_m) / orbit.radius_m;
+}
+
+LambdaInterval lambda_interval(double speed_mps, double dt_s, double radius_m, double tolerance) {
+  if (!(speed_mps >= 0.0) || !(dt_s > 0.0) || !(radius_m > 0.0) || !(tolerance > 0.0) ||
+      !(tolerance < 1.0)) {
+    throw InputError(
+        "lambda interval needs speed >= 0, dt > 0, radius > 0 and a tolerance in "
+        "(0, 1); got speed " +
+        std::to_string(speed_mps) + ", dt " + std::to_string(dt_s) + ", radius " +
+        std::to_string(radius_m) + ", tolerance " + std::to_string(tolerance));
+  }
+  const double half_chord = speed_mps * dt_s / (2.0 * radius_m);
+  const double reach = 1.0 - tolerance;
+  LambdaInterval interval;
+  interval.lower_rad = half_chord >= 1.0 ? std::numbers::pi : 2.0 * std::asin(half_chord);
+  interval.upper_rad = 2.0 * std::asin(std::sqrt(1.0 - reach * reach));
+  return interval;
+}
+
+CircleGuidance::CircleGuidance(CircleGuidanceSettings settings) : settings_(std::move(settings)) {
+  const auto& s = settings_;
+  if (!(s.orbit.radius_m > 0.0)) throw InputError("orbit radius must be > 0");
+  if (!(s.period_s > 0.0)) throw InputError("guidance period must be > 0");
+  if (!(s.tolerance > 0.0 && s.tolerance < 1.0)) {
+    throw InputError("tracking tolerance must be in (0, 1)");
+  }
+  if (s.fixed_lambda_rad &&
+      !(*s.fixed_lambda_rad > 0.0 && *s.fixed_lambda_rad < std::numbers::pi)) {
+    throw InputError("a fixed lambda must be in (0, pi) rad");
+  }
+  if (!(s.expected_speed_mps > 0.0)) throw InputError("expected speed must be > 0");
+  if (!(s.altitude_lookahead_s > 0.0)) throw InputError("altitude look-ahead must be > 0");
+}
+
+double CircleGuidance::lambda_rad(double speed_mps) const {
+  if (settings_.fixed_lambda_rad) return *settings_.fixed_lambda_rad;
+  return lambda_interval(speed_mps, settings_.period_s, settings_.orbit.radius_m,
+                         settings_.tolerance)
+      .choice_rad();
+}
+
+Eigen::Vector3d CircleGuidance::command(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                        const VehicleLimits& limits) const {
+  const Orbit& orbit = settings_.orbit;
+  const double dt = settings_.period_s;
+  const double speed = state[FixedWing::speed];
+  const double heading = state[FixedWing::heading];
+  // The paper aims from the vehicle's position. The model moves a step on the current
+  // heading before the commanded one applies (eq. 2-1 discretised); with aim_ahead the
+  // law aims from where the vehicle will be when it does.
+  Eigen::Vector2d p(state[FixedWing::x], state[FixedWing::y]);
+  if (settings_.aim_ahead) {
+    const double horizontal = speed * std::cos(state[FixedWing::flight_path]) * dt;
+    p += horizontal * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+  }
+
+  // The carrot: the orbit point lambda ahead of p's projection, in the orbit's direction.
+  const Eigen::Vector2d from_centre = p - orbit.centre_m;
+  const double theta = std::atan2(from_centre.y(), from_centre.x());
+  const double lead = (orbit.counter_clockwise ? 1.0 : -1.0) * lambda_rad(speed);
+  const Eigen::Vector2d carrot =
+      orbit.centre_m +
+      orbit.radius_m * Eigen::Vector2d(std::cos(theta + lead), std::sin(theta + lead));
+  const Eigen::Vector2d to_carrot = carrot - p;
+  const double psi = wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - heading);
+
+  Eigen::Vector3d u;
+  u[FixedWing::heading_rate] =
+      std::clamp(psi / dt, -limits.max_heading_rate_radps, limits.max_heading_rate_radps);
+  u[FixedWing::accel] = std::clamp((settings_.expected_speed_mps - speed) / dt,
+                                   -limits.max_acceleration_mps2, limits.max_acceleration_mps2);
+  // Climb towards the orbit altitude, reached over the look-ahead distance.
+  const double climb = std::atan2(orbit.altitude_m - state[FixedWing::h],
+                                  std::max(speed, 1.0) * settings_.altitude_lookahead_s);
+  const double gamma_target =
+      std::clamp(climb, -limits.max_flight_path_angle_rad, limits.max_flight_path_angle_rad);
+  u[FixedWing::flight_path_rate] =
+      std::clamp((gamma_target - state[FixedWing::flight_path]) / dt,
+                 -limits.max_flight_path_rate_radps, limits.max_flight_path_rate_radps);
+  return u;
+}
+
+}  // namespace skein::formation
