@@ -103,7 +103,7 @@ int run(const RunArguments& a) {
     }
     std::cout << "\n";
   }
-  std::cout << "outputs     " << out << "/ (trajectories.csv, controls.csv, solver_stats.csv, "
+  std::cout << "outputs     " << out << "/ (trajectories.csv, controls.csv, solver_stats.csv, events.csv, "
             << "summary.json, scenario.yaml)\n";
   return exit_ok;
 }

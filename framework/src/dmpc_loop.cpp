@@ -161,6 +161,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       entry.controller = agents_[i].controller->name();
       entry.solve = std::move(decision.solve);
       entry.fell_back = decision.fell_back;
+      entry.events = std::move(decision.events);
       record.decisions.push_back(std::move(entry));
     }
 

@@ -91,6 +91,20 @@ void write_solver_stats(const fs::path& file, const RunRecord& record) {
   finish(out, file);
 }
 
+// One row per event a controller reported, in time order.
+void write_events(const fs::path& file, const RunRecord& record) {
+  auto out = open_for_writing(file);
+  out << "time_s,agent,name,event\n";
+  for (const auto& d : record.decisions) {
+    for (const auto& event : d.events) {
+      out << number(d.time_s) << ',' << d.agent_id << ','
+          << field(record.agents[static_cast<std::size_t>(d.agent_id)].name) << ',' << field(event)
+          << '\n';
+    }
+  }
+  finish(out, file);
+}
+
 void write_metric_table(const fs::path& file, const MetricTable& table) {
   auto out = open_for_writing(file);
   for (std::size_t c = 0; c < table.columns.size(); ++c)
@@ -202,6 +216,7 @@ void write_run_files(const fs::path& directory, const RunOutcome& outcome,
   write_series(directory / "trajectories.csv", outcome.record, outcome.record.states, true);
   write_series(directory / "controls.csv", outcome.record, outcome.record.controls, false);
   write_solver_stats(directory / "solver_stats.csv", outcome.record);
+  write_events(directory / "events.csv", outcome.record);
   if (!outcome.step_metrics.columns.empty()) {
     write_metric_table(directory / "metrics.csv", outcome.step_metrics);
   }

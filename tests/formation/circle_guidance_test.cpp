@@ -65,6 +65,14 @@ TEST(CircleGuidance, AVehicleReachesTheOrbitWithinOnePercentAndStays) {
   EXPECT_LT(testing::metric(outcome, "tracking_error_final.v60"), 0.01);
   EXPECT_LT(testing::metric(outcome, "tracking_error_spread_last_10s.v60"), 1e-6);
   EXPECT_EQ(testing::metric(outcome, "lambda_interval_empty_ticks.v60"), 0.0);
+  // The controller reported reaching the orbit once, when the metric says it converged.
+  std::vector<std::pair<double, std::string>> events;
+  for (const auto& d : outcome.record.decisions) {
+    for (const auto& e : d.events) events.emplace_back(d.time_s, e);
+  }
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().second, "orbit_reached");
+  EXPECT_NEAR(events.back().first, converged, 0.15);
 }
 
 // Measured (seed-free: guidance is deterministic), over the last 10 s of 60:

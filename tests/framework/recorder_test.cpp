@@ -46,6 +46,7 @@ RunOutcome small_outcome() {
   solve.evaluations = 328;
   solve.wall_time_s = 0.002;
   d.solve = solve;
+  d.events = {"phase: reconfiguration", "orbit_left"};
   r.decisions = {d};
   r.step_wall_times_s = {0.003};
   outcome.metrics = {{"score_m", 1.5, "a score"}, {"never_s", std::nan(""), "not reached"}};
@@ -80,6 +81,14 @@ TEST(Recorder, FilesParseBackToWhatWasRecorded) {
   EXPECT_EQ(std::stod(stats.rows[0][stats.column("cost")]), 12.25);
   EXPECT_EQ(stats.rows[0][stats.column("iterations_to_best")], "31");
   EXPECT_EQ(stats.rows[0][stats.column("evaluations")], "328");
+  EXPECT_EQ(stats.rows[0][stats.column("constraint_violation")], "0");
+
+  const auto events = testing::read_csv(run / "events.csv");
+  EXPECT_EQ(events.header, (std::vector<std::string>{"time_s", "agent", "name", "event"}));
+  ASSERT_EQ(events.rows.size(), 2u);
+  EXPECT_EQ(events.rows[0][2], "b, the second");
+  EXPECT_EQ(events.rows[0][3], "phase: reconfiguration");
+  EXPECT_EQ(events.rows[1][3], "orbit_left");
 
   const auto summary = nlohmann::json::parse(testing::read_text(run / "summary.json"));
   EXPECT_EQ(summary["scenario"], "tiny");

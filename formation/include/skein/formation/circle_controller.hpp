@@ -1,7 +1,8 @@
 #pragma once
 // CircleController: a vehicle flying CTFAP circle guidance (circle_guidance.hpp) at the
 // guidance period, listening to no one. Its broadcast is its state held one guidance
-// step ahead under its current command.
+// step ahead under its current command. It reports "orbit_reached" when its tracking
+// error falls below the tolerance and "orbit_left" when it rises to it again.
 #include <memory>
 
 #include "skein/formation/circle_guidance.hpp"
@@ -26,6 +27,7 @@ class CircleController final : public Controller {
 
   std::shared_ptr<const FixedWing> vehicle_;
   CircleGuidance guidance_;
+  bool on_orbit_ = false;
 };
 
 }  // namespace skein::formation

@@ -28,6 +28,9 @@ struct ControlDecision {
   std::optional<SolveResult> solve;  // present when an optimiser ran
   bool fell_back = false;            // true when the optimiser failed and the plan is the
                                      // shifted previous one
+  // What changed for the agent at this decision ("orbit_reached", a phase change), in
+  // the run directory's events.csv.
+  std::vector<std::string> events;
 };
 
 class Controller {

@@ -27,6 +27,7 @@ struct DecisionRecord {
   std::string controller;
   std::optional<SolveResult> solve;  // present when an optimiser ran
   bool fell_back = false;            // the optimiser failed; the shifted previous plan ran
+  std::vector<std::string> events;   // the controller's, at this decision
 };
 
 struct RunRecord {
