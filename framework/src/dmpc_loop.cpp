@@ -120,17 +120,25 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         const Eigen::Vector3d there = agents_[j].dynamics->position_m(agents_[j].state);
         if (!network_->delivers(j, i, there, here)) continue;
         const Mailbox& box = mailboxes[j];
-        if (std::abs(box.prediction.dt_s - horizon->dt_s) > 1e-12) {
+        // A finer prediction is sampled at the receiver's dt (a guidance law predicting
+        // every 0.1 s for an MPC neighbour planning every 0.5 s); a coarser or
+        // incommensurate one cannot be, without inventing states.
+        const double ratio = horizon->dt_s / box.prediction.dt_s;
+        const long stride = std::lround(ratio);
+        if (stride < 1 || std::abs(ratio - static_cast<double>(stride)) > 1e-9) {
           throw InputError("agent '" + agents_[j].name + "' predicts every " +
                            std::to_string(box.prediction.dt_s) + " s but agent '" + agent.name +
-                           "' needs predictions every " + std::to_string(horizon->dt_s) + " s");
+                           "' needs predictions every " + std::to_string(horizon->dt_s) +
+                           " s, which is not a whole multiple of it");
         }
         const double offset = (time_s - box.prediction.start_time_s) / box.prediction.dt_s;
         const int first = static_cast<int>(std::lround(offset));
+        const int count = horizon->steps + 1;
         NeighbourPrediction heard;
         heard.agent_id = j;
-        heard.states = box.prediction.window(time_s, horizon->steps + 1);
-        heard.positions_m = box.positions_m.middleCols(first, horizon->steps + 1);
+        heard.states = box.prediction.window(time_s, count, static_cast<int>(stride));
+        heard.positions_m =
+            box.positions_m(Eigen::all, Eigen::seqN(first, count, static_cast<int>(stride)));
         input.neighbours.push_back(std::move(heard));
       }
     }

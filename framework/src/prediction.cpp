@@ -7,17 +7,18 @@
 
 namespace skein {
 
-Eigen::MatrixXd Prediction::window(double time_s, int window_count) const {
+Eigen::MatrixXd Prediction::window(double time_s, int window_count, int stride) const {
+  SKEIN_ASSERT(stride >= 1 && window_count >= 1, "a window needs a count and a stride >= 1");
   const double offset_steps = (time_s - start_time_s) / dt_s;
   const long offset = std::lround(offset_steps);
   if (std::abs(offset_steps - static_cast<double>(offset)) > 1e-6 || offset < 0 ||
-      offset + window_count > count()) {
+      offset + static_cast<long>(window_count - 1) * stride >= count()) {
     throw Error("prediction made for t = " + std::to_string(start_time_s) + " s with " +
                 std::to_string(count()) + " states every " + std::to_string(dt_s) +
-                " s does not cover " + std::to_string(window_count) +
-                " states from t = " + std::to_string(time_s) + " s");
+                " s does not cover " + std::to_string(window_count) + " states every " +
+                std::to_string(stride * dt_s) + " s from t = " + std::to_string(time_s) + " s");
   }
-  return states.middleCols(offset, window_count);
+  return states(Eigen::all, Eigen::seqN(offset, window_count, stride));
 }
 
 void rollout_into(const Dynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& initial_state,

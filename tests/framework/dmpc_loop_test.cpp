@@ -18,11 +18,14 @@ using ::testing::HasSubstr;
 // so tests can check exactly which prediction reached whom.
 class MarkerController final : public Controller {
  public:
-  MarkerController(int agent, double period_s, int steps)
-      : agent_(agent), period_s_(period_s), steps_(steps) {}
+  MarkerController(int agent, double period_s, int steps, bool listens = true)
+      : agent_(agent), period_s_(period_s), steps_(steps), listens_(listens) {}
   std::string name() const override { return "marker"; }
   double period_s() const override { return period_s_; }
-  std::optional<Horizon> prediction_horizon() const override { return Horizon{steps_, period_s_}; }
+  std::optional<Horizon> prediction_horizon() const override {
+    if (!listens_) return std::nullopt;
+    return Horizon{steps_, period_s_};
+  }
   Prediction initial_broadcast(const Eigen::VectorXd&, double time_s) const override {
     return marker(-1, time_s);
   }
@@ -51,6 +54,7 @@ class MarkerController final : public Controller {
   int agent_;
   double period_s_;
   int steps_;
+  bool listens_;
 };
 
 std::vector<Agent> marker_agents(int count, double period_s, std::vector<MarkerController*>& out) {
@@ -82,6 +86,49 @@ TEST(DmpcLoop, EveryAgentHearsTheOthersPreviousPredictionsJacobiStyle) {
       const double expected = k == 0 ? 1000.0 - 10.0 + q : 1000.0 + 10.0 * (k - 1) + 1 + q;
       EXPECT_DOUBLE_EQ(heard[k][0].states(0, q), expected) << "k=" << k << " q=" << q;
     }
+  }
+}
+
+// A guidance law predicting every 0.1 s (18 states), heard by a planner that needs
+// states every 0.5 s: it gets every fifth column of the latest broadcast.
+TEST(DmpcLoop, AFinerPredictionIsSampledAtTheReceiversStep) {
+  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  auto planner = std::make_unique<MarkerController>(0, 0.5, 3);  // needs t .. t + 1.5 s
+  auto guidance = std::make_unique<MarkerController>(1, 0.1, 16, /*listens=*/false);
+  MarkerController* receiver = planner.get();
+  std::vector<Agent> agents;
+  agents.push_back({0, "planner", "test", dynamics, Eigen::Vector4d::Zero(), std::move(planner)});
+  agents.push_back(
+      {1, "guidance", "test", dynamics, Eigen::Vector4d(10, 0, 0, 0), std::move(guidance)});
+  DmpcLoop loop(std::move(agents), nullptr, {0.1, 1.0, 1, 1});
+  loop.run();
+  ASSERT_EQ(receiver->heard.size(), 2u);  // t = 0, 0.5
+  // At t = 0.5 the guidance's latest broadcast is its step 4's, made at 0.4 s: columns
+  // 1, 6, 11, 16 are the states at 0.5, 1.0, 1.5 and 2.0 s.
+  const NeighbourPrediction& heard = receiver->heard[1][0];
+  ASSERT_EQ(heard.states.cols(), 4);
+  ASSERT_EQ(heard.positions_m.cols(), 4);
+  for (int q = 0; q < 4; ++q) {
+    EXPECT_DOUBLE_EQ(heard.states(0, q), 1000.0 + 10.0 * 4 + 1 + 5 * q) << q;
+    EXPECT_DOUBLE_EQ(heard.positions_m(0, q), heard.states(0, q)) << q;
+  }
+}
+
+TEST(DmpcLoop, APredictionThatCannotBeSampledIsBadInput) {
+  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  std::vector<Agent> agents;
+  agents.push_back({0, "planner", "test", dynamics, Eigen::Vector4d::Zero(),
+                    std::make_unique<MarkerController>(0, 0.5, 3)});
+  agents.push_back({1, "coarse", "test", dynamics, Eigen::Vector4d(10, 0, 0, 0),
+                    std::make_unique<MarkerController>(1, 0.2, 10)});
+  DmpcLoop loop(std::move(agents), nullptr, {0.1, 1.0, 1, 1});
+  try {
+    loop.run();
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("agent 'coarse' predicts every 0.200000 s but agent "
+                                        "'planner' needs predictions every 0.500000 s, which is "
+                                        "not a whole multiple of it"));
   }
 }
 

@@ -15,9 +15,9 @@ struct Prediction {
 
   int count() const { return static_cast<int>(states.cols()); }
 
-  // The `count` states starting at time `time_s` (which must fall on a column);
-  // throws Error if the prediction does not cover them.
-  Eigen::MatrixXd window(double time_s, int count) const;
+  // The `count` states starting at time `time_s` (which must fall on a column), every
+  // `stride`-th column; throws Error if the prediction does not cover them.
+  Eigen::MatrixXd window(double time_s, int count, int stride = 1) const;
 };
 
 // Roll `controls` out from `initial_state`: controls.steps() + 1 states.
