@@ -155,10 +155,8 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
         std::string run_name = solver + "-seed" + std::to_string(seed);
         std::replace(run_name.begin(), run_name.end(), ':', '-');
         fs::create_directories(staging / "runs" / run_name);
-        std::string command = "skein run " + spec.scenario_file.string() + " --solver " + solver +
-                              " --seed " + std::to_string(seed);
-        for (const auto& set : spec.overrides) command += " --set " + set;
-        write_run_files(staging / "runs" / run_name, outcome, command);
+        write_run_files(staging / "runs" / run_name, outcome,
+                        run_command_line(spec.scenario_file, solver, spec.overrides, seed));
         comparison.rows.push_back(summarise(solver, seed, outcome));
         comparison.agents = outcome.record.agent_count();
         for (const auto& d : outcome.record.decisions) {

@@ -119,8 +119,9 @@ ProblemComparison run_problem_comparison(const ProblemComparisonSpec& spec,
   check_output_directory(out, "problems.csv");
   const Scenario base = load_scenario(spec.scenario_file, spec.overrides);
   const std::string reference = spec.reference.empty() ? base.solver : spec.reference;
-  std::vector<std::string> overrides{"solver={name: " + reference + "}"};
-  if (spec.reference.empty()) overrides.clear();  // keep the scenario's own options
+  // Without --reference the scenario's own solver steers, with its options.
+  std::vector<std::string> overrides;
+  if (!spec.reference.empty()) overrides.push_back("solver={name: " + reference + "}");
   overrides.insert(overrides.end(), spec.overrides.begin(), spec.overrides.end());
   const Scenario scenario = load_scenario(spec.scenario_file, overrides);
   // Each compared solver as if it steered the run: unknown names, and solvers that
@@ -182,9 +183,8 @@ ProblemComparison run_problem_comparison(const ProblemComparisonSpec& spec,
     md << problem_comparison_markdown(comparison, spec.command_line);
     if (!md) throw Error("failed writing problems.md");
     fs::create_directories(staging / "reference");
-    std::string command = "skein run " + spec.scenario_file.string() + " --solver " + reference;
-    for (const auto& set : spec.overrides) command += " --set " + set;
-    write_run_files(staging / "reference", outcome, command);
+    write_run_files(staging / "reference", outcome,
+                    run_command_line(spec.scenario_file, reference, spec.overrides));
   });
   return comparison;
 }

@@ -211,6 +211,15 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   return summary.dump(2) + "\n";
 }
 
+std::string run_command_line(const fs::path& scenario, const std::string& solver,
+                             const std::vector<std::string>& overrides,
+                             std::optional<std::uint64_t> seed) {
+  std::string command = "skein run " + scenario.string() + " --solver " + solver;
+  if (seed) command += " --seed " + std::to_string(*seed);
+  for (const auto& set : overrides) command += " --set " + set;
+  return command;
+}
+
 void write_run_files(const fs::path& directory, const RunOutcome& outcome,
                      const std::string& command_line) {
   write_series(directory / "trajectories.csv", outcome.record, outcome.record.states, true);

@@ -10,6 +10,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "skein/framework/error.hpp"
@@ -257,9 +258,11 @@ std::string trim(const std::string& text) {
 }
 
 // Applies "name=value; ..." through Ipopt's own option registry: an unknown name, a
-// value of the wrong type or outside the option's range is an InputError.
-void apply_extra_options(Ipopt::IpoptApplication& app, const std::string& extra) {
+// value of the wrong type or outside the option's range is an InputError. Returns the
+// names it set.
+std::set<std::string> apply_extra_options(Ipopt::IpoptApplication& app, const std::string& extra) {
   const std::string owner = "option 'extra' of solver 'ipopt'";
+  std::set<std::string> names;
   std::stringstream list(extra);
   std::string item;
   while (std::getline(list, item, ';')) {
@@ -297,7 +300,9 @@ void apply_extra_options(Ipopt::IpoptApplication& app, const std::string& extra)
       throw InputError(owner + ": '" + value + "' is not a valid value for Ipopt's '" + name +
                        "' (" + option->ShortDescription() + ")");
     }
+    names.insert(name);
   }
+  return names;
 }
 
 class IpoptSolver final : public Solver {
@@ -322,7 +327,7 @@ class IpoptSolver final : public Solver {
     // collision: constraint that guess left the wings at their iteration cap and two
     // of them collided, where starting from zero forms as the penalty form does.
     app_->Options()->SetNumericValue("constr_mult_init_max", 0.0);
-    apply_extra_options(*app_, options_.extra);
+    extra_names_ = apply_extra_options(*app_, options_.extra);
     if (app_->Initialize() != Ipopt::Solve_Succeeded) {
       throw InputError("solver 'ipopt': Ipopt rejected its options");
     }
@@ -340,12 +345,12 @@ class IpoptSolver final : public Solver {
       throw InputError("solver 'ipopt' with hessian=exact needs second derivatives, and " +
                        problem.label() + " offers none; use hessian=limited-memory");
     }
-    if (problem.constraint_count() > 0 && !sets_option("constr_viol_tol")) {
+    if (problem.constraint_count() > 0) {
       // A tenth of the problem's tolerance, so that Ipopt's answers pass skein's check;
       // "acceptable" answers are held to the same bound.
       const double tolerance = 0.1 * problem.constraint_tolerance();
-      app_->Options()->SetNumericValue("constr_viol_tol", tolerance);
-      app_->Options()->SetNumericValue("acceptable_constr_viol_tol", tolerance);
+      set_unless_given("constr_viol_tol", tolerance);
+      set_unless_given("acceptable_constr_viol_tol", tolerance);
     }
     Eigen::VectorXd start = starting_point(problem, warm_start);
     // The previous solve's multipliers, if asked for and of this problem's shape (they
@@ -407,8 +412,9 @@ class IpoptSolver final : public Solver {
       result.status = SolveStatus::failed;
       result.message = "Ipopt returned " + status_name(status) + " without a solution";
     }
-    if (result.status == SolveStatus::failed) last_multipliers_.reset();
-    if (result.status != SolveStatus::failed) {
+    if (result.status == SolveStatus::failed) {
+      last_multipliers_.reset();
+    } else {
       last_multipliers_ = tnlp->multipliers();
       result.best = tnlp->solution();
       result.cost = tnlp->solution_cost();
@@ -425,15 +431,13 @@ class IpoptSolver final : public Solver {
   }
 
  private:
-  bool sets_option(const std::string& name) const {
-    return options_.extra.find(name) != std::string::npos;
-  }
   // Per-solve settings give way to the same option given in `extra`.
   void set_unless_given(const std::string& name, double value) {
-    if (!sets_option(name)) app_->Options()->SetNumericValue(name, value);
+    if (extra_names_.count(name) == 0) app_->Options()->SetNumericValue(name, value);
   }
 
   IpoptOptions options_;
+  std::set<std::string> extra_names_;  // the Ipopt options `extra` set
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   std::optional<Multipliers> last_multipliers_;
 };

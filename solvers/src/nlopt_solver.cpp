@@ -30,6 +30,7 @@ struct Evaluation {
   int evaluation_of_best = 0;
   // With constraints the answer is the best point within the problem's tolerance.
   bool constrained = false;
+  double constraint_tolerance = 0.0;
   double best_feasible_cost = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_feasible;
   int evaluation_of_best_feasible = 0;
@@ -60,7 +61,7 @@ double objective(unsigned n, const double* x, double* gradient, void* data) {
       e.evaluation_of_best = static_cast<int>(e.evaluations);
     }
     if (e.constrained && cost < e.best_feasible_cost &&
-        e.problem->constraint_violation(z).amount <= e.problem->constraint_tolerance()) {
+        e.problem->constraint_violation(z).amount <= e.constraint_tolerance) {
       e.best_feasible_cost = cost;
       e.best_feasible = z;
       e.evaluation_of_best_feasible = static_cast<int>(e.evaluations);
@@ -160,10 +161,11 @@ class NloptSolver final : public Solver {
     const int inequalities = problem.inequality_constraint_count();
     const int equalities = problem.equality_constraint_count();
     evaluation.constrained = inequalities + equalities > 0;
+    evaluation.constraint_tolerance = problem.constraint_tolerance();
     ConstraintBlock inequality_block{&evaluation, 0};
     ConstraintBlock equality_block{&evaluation, inequalities};
     const std::vector<double> tolerances(static_cast<std::size_t>(inequalities + equalities),
-                                         0.1 * problem.constraint_tolerance());
+                                         0.1 * evaluation.constraint_tolerance);
     if (inequalities > 0) {
       check_setup(nlopt_add_inequality_mconstraint(optimizer.handle, inequalities, constraints,
                                                    &inequality_block, tolerances.data()),

@@ -12,9 +12,12 @@
 // Atomically: everything is written to a sibling temporary directory that is renamed
 // into place, so a reader never sees a half-written run, and a failure leaves nothing.
 // An existing run directory at the target is replaced; anything else there is refused.
+#include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "skein/framework/scenario_run.hpp"
 
@@ -31,6 +34,12 @@ void check_run_directory_target(const std::filesystem::path& directory);  // mar
 // removed). On any failure the staging directory is removed and nothing changes.
 void write_directory_atomically(const std::filesystem::path& directory, const std::string& marker,
                                 const std::function<void(const std::filesystem::path&)>& fill);
+
+// The `skein run` command that reproduces a run of `scenario` with `solver`, the seed
+// (if given) and the --set overrides; recorded in summary.json.
+std::string run_command_line(const std::filesystem::path& scenario, const std::string& solver,
+                             const std::vector<std::string>& overrides,
+                             std::optional<std::uint64_t> seed = std::nullopt);
 
 // The files of a run directory, written into an existing directory.
 void write_run_files(const std::filesystem::path& directory, const RunOutcome& outcome,
