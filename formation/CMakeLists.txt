@@ -7,5 +7,8 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/random_start.cpp
     src/formation_plugin.cpp
     src/circle_guidance.cpp
-    src/circle_controller.cpp)
+    src/circle_controller.cpp
+    src/flight_holds.cpp
+    src/mission.cpp
+    src/mission_controller.cpp)
 target_link_libraries(skein_formation PUBLIC skein_framework)

@@ -38,7 +38,8 @@ skein_test(skein_rendezvous_tests
 skein_test(skein_formation_tests
   formation/formation_test.cpp
   formation/formation_step_test.cpp
-  formation/circle_guidance_test.cpp)
+  formation/circle_guidance_test.cpp
+  formation/mission_test.cpp)
 skein_test(skein_cli_tests
   cli/cli_test.cpp
   cli/compare_test.cpp

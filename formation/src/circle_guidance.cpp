@@ -1,10 +1,10 @@
 #include "skein/formation/circle_guidance.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
 
+#include "skein/formation/flight_holds.hpp"
 #include "skein/framework/error.hpp"
 
 namespace skein::formation {
@@ -54,6 +54,12 @@ double CircleGuidance::lambda_rad(double speed_mps) const {
 
 Eigen::Vector3d CircleGuidance::command(const Eigen::Ref<const Eigen::VectorXd>& state,
                                         const VehicleLimits& limits) const {
+  return command(state, limits, settings_.expected_speed_mps);
+}
+
+Eigen::Vector3d CircleGuidance::command(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                        const VehicleLimits& limits,
+                                        double speed_target_mps) const {
   const Orbit& orbit = settings_.orbit;
   const double dt = settings_.period_s;
   const double speed = state[FixedWing::speed];
@@ -75,21 +81,13 @@ Eigen::Vector3d CircleGuidance::command(const Eigen::Ref<const Eigen::VectorXd>&
       orbit.centre_m +
       orbit.radius_m * Eigen::Vector2d(std::cos(theta + lead), std::sin(theta + lead));
   const Eigen::Vector2d to_carrot = carrot - p;
-  const double psi = wrap_angle(std::atan2(to_carrot.y(), to_carrot.x()) - heading);
 
   Eigen::Vector3d u;
   u[FixedWing::heading_rate] =
-      std::clamp(psi / dt, -limits.max_heading_rate_radps, limits.max_heading_rate_radps);
-  u[FixedWing::accel] = std::clamp((settings_.expected_speed_mps - speed) / dt,
-                                   -limits.max_acceleration_mps2, limits.max_acceleration_mps2);
-  // Climb towards the orbit altitude, reached over the look-ahead distance.
-  const double climb = std::atan2(orbit.altitude_m - state[FixedWing::h],
-                                  std::max(speed, 1.0) * settings_.altitude_lookahead_s);
-  const double gamma_target =
-      std::clamp(climb, -limits.max_flight_path_angle_rad, limits.max_flight_path_angle_rad);
+      heading_hold_radps(heading, std::atan2(to_carrot.y(), to_carrot.x()), dt, limits);
+  u[FixedWing::accel] = speed_hold_mps2(speed, speed_target_mps, dt, limits);
   u[FixedWing::flight_path_rate] =
-      std::clamp((gamma_target - state[FixedWing::flight_path]) / dt,
-                 -limits.max_flight_path_rate_radps, limits.max_flight_path_rate_radps);
+      altitude_hold_radps(state, orbit.altitude_m, settings_.altitude_lookahead_s, dt, limits);
   return u;
 }
 

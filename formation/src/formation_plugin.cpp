@@ -1,5 +1,6 @@
 #include "skein/formation/formation_plugin.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -11,6 +12,7 @@
 #include "skein/formation/formation_constraints.hpp"
 #include "skein/formation/formation_costs.hpp"
 #include "skein/formation/formation_geometry.hpp"
+#include "skein/formation/mission_controller.hpp"
 #include "skein/formation/random_start.hpp"
 #include "skein/framework/error.hpp"
 
@@ -60,9 +62,44 @@ const std::vector<ScenarioKey>& formation_keys() {
         {"assembly.guidance_period_s", "guidance period, s (default 0.1)"},
         {"assembly.aim_ahead",
          "aim from the position one guidance step ahead (default false: the paper's law)"},
+        {"assembly.altitude_lookahead_s",
+         "the climb aims at the orbit's altitude this far ahead along the path, s (default 5)"},
+        {"mission.assembly",
+         "circle (CTFAP on the orbit, default) or line (straight climb-out, the baseline)"},
+        {"mission.altitude_m", "altitude every vehicle climbs to: the orbit's, m (default 100)"},
+        {"mission.orbit.centre_m", "[x, y] of the assembly circle, m (default [0, 0])"},
+        {"mission.orbit.radius_m", "R of the assembly circle, m (default 100)"},
+        {"mission.orbit.direction", "ccw (default) or cw"},
+        {"mission.lambda", "adaptive (CTFAP, default) or a fixed lead angle in rad"},
+        {"mission.tolerance", "a: the orbit tracking tolerance, a fraction of R (default 0.01)"},
+        {"mission.guidance_period_s",
+         "period of the mission's guidance, s (default 0.1); the DMPC period must be a "
+         "whole multiple of it"},
+        {"mission.aim_ahead", "as assembly.aim_ahead (default false)"},
+        {"mission.altitude_lookahead_s",
+         "the climb aims at the altitude this far ahead along the path; altitude errors decay "
+         "with about this time constant, s (default 5)"},
+        {"mission.rotation_speed_mps", "speed at which the ground roll ends, m/s (default 20)"},
+        {"mission.climb_tolerance_m",
+         "line: DMPC takes over within this of the altitude, m (default 2)"},
+        {"mission.spacing_m",
+         "arc gap to the vehicle that departed before, on the orbit, m (default 60)"},
+        {"mission.spacing_tolerance_m", "a gap counted as spaced, +-m (default 5)"},
+        {"mission.spacing_gain_per_s",
+         "speed change per metre of gap error, m/s per m (default 0.2)"},
+        {"mission.spacing_speed_band_mps",
+         "the spacing law keeps speeds within this of V_0, m/s (default 10)"},
+        {"mission.exit_heading_tolerance_deg",
+         "leave the orbit only with the leader heading within this of the destination's "
+         "bearing, deg (default 180: at any heading)"},
+        {"mission.stable_tolerance_m", "stable: every wing within this of its slot, m (default 5)"},
+        {"mission.stable_hold_s", "stable: for this long without a break, s (default 5)"},
         {"vehicles[].name", "vehicle name (default uav1, uav2, ...); the first is the leader"},
         {"vehicles[].start_m", "[x, y, h] start, m"},
-        {"vehicles[].heading_deg", "initial heading, deg from east, counter-clockwise (default 0)"},
+        {"vehicles[].heading_deg",
+         "initial heading, deg from east, counter-clockwise (default 0); in a mission, the "
+         "runway heading"},
+        {"vehicles[].departure_s", "mission: when the vehicle starts its take-off, s (default 0)"},
         {"random_start.count", "vehicles, the leader included, instead of a vehicles list"},
         {"random_start.leader_start_m",
          "[x, y, h] of the leader, heading east (default [0, 0, 60])"},
@@ -87,12 +124,15 @@ struct Vehicle {
   double heading_rad = 0.0;
   double expected_speed_mps = 80.0;
   std::optional<double> speed_mps;
+  double departure_s = 0.0;  // mission only
   VehicleLimits limits;
 };
 
 struct Config {
   // With `assembly`, every vehicle flies CTFAP circle guidance for the whole run.
   std::optional<CircleGuidanceSettings> assembly;
+  // With `mission`, every vehicle takes off, assembles and reconfigures (mission.hpp).
+  std::optional<MissionSettings> mission;
   Eigen::Vector2d destination_m = Eigen::Vector2d::Zero();
   double collision_radius_m = 5.0;
   bool collision_as_constraint = false;
@@ -145,11 +185,12 @@ void check_speed(const ScenarioNode& where, const Vehicle& v) {
   }
 }
 
-CircleGuidanceSettings read_assembly(const ScenarioNode& node) {
-  expect_keys(node, formation_keys(), "assembly.");
+// The orbit and its law, under `prefix` ("assembly." or "mission."): orbit, lambda,
+// tolerance, guidance_period_s, aim_ahead. The caller checks the node's own keys.
+CircleGuidanceSettings read_guidance(const ScenarioNode& node, const std::string& prefix) {
   CircleGuidanceSettings g;
   if (const auto orbit = node.find("orbit")) {
-    expect_keys(*orbit, formation_keys(), "assembly.orbit.");
+    expect_keys(*orbit, formation_keys(), prefix + "orbit.");
     if (orbit->has("centre_m")) {
       const auto centre = (*orbit)["centre_m"].as_doubles(2);
       g.orbit.centre_m = {centre[0], centre[1]};
@@ -181,20 +222,75 @@ CircleGuidanceSettings read_assembly(const ScenarioNode& node) {
   if (g.tolerance >= 1.0) node["tolerance"].fail("must be in (0, 1)");
   g.period_s = node.positive_double("guidance_period_s", 0.1);
   g.aim_ahead = node.get_bool("aim_ahead", false);
+  g.altitude_lookahead_s = node.positive_double("altitude_lookahead_s", g.altitude_lookahead_s);
   return g;
 }
 
-Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
+// The mission block; the fleet and destination are filled in once the vehicles are read.
+MissionSettings read_mission(const ScenarioNode& node, const Horizon& horizon) {
+  expect_keys(node, formation_keys(), "mission.");
+  MissionSettings m;
+  const std::string mode = node.get_string("assembly", "circle");
+  if (mode != "circle" && mode != "line") {
+    node["assembly"].fail("unknown assembly '" + mode + "'; valid: circle, line");
+  }
+  m.assembly = mode == "circle" ? AssemblyMode::circle : AssemblyMode::line;
+  if (m.assembly == AssemblyMode::line) {
+    for (const char* key :
+         {"orbit", "lambda", "tolerance", "aim_ahead", "spacing_m", "spacing_tolerance_m",
+          "spacing_gain_per_s", "spacing_speed_band_mps", "exit_heading_tolerance_deg"}) {
+      if (node.has(key)) {
+        node[key].fail(std::string("'") + key +
+                       "' applies to circle assembly only; this mission's assembly is line");
+      }
+    }
+  }
+  m.guidance = read_guidance(node, "mission.");
+  m.guidance.orbit.altitude_m = node.get_double("altitude_m", 100.0);
+  const double ratio = horizon.dt_s / m.guidance.period_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0) {
+    const std::string message = "the DMPC period (horizon.dt_s = " + std::to_string(horizon.dt_s) +
+                                " s) must be a whole multiple of the guidance period (" +
+                                std::to_string(m.guidance.period_s) + " s)";
+    if (node.has("guidance_period_s")) node["guidance_period_s"].fail(message);
+    node.fail(message);
+  }
+  m.rotation_speed_mps = node.positive_double("rotation_speed_mps", m.rotation_speed_mps);
+  m.climb_tolerance_m = node.positive_double("climb_tolerance_m", m.climb_tolerance_m);
+  m.spacing_m = node.positive_double("spacing_m", m.spacing_m);
+  m.spacing_tolerance_m = node.positive_double("spacing_tolerance_m", m.spacing_tolerance_m);
+  m.spacing_gain_per_s = node.positive_double("spacing_gain_per_s", m.spacing_gain_per_s);
+  m.spacing_speed_band_mps =
+      node.positive_double("spacing_speed_band_mps", m.spacing_speed_band_mps);
+  const double exit_deg = node.positive_double("exit_heading_tolerance_deg", 180.0);
+  if (exit_deg > 180.0) node["exit_heading_tolerance_deg"].fail("must be in (0, 180]");
+  m.exit_heading_tolerance_rad = exit_deg * kDegree;
+  m.stable.tolerance_m = node.positive_double("stable_tolerance_m", m.stable.tolerance_m);
+  m.stable.hold_s = node.positive_double("stable_hold_s", m.stable.hold_s);
+  return m;
+}
+
+Config read_config(const ScenarioNode& problem, const PluginContext& context) {
   expect_keys(problem, formation_keys());
   Config c;
+  const auto mission = problem.find("mission");
+  if (mission) {
+    if (problem.has("assembly")) {
+      problem["assembly"].fail(
+          "give either 'assembly' (every vehicle on the orbit for the whole run) or "
+          "'mission' (take-off, assembly and reconfiguration; its orbit is mission.orbit)");
+    }
+    c.mission = read_mission(*mission, context.horizon);
+  }
   if (const auto assembly = problem.find("assembly")) {
-    c.assembly = read_assembly(*assembly);
+    expect_keys(*assembly, formation_keys(), "assembly.");
+    c.assembly = read_guidance(*assembly, "assembly.");
     for (const char* key : {"formation", "destination_m", "collision"}) {
       if (problem.has(key)) {
         problem[key].fail(std::string("'") + key +
                           "' does not apply with 'assembly': every vehicle flies circle "
-                          "guidance for the whole run (the mission that leaves the orbit for "
-                          "DMPC reconfiguration is not built yet)");
+                          "guidance for the whole run; use 'mission' to take off, assemble "
+                          "and reconfigure");
       }
     }
   } else {
@@ -222,6 +318,9 @@ Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
   if (listed.has_value() == random.has_value()) {
     problem.fail("give exactly one of 'vehicles' (a list) and 'random_start'");
   }
+  if (mission && random) {
+    (*random).fail("a mission takes off from listed departure points; give 'vehicles'");
+  }
   if (listed) {
     if (listed->size() < 1) listed->fail("needs at least one vehicle");
     for (std::size_t i = 0; i < listed->size(); ++i) {
@@ -232,6 +331,25 @@ Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
       v.start_m = triple(node["start_m"]);
       v.heading_rad = node.get_double("heading_deg", 0.0) * kDegree;
       read_vehicle_parameters(node, v);
+      if (mission) {
+        // Every vehicle waits on the runway, at rest, for its departure.
+        if (node.has("speed_mps")) {
+          node["speed_mps"].fail("a mission's vehicles start at rest on the runway");
+        }
+        if (v.limits.min_speed_mps > 0.0) {
+          node.fail("vehicle '" + v.name +
+                    "' has a stall speed, but a mission's vehicles start at rest (min_speed_mps "
+                    "must be 0)");
+        }
+        if (v.limits.max_speed_mps < c.mission->rotation_speed_mps) {
+          node.fail("vehicle '" + v.name + "' cannot reach the rotation speed " +
+                    std::to_string(c.mission->rotation_speed_mps) + " m/s");
+        }
+        v.speed_mps = 0.0;
+        v.departure_s = node.nonnegative_double("departure_s", 0.0);
+      } else if (node.has("departure_s")) {
+        node["departure_s"].fail("applies only to a mission (problem.mission)");
+      }
       check_speed(node, v);
       c.vehicles.push_back(v);
     }
@@ -254,7 +372,7 @@ Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
     c.vehicles.push_back(lead);
     std::vector<StartPose> poses;
     try {
-      poses = random_starts(static_cast<int>(count) - 1, box, {leader}, seed);
+      poses = random_starts(static_cast<int>(count) - 1, box, {leader}, context.seed);
     } catch (const InputError& error) {
       random->fail(error.what());
     }
@@ -300,6 +418,21 @@ Config read_config(const ScenarioNode& problem, std::uint64_t seed) {
       for (int w = 0; w < wings; ++w) c.wing_slots_m.push_back(generated[slot_of[w]]);
     }
   }
+  if (c.mission) {
+    c.mission->destination_m = c.destination_m;
+    for (std::size_t i = 0; i < c.vehicles.size(); ++i) {
+      FleetMember member;
+      member.agent_id = static_cast<int>(i);
+      member.departure_s = c.vehicles[i].departure_s;
+      if (i > 0) member.slot_m = c.wing_slots_m[i - 1];
+      c.mission->fleet.push_back(member);
+    }
+    try {
+      c.mission->validate();
+    } catch (const InputError& error) {
+      mission->fail(error.what());
+    }
+  }
   return c;
 }
 
@@ -327,7 +460,9 @@ std::shared_ptr<Cost> wing_cost(const Config& c, const Vehicle& v, const Eigen::
 
 class FormationInstance final : public ProblemInstance {
  public:
-  explicit FormationInstance(Config config) : config_(std::move(config)) {}
+  explicit FormationInstance(Config config) : config_(std::move(config)) {
+    if (config_.mission) mission_ = std::make_shared<const MissionSettings>(*config_.mission);
+  }
 
   std::vector<AgentSetup> agents() const override {
     std::vector<AgentSetup> out;
@@ -357,6 +492,15 @@ class FormationInstance final : public ProblemInstance {
       if (config_.collision_as_constraint) {
         agent.constraints.push_back(
             std::make_shared<SeparationConstraint>(config_.collision_radius_m));
+      }
+      if (mission_) {
+        const MissionController::Vehicle flying{static_cast<int>(i), v.expected_speed_mps,
+                                                v.heading_rad};
+        agent.controller = [vehicle, mission = mission_,
+                            flying](std::unique_ptr<MpcController> mpc) {
+          return std::unique_ptr<Controller>(
+              std::make_unique<MissionController>(vehicle, mission, flying, std::move(mpc)));
+        };
       }
       out.push_back(std::move(agent));
     }
@@ -392,6 +536,17 @@ class FormationInstance final : public ProblemInstance {
       formed_s = record.times_s[t];
     }
     const double d = config_.collision_radius_m;
+    const auto closest = closest_pairs(record);
+    double min_separation_m = std::numeric_limits<double>::infinity();
+    int below_2d = 0;
+    int below_d = 0;
+    for (const double c : closest) {
+      min_separation_m = std::min(min_separation_m, c);
+      below_2d += c < 2.0 * d ? 1 : 0;
+      below_d += c < d ? 1 : 0;
+    }
+    // A mission's vehicles share the runway: only pairs in the air count.
+    const std::string pairs = mission_ ? "airborne pair" : "pair";
     std::vector<Metric> out{
         {"initial_summed_error_m", ticks ? sum(errors.front()) : 0.0,
          "sum of wing-to-slot distances at t = 0"},
@@ -399,11 +554,11 @@ class FormationInstance final : public ProblemInstance {
          "first time from which the summed wing error stays below formation_threshold_m (Fig. 11)"},
         {"final_summed_error_m", ticks ? sum(errors.back()) : 0.0, "summed wing error at the end"},
         {"final_max_wing_error_m", 0.0, "largest wing-to-slot distance at the end"},
-        {"min_separation_m", min_separation(record).min_distance_m, "closest approach of any two"},
-        {"ticks_below_2D", static_cast<double>(ticks_closer_than(record, 2.0 * d)),
-         "recorded ticks with a pair closer than 2D"},
-        {"ticks_below_D", static_cast<double>(ticks_closer_than(record, d)),
-         "recorded ticks with a pair closer than D"},
+        {"min_separation_m", min_separation_m, "closest approach of any " + pairs},
+        {"ticks_below_2D", static_cast<double>(below_2d),
+         "recorded ticks with an " + pairs + " closer than 2D"},
+        {"ticks_below_D", static_cast<double>(below_d),
+         "recorded ticks with an " + pairs + " closer than D"},
     };
     for (const double e : ticks ? errors.back() : std::vector<double>{}) {
       out[3].value = std::max(out[3].value, e);
@@ -434,6 +589,10 @@ class FormationInstance final : public ProblemInstance {
         length += (record.positions_m[a][t] - record.positions_m[a][t - 1]).norm();
       out.push_back({"path_length_m." + record.agents[a].name, length, "distance flown"});
     }
+    if (mission_) {
+      const auto more = mission_metrics(record, errors);
+      out.insert(out.end(), more.begin(), more.end());
+    }
     return out;
   }
 
@@ -443,18 +602,30 @@ class FormationInstance final : public ProblemInstance {
     table.columns = {"time_s", "summed_error_m", "max_wing_error_m", "min_separation_m"};
     for (int w = 1; w < record.agent_count(); ++w)
       table.columns.push_back("error_m." + record.agents[w].name);
+    // A mission adds Fig. 8's wing-to-leader distances and, on the orbit, Fig. 7's errors.
+    const bool on_orbit = mission_ && mission_->assembly == AssemblyMode::circle;
+    if (mission_) {
+      for (int w = 1; w < record.agent_count(); ++w)
+        table.columns.push_back("distance_to_leader_m." + record.agents[w].name);
+    }
+    if (on_orbit) {
+      for (const auto& agent : record.agents)
+        table.columns.push_back("tracking_error." + agent.name);
+    }
     const auto errors = wing_errors(record);
+    const auto closest = closest_pairs(record);
+    const auto tracking =
+        on_orbit ? tracking_errors(record, mission_->guidance.orbit) : decltype(errors){};
     for (int t = 0; t < record.tick_count(); ++t) {
-      double closest = std::numeric_limits<double>::infinity();
-      for (int a = 0; a < record.agent_count(); ++a) {
-        for (int b = a + 1; b < record.agent_count(); ++b) {
-          closest = std::min(closest, (record.positions_m[a][t] - record.positions_m[b][t]).norm());
-        }
-      }
       double largest = 0.0;
       for (const double e : errors[t]) largest = std::max(largest, e);
-      std::vector<double> row{record.times_s[t], sum(errors[t]), largest, closest};
+      std::vector<double> row{record.times_s[t], sum(errors[t]), largest, closest[t]};
       row.insert(row.end(), errors[t].begin(), errors[t].end());
+      if (mission_) {
+        for (int w = 1; w < record.agent_count(); ++w)
+          row.push_back((record.positions_m[w][t] - record.positions_m[0][t]).norm());
+      }
+      for (const auto& e : tracking) row.push_back(e[t]);
       table.rows.push_back(std::move(row));
     }
     return table;
@@ -462,19 +633,179 @@ class FormationInstance final : public ProblemInstance {
 
  private:
   // Circle tracking (Fig. 2, Fig. 7): |distance to the centre - R| / R per vehicle.
-  std::vector<std::vector<double>> tracking_errors(const RunRecord& record) const {
+  static std::vector<std::vector<double>> tracking_errors(const RunRecord& record,
+                                                          const Orbit& orbit) {
     std::vector<std::vector<double>> errors(record.agent_count());
     for (int a = 0; a < record.agent_count(); ++a) {
       for (int t = 0; t < record.tick_count(); ++t) {
-        errors[a].push_back(tracking_error(record.positions_m[a][t], config_.assembly->orbit));
+        errors[a].push_back(tracking_error(record.positions_m[a][t], orbit));
       }
     }
     return errors;
   }
 
+  static constexpr int kPhases = static_cast<int>(MissionPhase::cruise) + 1;
+  using PhaseEntries = std::array<double, kPhases>;
+
+  // When each agent entered each mission phase (NaN: never), from its phase events.
+  static std::vector<PhaseEntries> phase_entries(const RunRecord& record) {
+    PhaseEntries never;
+    never.fill(std::numeric_limits<double>::quiet_NaN());
+    std::vector<PhaseEntries> out(record.agent_count(), never);
+    for (const auto& d : record.decisions) {
+      for (const auto& e : d.events) {
+        for (int p = 0; p < kPhases; ++p) {
+          double& entered = out[static_cast<std::size_t>(d.agent_id)][p];
+          if (e == phase_event(static_cast<MissionPhase>(p)) && std::isnan(entered)) {
+            entered = d.time_s;
+          }
+        }
+      }
+    }
+    return out;
+  }
+  static double entered(const PhaseEntries& entries, MissionPhase phase) {
+    return entries[static_cast<std::size_t>(phase)];
+  }
+  // Rotation: the vehicle leaves the runway for the orbit or the climb-out.
+  static double airborne_s(const PhaseEntries& entries) {
+    const double circle = entered(entries, MissionPhase::circle);
+    return std::isnan(circle) ? entered(entries, MissionPhase::climb) : circle;
+  }
+
+  // Per tick, the distance of the closest pair (+inf: none); in a mission, of the closest
+  // pair of airborne vehicles.
+  std::vector<double> closest_pairs(const RunRecord& record) const {
+    std::vector<double> airborne(record.agent_count(), -std::numeric_limits<double>::infinity());
+    if (mission_) {
+      const auto entries = phase_entries(record);
+      for (int a = 0; a < record.agent_count(); ++a) {
+        const double from = airborne_s(entries[a]);
+        airborne[a] = std::isnan(from) ? std::numeric_limits<double>::infinity() : from;
+      }
+    }
+    std::vector<double> closest(record.tick_count(), std::numeric_limits<double>::infinity());
+    for (int t = 0; t < record.tick_count(); ++t) {
+      for (int a = 0; a < record.agent_count(); ++a) {
+        if (record.times_s[t] < airborne[a]) continue;
+        for (int b = a + 1; b < record.agent_count(); ++b) {
+          if (record.times_s[t] < airborne[b]) continue;
+          closest[t] =
+              std::min(closest[t], (record.positions_m[a][t] - record.positions_m[b][t]).norm());
+        }
+      }
+    }
+    return closest;
+  }
+
+  // Table 3, Figs. 7 and 8 (mission.hpp; docs/formation.md has the definitions).
+  std::vector<Metric> mission_metrics(const RunRecord& record,
+                                      const std::vector<std::vector<double>>& wing_errors) const {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    const MissionSettings& m = *mission_;
+    const int ticks = record.tick_count();
+    const auto entries = phase_entries(record);
+    std::vector<Metric> out;
+
+    // Stable: every wing within tolerance of its slot for hold_s without a break.
+    double stable_s = nan;
+    int stable_tick = -1;
+    for (int t = 0, start = -1; t < ticks && stable_tick < 0; ++t) {
+      double largest = 0.0;
+      for (const double e : wing_errors[t]) largest = std::max(largest, e);
+      if (!(largest < m.stable.tolerance_m)) {
+        start = -1;
+        continue;
+      }
+      if (start < 0) start = t;
+      if (record.times_s[t] - record.times_s[start] >= m.stable.hold_s - 1e-9) stable_tick = start;
+    }
+    double stable_distance_m = nan;
+    if (stable_tick >= 0) {
+      stable_s = record.times_s[stable_tick];
+      stable_distance_m =
+          (record.positions_m[0][stable_tick] - record.positions_m[0][0]).head<2>().norm();
+    }
+    out.push_back({"stable_time_s", stable_s,
+                   "first time from which every wing stays within stable_tolerance_m of its slot "
+                   "for stable_hold_s (Table 3; null: never)"});
+    out.push_back({"stable_distance_m", stable_distance_m,
+                   "the leader's horizontal distance from its take-off point at stable_time_s "
+                   "(Table 3)"});
+
+    double assembly_end_s = 0.0;
+    for (const auto& e : entries) {
+      const double handed_over_s = entered(e, MissionPhase::reconfigure);
+      assembly_end_s = std::isnan(handed_over_s) ? nan : std::max(assembly_end_s, handed_over_s);
+      if (std::isnan(assembly_end_s)) break;
+    }
+    out.push_back({"assembly_end_time_s", assembly_end_s,
+                   m.assembly == AssemblyMode::circle
+                       ? "when the formation left the orbit for DMPC (null: never)"
+                       : "when the last vehicle handed over to DMPC (null: never)"});
+    out.push_back({"cruise_time_s", entered(entries[0], MissionPhase::cruise),
+                   "when the leader saw the formation stable and began to cruise (null: never)"});
+
+    // Fig. 8: wing-to-leader distances once every vehicle has departed, until stable.
+    double last_departure_s = 0.0;
+    for (const auto& member : m.fleet)
+      last_departure_s = std::max(last_departure_s, member.departure_s);
+    const double until_s = std::isnan(stable_s) ? record.times_s.back() : stable_s;
+    const double assembled_s = std::isnan(assembly_end_s) ? until_s : assembly_end_s;
+    double largest = 0.0;
+    double largest_at_s = nan;
+    double largest_assembling = 0.0;
+    for (int w = 1; w < record.agent_count(); ++w) {
+      double wing_largest = 0.0;
+      for (int t = 0; t < ticks; ++t) {
+        if (record.times_s[t] < last_departure_s || record.times_s[t] > until_s) continue;
+        const double distance = (record.positions_m[w][t] - record.positions_m[0][t]).norm();
+        wing_largest = std::max(wing_largest, distance);
+        if (record.times_s[t] <= assembled_s) {
+          largest_assembling = std::max(largest_assembling, distance);
+        }
+        if (distance > largest) {
+          largest = distance;
+          largest_at_s = record.times_s[t];
+        }
+      }
+      out.push_back({"max_distance_to_leader_m." + record.agents[w].name, wing_largest,
+                     "largest distance to the leader from the last departure to stable_time_s"});
+    }
+    out.push_back({"max_wing_to_leader_m", largest,
+                   "largest wing-to-leader distance from the last departure to stable_time_s "
+                   "(Fig. 8)"});
+    out.push_back({"max_wing_to_leader_time_s", largest_at_s, "when it happened"});
+    out.push_back({"max_wing_to_leader_assembly_m", largest_assembling,
+                   "the same, from the last departure to assembly_end_time_s"});
+
+    if (m.assembly != AssemblyMode::circle) return out;
+    // Fig. 7: tracking the orbit, each vehicle until it left it.
+    const auto tracking = tracking_errors(record, m.guidance.orbit);
+    for (int a = 0; a < record.agent_count(); ++a) {
+      const double exit_s = entered(entries[a], MissionPhase::reconfigure);
+      int end = ticks;  // the first tick off the orbit
+      while (end > 0 && !std::isnan(exit_s) && record.times_s[end - 1] >= exit_s) --end;
+      double converged_s = nan;
+      for (int t = end - 1; t >= 0 && tracking[a][t] < m.guidance.tolerance &&
+                            record.times_s[t] >= entered(entries[a], MissionPhase::circle);
+           --t) {
+        converged_s = record.times_s[t];
+      }
+      const std::string& name = record.agents[a].name;
+      out.push_back({"circle_converged_time_s." + name, converged_s,
+                     "first time from which the tracking error stays below the tolerance until "
+                     "the vehicle leaves the orbit (null: never)"});
+      out.push_back({"tracking_error_at_exit." + name,
+                     end < ticks ? tracking[a][static_cast<std::size_t>(end)] : nan,
+                     "|distance to the centre - R| / R when the formation left the orbit"});
+    }
+    return out;
+  }
+
   std::vector<Metric> assembly_metrics(const RunRecord& record) const {
     const CircleGuidanceSettings& g = *config_.assembly;
-    const auto errors = tracking_errors(record);
+    const auto errors = tracking_errors(record, g.orbit);
     std::vector<Metric> out;
     const int ticks = record.tick_count();
     for (int a = 0; a < record.agent_count(); ++a) {
@@ -514,7 +845,7 @@ class FormationInstance final : public ProblemInstance {
     MetricTable table;
     table.columns = {"time_s"};
     for (const auto& agent : record.agents) table.columns.push_back("tracking_error." + agent.name);
-    const auto errors = tracking_errors(record);
+    const auto errors = tracking_errors(record, config_.assembly->orbit);
     for (int t = 0; t < record.tick_count(); ++t) {
       std::vector<double> row{record.times_s[t]};
       for (const auto& e : errors) row.push_back(e[t]);
@@ -524,6 +855,7 @@ class FormationInstance final : public ProblemInstance {
   }
 
   Config config_;
+  std::shared_ptr<const MissionSettings> mission_;
 };
 
 class FormationPlugin final : public ProblemPlugin {
@@ -541,7 +873,7 @@ class FormationPlugin final : public ProblemPlugin {
   }
   std::unique_ptr<ProblemInstance> build(const ScenarioNode& problem,
                                          const PluginContext& context) const override {
-    return std::make_unique<FormationInstance>(read_config(problem, context.seed));
+    return std::make_unique<FormationInstance>(read_config(problem, context));
   }
 };
 

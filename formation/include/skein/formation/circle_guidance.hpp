@@ -64,6 +64,10 @@ class CircleGuidance {
   // The control [a, chi_dot, gamma_dot] for a state under the vehicle's limits.
   Eigen::Vector3d command(const Eigen::Ref<const Eigen::VectorXd>& state,
                           const VehicleLimits& limits) const;
+  // The same, holding `speed_target_mps` instead of the expected speed (a mission spacing
+  // vehicles along the orbit).
+  Eigen::Vector3d command(const Eigen::Ref<const Eigen::VectorXd>& state,
+                          const VehicleLimits& limits, double speed_target_mps) const;
   // The lambda the command uses at this speed.
   double lambda_rad(double speed_mps) const;
 

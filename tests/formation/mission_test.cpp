@@ -1,0 +1,288 @@
+// The take-off-to-formation mission (mission.hpp): the orbit geometry it decides on, the
+// exit condition, and the paper's simulations 1 and 3 run whole — every phase in order,
+// the fleet leaving the orbit together, the formation stable, no airborne pair within D.
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "skein/formation/mission.hpp"
+#include "skein/framework/error.hpp"
+#include "skein/framework/scenario_run.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
+#include "test_support.hpp"
+
+namespace skein::formation {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+constexpr double kPi = std::numbers::pi;
+
+Orbit orbit_100() {
+  Orbit orbit;
+  orbit.centre_m = {300.0, 100.0};
+  orbit.radius_m = 100.0;
+  orbit.altitude_m = 100.0;
+  return orbit;
+}
+
+// A vehicle on `orbit` at polar angle `theta`, flying along it (ccw: heading theta + 90 deg).
+Eigen::VectorXd on_circle(const Orbit& orbit, double theta, double speed = 60.0) {
+  Eigen::VectorXd state(6);
+  const double direction = orbit.counter_clockwise ? 1.0 : -1.0;
+  state << orbit.centre_m.x() + orbit.radius_m * std::cos(theta),
+      orbit.centre_m.y() + orbit.radius_m * std::sin(theta), orbit.altitude_m, speed,
+      wrap_angle(theta + direction * kPi / 2.0), 0.0;
+  return state;
+}
+
+TEST(Mission, ArcGapRunsForwardAlongTheOrbit) {
+  Orbit orbit = orbit_100();
+  const auto at = [&](double theta) { return Eigen::Vector3d(on_circle(orbit, theta).head<3>()); };
+  // Counter-clockwise: 0.6 rad ahead is 60 m on, 0.6 rad behind is the rest of the turn.
+  EXPECT_NEAR(arc_gap_m(at(-0.3), at(0.3), orbit), 60.0, 1e-9);
+  EXPECT_NEAR(arc_gap_m(at(0.3), at(-0.3), orbit), 2.0 * kPi * 100.0 - 60.0, 1e-9);
+  // Across the -pi / pi seam.
+  EXPECT_NEAR(arc_gap_m(at(kPi - 0.1), at(-kPi + 0.2), orbit), 30.0, 1e-9);
+  orbit.counter_clockwise = false;
+  EXPECT_NEAR(arc_gap_m(at(0.3), at(-0.3), orbit), 60.0, 1e-9);
+  // Only the horizontal projection counts.
+  EXPECT_NEAR(arc_gap_m(at(-0.3) + Eigen::Vector3d(0, 0, 50), at(0.3), orbit_100()), 60.0, 1e-9);
+}
+
+TEST(Mission, PredecessorIsTheVehicleDepartedJustBefore) {
+  std::vector<FleetMember> fleet(4);
+  const double departures[] = {1.0, 3.0, 2.0, 2.0};
+  for (int i = 0; i < 4; ++i) fleet[i] = {i, departures[i], std::nullopt};
+  EXPECT_EQ(predecessor(fleet, 0), std::nullopt);
+  EXPECT_EQ(predecessor(fleet, 2), 0);  // ties: the lower id departs first
+  EXPECT_EQ(predecessor(fleet, 3), 2);
+  EXPECT_EQ(predecessor(fleet, 1), 3);
+}
+
+MissionSettings three_on_the_orbit(FleetStates& states) {
+  MissionSettings mission;
+  mission.guidance.orbit = orbit_100();
+  mission.destination_m = {5000.0, 0.0};
+  mission.spacing_m = 60.0;
+  for (int i = 0; i < 3; ++i) {
+    mission.fleet.push_back({i, 1.0 + i, std::nullopt});
+    if (i > 0) mission.fleet.back().slot_m = Eigen::Vector3d(-50.0 * i, 0.0, 0.0);
+  }
+  // The leader at the bottom heading east, the others 60 m apart behind it.
+  states.clear();
+  for (int i = 0; i < 3; ++i) states.push_back(on_circle(orbit_100(), -kPi / 2 - 0.6 * i));
+  return mission;
+}
+
+TEST(Mission, LeavesTheOrbitOnlyWhenEveryVehicleIsOnItAndSpaced) {
+  FleetStates states;
+  MissionSettings mission = three_on_the_orbit(states);
+  EXPECT_TRUE(ready_to_leave_orbit(states, mission));
+
+  FleetStates off = states;
+  (*off[2])[FixedWing::x] += 1.5;  // 1.5 % of R off the orbit, outward
+  EXPECT_FALSE(ready_to_leave_orbit(off, mission));
+  off = states;
+  (*off[1])[FixedWing::h] += 1.5;  // on the circle, but 1.5 m above it
+  EXPECT_FALSE(ready_to_leave_orbit(off, mission));
+  off = states;
+  off[1] = on_circle(orbit_100(), -kPi / 2 - 0.66);  // 6 m too far behind
+  EXPECT_FALSE(ready_to_leave_orbit(off, mission));
+  off[1] = on_circle(orbit_100(), -kPi / 2 - 0.64);  // within the 5 m tolerance
+  off[2] = on_circle(orbit_100(), -kPi / 2 - 1.24);
+  EXPECT_TRUE(ready_to_leave_orbit(off, mission));
+  off = states;
+  off[2].reset();  // not heard
+  EXPECT_FALSE(ready_to_leave_orbit(off, mission));
+
+  // With an exit heading tolerance, the leader must head for the destination.
+  mission.exit_heading_tolerance_rad = 10.0 * kPi / 180.0;
+  EXPECT_TRUE(ready_to_leave_orbit(states, mission));
+  FleetStates north;  // the leader heading north
+  for (int i = 0; i < 3; ++i) north.push_back(on_circle(orbit_100(), -0.6 * i));
+  EXPECT_FALSE(ready_to_leave_orbit(north, mission));
+}
+
+TEST(Mission, SlotErrorsAreMeasuredAroundTheLeader) {
+  FleetStates states;
+  MissionSettings mission = three_on_the_orbit(states);
+  Eigen::VectorXd leader(6);
+  leader << 1000.0, 0.0, 100.0, 60.0, kPi / 2, 0.0;  // heading north
+  states[0] = leader;
+  states[1] = leader;
+  states[2] = leader;
+  (*states[1])[FixedWing::y] -= 50.0;  // exactly in its slot 50 m behind
+  (*states[2])[FixedWing::y] -= 97.0;  // 3 m ahead of its slot 100 m behind
+  EXPECT_NEAR(*largest_slot_error_m(states, mission.fleet), 3.0, 1e-9);
+  states[2].reset();
+  EXPECT_EQ(largest_slot_error_m(states, mission.fleet), std::nullopt);
+}
+
+RunOutcome run_mission(const std::string& file, const std::vector<std::string>& sets = {}) {
+  const Scenario scenario = load_scenario(testing::source_path(file), sets);
+  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2);
+  return run.run();
+}
+
+// Each agent's events, in order, with their times.
+std::map<int, std::vector<std::pair<double, std::string>>> events_of(const RunOutcome& outcome) {
+  std::map<int, std::vector<std::pair<double, std::string>>> out;
+  for (const auto& d : outcome.record.decisions) {
+    for (const auto& e : d.events) out[d.agent_id].emplace_back(d.time_s, e);
+  }
+  return out;
+}
+
+std::vector<std::string> phases_only(const std::vector<std::pair<double, std::string>>& events) {
+  std::vector<std::string> out;
+  for (const auto& [time, name] : events) {
+    if (name.rfind("phase_", 0) == 0) out.push_back(name);
+  }
+  return out;
+}
+
+double time_of(const std::vector<std::pair<double, std::string>>& events, const std::string& name) {
+  for (const auto& [time, event] : events) {
+    if (event == name) return time;
+  }
+  return std::nan("");
+}
+
+// Measured with pre-dmpc-de, seeds 1-10: the fleet leaves the orbit at 19.5 s, is stable
+// from 30.2-33.4 s (1030-1210 m out), the closest airborne pair 22 m. At the end, nine of
+// the ten are within 1 m of their slots; seed 3 ends inside a late heading correction of
+// the leader (16 m; docs/results.md).
+TEST(PaperSim3, EndsInFormationWithoutAnAirbornePairWithinD) {
+  for (const std::string seed : {"1", "2", "3"}) {
+    const RunOutcome outcome = run_mission("scenarios/paper-sim3.yaml", {"seed=" + seed});
+    const auto events = events_of(outcome);
+    ASSERT_EQ(events.size(), 5u);
+    const double left_orbit = time_of(events.at(0), "phase_reconfigure");
+    for (const auto& [agent, list] : events) {
+      EXPECT_THAT(phases_only(list),
+                  ElementsAre("phase_takeoff", "phase_circle", "phase_reconfigure", "phase_cruise"))
+          << "agent " << agent << " seed " << seed;
+      // Table 9: departures at 1, 2, 3, 4, 5 s; the orbit left together, at a DMPC step.
+      EXPECT_NEAR(time_of(list, "phase_takeoff"), 1.0 + agent, 1e-9);
+      EXPECT_NEAR(time_of(list, "phase_reconfigure"), left_orbit, 1e-9) << "agent " << agent;
+      EXPECT_LT(time_of(list, "orbit_reached"), left_orbit);
+    }
+    EXPECT_NEAR(std::fmod(left_orbit, 0.5), 0.0, 1e-9);
+    EXPECT_DOUBLE_EQ(testing::metric(outcome, "assembly_end_time_s"), left_orbit);
+
+    const double stable = testing::metric(outcome, "stable_time_s");
+    EXPECT_LT(stable, 40.0) << "seed " << seed;
+    EXPECT_GT(stable, left_orbit);
+    // The fleet begins to cruise when it has seen the formation stable for 5 s.
+    EXPECT_GE(testing::metric(outcome, "cruise_time_s"), stable + 5.0 - 1e-9);
+    EXPECT_LE(testing::metric(outcome, "cruise_time_s"), stable + 5.0 + 0.5);
+    EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0) << "seed " << seed;
+    EXPECT_GE(testing::metric(outcome, "min_separation_m"), 5.0) << "seed " << seed;
+    for (const std::string v : {"uav1", "uav2", "uav3", "uav4", "uav5"}) {
+      EXPECT_LT(testing::metric(outcome, "tracking_error_at_exit." + v), 0.01) << v;
+      EXPECT_LT(testing::metric(outcome, "circle_converged_time_s." + v), left_orbit) << v;
+    }
+    // On a 150 m orbit no wing is farther from the leader than its diameter.
+    EXPECT_LE(testing::metric(outcome, "max_wing_to_leader_assembly_m"), 300.0 + 1e-9);
+    if (seed == "1") {  // the README's run
+      EXPECT_LT(testing::metric(outcome, "final_max_wing_error_m"), 5.0);
+    }
+  }
+}
+
+// Measured, seed 1: circular stable at 39.9 s, 1291 m out, 200.3 m the farthest wing on
+// the orbit; linear stable at 34.9 s, 1648 m out, 240 m the farthest wing (Table 3 and
+// docs/results.md).
+TEST(PaperSim1, CircularAndLinearAssemblyBothReachAStableFormation) {
+  const RunOutcome circular = run_mission("scenarios/paper-sim1-circular.yaml");
+  const RunOutcome linear = run_mission("scenarios/paper-sim1-linear.yaml");
+  for (const RunOutcome* outcome : {&circular, &linear}) {
+    EXPECT_LT(testing::metric(*outcome, "stable_time_s"), 50.0) << outcome->scenario_name;
+    EXPECT_EQ(testing::metric(*outcome, "ticks_below_D"), 0.0) << outcome->scenario_name;
+    EXPECT_LT(testing::metric(*outcome, "final_max_wing_error_m"), 5.0) << outcome->scenario_name;
+  }
+  // On the 100 m orbit the farthest wing is across it: the diameter, within the tolerance.
+  EXPECT_NEAR(testing::metric(circular, "max_wing_to_leader_assembly_m"), 200.0, 2.0);
+  // In the line every vehicle climbs out on its own and hands over at the altitude.
+  for (const auto& [agent, list] : events_of(linear)) {
+    EXPECT_THAT(phases_only(list),
+                ElementsAre("phase_takeoff", "phase_climb", "phase_reconfigure", "phase_cruise"))
+        << "agent " << agent;
+  }
+  // The line's vehicles trail at their 1 s departure intervals until DMPC closes them up.
+  EXPECT_NEAR(testing::metric(linear, "max_wing_to_leader_assembly_m"), 240.0, 5.0);
+  // The circle keeps the formation nearer the airfield (Table 3's distance).
+  EXPECT_LT(testing::metric(circular, "stable_distance_m"),
+            testing::metric(linear, "stable_distance_m"));
+}
+
+// The same input gives the same run: the mission's guidance and its DMPC are seeded.
+TEST(PaperSim1, TheSameSeedGivesTheSameMission) {
+  const RunOutcome a = run_mission("scenarios/paper-sim1-linear.yaml", {"duration_s=25"});
+  const RunOutcome b = run_mission("scenarios/paper-sim1-linear.yaml", {"duration_s=25"});
+  ASSERT_EQ(a.record.tick_count(), b.record.tick_count());
+  for (int agent = 0; agent < a.record.agent_count(); ++agent) {
+    EXPECT_EQ(a.record.states[agent].back(), b.record.states[agent].back());
+  }
+}
+
+std::string mission_error(const std::vector<std::string>& sets) {
+  try {
+    run_mission("scenarios/paper-sim3.yaml", sets);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(MissionScenario, ErrorsNameTheKeyAndWhatWouldBeValid) {
+  EXPECT_THAT(mission_error({"problem.mission.assembly=spiral"}),
+              HasSubstr("key 'problem.mission.assembly': unknown assembly 'spiral'; valid: "
+                        "circle, line"));
+  EXPECT_THAT(mission_error({"problem.mission.assembly=line"}),
+              HasSubstr("key 'problem.mission.orbit': 'orbit' applies to circle assembly only"));
+  EXPECT_THAT(mission_error({"problem.mission.guidance_period_s=0.3"}),
+              HasSubstr("key 'problem.mission.guidance_period_s': the DMPC period "
+                        "(horizon.dt_s = 0.500000 s) must be a whole multiple of the guidance "
+                        "period (0.300000 s)"));
+  EXPECT_THAT(mission_error({"problem.mission.orbit.altitude_m=50"}),
+              HasSubstr("problem.mission.orbit.altitude_m"));
+  EXPECT_THAT(mission_error({"problem.vehicles=[{start_m: [0, 0, 0]}, {start_m: [0, 0, 0], "
+                             "speed_mps: 30}]"}),
+              HasSubstr("a mission's vehicles start at rest on the runway"));
+  EXPECT_THAT(mission_error({"problem.vehicle_defaults.min_speed_mps=15"}),
+              HasSubstr("has a stall speed, but a mission's vehicles start at rest"));
+  EXPECT_THAT(mission_error({"problem.mission.rotation_speed_mps=65"}),
+              HasSubstr("vehicle 'uav1' cannot reach the rotation speed"));
+  EXPECT_THAT(mission_error({"problem.mission.exit_heading_tolerance_deg=200"}),
+              HasSubstr("key 'problem.mission.exit_heading_tolerance_deg': must be in (0, 180]"));
+  EXPECT_THAT(mission_error({"problem.assembly={orbit: {radius_m: 100}}"}),
+              HasSubstr("give either 'assembly'"));
+  EXPECT_THAT(mission_error({"problem.vehicles=[{start_m: [0, 0, 0], departure_s: -1}]"}),
+              HasSubstr("key 'problem.vehicles[0].departure_s'"));
+  EXPECT_EQ(mission_error({"duration_s=3"}), "no error");
+}
+
+TEST(MissionScenario, DepartureTimesBelongToMissions) {
+  const Scenario scenario = load_scenario(testing::source_path("scenarios/paper-sim2.yaml"),
+                                          {"problem.vehicles=[{start_m: [0, 0, 60]}, "
+                                           "{start_m: [-100, 100, 60], departure_s: 2}]"});
+  try {
+    ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 1);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("key 'problem.vehicles[1].departure_s': applies only to "
+                                        "a mission (problem.mission)"));
+  }
+}
+
+}  // namespace
+}  // namespace skein::formation
