@@ -108,7 +108,8 @@ Action add_compare_command(CLI::App& app) {
   command->add_option("--set", arguments->spec.overrides, "Override a scenario key (repeatable)");
   command
       ->add_option("--curve-step", arguments->spec.curve_step,
-                   "Controller step whose convergence curves are averaged (default 10)")
+                   "Each agent's local solve (counted from 0) whose convergence curves are "
+                   "averaged (default 10: the controller step under DMPC alone)")
       ->check(CLI::NonNegativeNumber);
   command->add_option("--out", arguments->out, "Compare directory (default runs/compare-<name>)");
   command->add_option("--threads", arguments->spec.threads, "Agents solved in parallel")

@@ -90,8 +90,12 @@ int run(const RunArguments& a) {
             << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
   const SeparationSummary separation = min_separation(record);
   if (std::isfinite(separation.min_distance_m)) {
-    std::cout << "closest     " << separation.min_distance_m << " m (agents " << separation.agent_a
-              << " and " << separation.agent_b << " at t = " << separation.time_s << " s)\n";
+    // Every pair counts here, on the ground too; a plugin's own separation metrics may
+    // count fewer (a mission counts only airborne pairs).
+    std::cout << "closest     " << separation.min_distance_m << " m (any pair: "
+              << record.agents[static_cast<std::size_t>(separation.agent_a)].name << " and "
+              << record.agents[static_cast<std::size_t>(separation.agent_b)].name
+              << " at t = " << separation.time_s << " s)\n";
   }
   std::cout << "metrics\n";
   for (const auto& metric : outcome.metrics) {
@@ -103,7 +107,8 @@ int run(const RunArguments& a) {
     }
     std::cout << "\n";
   }
-  std::cout << "outputs     " << out << "/ (trajectories.csv, controls.csv, solver_stats.csv, events.csv, "
+  std::cout << "outputs     " << out
+            << "/ (trajectories.csv, controls.csv, solver_stats.csv, events.csv, "
             << "summary.json, scenario.yaml)\n";
   return exit_ok;
 }

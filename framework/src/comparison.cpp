@@ -52,7 +52,12 @@ ComparisonRow summarise(const std::string& solver, std::uint64_t seed, const Run
   row.step_time_p95_s = steps.p95;
   row.solve_time_median_s = spread_of(solve_times).median;
   row.run_wall_time_s = outcome.record.wall_time_s;
+  // The plugin's own separation metric when it has one (a mission counts only airborne
+  // pairs), else the closest of any pair.
   row.min_separation_m = min_separation(outcome.record).min_distance_m;
+  for (const Metric& metric : outcome.metrics) {
+    if (metric.name == "min_separation_m") row.min_separation_m = metric.value;
+  }
   row.metrics = outcome.metrics;
   return row;
 }
@@ -159,8 +164,13 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
                         run_command_line(spec.scenario_file, solver, spec.overrides, seed));
         comparison.rows.push_back(summarise(solver, seed, outcome));
         comparison.agents = outcome.record.agent_count();
+        // Each agent's solve number curve_step (from 0): its controller step under DMPC
+        // alone, and still a DMPC step when a mission runs guidance in between.
+        std::vector<int> solves(static_cast<std::size_t>(outcome.record.agent_count()), 0);
         for (const auto& d : outcome.record.decisions) {
-          if (d.step == spec.curve_step && d.solve && !d.solve->best_cost_log.empty()) {
+          if (!d.solve) continue;
+          if (solves[static_cast<std::size_t>(d.agent_id)]++ == spec.curve_step &&
+              !d.solve->best_cost_log.empty()) {
             logs.push_back(d.solve->best_cost_log);
           }
         }
@@ -267,7 +277,10 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
        << " |\n";
   }
   md << "\nIterations are means per local solve: generations for the evolutionary backends, "
-        "objective evaluations for nlopt:*, interior-point iterations for ipopt.\n";
+        "objective evaluations for nlopt:*, interior-point iterations for ipopt. The "
+        "closest pair is the plugin's `min_separation_m` where it reports one (a formation "
+        "mission counts only airborne pairs); the decision step is timed at the ticks where "
+        "some agent ran its optimiser.\n";
   if (formation) {
     md << "\n\"formed at\" is the mean over the runs that formed; \"(k of R)\" says how many "
           "did, \"never\" that none did.\n";
@@ -317,7 +330,7 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
   md << "\nTable 7 does not say whether its times are per MPC step or per run; compare with "
         "the decision step (per step) and run (per run) columns above.\n";
 
-  md << "\n## Convergence at controller step " << c.curve_step << " (Fig. 9a)\n\n"
+  md << "\n## Convergence at local solve " << c.curve_step << " of each agent (Fig. 9a)\n\n"
      << "Mean best cost after each generation over every agent and run "
         "(`compare_curve.csv` has every generation).\n\n| generation |";
   for (const auto& solver : order) md << " " << solver << " |";

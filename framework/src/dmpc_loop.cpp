@@ -1,5 +1,6 @@
 #include "skein/framework/dmpc_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -151,7 +152,11 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         decisions[i] = agents_[i].controller->decide(inputs[i]);
       });
     });
-    if (!due.empty()) {
+    // A decision step, for timing, is a tick at which some controller ran an optimiser;
+    // ticks of guidance laws alone (microseconds) would only dilute the figure.
+    const bool solved =
+        std::any_of(due.begin(), due.end(), [&](int i) { return decisions[i].solve.has_value(); });
+    if (solved) {
       record.step_times_s.push_back(time_s);
       record.step_wall_times_s.push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - decide_start).count());

@@ -57,7 +57,7 @@ TEST(Compare, WritesOneRowAndOneRunDirectoryPerSolverAndSeed) {
   const auto md = testing::read_text(out / "compare.md");
   EXPECT_THAT(md, HasSubstr("Command: `skein compare "));
   EXPECT_THAT(md, ::testing::ContainsRegex("\\| de \\| [0-9.]+ \\| [0-9.]+ \\|"));
-  EXPECT_THAT(md, HasSubstr("## Convergence at controller step 2 (Fig. 9a)"));
+  EXPECT_THAT(md, HasSubstr("## Convergence at local solve 2 of each agent (Fig. 9a)"));
   EXPECT_THAT(md, HasSubstr("objective evaluations for nlopt:*"));
 }
 

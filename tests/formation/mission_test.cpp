@@ -176,6 +176,12 @@ TEST(PaperSim3, EndsInFormationWithoutAnAirbornePairWithinD) {
       EXPECT_LT(time_of(list, "orbit_reached"), left_orbit);
     }
     EXPECT_NEAR(std::fmod(left_orbit, 0.5), 0.0, 1e-9);
+    // Solves happen only in the DMPC phases, on the 0.5 s grid, and only they are timed.
+    ASSERT_FALSE(outcome.record.step_times_s.empty());
+    EXPECT_DOUBLE_EQ(outcome.record.step_times_s.front(), left_orbit);
+    for (const double t : outcome.record.step_times_s) {
+      EXPECT_NEAR(std::remainder(t, 0.5), 0.0, 1e-9) << t;
+    }
     EXPECT_DOUBLE_EQ(testing::metric(outcome, "assembly_end_time_s"), left_orbit);
 
     const double stable = testing::metric(outcome, "stable_time_s");

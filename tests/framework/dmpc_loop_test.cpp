@@ -143,7 +143,8 @@ TEST(DmpcLoop, ControlsAreHeldBetweenDecisions) {
   // The simulation advanced with those controls at the base period: v = sum a dt.
   EXPECT_NEAR(record.states[0].back()[2], 0.5 * (0.1 + 0.2 + 0.3 + 0.4), 1e-12);
   EXPECT_EQ(record.decisions.size(), 4u);
-  EXPECT_EQ(record.step_wall_times_s.size(), 4u);
+  // No optimiser ran, so no tick counts as a decision step for timing.
+  EXPECT_TRUE(record.step_wall_times_s.empty());
   EXPECT_THROW(loop.run(), Error);  // the agents are at their final states now
 }
 

@@ -29,7 +29,7 @@ struct ComparisonSpec {
   int runs = 1;                            // seeds base_seed, base_seed + 1, ...
   std::optional<std::uint64_t> base_seed;  // default: the scenario's seed
   int threads = 0;
-  int curve_step = 10;       // controller step whose convergence curves are averaged
+  int curve_step = 10;       // each agent's local solve (from 0) whose curves are averaged
   std::string command_line;  // recorded in compare.md
 };
 

@@ -37,8 +37,8 @@ struct RunRecord {
   std::vector<std::vector<Eigen::VectorXd>> controls;     // [agent][tick]: applied from that tick
   std::vector<std::vector<Eigen::Vector3d>> positions_m;  // [agent][tick]
   std::vector<DecisionRecord> decisions;                  // in (time, agent) order
-  // Wall time of each tick at which some controller decided: the whole system's
-  // decision step, agents solved in parallel.
+  // Wall time of each tick at which some controller ran an optimiser: the whole
+  // system's decision step, agents solved in parallel.
   std::vector<double> step_times_s;
   std::vector<double> step_wall_times_s;
   double wall_time_s = 0.0;
