@@ -19,5 +19,6 @@ Action add_compare_command(CLI::App& app);
 Action add_compare_problems_command(CLI::App& app);
 Action add_solvers_command(CLI::App& app);
 Action add_plugins_command(CLI::App& app);
+Action add_plot_command(CLI::App& app);
 
 }  // namespace skein::cli

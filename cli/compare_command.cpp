@@ -1,8 +1,12 @@
 // skein compare SCENARIO --solvers a,b,... [--runs R] [--out DIR] [--set k=v] [--seed S]
 // skein compare-problems SCENARIO --solvers a,b,... [--reference S] [--every K] [--out DIR]
+#include <unistd.h>
+
 #include <iostream>
+#include <optional>
 
 #include "commands.hpp"
+#include "plotting.hpp"
 #include "skein/framework/comparison.hpp"
 #include "skein/framework/problem_comparison.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
@@ -17,6 +21,9 @@ struct CompareArguments {
   std::string solvers;
   std::string seed;
   std::string out;
+  bool plot = false;
+  bool quiet = false;
+  bool progress = false;
 };
 
 std::vector<std::string> split_names(const std::string& names) {
@@ -39,10 +46,15 @@ int compare(CompareArguments& a) {
                         (a.seed.empty() ? "" : " --seed " + a.seed);
   for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + set;
   a.spec.command_line += " --out " + out;
+  a.spec.progress = !a.quiet && (a.progress || ::isatty(STDERR_FILENO) != 0);
+  std::optional<PlotTool> plotter;
+  if (a.plot) plotter = find_plot_tool();  // before the runs: fail in a second, not an hour
   const Comparison comparison =
       run_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
+  if (plotter) plot_directories(*plotter, {out});
   std::cout << comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out
-            << "/ (compare.md, compare.csv, compare_curve.csv, runs/)\n";
+            << "/ (report.html, compare.md, compare.csv, compare_curve.csv, "
+            << (plotter ? "figures/, " : "") << "runs/)\n";
   return exit_ok;
 }
 
@@ -114,6 +126,14 @@ Action add_compare_command(CLI::App& app) {
   command->add_option("--out", arguments->out, "Compare directory (default runs/compare-<name>)");
   command->add_option("--threads", arguments->spec.threads, "Agents solved in parallel")
       ->check(CLI::NonNegativeNumber);
+  command->add_flag("--plot", arguments->plot,
+                    "Draw the comparison's figures into <out>/figures and show them in "
+                    "report.html (needs Debian's python3-matplotlib)");
+  auto* quiet = command->add_flag("--quiet", arguments->quiet, "No progress lines on stderr");
+  command
+      ->add_flag("--progress", arguments->progress,
+                 "Progress lines on stderr even when it is not a terminal")
+      ->excludes(quiet);
   return [arguments] { return compare(*arguments); };
 }
 

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add(add_compare_problems_command(app));
   add(add_solvers_command(app));
   add(add_plugins_command(app));
+  add(add_plot_command(app));
 
   try {
     app.parse(argc, argv);

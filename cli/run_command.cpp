@@ -1,11 +1,14 @@
-// skein run SCENARIO [--solver NAME] [--set key=value ...] [--seed S] [--out DIR]
+// skein run SCENARIO [--solver NAME] [--set key=value ...] [--seed S] [--out DIR] [--plot]
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
+#include "plotting.hpp"
+#include "progress.hpp"
 #include "skein/framework/recorder.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
@@ -22,6 +25,9 @@ struct RunArguments {
   std::string seed;
   std::string out;
   int threads = 0;
+  bool plot = false;
+  bool quiet = false;
+  bool progress = false;
   std::string command_line;
 };
 
@@ -64,9 +70,19 @@ int run(const RunArguments& a) {
 
   const std::string out = a.out.empty() ? "runs/" + scenario.name : a.out;
   check_run_directory_target(out);
+  // Plotting is checked before the run, so that a missing matplotlib fails in a second.
+  std::optional<PlotTool> plotter;
+  if (a.plot) plotter = find_plot_tool();
   ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), a.threads);
-  const RunOutcome outcome = run.run();
+  RunOutcome outcome;
+  {
+    ProgressDisplay progress(scenario.name, a.quiet      ? ProgressMode::never
+                                            : a.progress ? ProgressMode::always
+                                                         : ProgressMode::automatic);
+    outcome = run.run(&progress);
+  }
   write_run_directory(out, outcome, reproducing_command(a, out));
+  if (plotter) plot_directories(*plotter, {out});
 
   // The summary: results only, on stdout.
   const RunRecord& record = outcome.record;
@@ -108,8 +124,10 @@ int run(const RunArguments& a) {
     std::cout << "\n";
   }
   std::cout << "outputs     " << out
-            << "/ (trajectories.csv, controls.csv, solver_stats.csv, events.csv, "
-            << "summary.json, scenario.yaml)\n";
+            << "/ (report.html, trajectories.csv, controls.csv, solver_stats.csv, events.csv, "
+            << "step_times.csv, summary.json, scenario.yaml"
+            << (outcome.step_metrics.columns.empty() ? "" : ", metrics.csv")
+            << (plotter ? ", figures/" : "") << ")\n";
   return exit_ok;
 }
 
@@ -132,6 +150,14 @@ Action add_run_command(CLI::App& app) {
       ->add_option("--threads", arguments->threads,
                    "Agents solved in parallel (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
+  command->add_flag("--plot", arguments->plot,
+                    "Draw the figures into <out>/figures and show them in report.html (needs "
+                    "Debian's python3-matplotlib)");
+  auto* quiet = command->add_flag("--quiet", arguments->quiet, "No progress display on stderr");
+  command
+      ->add_flag("--progress", arguments->progress,
+                 "Show progress on stderr even when it is not a terminal")
+      ->excludes(quiet);
   return [arguments] { return run(*arguments); };
 }
 

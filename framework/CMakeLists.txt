@@ -20,6 +20,7 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/plugin.cpp
     src/run_record.cpp
     src/recorder.cpp
+    src/report.cpp
     src/scenario_run.cpp
     src/comparison.cpp
     src/dual.cpp

@@ -1,6 +1,5 @@
 #include "skein/framework/comparison.hpp"
 
-#include <unistd.h>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -15,6 +14,7 @@
 #include "paper_results_json.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/recorder.hpp"
+#include "skein/framework/report.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "text_format.hpp"
 
@@ -138,7 +138,7 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
   Comparison comparison;
   comparison.scenario_name = base.name;
   comparison.curve_step = spec.curve_step;
-  const bool show_progress = ::isatty(2) != 0;
+  const bool show_progress = spec.progress;
   const int total = static_cast<int>(spec.solvers.size()) * spec.runs;
   int done = 0;
   write_directory_atomically(out, "compare.csv", [&](const fs::path& staging) {
@@ -179,9 +179,12 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
     }
     write_csv(staging / "compare.csv", comparison);
     write_curves(staging / "compare_curve.csv", comparison);
-    std::ofstream md(staging / "compare.md");
-    md << comparison_markdown(comparison, spec.command_line);
-    if (!md) throw Error("failed writing compare.md");
+    {
+      std::ofstream md(staging / "compare.md");
+      md << comparison_markdown(comparison, spec.command_line);
+      if (!md) throw Error("failed writing compare.md");
+    }
+    write_report(staging);
   });
   return comparison;
 }

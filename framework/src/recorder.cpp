@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/framework/error.hpp"
+#include "skein/framework/report.hpp"
 #include "text_format.hpp"
 
 namespace skein {
@@ -87,6 +88,16 @@ void write_solver_stats(const fs::path& file, const RunRecord& record) {
       out << ",none,,,,,,";
     }
     out << ',' << (d.fell_back ? 1 : 0) << ',' << field(d.solve ? d.solve->message : "") << '\n';
+  }
+  finish(out, file);
+}
+
+// One row per decision step that ran an optimiser: the whole system's wall time.
+void write_step_times(const fs::path& file, const RunRecord& record) {
+  auto out = open_for_writing(file);
+  out << "time_s,wall_time_s\n";
+  for (std::size_t i = 0; i < record.step_times_s.size(); ++i) {
+    out << number(record.step_times_s[i]) << ',' << number(record.step_wall_times_s[i]) << '\n';
   }
   finish(out, file);
 }
@@ -229,8 +240,10 @@ void write_run_files(const fs::path& directory, const RunOutcome& outcome,
   if (!outcome.step_metrics.columns.empty()) {
     write_metric_table(directory / "metrics.csv", outcome.step_metrics);
   }
+  write_step_times(directory / "step_times.csv", outcome.record);
   write_text_file(directory / "scenario.yaml", outcome.scenario_yaml);
   write_text_file(directory / "summary.json", summary_json(outcome, command_line));
+  write_report(directory);
 }
 
 void write_directory_atomically(const fs::path& directory, const std::string& marker,

@@ -31,6 +31,7 @@ struct ComparisonSpec {
   int threads = 0;
   int curve_step = 10;       // each agent's local solve (from 0) whose curves are averaged
   std::string command_line;  // recorded in compare.md
+  bool progress = false;     // a line per run on stderr as each starts
 };
 
 // One (solver, seed) run, summarised.

@@ -6,8 +6,11 @@
 //   solver_stats.csv   one row per controller decision: status, cost, iterations,
 //                      iterations_to_best, evaluations, wall time, fallback
 //   metrics.csv        the plugin's per-tick metrics, when it has any
+//   step_times.csv     time_s, wall_time_s of each decision step that ran an optimiser
+//   events.csv         time_s, agent, name, event: what controllers reported
 //   summary.json       scenario, solver, seed, timing, separation, plugin metrics
 //   scenario.yaml      the scenario exactly as run (overrides applied)
+//   report.html        all of it on one page (report.hpp); figures once plotted
 //
 // Atomically: everything is written to a sibling temporary directory that is renamed
 // into place, so a reader never sees a half-written run, and a failure leaves nothing.

@@ -1,0 +1,352 @@
+#include "skein/framework/report.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "skein/framework/error.hpp"
+
+namespace skein {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string escape(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+nlohmann::json read_json(const fs::path& file) {
+  try {
+    return nlohmann::json::parse(read_text(file));
+  } catch (const nlohmann::json::parse_error& error) {
+    throw InputError(file.string() + ": not valid JSON (" + error.what() + ")");
+  }
+}
+
+// `code` and **strong** inside one line of markdown, the rest escaped.
+std::string inline_markdown(const std::string& line) {
+  std::string out;
+  bool code = false;
+  bool strong = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    if (line[i] == '`') {
+      out += code ? "</code>" : "<code>";
+      code = !code;
+    } else if (!code && line.compare(i, 2, "**") == 0) {
+      out += strong ? "</strong>" : "<strong>";
+      strong = !strong;
+      ++i;
+    } else {
+      out += escape(std::string(1, line[i]));
+    }
+  }
+  if (code) out += "</code>";
+  if (strong) out += "</strong>";
+  return out;
+}
+
+std::vector<std::string> table_cells(const std::string& row) {
+  std::vector<std::string> cells;
+  std::string cell;
+  for (std::size_t i = 1; i < row.size(); ++i) {  // past the leading '|'
+    if (row[i] == '|') {
+      const auto first = cell.find_first_not_of(' ');
+      const auto last = cell.find_last_not_of(' ');
+      cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
+      cell.clear();
+    } else {
+      cell += row[i];
+    }
+  }
+  return cells;
+}
+
+// The markdown skein writes (compare.md): headings, paragraphs and pipe tables.
+std::string markdown_to_html(const std::string& markdown) {
+  std::istringstream in(markdown);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  std::string out;
+  std::string paragraph;
+  const auto flush = [&] {
+    if (!paragraph.empty()) out += "<p>" + paragraph + "</p>\n";
+    paragraph.clear();
+  };
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    if (line.empty()) {
+      flush();
+    } else if (line.rfind('#', 0) == 0) {
+      flush();
+      const std::size_t level = std::min<std::size_t>(line.find_first_not_of('#'), 6);
+      const std::string tag = "h" + std::to_string(level);
+      out += "<" + tag + ">" + inline_markdown(line.substr(std::min(level + 1, line.size()))) +
+             "</" + tag + ">\n";
+    } else if (line.rfind('|', 0) == 0) {
+      flush();
+      out += "<table>\n";
+      bool header = true;
+      for (; i < lines.size() && lines[i].rfind('|', 0) == 0; ++i) {
+        if (lines[i].rfind("|---", 0) == 0) continue;  // the separator row
+        out += "<tr>";
+        for (const auto& cell : table_cells(lines[i])) {
+          out += (header ? "<th>" : "<td>") + inline_markdown(cell) + (header ? "</th>" : "</td>");
+        }
+        out += "</tr>\n";
+        header = false;
+      }
+      --i;
+      out += "</table>\n";
+    } else {
+      paragraph += (paragraph.empty() ? "" : " ") + inline_markdown(line);
+    }
+  }
+  flush();
+  return out;
+}
+
+std::string number(const nlohmann::json& value) {
+  if (value.is_null()) return "n/a";
+  if (value.is_number()) {
+    std::ostringstream out;
+    out << value.get<double>();
+    return out.str();
+  }
+  return value.is_string() ? value.get<std::string>() : value.dump();
+}
+
+std::string row(const std::string& key, const std::string& value) {
+  return "<tr><th>" + escape(key) + "</th><td>" + value + "</td></tr>\n";
+}
+
+// The figures figures/figures.json lists and the directory holds.
+std::string figures_html(const fs::path& directory) {
+  const fs::path manifest = directory / "figures" / "figures.json";
+  if (!fs::is_regular_file(manifest)) {
+    return "<p class=\"note\">No figures yet: <code>skein plot</code> on this directory draws "
+           "them (it needs Debian's python3-matplotlib).</p>\n";
+  }
+  const nlohmann::json list = read_json(manifest);
+  if (!list.is_array()) throw InputError(manifest.string() + ": expected a list of figures");
+  std::string out;
+  for (const auto& entry : list) {
+    if (!entry.is_object() || !entry.contains("file") || !entry["file"].is_string()) {
+      throw InputError(manifest.string() + ": every figure needs a \"file\"");
+    }
+    const std::string stem = entry["file"].get<std::string>();
+    const std::string caption = entry.value("caption", std::string());
+    const std::string png = "figures/" + stem + ".png";
+    const std::string svg = "figures/" + stem + ".svg";
+    if (!fs::is_regular_file(directory / png)) continue;  // listed but not drawn
+    out += "<figure><img src=\"" + escape(png) + "\" alt=\"" + escape(caption) + "\">";
+    out += "<figcaption>" + escape(caption);
+    if (fs::is_regular_file(directory / svg)) {
+      out += " <a href=\"" + escape(svg) + "\">SVG</a>";
+    }
+    out += "</figcaption></figure>\n";
+  }
+  return out.empty() ? "<p class=\"note\">The plot drew no figures for this directory.</p>\n" : out;
+}
+
+std::string links(const fs::path& directory, const std::vector<std::string>& files) {
+  std::string out = "<p>";
+  bool first = true;
+  for (const auto& file : files) {
+    if (!fs::exists(directory / file)) continue;
+    out += std::string(first ? "" : " · ") + "<a href=\"" + escape(file) + "\">" + escape(file) +
+           "</a>";
+    first = false;
+  }
+  return out + "</p>\n";
+}
+
+std::string page(const std::string& title, const std::string& body) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+         escape(title) +
+         "</title>\n<style>\n"
+         "body { font-family: sans-serif; max-width: 70em; margin: 2em auto; padding: 0 1em; "
+         "color: #222; }\n"
+         "table { border-collapse: collapse; margin: 1em 0; }\n"
+         "th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }\n"
+         "th { background: #f4f4f4; }\n"
+         "pre { background: #f8f8f8; border: 1px solid #ddd; padding: 0.8em; overflow-x: auto; "
+         "}\n"
+         "figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #eee; }\n"
+         "figcaption { font-size: 0.9em; color: #444; }\n"
+         ".note { color: #666; }\n"
+         "</style>\n</head>\n<body>\n" +
+         body + "</body>\n</html>\n";
+}
+
+std::string spread(const nlohmann::json& s) {
+  if (!s.is_object()) return "n/a";
+  const auto ms = [&](const char* key) {
+    if (!s.contains(key) || !s[key].is_number()) return std::string("n/a");
+    std::ostringstream out;
+    out << s[key].get<double>() * 1e3;
+    return out.str();
+  };
+  return "median " + ms("median") + " ms, p95 " + ms("p95") + " ms, max " + ms("max") + " ms";
+}
+
+std::string run_page(const fs::path& directory) {
+  const fs::path summary_file = directory / "summary.json";
+  const nlohmann::json s = read_json(summary_file);
+  if (!s.is_object() || !s.contains("scenario")) {
+    throw InputError(summary_file.string() + ": not a run summary (no \"scenario\")");
+  }
+  const std::string name = number(s["scenario"]);
+  std::string body = "<h1>Run: " + escape(name) + "</h1>\n";
+  body += "<p>Reproduce with</p>\n<pre>" + escape(number(s.value("command", nlohmann::json()))) +
+          "</pre>\n";
+  body += "<h2>Run</h2>\n<table>\n";
+  body += row("plugin", escape(number(s.value("plugin", nlohmann::json()))));
+  std::string solver = escape(number(s.value("solver", nlohmann::json())));
+  if (s.contains("solver_options") && !s["solver_options"].empty()) {
+    solver += " <code>" + escape(s["solver_options"].dump()) + "</code>";
+  }
+  body += row("solver", solver);
+  body += row("seed", escape(number(s.value("seed", nlohmann::json()))));
+  body += row("agents", escape(number(s.value("agents", nlohmann::json()))));
+  if (s.contains("horizon") && s["horizon"].is_object()) {
+    body += row("horizon", escape(number(s["horizon"].value("steps", nlohmann::json())) + " x " +
+                                  number(s["horizon"].value("dt_s", nlohmann::json())) + " s"));
+  }
+  body +=
+      row("simulated", escape(number(s.value("duration_s", nlohmann::json())) + " s, base period " +
+                              number(s.value("base_period_s", nlohmann::json())) + " s"));
+  body += row("network", escape(number(s.value("network", nlohmann::json()))));
+  body += row("wall time", escape(number(s.value("wall_time_s", nlohmann::json())) + " s"));
+  body +=
+      row("one local solve", escape(spread(s.value("solve_time_per_agent_s", nlohmann::json()))));
+  body += row("decision step", escape(spread(s.value("decision_step_time_s", nlohmann::json()))));
+  if (s.contains("decisions") && s["decisions"].is_object()) {
+    const auto& d = s["decisions"];
+    body += row("solves", escape(number(d.value("solves", nlohmann::json())) + ", failed " +
+                                 number(d.value("failed", nlohmann::json())) + ", fell back " +
+                                 number(d.value("fell_back", nlohmann::json()))));
+  }
+  body += "</table>\n";
+  if (s.contains("metrics") && s["metrics"].is_object() && !s["metrics"].empty()) {
+    body += "<h2>Metrics</h2>\n<table>\n<tr><th>metric</th><th>value</th></tr>\n";
+    for (const auto& [key, value] : s["metrics"].items()) body += row(key, escape(number(value)));
+    body +=
+        "</table>\n<p class=\"note\">Definitions: <code>skein plugins</code> and the "
+        "plugin's documentation.</p>\n";
+  }
+  body += "<h2>Figures</h2>\n" + figures_html(directory);
+  body += "<h2>Files</h2>\n" +
+          links(directory, {"summary.json", "scenario.yaml", "trajectories.csv", "controls.csv",
+                            "metrics.csv", "solver_stats.csv", "step_times.csv", "events.csv"});
+  body += "<h2>Scenario as run</h2>\n<pre>" + escape(read_text(directory / "scenario.yaml")) +
+          "</pre>\n";
+  return page("skein run: " + name, body);
+}
+
+std::string compare_page(const fs::path& directory) {
+  const std::string markdown = read_text(directory / "compare.md");
+  // The page's title is compare.md's first heading ("Comparison: <scenario>").
+  std::string title = "skein compare";
+  if (markdown.rfind("# ", 0) == 0) title += " - " + markdown.substr(2, markdown.find('\n') - 2);
+  std::string body = markdown_to_html(markdown);
+  body += "<h2>Figures</h2>\n" + figures_html(directory);
+  body += "<h2>Runs</h2>\n<ul>\n";
+  std::vector<fs::path> runs;
+  for (const auto& entry : fs::directory_iterator(directory / "runs")) {
+    if (entry.is_directory()) runs.push_back(entry.path());
+  }
+  std::sort(runs.begin(), runs.end());
+  for (const auto& run : runs) {
+    const std::string name = run.filename().string();
+    const std::string report = "runs/" + name + "/report.html";
+    body += "<li>" +
+            (fs::is_regular_file(directory / report)
+                 ? "<a href=\"" + escape(report) + "\">" + escape(name) + "</a>"
+                 : escape(name)) +
+            "</li>\n";
+  }
+  body += "</ul>\n";
+  body += links(directory, {"compare.md", "compare.csv", "compare_curve.csv"});
+  if (!runs.empty() && fs::is_regular_file(runs.front() / "scenario.yaml")) {
+    body += "<h2>Scenario</h2>\n<p>As run for " + escape(runs.front().filename().string()) +
+            "; each run's directory holds its own, with its solver and seed.</p>\n<pre>" +
+            escape(read_text(runs.front() / "scenario.yaml")) + "</pre>\n";
+  }
+  return page(title, body);
+}
+
+}  // namespace
+
+OutputKind output_kind(const fs::path& directory) {
+  if (!fs::is_directory(directory)) {
+    throw InputError(directory.string() + ": not a directory");
+  }
+  const auto require = [&](const std::vector<std::string>& files, const std::string& what) {
+    std::string missing;
+    for (const auto& file : files) {
+      if (!fs::exists(directory / file)) missing += (missing.empty() ? "" : ", ") + file;
+    }
+    if (!missing.empty()) {
+      throw InputError(directory.string() + ": an incomplete " + what + " directory (no " +
+                       missing + ")");
+    }
+  };
+  if (fs::is_regular_file(directory / "compare.csv")) {
+    require({"compare.md", "compare_curve.csv", "runs"}, "compare");
+    return OutputKind::compare;
+  }
+  if (fs::is_regular_file(directory / "summary.json")) {
+    require({"trajectories.csv", "scenario.yaml"}, "run");
+    return OutputKind::run;
+  }
+  throw InputError(directory.string() +
+                   ": neither a run directory (summary.json) nor a compare directory "
+                   "(compare.csv)");
+}
+
+void write_report(const fs::path& directory) {
+  const OutputKind kind = output_kind(directory);
+  const std::string html = kind == OutputKind::run ? run_page(directory) : compare_page(directory);
+  const fs::path target = directory / "report.html";
+  const fs::path staging = directory / ".report.html.tmp";
+  {
+    std::ofstream out(staging);
+    out << html;
+    if (!out) throw Error("failed writing " + staging.string());
+  }
+  fs::rename(staging, target);
+}
+
+}  // namespace skein
