@@ -100,10 +100,15 @@ int run(const RunArguments& a) {
             << " s simulated in " << record.tick_count() - 1 << " ticks of "
             << outcome.base_period_s << " s, horizon " << outcome.horizon.steps << " x "
             << outcome.horizon.dt_s << " s\n"
-            << "wall time   " << seconds(record.wall_time_s) << "; per agent solve median "
-            << seconds(per_agent.median) << ", p95 " << seconds(per_agent.p95)
-            << "; per decision step median " << seconds(per_step.median) << "\n"
-            << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
+            << "wall time   " << seconds(record.wall_time_s);
+  if (solve_times.empty()) {
+    std::cout << "; no optimiser ran\n";
+  } else {
+    std::cout << "; per agent solve median " << seconds(per_agent.median) << ", p95 "
+              << seconds(per_agent.p95) << "; per decision step median " << seconds(per_step.median)
+              << "\n";
+  }
+  std::cout << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
   const SeparationSummary separation = min_separation(record);
   if (std::isfinite(separation.min_distance_m)) {
     // Every pair counts here, on the ground too; a plugin's own separation metrics may

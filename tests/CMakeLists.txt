@@ -43,6 +43,7 @@ skein_test(skein_formation_tests
 skein_test(skein_cli_tests
   cli/cli_test.cpp
   cli/compare_test.cpp
+  cli/plot_test.cpp
   docs_test.cpp)
 add_dependencies(skein_cli_tests skein)
 

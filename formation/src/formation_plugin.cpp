@@ -244,9 +244,12 @@ MissionSettings read_mission(const ScenarioNode& node, const Horizon& horizon) {
                        "' applies to circle assembly only; this mission's assembly is line");
       }
     }
+  } else if (node.has("climb_tolerance_m")) {
+    node["climb_tolerance_m"].fail(
+        "'climb_tolerance_m' applies to line assembly only; this mission's assembly is circle");
   }
   m.guidance = read_guidance(node, "mission.");
-  m.guidance.orbit.altitude_m = node.get_double("altitude_m", 100.0);
+  m.guidance.orbit.altitude_m = node.positive_double("altitude_m", 100.0);
   const double ratio = horizon.dt_s / m.guidance.period_s;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0) {
     const std::string message = "the DMPC period (horizon.dt_s = " + std::to_string(horizon.dt_s) +
@@ -344,6 +347,10 @@ Config read_config(const ScenarioNode& problem, const PluginContext& context) {
         if (v.limits.max_speed_mps < c.mission->rotation_speed_mps) {
           node.fail("vehicle '" + v.name + "' cannot reach the rotation speed " +
                     std::to_string(c.mission->rotation_speed_mps) + " m/s");
+        }
+        if (v.expected_speed_mps > v.limits.max_speed_mps) {
+          node.fail("vehicle '" + v.name + "' expects " + std::to_string(v.expected_speed_mps) +
+                    " m/s, above its max_speed_mps " + std::to_string(v.limits.max_speed_mps));
         }
         v.speed_mps = 0.0;
         v.departure_s = node.nonnegative_double("departure_s", 0.0);

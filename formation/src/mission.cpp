@@ -46,6 +46,13 @@ void MissionSettings::validate() const {
     throw InputError("exit heading tolerance must be in (0, 180] deg");
   }
   if (fleet.empty()) throw InputError("a mission needs at least one vehicle");
+  const double circumference_m = 2.0 * std::numbers::pi * guidance.orbit.radius_m;
+  if (assembly == AssemblyMode::circle &&
+      static_cast<double>(fleet.size() - 1) * spacing_m >= circumference_m) {
+    throw InputError(std::to_string(fleet.size()) + " vehicles spaced " +
+                     std::to_string(spacing_m) + " m apart do not fit on an orbit of " +
+                     std::to_string(circumference_m) + " m: lower spacing_m or enlarge the orbit");
+  }
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     SKEIN_ASSERT(fleet[i].agent_id == static_cast<int>(i), "fleet is indexed by agent id");
     if (!(fleet[i].departure_s >= 0.0)) throw InputError("departure times must be >= 0");
@@ -69,18 +76,22 @@ double arc_gap_m(const Eigen::Vector3d& follower_m, const Eigen::Vector3d& ahead
   return orbit.radius_m * angle;
 }
 
+std::vector<int> departure_order(const std::vector<FleetMember>& fleet) {
+  std::vector<int> order;
+  for (const FleetMember& member : fleet) order.push_back(member.agent_id);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return fleet[static_cast<std::size_t>(a)].departure_s <
+           fleet[static_cast<std::size_t>(b)].departure_s;
+  });
+  return order;
+}
+
 std::optional<int> predecessor(const std::vector<FleetMember>& fleet, int agent_id) {
-  const FleetMember& self = fleet.at(static_cast<std::size_t>(agent_id));
-  auto earlier = [](const FleetMember& a, const FleetMember& b) {
-    return a.departure_s < b.departure_s ||
-           (a.departure_s == b.departure_s && a.agent_id < b.agent_id);
-  };
-  std::optional<int> best;
-  for (const FleetMember& other : fleet) {
-    if (!earlier(other, self)) continue;
-    if (!best || earlier(fleet[static_cast<std::size_t>(*best)], other)) best = other.agent_id;
-  }
-  return best;
+  const std::vector<int> order = departure_order(fleet);
+  const auto at = std::find(order.begin(), order.end(), agent_id);
+  SKEIN_ASSERT(at != order.end(), "predecessor of an agent outside the fleet");
+  if (at == order.begin()) return std::nullopt;
+  return *(at - 1);
 }
 
 std::optional<double> largest_slot_error_m(const FleetStates& states,

@@ -55,7 +55,7 @@ MissionController::MissionController(std::shared_ptr<const FixedWing> dynamics,
   }
   // A neighbour deciding one guidance step from now needs N DMPC periods beyond that.
   broadcast_steps_ = 1 + horizon.steps * ticks_per_plan_;
-  ahead_id_ = predecessor(mission_->fleet, vehicle_.agent_id);
+  order_ = departure_order(mission_->fleet);
 }
 
 MissionPhase MissionController::own_transition(MissionPhase phase, const Eigen::VectorXd& state,
@@ -107,26 +107,42 @@ Eigen::Vector3d MissionController::guide(MissionPhase phase, const Eigen::Vector
   return u;
 }
 
-double MissionController::spacing_speed_mps(const Eigen::VectorXd& state,
-                                            const FleetStates& fleet) const {
+double MissionController::spacing_speed_mps(const FleetStates& fleet) const {
   const double v0 = vehicle_.expected_speed_mps;
-  if (!ahead_id_) return v0;
-  const auto& ahead = fleet[static_cast<std::size_t>(*ahead_id_)];
   const Orbit& orbit = guidance_.settings().orbit;
   const double tolerance = guidance_.settings().tolerance;
-  if (!ahead || !(tracking_error(state.head<3>(), orbit) < tolerance) ||
-      !(tracking_error(ahead->head<3>(), orbit) < tolerance)) {
-    return v0;
+  const auto circling = [&](int id) -> const Eigen::VectorXd* {
+    const auto& other = fleet[static_cast<std::size_t>(id)];
+    return other && tracking_error(other->head<3>(), orbit) < tolerance ? &*other : nullptr;
+  };
+  const Eigen::VectorXd* first = circling(order_.front());
+  if (!first || !circling(vehicle_.agent_id)) return v0;
+  // Each vehicle's place error e: how much farther behind the first to depart it is than
+  // its rank times spacing_m, over the vehicles on the circle. The one farthest behind
+  // (e_max) flies as fast as the orbit allows, up to V_0 + k e_max; every other is slower
+  // by k (e_max - e). Relative to the first, each error then decays at the rate k, even
+  // where the orbit's turn allows no speed above V_0 (the first slows down instead).
+  const double k = mission_->spacing_gain_per_s;
+  double own_error_m = 0.0;
+  double largest_error_m = 0.0;
+  for (std::size_t rank = 0; rank < order_.size(); ++rank) {
+    const Eigen::VectorXd* other = circling(order_[rank]);
+    if (!other) continue;
+    const double error_m = arc_gap_m(other->head<3>(), first->head<3>(), orbit) -
+                           static_cast<double>(rank) * mission_->spacing_m;
+    largest_error_m = std::max(largest_error_m, error_m);
+    if (order_[rank] == vehicle_.agent_id) own_error_m = error_m;
   }
-  const double gap = arc_gap_m(state.head<3>(), ahead->head<3>(), orbit);
-  const double target = v0 + mission_->spacing_gain_per_s * (gap - mission_->spacing_m);
   // Holding the orbit needs V / R <= chi_dot_max: faster than that (with a margin) the
   // vehicle would leave the circle it is spacing itself on.
   const VehicleLimits& limits = dynamics_->limits();
   const double ceiling = std::max(
       v0, std::min(limits.max_speed_mps, 0.95 * orbit.radius_m * limits.max_heading_rate_radps));
-  return std::clamp(target, std::max(limits.min_speed_mps, v0 - mission_->spacing_speed_band_mps),
-                    std::min(ceiling, v0 + mission_->spacing_speed_band_mps));
+  const double upper = std::min(ceiling, v0 + mission_->spacing_speed_band_mps);
+  const double lower = std::max(limits.min_speed_mps, v0 - mission_->spacing_speed_band_mps);
+  const double target =
+      v0 + k * (own_error_m - largest_error_m) + std::min(upper - v0, k * largest_error_m);
+  return std::clamp(target, lower, upper);
 }
 
 Prediction MissionController::guided_prediction(MissionPhase phase, const Eigen::VectorXd& state,
@@ -178,7 +194,15 @@ ControlDecision MissionController::decide(const ControlInput& input) {
     enter(next, decision);
   }
   const bool plan_step = input.step % ticks_per_plan_ == 0;
-  if (plan_step && phase_ == MissionPhase::circle && ready_to_leave_orbit(fleet, *mission_)) {
+  // Leaving is sticky: a vehicle also leaves when it hears one that has left, so the
+  // fleet leaves together even when not everyone hears everyone (a range network).
+  const bool one_has_left = std::any_of(
+      input.neighbours.begin(), input.neighbours.end(), [](const NeighbourPrediction& heard) {
+        return heard.mode == static_cast<int>(MissionPhase::reconfigure) ||
+               heard.mode == static_cast<int>(MissionPhase::cruise);
+      });
+  if (plan_step && phase_ == MissionPhase::circle &&
+      (one_has_left || ready_to_leave_orbit(fleet, *mission_))) {
     enter(MissionPhase::reconfigure, decision);
   }
   if (plan_step && phase_ == MissionPhase::climb &&
@@ -217,13 +241,15 @@ ControlDecision MissionController::decide(const ControlInput& input) {
     const int offset = static_cast<int>(std::lround((time_s - plan_time_s_) / period_s()));
     decision.control = plan_.controls.at(offset);
     decision.broadcast = tail(plan_, offset);
+    decision.broadcast.mode = static_cast<int>(phase_);
     return decision;
   }
 
-  const double speed_target_mps = phase_ == MissionPhase::circle ? spacing_speed_mps(state, fleet)
-                                                                 : vehicle_.expected_speed_mps;
+  const double speed_target_mps =
+      phase_ == MissionPhase::circle ? spacing_speed_mps(fleet) : vehicle_.expected_speed_mps;
   decision.control = guide(phase_, state, speed_target_mps);
   decision.broadcast = guided_prediction(phase_, state, time_s, speed_target_mps);
+  decision.broadcast.mode = static_cast<int>(phase_);
   if (phase_ == MissionPhase::circle) {
     const bool on_orbit = tracking_error(state.head<3>(), guidance_.settings().orbit) <
                           guidance_.settings().tolerance;

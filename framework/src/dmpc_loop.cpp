@@ -137,6 +137,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         const int count = horizon->steps + 1;
         NeighbourPrediction heard;
         heard.agent_id = j;
+        heard.mode = box.prediction.mode;
         heard.states = box.prediction.window(time_s, count, static_cast<int>(stride));
         heard.positions_m =
             box.positions_m(Eigen::all, Eigen::seqN(first, count, static_cast<int>(stride)));

@@ -61,6 +61,7 @@ TEST(Mission, PredecessorIsTheVehicleDepartedJustBefore) {
   std::vector<FleetMember> fleet(4);
   const double departures[] = {1.0, 3.0, 2.0, 2.0};
   for (int i = 0; i < 4; ++i) fleet[i] = {i, departures[i], std::nullopt};
+  EXPECT_THAT(departure_order(fleet), ElementsAre(0, 2, 3, 1));
   EXPECT_EQ(predecessor(fleet, 0), std::nullopt);
   EXPECT_EQ(predecessor(fleet, 2), 0);  // ties: the lower id departs first
   EXPECT_EQ(predecessor(fleet, 3), 2);
@@ -88,7 +89,9 @@ TEST(Mission, LeavesTheOrbitOnlyWhenEveryVehicleIsOnItAndSpaced) {
   EXPECT_TRUE(ready_to_leave_orbit(states, mission));
 
   FleetStates off = states;
-  (*off[2])[FixedWing::x] += 1.5;  // 1.5 % of R off the orbit, outward
+  off[2] = on_circle(orbit_100(), -kPi / 2 - 1.2);
+  // 1.5 % of R off the orbit, outward along the radius.
+  off[2]->head<2>() += 1.5 * (off[2]->head<2>() - orbit_100().centre_m).normalized();
   EXPECT_FALSE(ready_to_leave_orbit(off, mission));
   off = states;
   (*off[1])[FixedWing::h] += 1.5;  // on the circle, but 1.5 m above it
@@ -156,11 +159,11 @@ double time_of(const std::vector<std::pair<double, std::string>>& events, const 
   return std::nan("");
 }
 
-// Measured with pre-dmpc-de, seeds 1-10: the fleet leaves the orbit at 19.5 s, is stable
-// from 30.2-33.4 s (1030-1210 m out), the closest airborne pair 22 m. At the end, nine of
-// the ten are within 1 m of their slots; seed 3 ends inside a late heading correction of
-// the leader (16 m; docs/results.md).
-TEST(PaperSim3, EndsInFormationWithoutAnAirbornePairWithinD) {
+// Measured with pre-dmpc-de, seeds 1-5: the fleet leaves the orbit at 19.5 s, is stable
+// from 30.5-33.5 s (1034-1213 m out), the closest airborne pair 22 m; at the end every
+// wing is within 0.35-0.95 m of its slot. In between, late heading corrections of the
+// leader take wings out of 5 m for a few seconds (docs/results.md).
+TEST(PaperSim3, TakesOffAssemblesAndEndsInFormationWithoutAnAirbornePairWithinD) {
   for (const std::string seed : {"1", "2", "3"}) {
     const RunOutcome outcome = run_mission("scenarios/paper-sim3.yaml", {"seed=" + seed});
     const auto events = events_of(outcome);
@@ -198,13 +201,11 @@ TEST(PaperSim3, EndsInFormationWithoutAnAirbornePairWithinD) {
     }
     // On a 150 m orbit no wing is farther from the leader than its diameter.
     EXPECT_LE(testing::metric(outcome, "max_wing_to_leader_assembly_m"), 300.0 + 1e-9);
-    if (seed == "1") {  // the README's run
-      EXPECT_LT(testing::metric(outcome, "final_max_wing_error_m"), 5.0);
-    }
+    EXPECT_LT(testing::metric(outcome, "final_max_wing_error_m"), 5.0) << "seed " << seed;
   }
 }
 
-// Measured, seed 1: circular stable at 39.9 s, 1291 m out, 200.3 m the farthest wing on
+// Measured, seed 1: circular stable at 39.8 s, 1285 m out, 200.3 m the farthest wing on
 // the orbit; linear stable at 34.9 s, 1648 m out, 240 m the farthest wing (Table 3 and
 // docs/results.md).
 TEST(PaperSim1, CircularAndLinearAssemblyBothReachAStableFormation) {
@@ -228,6 +229,39 @@ TEST(PaperSim1, CircularAndLinearAssemblyBothReachAStableFormation) {
   // The circle keeps the formation nearer the airfield (Table 3's distance).
   EXPECT_LT(testing::metric(circular, "stable_distance_m"),
             testing::metric(linear, "stable_distance_m"));
+}
+
+// Departures 1.5 s apart leave 90 m gaps where 60 are asked for, on a 100 m orbit where
+// no vehicle may fly faster than V_0: the vehicles ahead slow down. Measured: the fleet
+// leaves the orbit spaced at 31.5 s and is stable at 52.8 s.
+TEST(PaperSim1, GapsTooWideCloseOnAnOrbitThatAllowsNoSpeedAboveV0) {
+  const RunOutcome outcome =
+      run_mission("scenarios/paper-sim1-circular.yaml",
+                  {"problem.vehicles=[{start_m: [0, 0, 0], departure_s: 1}, {start_m: [0, 0, 0], "
+                   "departure_s: 2.5}, {start_m: [0, 0, 0], departure_s: 4}, {start_m: [0, 0, 0], "
+                   "departure_s: 5.5}, {start_m: [0, 0, 0], departure_s: 7}]",
+                   "duration_s=70"});
+  EXPECT_LT(testing::metric(outcome, "assembly_end_time_s"), 40.0);
+  EXPECT_LT(testing::metric(outcome, "stable_time_s"), 60.0);
+  EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0);
+}
+
+// Where not everyone hears everyone, the vehicles that see the whole fleet on the orbit
+// leave first and the rest follow at the next DMPC step: nobody is left circling.
+TEST(PaperSim3, TheFleetLeavesTheOrbitTogetherOnARangeLimitedNetwork) {
+  const RunOutcome outcome =
+      run_mission("scenarios/paper-sim3.yaml", {"network={type: range, range_m: 200}"});
+  const auto events = events_of(outcome);
+  ASSERT_EQ(events.size(), 5u);
+  double first = 1e9;
+  double last = -1e9;
+  for (const auto& [agent, list] : events) {
+    const double left = time_of(list, "phase_reconfigure");
+    ASSERT_FALSE(std::isnan(left)) << "agent " << agent << " never left the orbit";
+    first = std::min(first, left);
+    last = std::max(last, left);
+  }
+  EXPECT_LE(last - first, 0.5 + 1e-9);
 }
 
 // The same input gives the same run: the mission's guidance and its DMPC are seeded.
@@ -274,6 +308,17 @@ TEST(MissionScenario, ErrorsNameTheKeyAndWhatWouldBeValid) {
               HasSubstr("give either 'assembly'"));
   EXPECT_THAT(mission_error({"problem.vehicles=[{start_m: [0, 0, 0], departure_s: -1}]"}),
               HasSubstr("key 'problem.vehicles[0].departure_s'"));
+  EXPECT_THAT(mission_error({"problem.mission.spacing_m=300"}),
+              HasSubstr("5 vehicles spaced 300.000000 m apart do not fit on an orbit of "
+                        "942.477796 m"));
+  EXPECT_THAT(mission_error({"problem.mission.climb_tolerance_m=3"}),
+              HasSubstr("'climb_tolerance_m' applies to line assembly only"));
+  EXPECT_THAT(
+      mission_error({"problem.vehicle_defaults.expected_speed_mps=75"}),
+      HasSubstr("key 'problem.vehicles[0]': vehicle 'uav1' expects 75.000000 m/s, above its "
+                "max_speed_mps 60.000000"));
+  EXPECT_THAT(mission_error({"problem.mission.altitude_m=-50"}),
+              HasSubstr("key 'problem.mission.altitude_m': must be > 0"));
   EXPECT_EQ(mission_error({"duration_s=3"}), "no error");
 }
 

@@ -275,12 +275,14 @@ struct CommandResult {
   std::string err;
 };
 
-// Runs the skein binary with `arguments` (shell words), capturing stdout and stderr.
-inline CommandResult run_skein(const std::string& arguments) {
+// Runs the skein binary with `arguments` (shell words), capturing stdout and stderr;
+// `environment` ("NAME=value ...") is set for it alone.
+inline CommandResult run_skein(const std::string& arguments, const std::string& environment = "") {
   TempDir capture;
   const auto out_file = capture / "stdout";
   const auto err_file = capture / "stderr";
-  const std::string command = std::string(SKEIN_CLI_PATH) + " " + arguments + " >" +
+  const std::string command = (environment.empty() ? "" : "env " + environment + " ") +
+                              std::string(SKEIN_CLI_PATH) + " " + arguments + " >" +
                               out_file.string() + " 2>" + err_file.string();
   const int raw = std::system(command.c_str());
   CommandResult result;

@@ -17,10 +17,11 @@
 //
 // Leaving the orbit (circle -> reconfigure) needs every vehicle heard, each on the orbit
 // (on_orbit below), each gap within its tolerance and the leader's heading
-// within its tolerance of the bearing to the destination; the whole fleet sees the same
-// states, so every vehicle leaves at the same DMPC step. In the line baseline each vehicle
-// hands over to DMPC on its own once it reaches the assembly altitude. Hand-overs happen
-// at DMPC steps only (multiples of the DMPC period), so every plan is made on one grid.
+// within its tolerance of the bearing to the destination; or a neighbour heard that has
+// left already, so that the decision spreads where not everyone hears everyone. In the line
+// baseline each vehicle hands over to DMPC on its own once it reaches the assembly altitude.
+// Hand-overs happen at DMPC steps only (multiples of the DMPC period), so every plan is made on one
+// grid.
 #include <numbers>
 #include <optional>
 #include <string>
@@ -80,8 +81,9 @@ bool on_orbit(const Eigen::VectorXd& state, const CircleGuidanceSettings& guidan
 double arc_gap_m(const Eigen::Vector3d& follower_m, const Eigen::Vector3d& ahead_m,
                  const Orbit& orbit);
 
-// The agent that departed just before `agent_id` (ties: the lower id first); nullopt for
-// the first to depart.
+// The fleet's agent ids in departure order (ties: the lower id first).
+std::vector<int> departure_order(const std::vector<FleetMember>& fleet);
+// The agent that departed just before `agent_id`; nullopt for the first to depart.
 std::optional<int> predecessor(const std::vector<FleetMember>& fleet, int agent_id);
 
 // States of the whole fleet by agent id; an entry is empty when that vehicle is not heard.

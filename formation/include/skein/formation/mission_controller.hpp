@@ -7,8 +7,9 @@
 // Its broadcast is always on the guidance grid and covers the DMPC horizon one guidance
 // step ahead, so a DMPC neighbour can sample it at its own dt at any tick: in guidance
 // phases the guidance law rolled out closed loop (its own phase changes included, the
-// fleet's not), in DMPC phases the plan's controls rolled out on that grid. Each phase
-// change is reported as an event "phase_<name>"; on the orbit, "orbit_reached" and
+// fleet's not), in DMPC phases the plan's controls rolled out on that grid. Its mode is
+// its phase (MissionPhase as int), so that neighbours see who has left the orbit. Each
+// phase change is reported as an event "phase_<name>"; on the orbit, "orbit_reached" and
 // "orbit_left" as circle guidance reports them.
 #include <memory>
 
@@ -47,7 +48,7 @@ class MissionController final : public Controller {
   Eigen::Vector3d guide(MissionPhase phase, const Eigen::VectorXd& state,
                         double speed_target_mps) const;
   // The circle phase's speed: V_0, or the spacing law's when both are on the orbit.
-  double spacing_speed_mps(const Eigen::VectorXd& state, const FleetStates& fleet) const;
+  double spacing_speed_mps(const FleetStates& fleet) const;
   Prediction guided_prediction(MissionPhase phase, const Eigen::VectorXd& state, double time_s,
                                double speed_target_mps) const;
   void enter(MissionPhase phase, ControlDecision& decision);
@@ -57,9 +58,9 @@ class MissionController final : public Controller {
   Vehicle vehicle_;
   std::unique_ptr<MpcController> mpc_;
   CircleGuidance guidance_;
-  int ticks_per_plan_ = 1;       // guidance steps per DMPC step
-  int broadcast_steps_ = 1;      // guidance steps a broadcast covers
-  std::optional<int> ahead_id_;  // the vehicle departed just before this one
+  int ticks_per_plan_ = 1;   // guidance steps per DMPC step
+  int broadcast_steps_ = 1;  // guidance steps a broadcast covers
+  std::vector<int> order_;   // the fleet's agent ids in departure order
   MissionPhase phase_ = MissionPhase::ground;
   bool on_orbit_ = false;
   Prediction plan_;           // the last DMPC plan on the guidance grid

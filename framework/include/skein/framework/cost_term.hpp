@@ -16,6 +16,7 @@ struct NeighbourPrediction {
   int agent_id = -1;
   Eigen::MatrixXd states;        // n_j x (N + 1)
   Eigen::Matrix3Xd positions_m;  // 3 x (N + 1), world frame, from the neighbour's dynamics
+  int mode = 0;                  // the sender's Prediction::mode
 };
 
 // Everything a term may look at. Views only: building one allocates nothing.

@@ -12,6 +12,9 @@ struct Prediction {
   double dt_s = 0.0;          // time between columns
   Eigen::MatrixXd states;     // n x (count); column q is the state at start + q * dt
   ControlSequence controls;   // the count - 1 controls that produced them
+  // What the sender is doing, for neighbours that act on it (a mission's phase, so that
+  // a decision one vehicle took spreads to the others); plugin-defined, 0 by default.
+  int mode = 0;
 
   int count() const { return static_cast<int>(states.cols()); }
 
