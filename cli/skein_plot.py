@@ -27,6 +27,7 @@ try:
 
     matplotlib.use("Agg")  # files only: no display needed
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 except ImportError:
     sys.stderr.write(
         "skein plot: matplotlib is missing; install Debian's python3-matplotlib "
@@ -35,6 +36,17 @@ except ImportError:
     sys.exit(3)
 
 MARKER_EVERY_S = 5.0  # Figs. 10 and 12 mark each vehicle every 5 s
+
+
+def log_axis(ax):
+    """A logarithmic y axis labelled in plain numbers (20, not 2 x 10^1); call it after
+    plotting. Within one decade the minor ticks carry the labels."""
+    ax.set_yscale("log")
+    formatter = matplotlib.ticker.FuncFormatter(lambda value, _: f"{value:g}")
+    ax.yaxis.set_major_formatter(formatter)
+    low, high = ax.get_ylim()
+    within_a_decade = low > 0 and high / low < 10.0
+    ax.yaxis.set_minor_formatter(formatter if within_a_decade else matplotlib.ticker.NullFormatter())
 
 
 class BadDirectory(Exception):
@@ -200,8 +212,10 @@ class Compare:
         runs = os.path.join(directory, "runs")
         if not os.path.isdir(runs):
             raise BadDirectory(f"{runs}: missing")
+        self.scenario = os.path.basename(os.path.normpath(directory))
         for run in sorted(os.listdir(runs)):
             summary = read_json(os.path.join(runs, run, "summary.json"))
+            self.scenario = summary.get("scenario", self.scenario)
             solver = summary.get("solver", "?")
             steps = os.path.join(runs, run, "step_times.csv")
             if not os.path.isfile(steps):
@@ -210,7 +224,6 @@ class Compare:
             walls = numeric_columns(steps, header, rows, ["wall_time_s"])["wall_time_s"]
             self.step_times.setdefault(solver, []).extend(walls)
         self.agents = int(self.columns["agents"][0])
-        self.scenario = os.path.basename(os.path.normpath(directory))
 
     def mean_by_solver(self, column):
         out = {}
@@ -349,7 +362,7 @@ def tracking_error(run):
     ax.axhline(100.0 * tolerance, color="black", linestyle="--", linewidth=0.8,
                label=f"tolerance {100.0 * tolerance:g} %")
     ax.set_xlim(t[0], end)
-    ax.set_yscale("log")
+    log_axis(ax)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("tracking error (% of R)")
     ax.grid(True, alpha=0.3)
@@ -401,12 +414,27 @@ def summed_error(run):
     threshold = float(run.problem("formation_threshold_m", default=30.0))
     ax.axhline(threshold, color="black", linestyle="--", linewidth=0.8,
                label=f"formed below {threshold:g} m")
-    ax.set_yscale("log")
+    log_axis(ax)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("summed wing error (m)")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     ax.set_title(f"{run.name}: formation error")
+    return fig
+
+
+@run_figure("speed", "Each vehicle's speed against time.")
+def speed(run):
+    if "speed_mps" not in next(iter(run.agents.values())):
+        return None
+    fig, ax = plt.subplots(figsize=(9, 4.5))
+    for agent, track in sorted(run.agents.items()):
+        ax.plot(track["time_s"], track["speed_mps"], linewidth=1.2, label=track["name"])
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("speed (m/s)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(f"{run.name}: speeds")
     return fig
 
 
@@ -424,7 +452,7 @@ def convergence(compare):
     fig, ax = plt.subplots(figsize=(9, 4.5))
     for solver, (generations, costs) in compare.curves.items():
         ax.plot(generations, costs, linewidth=1.4, label=solver)
-    ax.set_yscale("log")
+    log_axis(ax)
     ax.set_xlabel("generation")
     ax.set_ylabel("mean best cost")
     ax.grid(True, alpha=0.3, which="both")
@@ -462,7 +490,7 @@ def step_times(compare):
     fig, ax = plt.subplots(figsize=(9, 4.5))
     ax.boxplot([[1e3 * v for v in compare.step_times[s]] for s in solvers], labels=solvers,
                whis=(5, 95), showfliers=False)
-    ax.set_yscale("log")
+    log_axis(ax)
     ax.set_ylabel("decision step (ms)")
     ax.grid(True, axis="y", alpha=0.3, which="both")
     ax.set_title(f"{compare.scenario}: decision-step time")
@@ -482,7 +510,7 @@ def fleet_figure(compares):
         ax.plot([p[0] for p in points], [p[1] for p in points], marker="o", label=solver)
     ax.set_xlabel("fleet size (agents)")
     ax.set_ylabel("median decision step (ms)")
-    ax.set_yscale("log")
+    log_axis(ax)
     ax.grid(True, alpha=0.3, which="both")
     ax.legend(loc="best", fontsize=8)
     ax.set_title("decision-step time against fleet size")

@@ -54,7 +54,7 @@ TEST(Plot, ARunWithPlotLeavesEveryFigureAndAReportThatFindsThem) {
   // A mission on its orbit has every run figure.
   std::set<std::string> expected{"figures.json"};
   for (const char* stem : {"trajectories_2d", "trajectories_3d", "tracking_error",
-                           "distance_to_leader", "summed_error"}) {
+                           "distance_to_leader", "summed_error", "speed"}) {
     expected.insert(std::string(stem) + ".png");
     expected.insert(std::string(stem) + ".svg");
   }
