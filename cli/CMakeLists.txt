@@ -3,7 +3,10 @@ add_executable(skein main.cpp run_command.cpp compare_command.cpp list_commands.
 target_link_libraries(skein PRIVATE skein_framework skein_solvers skein_plugins CLI11::CLI11 skein_warnings)
 install(TARGETS skein EXPORT skeinTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The plotting script, beside the tool in the build tree and installed with it: skein
-# looks for it at <bin>/../share/skein/skein_plot.py.
-configure_file(skein_plot.py ${PROJECT_BINARY_DIR}/share/skein/skein_plot.py COPYONLY)
+# The plotting script, installed with the tool; skein finds it by its path relative to
+# the tool's own directory, which the build tree mirrors.
+file(RELATIVE_PATH skein_plot_from_bin /prefix/${CMAKE_INSTALL_BINDIR}
+     /prefix/${CMAKE_INSTALL_DATADIR}/skein/skein_plot.py)
+target_compile_definitions(skein PRIVATE SKEIN_PLOT_SCRIPT_FROM_BIN="${skein_plot_from_bin}")
+configure_file(skein_plot.py ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${skein_plot_from_bin} COPYONLY)
 install(PROGRAMS skein_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/skein)

@@ -2,6 +2,8 @@
 // skein compare-problems SCENARIO --solvers a,b,... [--reference S] [--every K] [--out DIR]
 #include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
@@ -9,6 +11,7 @@
 #include "plotting.hpp"
 #include "skein/framework/comparison.hpp"
 #include "skein/framework/problem_comparison.hpp"
+#include "skein/framework/recorder.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 
@@ -41,17 +44,29 @@ int compare(CompareArguments& a) {
   if (!a.seed.empty()) a.spec.base_seed = std::stoull(a.seed);
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
   const std::string out = a.out.empty() ? "runs/compare-" + scenario.name : a.out;
-  a.spec.command_line = "skein compare " + a.spec.scenario_file.string() + " --solvers " +
-                        a.solvers + " --runs " + std::to_string(a.spec.runs) +
-                        (a.seed.empty() ? "" : " --seed " + a.seed);
-  for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + set;
-  a.spec.command_line += " --out " + out;
+  a.spec.command_line = "skein compare " + shell_word(a.spec.scenario_file.string()) +
+                        " --solvers " + shell_word(a.solvers) + " --runs " +
+                        std::to_string(a.spec.runs) + (a.seed.empty() ? "" : " --seed " + a.seed);
+  if (a.spec.curve_step != ComparisonSpec{}.curve_step) {
+    a.spec.command_line += " --curve-step " + std::to_string(a.spec.curve_step);
+  }
+  for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + shell_word(set);
+  a.spec.command_line += " --out " + shell_word(out);
   a.spec.progress = !a.quiet && (a.progress || ::isatty(STDERR_FILENO) != 0);
   std::optional<PlotTool> plotter;
   if (a.plot) plotter = find_plot_tool();  // before the runs: fail in a second, not an hour
   const Comparison comparison =
       run_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
-  if (plotter) plot_directories(*plotter, {out});
+  if (plotter) {
+    // The comparison and every run in it, so that each linked report has its figures.
+    std::vector<std::filesystem::path> directories{out};
+    for (const auto& entry :
+         std::filesystem::directory_iterator(std::filesystem::path(out) / "runs")) {
+      if (entry.is_directory()) directories.push_back(entry.path());
+    }
+    std::sort(directories.begin() + 1, directories.end());
+    plot_directories(*plotter, directories);
+  }
   std::cout << comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out
             << "/ (report.html, compare.md, compare.csv, compare_curve.csv, "
             << (plotter ? "figures/, " : "") << "runs/)\n";
@@ -62,18 +77,21 @@ struct CompareProblemsArguments {
   ProblemComparisonSpec spec;
   std::string solvers;
   std::string out;
+  bool quiet = false;
 };
 
 int compare_problems(CompareProblemsArguments& a) {
   a.spec.solvers = split_names(a.solvers);
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
   const std::string out = a.out.empty() ? "runs/problems-" + scenario.name : a.out;
-  a.spec.command_line = "skein compare-problems " + a.spec.scenario_file.string() + " --solvers " +
-                        a.solvers +
-                        (a.spec.reference.empty() ? "" : " --reference " + a.spec.reference) +
-                        " --every " + std::to_string(a.spec.every);
-  for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + set;
-  a.spec.command_line += " --out " + out;
+  a.spec.command_line =
+      "skein compare-problems " + shell_word(a.spec.scenario_file.string()) + " --solvers " +
+      shell_word(a.solvers) +
+      (a.spec.reference.empty() ? "" : " --reference " + shell_word(a.spec.reference)) +
+      " --every " + std::to_string(a.spec.every);
+  for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + shell_word(set);
+  a.spec.command_line += " --out " + shell_word(out);
+  a.spec.progress = !a.quiet && ::isatty(STDERR_FILENO) != 0;
   const ProblemComparison comparison =
       run_problem_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
   std::cout << problem_comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out
@@ -104,6 +122,7 @@ Action add_compare_problems_command(CLI::App& app) {
   command->add_option("--out", arguments->out, "Output directory (default runs/problems-<name>)");
   command->add_option("--threads", arguments->spec.threads, "Agents solved in parallel")
       ->check(CLI::NonNegativeNumber);
+  command->add_flag("--quiet", arguments->quiet, "No progress line on stderr");
   return [arguments] { return compare_problems(*arguments); };
 }
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 
 #include "skein/framework/error.hpp"
@@ -33,11 +34,14 @@ int run_program(const std::vector<std::string>& arguments, bool silent) {
     posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
   }
   pid_t pid = 0;
-  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  // posix_spawnp: a bare name ("python3") is looked up on PATH.
+  const int error = posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0) return -1;
   int status = 0;
-  if (waitpid(pid, &status, 0) < 0) return -1;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -53,21 +57,26 @@ PlotTool find_plot_tool() {
   tool.python = from_environment("SKEIN_PYTHON", "/usr/bin/python3");
   std::error_code error;
   const fs::path exe = fs::read_symlink("/proc/self/exe", error);
-  const fs::path beside = exe.parent_path().parent_path() / "share" / "skein" / "skein_plot.py";
+  if (error && !std::getenv("SKEIN_PLOT_SCRIPT")) {
+    throw Error("cannot find the skein executable's directory (/proc/self/exe: " + error.message() +
+                "); set SKEIN_PLOT_SCRIPT to skein_plot.py");
+  }
+  const fs::path beside = (exe.parent_path() / SKEIN_PLOT_SCRIPT_FROM_BIN).lexically_normal();
   tool.script = from_environment("SKEIN_PLOT_SCRIPT", beside.string());
   if (!fs::is_regular_file(tool.script)) {
     throw InputError("the plotting script " + tool.script +
                      " is missing (reinstall skein, or set SKEIN_PLOT_SCRIPT)");
   }
-  if (::access(tool.python.c_str(), X_OK) != 0) {
-    throw InputError("plotting needs Python at " + tool.python +
-                     "; install Debian's python3-matplotlib (apt-get install "
-                     "python3-matplotlib), or set SKEIN_PYTHON");
+  const int probe = run_program({tool.python, "-c", "import matplotlib, yaml"}, true);
+  if (probe < 0) {
+    throw InputError("plotting needs Python, and " + tool.python +
+                     " cannot be run; install Debian's python3-matplotlib (apt-get install "
+                     "python3-matplotlib python3-yaml), or set SKEIN_PYTHON");
   }
-  if (run_program({tool.python, "-c", "import matplotlib"}, true) != 0) {
-    throw InputError("plotting needs matplotlib, which " + tool.python +
-                     " cannot import; install Debian's python3-matplotlib (apt-get install "
-                     "python3-matplotlib)");
+  if (probe != 0) {
+    throw InputError("plotting needs matplotlib and PyYAML, which " + tool.python +
+                     " cannot import; install Debian's python3-matplotlib and python3-yaml "
+                     "(apt-get install python3-matplotlib python3-yaml)");
   }
   return tool;
 }

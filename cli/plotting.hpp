@@ -2,10 +2,12 @@
 // Plotting: the matplotlib script shipped with skein (skein_plot.py) draws a run's or a
 // comparison's figures; skein then rebuilds the directory's report.html with them.
 //
-// The script runs under Debian's Python, /usr/bin/python3 (SKEIN_PYTHON overrides it),
-// and is found beside the tool: <prefix>/share/skein/skein_plot.py for <prefix>/bin/skein,
-// the same layout in the build tree (SKEIN_PLOT_SCRIPT overrides it). Only plotting
-// needs Python; runs without --plot never start it.
+// The script runs under Debian's Python, /usr/bin/python3, with python3-matplotlib and
+// python3-yaml (SKEIN_PYTHON overrides it: a path, or a name looked up on PATH). It is
+// found where it is installed relative to the tool (<prefix>/share/skein/skein_plot.py
+// for <prefix>/bin/skein with the default directories), mirrored in the build tree;
+// SKEIN_PLOT_SCRIPT overrides it. Only plotting needs Python; runs without --plot never
+// start it.
 #include <filesystem>
 #include <string>
 #include <vector>

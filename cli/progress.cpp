@@ -49,8 +49,9 @@ void ProgressDisplay::on_tick(int tick, int tick_count, double time_s) {
 
 void ProgressDisplay::print(int tick, int tick_count, double time_s, double elapsed_s) {
   const double done = tick_count > 0 ? static_cast<double>(tick) / tick_count : 1.0;
-  const std::string left =
-      done > 0.0 ? "about " + duration(elapsed_s * (1.0 - done) / done) + " left" : "";
+  const std::string left = done > 0.0
+                               ? "about " + duration(elapsed_s * (1.0 - done) / done) + " left"
+                               : "estimating what is left";
   char line[256];
   std::snprintf(line, sizeof line, "%s: step %d/%d, t = %.1f s, elapsed %s, %s", label_.c_str(),
                 tick, tick_count, time_s, duration(elapsed_s).c_str(), left.c_str());

@@ -31,19 +31,12 @@ struct RunArguments {
   std::string command_line;
 };
 
-std::string quote_if_needed(const std::string& word) {
-  if (word.find_first_of(" \t'\"$") == std::string::npos && !word.empty()) return word;
-  std::string out = "'";
-  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 std::string reproducing_command(const RunArguments& a, const std::string& out) {
-  std::string command = "skein run " + quote_if_needed(a.scenario);
-  if (!a.solver.empty()) command += " --solver " + quote_if_needed(a.solver);
-  for (const auto& set : a.sets) command += " --set " + quote_if_needed(set);
+  std::string command = "skein run " + shell_word(a.scenario);
+  if (!a.solver.empty()) command += " --solver " + shell_word(a.solver);
+  for (const auto& set : a.sets) command += " --set " + shell_word(set);
   if (!a.seed.empty()) command += " --seed " + a.seed;
-  command += " --out " + quote_if_needed(out);
+  command += " --out " + shell_word(out);
   return command;
 }
 

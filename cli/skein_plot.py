@@ -14,7 +14,8 @@ directory's data and returns a matplotlib figure, or None when the data it needs
 there (a run without an assembly orbit has no tracking-error figure).
 
 Exit status: 0 on success, 2 on a directory that is not a readable run or compare
-directory (one line naming the file and what is wrong), 3 when matplotlib is missing.
+directory (one line naming the file and what is wrong), 3 when matplotlib or PyYAML is
+missing.
 """
 import csv
 import json
@@ -28,10 +29,11 @@ try:
     matplotlib.use("Agg")  # files only: no display needed
     import matplotlib.pyplot as plt
     import matplotlib.ticker
-except ImportError:
+    import yaml  # the scenario as run: orbits, tolerances, thresholds
+except ImportError as missing:
     sys.stderr.write(
-        "skein plot: matplotlib is missing; install Debian's python3-matplotlib "
-        "(apt-get install python3-matplotlib)\n"
+        f"skein plot: {missing.name} is missing; install Debian's python3-matplotlib and "
+        "python3-yaml (apt-get install python3-matplotlib python3-yaml)\n"
     )
     sys.exit(3)
 
@@ -145,26 +147,36 @@ class Run:
         agent_index = header.index("agent")
         self.agents = {}  # agent id -> {"name", column -> list}
         for i, row in enumerate(rows):
-            agent = int(row[agent_index])
+            try:
+                agent = int(row[agent_index])
+            except ValueError:
+                raise BadDirectory(f"{path}:{i + 2}: agent {row[agent_index]!r} is not an id")
             track = self.agents.setdefault(agent, {"name": row[header.index("name")]})
             for column in ["time_s"] + states:
                 track.setdefault(column, []).append(values[column][i])
         if not self.agents:
             raise BadDirectory(f"{path}: no rows")
-        self.roles = {s.get("agent"): s.get("role", "") for s in self.summary["final_states"]}
+        states = self.summary["final_states"]
+        if not isinstance(states, list) or not all(isinstance(s, dict) for s in states):
+            raise BadDirectory(
+                f"{os.path.join(directory, 'summary.json')}: final_states is not a list of objects"
+            )
+        self.roles = {s.get("agent"): s.get("role", "") for s in states}
         self.metrics = None
         metrics_path = os.path.join(directory, "metrics.csv")
         if os.path.isfile(metrics_path):
             header, rows = read_table(metrics_path, ("time_s",))
             self.metrics = numeric_columns(metrics_path, header, rows, header)
-        self.scenario = {}
+        scenario_path = os.path.join(directory, "scenario.yaml")
+        if not os.path.isfile(scenario_path):
+            raise BadDirectory(f"{scenario_path}: missing")
         try:
-            import yaml  # Debian's python3-yaml; only for reference lines
-
-            with open(os.path.join(directory, "scenario.yaml")) as handle:
+            with open(scenario_path) as handle:
                 self.scenario = yaml.safe_load(handle) or {}
-        except Exception:  # no yaml module or no file: no reference lines
-            self.scenario = {}
+        except yaml.YAMLError as error:
+            raise BadDirectory(f"{scenario_path}: not valid YAML ({error})")
+        if not isinstance(self.scenario, dict):
+            raise BadDirectory(f"{scenario_path}: not a scenario (a mapping)")
 
     def leader(self):
         for agent, role in self.roles.items():
@@ -200,7 +212,7 @@ class Compare:
         if not self.solvers:
             raise BadDirectory(f"{path}: no rows")
         path = os.path.join(directory, "compare_curve.csv")
-        header, rows = read_table(path, ("solver", "generation", "mean_best_cost"))
+        header, rows = read_table(path, ("solver", "step", "generation", "mean_best_cost"))
         values = numeric_columns(path, header, rows, ["generation", "mean_best_cost"])
         self.curves = {}
         for i, row in enumerate(rows):
@@ -214,6 +226,8 @@ class Compare:
             raise BadDirectory(f"{runs}: missing")
         self.scenario = os.path.basename(os.path.normpath(directory))
         for run in sorted(os.listdir(runs)):
+            if not os.path.isdir(os.path.join(runs, run)):
+                continue  # not a run directory
             summary = read_json(os.path.join(runs, run, "summary.json"))
             self.scenario = summary.get("scenario", self.scenario)
             solver = summary.get("solver", "?")
@@ -286,8 +300,13 @@ def trajectories_2d(run):
         for i in marker_indices(track["time_s"]):
             ax.plot(track[x][i], track[y][i], marker=heading_marker(track, i), markersize=7,
                     color=line.get_color(), linestyle="none")
-    orbit = run.problem("mission", "orbit") or run.problem("assembly", "orbit")
-    if isinstance(orbit, dict) and run.problem("mission", "assembly", default="circle") == "circle":
+    orbit = None
+    if run.problem("assembly") is not None:
+        orbit = run.problem("assembly", "orbit", default={})
+    elif run.problem("mission") is not None and run.problem("mission", "assembly",
+                                                            default="circle") == "circle":
+        orbit = run.problem("mission", "orbit", default={})
+    if isinstance(orbit, dict):
         centre = orbit.get("centre_m", [0.0, 0.0])
         radius = float(orbit.get("radius_m", 100.0))
         ax.add_patch(plt.Circle((float(centre[0]), float(centre[1])), radius, fill=False,
@@ -344,7 +363,7 @@ def floored(values, scale=1.0):
 )
 def tracking_error(run):
     columns = run.metric_columns("tracking_error.")
-    if not columns:
+    if not columns or not run.metrics["time_s"]:
         return None
     tolerance = run.problem("mission", "tolerance", default=None)
     if tolerance is None:
@@ -406,8 +425,8 @@ def distance_to_leader(run):
     "counted as formed (paper Fig. 11, 30 m).",
 )
 def summed_error(run):
-    if not run.metrics or "summed_error_m" not in run.metrics:
-        return None
+    if not run.metrics or "summed_error_m" not in run.metrics or len(run.agents) < 2:
+        return None  # no wings, no formation error
     fig, ax = plt.subplots(figsize=(9, 4.5))
     ax.plot(run.metrics["time_s"], floored(run.metrics["summed_error_m"]), linewidth=1.4,
             label="summed wing error")
@@ -453,7 +472,7 @@ def convergence(compare):
     for solver, (generations, costs) in compare.curves.items():
         ax.plot(generations, costs, linewidth=1.4, label=solver)
     log_axis(ax)
-    ax.set_xlabel("generation")
+    ax.set_xlabel("generation (nlopt:*: evaluation, ipopt: iteration)")
     ax.set_ylabel("mean best cost")
     ax.grid(True, alpha=0.3, which="both")
     ax.legend(loc="best", fontsize=8)
@@ -469,6 +488,9 @@ def convergence(compare):
 )
 def iterations_to_best(compare):
     means = compare.mean_by_solver("mean_iterations_to_best")
+    solves = compare.mean_by_solver("solves")
+    if not any(n > 0 for n in solves.values() if not math.isnan(n)):
+        return None  # no optimiser ran
     fig, ax = plt.subplots(figsize=(9, 4.5))
     bars = ax.bar(list(means), list(means.values()), color="tab:blue")
     ax.bar_label(bars, fmt="%.0f", fontsize=8)
@@ -540,7 +562,7 @@ def save(directory, entries):
             fig.savefig(os.path.join(out, f"{stem}.{extension}"), dpi=120)
         plt.close(fig)
         manifest.append({"file": stem, "caption": caption, "formats": ["png", "svg"]})
-    staging = os.path.join(out, "figures.json.tmp")
+    staging = os.path.join(out, f".figures.json.tmp-{os.getpid()}")
     with open(staging, "w") as handle:
         json.dump(manifest, handle, indent=1)
     os.replace(staging, os.path.join(out, "figures.json"))
@@ -563,18 +585,35 @@ def main(arguments):
                     f"{directory}: neither a run directory (summary.json) nor a compare "
                     "directory (compare.csv)"
                 )
+    except (ValueError, KeyError, TypeError, IndexError) as error:
+        sys.stderr.write(f"skein plot: {directory}: cannot be read: {error}\n")
+        return 2
     except BadDirectory as problem:
         sys.stderr.write(f"skein plot: {problem}\n")
         return 2
     # Silent on success: skein reports what it wrote.
-    for run in runs:
-        save(run.directory, [(n, c, f(run)) for n, c, f in RUN_FIGURES])
-    for compare in compares:
-        entries = [(n, c, f(compare)) for n, c, f in COMPARE_FIGURES]
-        if len(compares) > 1:
-            entries.append(("fleet_size", FLEET_CAPTION, fleet_figure(compares)))
-        save(compare.directory, entries)
+    try:
+        for run in runs:
+            save(run.directory, [(n, c, draw(f, n, run)) for n, c, f in RUN_FIGURES])
+        for compare in compares:
+            entries = [(n, c, draw(f, n, compare)) for n, c, f in COMPARE_FIGURES]
+            if len(compares) > 1:
+                entries.append(("fleet_size", FLEET_CAPTION, draw(fleet_figure, "fleet_size",
+                                                                 compares)))
+            save(compare.directory, entries)
+    except BadDirectory as problem:
+        sys.stderr.write(f"skein plot: {problem}\n")
+        return 2
     return 0
+
+
+def draw(function, name, data):
+    """One figure; data it cannot draw is the directory's fault, named as such."""
+    try:
+        return function(data)
+    except (ValueError, KeyError, TypeError, IndexError, ZeroDivisionError) as error:
+        where = data.directory if hasattr(data, "directory") else "the compare directories"
+        raise BadDirectory(f"{where}: cannot draw {name}: {type(error).__name__}: {error}")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,5 @@
 #include "skein/framework/problem_comparison.hpp"
 
-#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -153,7 +152,7 @@ ProblemComparison run_problem_comparison(const ProblemComparisonSpec& spec,
     };
   };
   ScenarioRun run(scenario, plugins, solvers, spec.threads, observers);
-  if (::isatty(2) != 0) {
+  if (spec.progress) {
     std::cerr << "compare-problems: " << reference << " steers " << run.agent_count() << " agents; "
               << spec.solvers.size() << " solvers on every "
               << (spec.every == 1 ? std::string("step") : std::to_string(spec.every) + "th step")

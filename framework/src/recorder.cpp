@@ -222,12 +222,23 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   return summary.dump(2) + "\n";
 }
 
+std::string shell_word(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of(
+                                          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_./=:,@%+-") == std::string::npos;
+  if (plain) return word;
+  std::string out = "'";
+  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 std::string run_command_line(const fs::path& scenario, const std::string& solver,
                              const std::vector<std::string>& overrides,
                              std::optional<std::uint64_t> seed) {
-  std::string command = "skein run " + scenario.string() + " --solver " + solver;
+  std::string command =
+      "skein run " + shell_word(scenario.string()) + " --solver " + shell_word(solver);
   if (seed) command += " --seed " + std::to_string(*seed);
-  for (const auto& set : overrides) command += " --set " + set;
+  for (const auto& set : overrides) command += " --set " + shell_word(set);
   return command;
 }
 

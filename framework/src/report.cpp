@@ -1,5 +1,7 @@
 #include "skein/framework/report.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -8,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/framework/error.hpp"
+#include "text_format.hpp"
 
 namespace skein {
 
@@ -139,11 +142,8 @@ std::string markdown_to_html(const std::string& markdown) {
 
 std::string number(const nlohmann::json& value) {
   if (value.is_null()) return "n/a";
-  if (value.is_number()) {
-    std::ostringstream out;
-    out << value.get<double>();
-    return out.str();
-  }
+  if (value.is_number_integer()) return value.dump();  // seeds and counts in full
+  if (value.is_number()) return text::shortest(value.get<double>());
   return value.is_string() ? value.get<std::string>() : value.dump();
 }
 
@@ -248,7 +248,9 @@ std::string run_page(const fs::path& directory) {
       row("simulated", escape(number(s.value("duration_s", nlohmann::json())) + " s, base period " +
                               number(s.value("base_period_s", nlohmann::json())) + " s"));
   body += row("network", escape(number(s.value("network", nlohmann::json()))));
-  body += row("wall time", escape(number(s.value("wall_time_s", nlohmann::json())) + " s"));
+  const auto wall = s.value("wall_time_s", nlohmann::json());
+  body += row("wall time",
+              escape(wall.is_number() ? text::fixed(wall.get<double>(), 2) + " s" : number(wall)));
   body +=
       row("one local solve", escape(spread(s.value("solve_time_per_agent_s", nlohmann::json()))));
   body += row("decision step", escape(spread(s.value("decision_step_time_s", nlohmann::json()))));
@@ -331,6 +333,12 @@ OutputKind output_kind(const fs::path& directory) {
     require({"trajectories.csv", "scenario.yaml"}, "run");
     return OutputKind::run;
   }
+  if (fs::is_regular_file(directory / "problems.csv")) {
+    throw InputError(directory.string() +
+                     ": a compare-problems directory, whose results are problems.md; its "
+                     "reference run is a run directory: " +
+                     (directory / "reference").string());
+  }
   throw InputError(directory.string() +
                    ": neither a run directory (summary.json) nor a compare directory "
                    "(compare.csv)");
@@ -340,13 +348,19 @@ void write_report(const fs::path& directory) {
   const OutputKind kind = output_kind(directory);
   const std::string html = kind == OutputKind::run ? run_page(directory) : compare_page(directory);
   const fs::path target = directory / "report.html";
-  const fs::path staging = directory / ".report.html.tmp";
-  {
-    std::ofstream out(staging);
-    out << html;
-    if (!out) throw Error("failed writing " + staging.string());
+  const fs::path staging = directory / (".report.html.tmp-" + std::to_string(::getpid()));
+  try {
+    {
+      std::ofstream out(staging);
+      out << html;
+      if (!out) throw Error("failed writing " + staging.string());
+    }
+    fs::rename(staging, target);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(staging, ignored);
+    throw;
   }
-  fs::rename(staging, target);
 }
 
 }  // namespace skein

@@ -106,6 +106,8 @@ TEST(Plot, CompareDirectoriesGetTheirFiguresAndTogetherTheFleetSizeFigure) {
   EXPECT_FALSE(fs::exists(outs[0] / "figures" / "fleet_size.png"));
   expect_every_reference_exists(outs[0]);
   EXPECT_THAT(testing::read_text(outs[0] / "report.html"), HasSubstr("runs/de-seed1/report.html"));
+  // compare --plot also draws every run it links to.
+  EXPECT_TRUE(fs::exists(outs[0] / "runs" / "de-seed1" / "figures" / "trajectories_2d.png"));
   expect_every_reference_exists(outs[0] / "runs" / "de-seed1");
 
   const auto together = run_skein("plot " + outs[0].string() + " " + outs[1].string());
@@ -157,6 +159,42 @@ TEST(Plot, AMalformedOrPartialDirectoryIsRefusedWithItsReason) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_THAT(bad.err, HasSubstr("summary.json"));
   EXPECT_THAT(bad.err, HasSubstr("not valid JSON"));
+
+  fs::copy(out, dir / "bad-agent", fs::copy_options::recursive);
+  {
+    std::ofstream trajectories(dir / "bad-agent" / "trajectories.csv");
+    trajectories << "time_s,agent,name,x_m\n0,first,uav1,0\n";
+  }
+  const auto agent = run_skein("plot " + (dir / "bad-agent").string());
+  EXPECT_EQ(agent.status, 2);
+  EXPECT_THAT(agent.err, HasSubstr("trajectories.csv:2: agent 'first' is not an id"));
+
+  // A compare-problems directory is not plotted; its reference run is.
+  const auto problems = dir / "problems";
+  ASSERT_EQ(run_skein("compare-problems " + kPaperSim2 +
+                      " --solvers de --set duration_s=1 --quiet"
+                      " --out " +
+                      problems.string())
+                .status,
+            0);
+  const auto refused = run_skein("plot " + problems.string());
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_THAT(refused.err, HasSubstr("a compare-problems directory"));
+  EXPECT_THAT(refused.err, HasSubstr((problems / "reference").string()));
+}
+
+TEST(Report, ShowsSeedsInFullAndACommandAShellCanRunAsIs) {
+  testing::TempDir dir;
+  const auto out = dir / "odd name";
+  const auto result = run_skein("run " + kPaperSim2 +
+                                " --seed 1234567 --set 'name=a|b' "
+                                "--set duration_s=1 --quiet --out '" +
+                                out.string() + "'");
+  ASSERT_EQ(result.status, 0) << result.err;
+  const std::string html = testing::read_text(out / "report.html");
+  EXPECT_THAT(html, HasSubstr("<tr><th>seed</th><td>1234567</td></tr>"));
+  EXPECT_THAT(html, HasSubstr("--set 'name=a|b'"));
+  EXPECT_THAT(html, HasSubstr("--out '" + out.string() + "'"));
 }
 
 TEST(Plot, WithoutMatplotlibItSaysWhatToInstallAndRunsNothing) {

@@ -31,6 +31,7 @@ struct ProblemComparisonSpec {
   int every = 1;                       // sample every `every`-th controller step
   int threads = 0;
   std::string command_line;  // recorded in problems.md
+  bool progress = false;     // a line on stderr as the run starts
 };
 
 // One solver's answer to one sampled problem.

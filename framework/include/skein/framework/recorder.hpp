@@ -38,8 +38,12 @@ void check_run_directory_target(const std::filesystem::path& directory);  // mar
 void write_directory_atomically(const std::filesystem::path& directory, const std::string& marker,
                                 const std::function<void(const std::filesystem::path&)>& fill);
 
+// `word` as one POSIX shell word: unchanged when it holds only characters no shell
+// treats specially, single-quoted otherwise.
+std::string shell_word(const std::string& word);
+
 // The `skein run` command that reproduces a run of `scenario` with `solver`, the seed
-// (if given) and the --set overrides; recorded in summary.json.
+// (if given) and the --set overrides, every word shell-quoted; recorded in summary.json.
 std::string run_command_line(const std::filesystem::path& scenario, const std::string& solver,
                              const std::vector<std::string>& overrides,
                              std::optional<std::uint64_t> seed = std::nullopt);
