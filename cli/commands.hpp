@@ -14,6 +14,17 @@ inline constexpr int exit_bad_input = 2;  // bad scenario, option or command lin
 
 using Action = std::function<int()>;
 
+// What a long command shows and draws: --plot (figures and report.html with them), and
+// --quiet / --progress for the progress display on stderr (default: on a terminal only).
+struct OutputFlags {
+  bool plot = false;
+  bool quiet = false;
+  bool progress = false;
+  // Progress wanted: not --quiet, and --progress or stderr a terminal.
+  bool show_progress() const;
+};
+void add_output_flags(CLI::App& command, OutputFlags& flags);
+
 Action add_run_command(CLI::App& app);
 Action add_compare_command(CLI::App& app);
 Action add_compare_problems_command(CLI::App& app);

@@ -24,9 +24,7 @@ struct CompareArguments {
   std::string solvers;
   std::string seed;
   std::string out;
-  bool plot = false;
-  bool quiet = false;
-  bool progress = false;
+  OutputFlags output;
 };
 
 std::vector<std::string> split_names(const std::string& names) {
@@ -52,9 +50,9 @@ int compare(CompareArguments& a) {
   }
   for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + shell_word(set);
   a.spec.command_line += " --out " + shell_word(out);
-  a.spec.progress = !a.quiet && (a.progress || ::isatty(STDERR_FILENO) != 0);
+  a.spec.progress = a.output.show_progress();
   std::optional<PlotTool> plotter;
-  if (a.plot) plotter = find_plot_tool();  // before the runs: fail in a second, not an hour
+  if (a.output.plot) plotter = find_plot_tool();  // before the runs: fail in a second, not an hour
   const Comparison comparison =
       run_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
   if (plotter) {
@@ -145,14 +143,7 @@ Action add_compare_command(CLI::App& app) {
   command->add_option("--out", arguments->out, "Compare directory (default runs/compare-<name>)");
   command->add_option("--threads", arguments->spec.threads, "Agents solved in parallel")
       ->check(CLI::NonNegativeNumber);
-  command->add_flag("--plot", arguments->plot,
-                    "Draw the comparison's figures into <out>/figures and show them in "
-                    "report.html (needs Debian's python3-matplotlib)");
-  auto* quiet = command->add_flag("--quiet", arguments->quiet, "No progress lines on stderr");
-  command
-      ->add_flag("--progress", arguments->progress,
-                 "Progress lines on stderr even when it is not a terminal")
-      ->excludes(quiet);
+  add_output_flags(*command, arguments->output);
   return [arguments] { return compare(*arguments); };
 }
 

@@ -25,10 +25,9 @@ std::string duration(double seconds) {
 
 }  // namespace
 
-ProgressDisplay::ProgressDisplay(std::string label, ProgressMode mode)
-    : label_(std::move(label)), start_(std::chrono::steady_clock::now()) {
+ProgressDisplay::ProgressDisplay(std::string label, bool enabled)
+    : label_(std::move(label)), enabled_(enabled), start_(std::chrono::steady_clock::now()) {
   terminal_ = ::isatty(STDERR_FILENO) != 0;
-  enabled_ = mode == ProgressMode::always || (mode == ProgressMode::automatic && terminal_);
 }
 
 ProgressDisplay::~ProgressDisplay() {

@@ -10,12 +10,10 @@
 
 namespace skein::cli {
 
-enum class ProgressMode { automatic, never, always };
-
 class ProgressDisplay final : public LoopObserver {
  public:
-  // `label` starts each line ("paper-sim3"). automatic: only when stderr is a terminal.
-  ProgressDisplay(std::string label, ProgressMode mode);
+  // `label` starts each line ("paper-sim3"); nothing is shown unless `enabled`.
+  ProgressDisplay(std::string label, bool enabled);
   ~ProgressDisplay() override;
   void on_tick(int tick, int tick_count, double time_s) override;
 

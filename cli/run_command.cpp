@@ -25,9 +25,7 @@ struct RunArguments {
   std::string seed;
   std::string out;
   int threads = 0;
-  bool plot = false;
-  bool quiet = false;
-  bool progress = false;
+  OutputFlags output;
   std::string command_line;
 };
 
@@ -65,13 +63,11 @@ int run(const RunArguments& a) {
   check_run_directory_target(out);
   // Plotting is checked before the run, so that a missing matplotlib fails in a second.
   std::optional<PlotTool> plotter;
-  if (a.plot) plotter = find_plot_tool();
+  if (a.output.plot) plotter = find_plot_tool();
   ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), a.threads);
   RunOutcome outcome;
   {
-    ProgressDisplay progress(scenario.name, a.quiet      ? ProgressMode::never
-                                            : a.progress ? ProgressMode::always
-                                                         : ProgressMode::automatic);
+    ProgressDisplay progress(scenario.name, a.output.show_progress());
     outcome = run.run(&progress);
   }
   write_run_directory(out, outcome, reproducing_command(a, out));
@@ -148,14 +144,7 @@ Action add_run_command(CLI::App& app) {
       ->add_option("--threads", arguments->threads,
                    "Agents solved in parallel (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
-  command->add_flag("--plot", arguments->plot,
-                    "Draw the figures into <out>/figures and show them in report.html (needs "
-                    "Debian's python3-matplotlib)");
-  auto* quiet = command->add_flag("--quiet", arguments->quiet, "No progress display on stderr");
-  command
-      ->add_flag("--progress", arguments->progress,
-                 "Show progress on stderr even when it is not a terminal")
-      ->excludes(quiet);
+  add_output_flags(*command, arguments->output);
   return [arguments] { return run(*arguments); };
 }
 

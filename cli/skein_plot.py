@@ -51,6 +51,16 @@ def log_axis(ax):
     ax.yaxis.set_minor_formatter(formatter if within_a_decade else matplotlib.ticker.NullFormatter())
 
 
+def finish(ax, xlabel, ylabel, title, legend=True):
+    """The labels, grid and legend every line figure shares."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3, which="both")
+    if legend:
+        ax.legend(loc="best", fontsize=8)
+    ax.set_title(title)
+
+
 class BadDirectory(Exception):
     """A directory, or a file in it, that cannot be plotted; the message says why."""
 
@@ -382,11 +392,7 @@ def tracking_error(run):
                label=f"tolerance {100.0 * tolerance:g} %")
     ax.set_xlim(t[0], end)
     log_axis(ax)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("tracking error (% of R)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
-    ax.set_title(f"{run.name}: circle tracking error")
+    finish(ax, "time (s)", "tracking error (% of R)", f"{run.name}: circle tracking error")
     return fig
 
 
@@ -411,11 +417,8 @@ def distance_to_leader(run):
             dz = track["h_m"][i] - lead["h_m"][i] if "h_m" in track else 0.0
             distance.append(math.hypot(track[x][i] - lead[x][i], track[y][i] - lead[y][i], dz))
         ax.plot(track["time_s"], distance, linewidth=1.2, label=track["name"])
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("distance to the leader (m)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
-    ax.set_title(f"{run.name}: wing-to-leader distance")
+    finish(ax, "time (s)", "distance to the leader (m)",
+           f"{run.name}: wing-to-leader distance")
     return fig
 
 
@@ -434,11 +437,7 @@ def summed_error(run):
     ax.axhline(threshold, color="black", linestyle="--", linewidth=0.8,
                label=f"formed below {threshold:g} m")
     log_axis(ax)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("summed wing error (m)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
-    ax.set_title(f"{run.name}: formation error")
+    finish(ax, "time (s)", "summed wing error (m)", f"{run.name}: formation error")
     return fig
 
 
@@ -449,11 +448,7 @@ def speed(run):
     fig, ax = plt.subplots(figsize=(9, 4.5))
     for agent, track in sorted(run.agents.items()):
         ax.plot(track["time_s"], track["speed_mps"], linewidth=1.2, label=track["name"])
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("speed (m/s)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
-    ax.set_title(f"{run.name}: speeds")
+    finish(ax, "time (s)", "speed (m/s)", f"{run.name}: speeds")
     return fig
 
 
@@ -472,11 +467,8 @@ def convergence(compare):
     for solver, (generations, costs) in compare.curves.items():
         ax.plot(generations, costs, linewidth=1.4, label=solver)
     log_axis(ax)
-    ax.set_xlabel("generation (nlopt:*: evaluation, ipopt: iteration)")
-    ax.set_ylabel("mean best cost")
-    ax.grid(True, alpha=0.3, which="both")
-    ax.legend(loc="best", fontsize=8)
-    ax.set_title(f"{compare.scenario}: convergence at local solve {compare.curve_step}")
+    finish(ax, "generation (nlopt:*: evaluation, ipopt: iteration)", "mean best cost",
+           f"{compare.scenario}: convergence at local solve {compare.curve_step}")
     return fig
 
 

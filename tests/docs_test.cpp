@@ -10,53 +10,47 @@
 namespace skein {
 namespace {
 
-TEST(Docs, EveryCppSnippetIsQuotedFromATestedExample) {
-  std::string examples;
-  for (const auto& entry : std::filesystem::directory_iterator(testing::source_path("examples"))) {
-    if (entry.path().extension() == ".cpp") examples += testing::read_text(entry.path());
-  }
+// Checks every ```<language> block in docs/*.md against `source`; returns how many.
+int expect_snippets_quoted(const std::string& language, const std::string& source,
+                           const std::string& source_name) {
+  const std::string fence = "```" + language + "\n";
   int snippets = 0;
   for (const auto& entry : std::filesystem::directory_iterator(testing::source_path("docs"))) {
     if (entry.path().extension() != ".md") continue;
     const std::string text = testing::read_text(entry.path());
     std::size_t at = 0;
-    while ((at = text.find("```cpp\n", at)) != std::string::npos) {
-      const std::size_t begin = at + 7;
+    while ((at = text.find(fence, at)) != std::string::npos) {
+      const std::size_t begin = at + fence.size();
       const std::size_t end = text.find("```", begin);
-      ASSERT_NE(end, std::string::npos) << entry.path() << ": unclosed code block";
+      if (end == std::string::npos) {
+        ADD_FAILURE() << entry.path() << ": unclosed code block";
+        break;
+      }
       const std::string snippet = text.substr(begin, end - begin);
-      EXPECT_NE(examples.find(snippet), std::string::npos)
-          << entry.path().filename() << " quotes code that is in no example:\n"
+      EXPECT_NE(source.find(snippet), std::string::npos)
+          << entry.path().filename() << " quotes " << language << " that is not in " << source_name
+          << ":\n"
           << snippet;
       ++snippets;
       at = end + 3;
     }
   }
-  EXPECT_GT(snippets, 0);
+  return snippets;
+}
+
+TEST(Docs, EveryCppSnippetIsQuotedFromATestedExample) {
+  std::string examples;
+  for (const auto& entry : std::filesystem::directory_iterator(testing::source_path("examples"))) {
+    if (entry.path().extension() == ".cpp") examples += testing::read_text(entry.path());
+  }
+  EXPECT_GT(expect_snippets_quoted("cpp", examples, "any example"), 0);
 }
 
 // The Python in docs/ is quoted from the plotting script, whose every figure the plot
 // tests draw.
 TEST(Docs, EveryPythonSnippetIsQuotedFromThePlottingScript) {
   const std::string script = testing::read_text(testing::source_path("cli/skein_plot.py"));
-  int snippets = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(testing::source_path("docs"))) {
-    if (entry.path().extension() != ".md") continue;
-    const std::string text = testing::read_text(entry.path());
-    std::size_t at = 0;
-    while ((at = text.find("```python\n", at)) != std::string::npos) {
-      const std::size_t begin = at + 10;
-      const std::size_t end = text.find("```", begin);
-      ASSERT_NE(end, std::string::npos) << entry.path() << ": unclosed code block";
-      const std::string snippet = text.substr(begin, end - begin);
-      EXPECT_NE(script.find(snippet), std::string::npos)
-          << entry.path().filename() << " quotes Python that is not in cli/skein_plot.py:\n"
-          << snippet;
-      ++snippets;
-      at = end + 3;
-    }
-  }
-  EXPECT_GT(snippets, 0);
+  EXPECT_GT(expect_snippets_quoted("python", script, "cli/skein_plot.py"), 0);
 }
 
 }  // namespace
