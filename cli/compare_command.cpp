@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "plotting.hpp"
+#include "progress.hpp"
 #include "skein/framework/comparison.hpp"
 #include "skein/framework/problem_comparison.hpp"
 #include "skein/framework/recorder.hpp"
@@ -50,7 +51,11 @@ int compare(CompareArguments& a) {
   }
   for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + shell_word(set);
   a.spec.command_line += " --out " + shell_word(out);
-  a.spec.progress = a.output.show_progress();
+  if (a.output.show_progress()) {
+    a.spec.observe_run = [](const std::string& label) -> std::unique_ptr<LoopObserver> {
+      return std::make_unique<ProgressDisplay>(label, true);
+    };
+  }
   std::optional<PlotTool> plotter;
   if (a.output.plot) plotter = find_plot_tool();  // before the runs: fail in a second, not an hour
   const Comparison comparison =

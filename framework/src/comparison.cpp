@@ -138,7 +138,6 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
   Comparison comparison;
   comparison.scenario_name = base.name;
   comparison.curve_step = spec.curve_step;
-  const bool show_progress = spec.progress;
   const int total = static_cast<int>(spec.solvers.size()) * spec.runs;
   int done = 0;
   write_directory_atomically(out, "compare.csv", [&](const fs::path& staging) {
@@ -150,12 +149,11 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
                                            "seed=" + std::to_string(seed)};
         overrides.insert(overrides.end(), spec.overrides.begin(), spec.overrides.end());
         const Scenario scenario = load_scenario(spec.scenario_file, overrides);
-        if (show_progress) {
-          std::cerr << "compare: " << solver << " seed " << seed << " (" << ++done << "/" << total
-                    << ")\n";
-        }
         ScenarioRun run(scenario, plugins, solvers, spec.threads);
-        const RunOutcome outcome = run.run();
+        const std::string label = "compare: " + solver + " seed " + std::to_string(seed) + " (" +
+                                  std::to_string(++done) + "/" + std::to_string(total) + ")";
+        const auto observer = spec.observe_run ? spec.observe_run(label) : nullptr;
+        const RunOutcome outcome = run.run(observer.get());
         // "nlopt:slsqp" -> "nlopt-slsqp": no colons in file names.
         std::string run_name = solver + "-seed" + std::to_string(seed);
         std::replace(run_name.begin(), run_name.end(), ':', '-');

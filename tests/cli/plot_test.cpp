@@ -240,6 +240,14 @@ TEST(Progress, GoesToStderrAndNeverToStdout) {
   const auto piped =
       run_skein("run " + kPaperSim2 + " --set duration_s=3 --out " + (dir / "c").string());
   EXPECT_EQ(piped.err, "");
+  // A comparison shows each run's progress, labelled, on stderr only.
+  const auto compared =
+      run_skein("compare " + kPaperSim2 + " --solvers de,pso --set duration_s=2 --progress --out " +
+                (dir / "e").string());
+  ASSERT_EQ(compared.status, 0) << compared.err;
+  EXPECT_THAT(compared.err, HasSubstr("compare: de seed 1 (1/2): step 20/20"));
+  EXPECT_THAT(compared.err, HasSubstr("compare: pso seed 1 (2/2): step 20/20"));
+  EXPECT_THAT(compared.out, Not(HasSubstr("step 20/20")));
   const auto both =
       run_skein("run " + kPaperSim2 + " --quiet --progress --out " + (dir / "d").string());
   EXPECT_EQ(both.status, 2);

@@ -11,11 +11,14 @@
 // written atomically like a run directory.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "skein/framework/dmpc_loop.hpp"
 #include "skein/framework/plugin.hpp"
 #include "skein/framework/scenario.hpp"
 #include "skein/framework/solver_registry.hpp"
@@ -31,7 +34,9 @@ struct ComparisonSpec {
   int threads = 0;
   int curve_step = 10;       // each agent's local solve (from 0) whose curves are averaged
   std::string command_line;  // recorded in compare.md
-  bool progress = false;     // a line per run on stderr as each starts
+  // Progress of each run, if set: called with a label ("de seed 1 (1/6)") before each
+  // run, it returns the observer that run reports its ticks to.
+  std::function<std::unique_ptr<LoopObserver>(const std::string& label)> observe_run;
 };
 
 // One (solver, seed) run, summarised.
