@@ -250,8 +250,7 @@ MissionSettings read_mission(const ScenarioNode& node, const Horizon& horizon) {
   }
   m.guidance = read_guidance(node, "mission.");
   m.guidance.orbit.altitude_m = node.positive_double("altitude_m", 100.0);
-  const double ratio = horizon.dt_s / m.guidance.period_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0) {
+  if (!steps_per_period(horizon.dt_s, m.guidance.period_s)) {
     const std::string message = "the DMPC period (horizon.dt_s = " + std::to_string(horizon.dt_s) +
                                 " s) must be a whole multiple of the guidance period (" +
                                 std::to_string(m.guidance.period_s) + " s)";

@@ -46,13 +46,13 @@ MissionController::MissionController(std::shared_ptr<const FixedWing> dynamics,
       vehicle_.agent_id >= 0 && vehicle_.agent_id < static_cast<int>(mission_->fleet.size()),
       "MissionController's agent must be in the fleet");
   const Horizon horizon = *mpc_->prediction_horizon();
-  const double ratio = horizon.dt_s / period_s();
-  ticks_per_plan_ = static_cast<int>(std::lround(ratio));
-  if (ticks_per_plan_ < 1 || std::abs(ratio - ticks_per_plan_) > 1e-9 * ratio) {
+  const auto ticks_per_plan = steps_per_period(horizon.dt_s, period_s());
+  if (!ticks_per_plan) {
     throw InputError("the DMPC period (horizon.dt_s = " + std::to_string(horizon.dt_s) +
                      " s) must be a whole multiple of the mission's guidance period (" +
                      std::to_string(period_s()) + " s)");
   }
+  ticks_per_plan_ = *ticks_per_plan;
   // A neighbour deciding one guidance step from now needs N DMPC periods beyond that.
   broadcast_steps_ = 1 + horizon.steps * ticks_per_plan_;
   order_ = departure_order(mission_->fleet);

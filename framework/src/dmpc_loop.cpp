@@ -31,14 +31,13 @@ Mailbox post(const Dynamics& dynamics, Prediction prediction) {
 }
 
 int whole_ratio(double numerator, double denominator, const std::string& what) {
-  const double ratio = numerator / denominator;
-  const long rounded = std::lround(ratio);
-  if (rounded < 1 || std::abs(ratio - static_cast<double>(rounded)) > 1e-9 * ratio) {
+  const auto steps = steps_per_period(numerator, denominator);
+  if (!steps) {
     throw InputError(what + " (" + std::to_string(numerator) +
                      " s) must be a whole multiple of the base period (" +
                      std::to_string(denominator) + " s)");
   }
-  return static_cast<int>(rounded);
+  return *steps;
 }
 
 }  // namespace

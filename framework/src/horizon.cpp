@@ -14,4 +14,13 @@ void Horizon::validate() const {
   }
 }
 
+std::optional<int> steps_per_period(double period_s, double step_s) {
+  const double ratio = period_s / step_s;
+  const long rounded = std::lround(ratio);
+  if (rounded < 1 || std::abs(ratio - static_cast<double>(rounded)) > 1e-9 * ratio) {
+    return std::nullopt;
+  }
+  return static_cast<int>(rounded);
+}
+
 }  // namespace skein

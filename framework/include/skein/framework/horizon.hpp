@@ -1,5 +1,7 @@
 #pragma once
 // Horizon: N prediction steps of dt seconds each (N and dt in eq. 3-10).
+#include <optional>
+
 namespace skein {
 
 struct Horizon {
@@ -10,5 +12,10 @@ struct Horizon {
   // Throws InputError unless steps >= 1 and dt_s > 0.
   void validate() const;
 };
+
+// How many steps of `step_s` make `period_s`, when that is a whole number >= 1 (within a
+// relative 1e-9, which decimal periods such as 0.1 need); nullopt otherwise. Every grid
+// check of the loop and its controllers uses it.
+std::optional<int> steps_per_period(double period_s, double step_s);
 
 }  // namespace skein
