@@ -29,15 +29,6 @@ struct RunArguments {
   std::string command_line;
 };
 
-std::string reproducing_command(const RunArguments& a, const std::string& out) {
-  std::string command = "skein run " + shell_word(a.scenario);
-  if (!a.solver.empty()) command += " --solver " + shell_word(a.solver);
-  for (const auto& set : a.sets) command += " --set " + shell_word(set);
-  if (!a.seed.empty()) command += " --seed " + a.seed;
-  command += " --out " + shell_word(out);
-  return command;
-}
-
 std::string seconds(double value) {
   std::ostringstream text;
   if (value < 1e-3) {
@@ -70,7 +61,8 @@ int run(const RunArguments& a) {
     ProgressDisplay progress(scenario.name, a.output.show_progress());
     outcome = run.run(&progress);
   }
-  write_run_directory(out, outcome, reproducing_command(a, out));
+  const auto seed = a.seed.empty() ? std::nullopt : std::optional<std::uint64_t>(scenario.seed);
+  write_run_directory(out, outcome, run_command_line(a.scenario, a.solver, a.sets, seed, out));
   if (plotter) plot_directories(*plotter, {out});
 
   // The summary: results only, on stdout.

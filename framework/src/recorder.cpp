@@ -92,16 +92,6 @@ void write_solver_stats(const fs::path& file, const RunRecord& record) {
   finish(out, file);
 }
 
-// One row per decision step that ran an optimiser: the whole system's wall time.
-void write_step_times(const fs::path& file, const RunRecord& record) {
-  auto out = open_for_writing(file);
-  out << "time_s,wall_time_s\n";
-  for (std::size_t i = 0; i < record.step_times_s.size(); ++i) {
-    out << number(record.step_times_s[i]) << ',' << number(record.step_wall_times_s[i]) << '\n';
-  }
-  finish(out, file);
-}
-
 // One row per event a controller reported, in time order.
 void write_events(const fs::path& file, const RunRecord& record) {
   auto out = open_for_writing(file);
@@ -234,11 +224,13 @@ std::string shell_word(const std::string& word) {
 
 std::string run_command_line(const fs::path& scenario, const std::string& solver,
                              const std::vector<std::string>& overrides,
-                             std::optional<std::uint64_t> seed) {
-  std::string command =
-      "skein run " + shell_word(scenario.string()) + " --solver " + shell_word(solver);
+                             std::optional<std::uint64_t> seed,
+                             const std::optional<fs::path>& out) {
+  std::string command = "skein run " + shell_word(scenario.string());
+  if (!solver.empty()) command += " --solver " + shell_word(solver);
   if (seed) command += " --seed " + std::to_string(*seed);
   for (const auto& set : overrides) command += " --set " + shell_word(set);
+  if (out) command += " --out " + shell_word(out->string());
   return command;
 }
 
@@ -251,7 +243,14 @@ void write_run_files(const fs::path& directory, const RunOutcome& outcome,
   if (!outcome.step_metrics.columns.empty()) {
     write_metric_table(directory / "metrics.csv", outcome.step_metrics);
   }
-  write_step_times(directory / "step_times.csv", outcome.record);
+  // One row per decision step that ran an optimiser: the whole system's wall time.
+  MetricTable step_times;
+  step_times.columns = {"time_s", "wall_time_s"};
+  for (std::size_t i = 0; i < outcome.record.step_times_s.size(); ++i) {
+    step_times.rows.push_back(
+        {outcome.record.step_times_s[i], outcome.record.step_wall_times_s[i]});
+  }
+  write_metric_table(directory / "step_times.csv", step_times);
   write_text_file(directory / "scenario.yaml", outcome.scenario_yaml);
   write_text_file(directory / "summary.json", summary_json(outcome, command_line));
   write_report(directory);

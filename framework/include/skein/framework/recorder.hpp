@@ -42,11 +42,13 @@ void write_directory_atomically(const std::filesystem::path& directory, const st
 // treats specially, single-quoted otherwise.
 std::string shell_word(const std::string& word);
 
-// The `skein run` command that reproduces a run of `scenario` with `solver`, the seed
-// (if given) and the --set overrides, every word shell-quoted; recorded in summary.json.
+// The `skein run` command that reproduces a run of `scenario` with `solver` (none: the
+// scenario's), the seed and run directory (if given) and the --set overrides, every word
+// shell-quoted; recorded in summary.json.
 std::string run_command_line(const std::filesystem::path& scenario, const std::string& solver,
                              const std::vector<std::string>& overrides,
-                             std::optional<std::uint64_t> seed = std::nullopt);
+                             std::optional<std::uint64_t> seed = std::nullopt,
+                             const std::optional<std::filesystem::path>& out = std::nullopt);
 
 // The files of a run directory, written into an existing directory.
 void write_run_files(const std::filesystem::path& directory, const RunOutcome& outcome,
