@@ -1,8 +1,5 @@
 // skein compare SCENARIO --solvers a,b,... [--runs R] [--out DIR] [--set k=v] [--seed S]
 // skein compare-problems SCENARIO --solvers a,b,... [--reference S] [--every K] [--out DIR]
-#include <unistd.h>
-
-#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -13,6 +10,7 @@
 #include "skein/framework/comparison.hpp"
 #include "skein/framework/problem_comparison.hpp"
 #include "skein/framework/recorder.hpp"
+#include "skein/framework/report.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 
@@ -62,12 +60,8 @@ int compare(CompareArguments& a) {
       run_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
   if (plotter) {
     // The comparison and every run in it, so that each linked report has its figures.
-    std::vector<std::filesystem::path> directories{out};
-    for (const auto& entry :
-         std::filesystem::directory_iterator(std::filesystem::path(out) / "runs")) {
-      if (entry.is_directory()) directories.push_back(entry.path());
-    }
-    std::sort(directories.begin() + 1, directories.end());
+    std::vector<std::filesystem::path> directories = compare_runs(out);
+    directories.insert(directories.begin(), out);
     plot_directories(*plotter, directories);
   }
   std::cout << comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out
@@ -94,7 +88,9 @@ int compare_problems(CompareProblemsArguments& a) {
       " --every " + std::to_string(a.spec.every);
   for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + shell_word(set);
   a.spec.command_line += " --out " + shell_word(out);
-  a.spec.progress = !a.quiet && ::isatty(STDERR_FILENO) != 0;
+  OutputFlags output;  // compare-problems has no --plot or --progress, only --quiet
+  output.quiet = a.quiet;
+  a.spec.progress = output.show_progress();
   const ProblemComparison comparison =
       run_problem_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
   std::cout << problem_comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out

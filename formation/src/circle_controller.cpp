@@ -23,10 +23,10 @@ ControlDecision CircleController::decide(const ControlInput& input) {
   ControlDecision decision;
   const Eigen::Vector3d u = guidance_.command(input.state, vehicle_->limits());
   decision.control = u;
-  const bool on_orbit = tracking_error(vehicle_->position_m(input.state),
-                                       guidance_.settings().orbit) < guidance_.settings().tolerance;
-  if (on_orbit != on_orbit_) decision.events.push_back(on_orbit ? "orbit_reached" : "orbit_left");
-  on_orbit_ = on_orbit;
+  if (auto event = orbit_.update(vehicle_->position_m(input.state), guidance_.settings().orbit,
+                                 guidance_.settings().tolerance)) {
+    decision.events.push_back(std::move(*event));
+  }
   decision.broadcast = held(input.state, u, input.time_s);
   return decision;
 }

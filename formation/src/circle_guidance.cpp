@@ -13,6 +13,14 @@ double tracking_error(const Eigen::Vector3d& position_m, const Orbit& orbit) {
   return std::abs((position_m.head<2>() - orbit.centre_m).norm() - orbit.radius_m) / orbit.radius_m;
 }
 
+std::optional<std::string> OrbitWatch::update(const Eigen::Vector3d& position_m, const Orbit& orbit,
+                                              double tolerance) {
+  const bool on_orbit = tracking_error(position_m, orbit) < tolerance;
+  if (on_orbit == on_orbit_) return std::nullopt;
+  on_orbit_ = on_orbit;
+  return on_orbit ? "orbit_reached" : "orbit_left";
+}
+
 LambdaInterval lambda_interval(double speed_mps, double dt_s, double radius_m, double tolerance) {
   if (!(speed_mps >= 0.0) || !(dt_s > 0.0) || !(radius_m > 0.0) || !(tolerance > 0.0) ||
       !(tolerance < 1.0)) {

@@ -251,10 +251,10 @@ ControlDecision MissionController::decide(const ControlInput& input) {
   decision.broadcast = guided_prediction(phase_, state, time_s, speed_target_mps);
   decision.broadcast.mode = static_cast<int>(phase_);
   if (phase_ == MissionPhase::circle) {
-    const bool on_orbit = tracking_error(state.head<3>(), guidance_.settings().orbit) <
-                          guidance_.settings().tolerance;
-    if (on_orbit != on_orbit_) decision.events.push_back(on_orbit ? "orbit_reached" : "orbit_left");
-    on_orbit_ = on_orbit;
+    if (auto event = orbit_.update(dynamics_->position_m(state), guidance_.settings().orbit,
+                                   guidance_.settings().tolerance)) {
+      decision.events.push_back(std::move(*event));
+    }
   }
   return decision;
 }

@@ -285,11 +285,7 @@ std::string compare_page(const fs::path& directory) {
   std::string body = markdown_to_html(markdown);
   body += "<h2>Figures</h2>\n" + figures_html(directory);
   body += "<h2>Runs</h2>\n<ul>\n";
-  std::vector<fs::path> runs;
-  for (const auto& entry : fs::directory_iterator(directory / "runs")) {
-    if (entry.is_directory()) runs.push_back(entry.path());
-  }
-  std::sort(runs.begin(), runs.end());
+  const std::vector<fs::path> runs = compare_runs(directory);
   for (const auto& run : runs) {
     const std::string name = run.filename().string();
     const std::string report = "runs/" + name + "/report.html";
@@ -310,6 +306,15 @@ std::string compare_page(const fs::path& directory) {
 }
 
 }  // namespace
+
+std::vector<fs::path> compare_runs(const fs::path& compare_directory) {
+  std::vector<fs::path> runs;
+  for (const auto& entry : fs::directory_iterator(compare_directory / "runs")) {
+    if (entry.is_directory()) runs.push_back(entry.path());
+  }
+  std::sort(runs.begin(), runs.end());
+  return runs;
+}
 
 OutputKind output_kind(const fs::path& directory) {
   if (!fs::is_directory(directory)) {

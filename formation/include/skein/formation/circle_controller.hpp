@@ -27,7 +27,7 @@ class CircleController final : public Controller {
 
   std::shared_ptr<const FixedWing> vehicle_;
   CircleGuidance guidance_;
-  bool on_orbit_ = false;
+  OrbitWatch orbit_;
 };
 
 }  // namespace skein::formation

@@ -15,6 +15,7 @@
 // still within a of it. (reading) When the interval is empty the lower bound is used.
 // The fixed-lambda baseline (carrot chasing) uses one lambda throughout.
 #include <optional>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -31,6 +32,18 @@ struct Orbit {
 
 // |distance(p, O) - R| / R, horizontally (Fig. 7).
 double tracking_error(const Eigen::Vector3d& position_m, const Orbit& orbit);
+
+// Watches a vehicle's tracking error cross a tolerance, for the events guidance reports:
+// "orbit_reached" when it falls below, "orbit_left" when it rises to it again.
+class OrbitWatch {
+ public:
+  // The crossing since the last call, if there was one.
+  std::optional<std::string> update(const Eigen::Vector3d& position_m, const Orbit& orbit,
+                                    double tolerance);
+
+ private:
+  bool on_orbit_ = false;
+};
 
 struct LambdaInterval {
   double lower_rad = 0.0;  // 2 asin(V dt / 2R): one guidance step's arc

@@ -62,7 +62,7 @@ class MissionController final : public Controller {
   int broadcast_steps_ = 1;  // guidance steps a broadcast covers
   std::vector<int> order_;   // the fleet's agent ids in departure order
   MissionPhase phase_ = MissionPhase::ground;
-  bool on_orbit_ = false;
+  OrbitWatch orbit_;
   Prediction plan_;           // the last DMPC plan on the guidance grid
   double plan_time_s_ = 0.0;  // when it was made
   std::optional<double> stable_since_s_;

@@ -10,6 +10,7 @@
 // each as its PNG, linked to its SVG, with its caption.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace skein {
 
@@ -19,6 +20,9 @@ enum class OutputKind { run, compare };
 // otherwise (not a directory, neither summary.json nor compare.csv, a run without
 // trajectories.csv or scenario.yaml, a compare without compare.md or runs/).
 OutputKind output_kind(const std::filesystem::path& directory);
+
+// The run directories under a compare directory's runs/, in name order.
+std::vector<std::filesystem::path> compare_runs(const std::filesystem::path& compare_directory);
 
 // Writes (or replaces) `directory`/report.html atomically. InputError for a directory
 // output_kind refuses, or for a summary.json or figures.json that does not parse,
