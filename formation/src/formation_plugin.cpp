@@ -532,15 +532,31 @@ class FormationInstance final : public ProblemInstance {
     for (const double v : values) total += v;
     return total;
   }
+  static double largest(const std::vector<double>& values) {
+    double top = 0.0;
+    for (const double v : values) top = std::max(top, v);
+    return top;
+  }
+
+  // When a quantity settled (formed, converged): the first time from which value(t) stays
+  // below `limit` through tick end - 1, and not before from_s; NaN unless it is below the
+  // limit at tick end - 1.
+  template <class Value>
+  static double settled_since_s(const RunRecord& record, const Value& value, double limit, int end,
+                                double from_s = -std::numeric_limits<double>::infinity()) {
+    double since = std::numeric_limits<double>::quiet_NaN();
+    for (int t = end - 1; t >= 0 && value(t) < limit && record.times_s[t] >= from_s; --t) {
+      since = record.times_s[t];
+    }
+    return since;
+  }
 
   std::vector<Metric> metrics(const RunRecord& record) const override {
     if (config_.assembly) return assembly_metrics(record);
     const auto errors = wing_errors(record);
     const int ticks = record.tick_count();
-    double formed_s = std::numeric_limits<double>::quiet_NaN();
-    for (int t = ticks - 1; t >= 0 && sum(errors[t]) < config_.formation_threshold_m; --t) {
-      formed_s = record.times_s[t];
-    }
+    const double formed_s = settled_since_s(
+        record, [&](int t) { return sum(errors[t]); }, config_.formation_threshold_m, ticks);
     const double d = config_.collision_radius_m;
     const auto closest = closest_pairs(record);
     double min_separation_m = std::numeric_limits<double>::infinity();
@@ -559,16 +575,14 @@ class FormationInstance final : public ProblemInstance {
         {"formation_time_s", formed_s,
          "first time from which the summed wing error stays below formation_threshold_m (Fig. 11)"},
         {"final_summed_error_m", ticks ? sum(errors.back()) : 0.0, "summed wing error at the end"},
-        {"final_max_wing_error_m", 0.0, "largest wing-to-slot distance at the end"},
+        {"final_max_wing_error_m", ticks ? largest(errors.back()) : 0.0,
+         "largest wing-to-slot distance at the end"},
         {"min_separation_m", min_separation_m, "closest approach of any " + pairs},
         {"ticks_below_2D", static_cast<double>(below_2d),
          "recorded ticks with an " + pairs + " closer than 2D"},
         {"ticks_below_D", static_cast<double>(below_d),
          "recorded ticks with an " + pairs + " closer than D"},
     };
-    for (const double e : ticks ? errors.back() : std::vector<double>{}) {
-      out[3].value = std::max(out[3].value, e);
-    }
     // Eq. 3-10 has no arrival behaviour: past the destination the leader turns back to it
     // and may climb (altitude is free). Runs should end before this time.
     double arrival_s = std::numeric_limits<double>::quiet_NaN();
@@ -623,9 +637,7 @@ class FormationInstance final : public ProblemInstance {
     const auto tracking =
         on_orbit ? tracking_errors(record, mission_->guidance.orbit) : decltype(errors){};
     for (int t = 0; t < record.tick_count(); ++t) {
-      double largest = 0.0;
-      for (const double e : errors[t]) largest = std::max(largest, e);
-      std::vector<double> row{record.times_s[t], sum(errors[t]), largest, closest[t]};
+      std::vector<double> row{record.times_s[t], sum(errors[t]), largest(errors[t]), closest[t]};
       row.insert(row.end(), errors[t].begin(), errors[t].end());
       if (mission_) {
         for (int w = 1; w < record.agent_count(); ++w)
@@ -717,9 +729,7 @@ class FormationInstance final : public ProblemInstance {
     double stable_s = nan;
     int stable_tick = -1;
     for (int t = 0, start = -1; t < ticks && stable_tick < 0; ++t) {
-      double largest = 0.0;
-      for (const double e : wing_errors[t]) largest = std::max(largest, e);
-      if (!(largest < m.stable.tolerance_m)) {
+      if (!(largest(wing_errors[t]) < m.stable.tolerance_m)) {
         start = -1;
         continue;
       }
@@ -758,31 +768,31 @@ class FormationInstance final : public ProblemInstance {
       last_departure_s = std::max(last_departure_s, member.departure_s);
     const double until_s = std::isnan(stable_s) ? record.times_s.back() : stable_s;
     const double assembled_s = std::isnan(assembly_end_s) ? until_s : assembly_end_s;
-    double largest = 0.0;
-    double largest_at_s = nan;
-    double largest_assembling = 0.0;
+    double farthest_m = 0.0;
+    double farthest_at_s = nan;
+    double farthest_assembling_m = 0.0;
     for (int w = 1; w < record.agent_count(); ++w) {
-      double wing_largest = 0.0;
+      double wing_farthest_m = 0.0;
       for (int t = 0; t < ticks; ++t) {
         if (record.times_s[t] < last_departure_s || record.times_s[t] > until_s) continue;
         const double distance = (record.positions_m[w][t] - record.positions_m[0][t]).norm();
-        wing_largest = std::max(wing_largest, distance);
+        wing_farthest_m = std::max(wing_farthest_m, distance);
         if (record.times_s[t] <= assembled_s) {
-          largest_assembling = std::max(largest_assembling, distance);
+          farthest_assembling_m = std::max(farthest_assembling_m, distance);
         }
-        if (distance > largest) {
-          largest = distance;
-          largest_at_s = record.times_s[t];
+        if (distance > farthest_m) {
+          farthest_m = distance;
+          farthest_at_s = record.times_s[t];
         }
       }
-      out.push_back({"max_distance_to_leader_m." + record.agents[w].name, wing_largest,
+      out.push_back({"max_distance_to_leader_m." + record.agents[w].name, wing_farthest_m,
                      "largest distance to the leader from the last departure to stable_time_s"});
     }
-    out.push_back({"max_wing_to_leader_m", largest,
+    out.push_back({"max_wing_to_leader_m", farthest_m,
                    "largest wing-to-leader distance from the last departure to stable_time_s "
                    "(Fig. 8)"});
-    out.push_back({"max_wing_to_leader_time_s", largest_at_s, "when it happened"});
-    out.push_back({"max_wing_to_leader_assembly_m", largest_assembling,
+    out.push_back({"max_wing_to_leader_time_s", farthest_at_s, "when it happened"});
+    out.push_back({"max_wing_to_leader_assembly_m", farthest_assembling_m,
                    "the same, from the last departure to assembly_end_time_s"});
 
     if (m.assembly != AssemblyMode::circle) return out;
@@ -792,12 +802,9 @@ class FormationInstance final : public ProblemInstance {
       const double exit_s = entered(entries[a], MissionPhase::reconfigure);
       int end = ticks;  // the first tick off the orbit
       while (end > 0 && !std::isnan(exit_s) && record.times_s[end - 1] >= exit_s) --end;
-      double converged_s = nan;
-      for (int t = end - 1; t >= 0 && tracking[a][t] < m.guidance.tolerance &&
-                            record.times_s[t] >= entered(entries[a], MissionPhase::circle);
-           --t) {
-        converged_s = record.times_s[t];
-      }
+      const double converged_s = settled_since_s(
+          record, [&](int t) { return tracking[a][t]; }, m.guidance.tolerance, end,
+          entered(entries[a], MissionPhase::circle));
       const std::string& name = record.agents[a].name;
       out.push_back({"circle_converged_time_s." + name, converged_s,
                      "first time from which the tracking error stays below the tolerance until "
@@ -818,8 +825,8 @@ class FormationInstance final : public ProblemInstance {
       const std::string& name = record.agents[a].name;
       const auto& e = errors[a];
       // Converged: below the tolerance from some time on, to the end of the run.
-      double converged_s = std::numeric_limits<double>::quiet_NaN();
-      for (int t = ticks - 1; t >= 0 && e[t] < g.tolerance; --t) converged_s = record.times_s[t];
+      const double converged_s = settled_since_s(
+          record, [&](int t) { return e[t]; }, g.tolerance, ticks);
       // Spread over the last 10 s: large for an oscillation, small once settled.
       double low = std::numeric_limits<double>::infinity();
       double high = 0.0;
