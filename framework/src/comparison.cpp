@@ -54,10 +54,10 @@ ComparisonRow summarise(const std::string& solver, std::uint64_t seed, const Run
   row.run_wall_time_s = outcome.record.wall_time_s;
   // The plugin's own separation metric when it has one (a mission counts only airborne
   // pairs), else the closest of any pair.
-  row.min_separation_m = min_separation(outcome.record).min_distance_m;
-  for (const Metric& metric : outcome.metrics) {
-    if (metric.name == "min_separation_m") row.min_separation_m = metric.value;
-  }
+  const auto own = std::find_if(outcome.metrics.begin(), outcome.metrics.end(),
+                                [](const Metric& m) { return m.name == "min_separation_m"; });
+  row.min_separation_m =
+      own != outcome.metrics.end() ? own->value : min_separation(outcome.record).min_distance_m;
   row.metrics = outcome.metrics;
   return row;
 }
