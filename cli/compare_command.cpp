@@ -1,13 +1,17 @@
 // skein compare SCENARIO --solvers a,b,... [--runs R] [--out DIR] [--set k=v] [--seed S]
 // skein compare-problems SCENARIO --solvers a,b,... [--reference S] [--every K] [--out DIR]
+#include <charconv>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <optional>
 
 #include "commands.hpp"
 #include "plotting.hpp"
 #include "progress.hpp"
 #include "skein/framework/comparison.hpp"
+#include "skein/framework/error.hpp"
 #include "skein/framework/problem_comparison.hpp"
 #include "skein/framework/recorder.hpp"
 #include "skein/framework/report.hpp"
@@ -26,19 +30,55 @@ struct CompareArguments {
   OutputFlags output;
 };
 
+// "a,b,c" -> {a, b, c}; an empty name (",,", a trailing comma, '') is an error, not
+// silently dropped.
 std::vector<std::string> split_names(const std::string& names) {
   std::vector<std::string> out;
-  std::stringstream list(names);
-  std::string name;
-  while (std::getline(list, name, ',')) {
-    if (!name.empty()) out.push_back(name);
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = names.find(',', start);
+    const std::string name =
+        names.substr(start, comma == std::string::npos ? comma : comma - start);
+    if (name.empty()) {
+      throw InputError("--solvers " + quoted_input(names) +
+                       ": an empty solver name; give comma-separated names (see 'skein solvers')");
+    }
+    out.push_back(name);
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
   }
-  return out;
+}
+
+std::uint64_t parse_seed(const std::string& text) {
+  std::uint64_t seed = 0;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), seed);
+  if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
+    throw InputError("--seed " + quoted_input(text) + ": expected an integer in [0, " +
+                     std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]");
+  }
+  return seed;
+}
+
+// A comparison is written whole; a run in it whose solves mostly failed makes it exit 1,
+// naming the runs, so that a script does not take a table of fallbacks for a result.
+int report_failed_runs(const std::vector<ComparisonRow>& rows) {
+  int status = exit_ok;
+  for (const ComparisonRow& row : rows) {
+    SolveFailures failures;
+    failures.solves = row.solves;
+    failures.failed = row.failed;
+    if (!failures.too_many()) continue;
+    std::cerr << "skein: failed: " << row.solver << " seed " << row.seed << ": "
+              << failures.describe() << " (more than "
+              << static_cast<int>(100 * max_failed_solve_share) << " %)\n";
+    status = exit_failure;
+  }
+  return status;
 }
 
 int compare(CompareArguments& a) {
   a.spec.solvers = split_names(a.solvers);
-  if (!a.seed.empty()) a.spec.base_seed = std::stoull(a.seed);
+  if (!a.seed.empty()) a.spec.base_seed = parse_seed(a.seed);
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
   const std::string out = a.out.empty() ? "runs/compare-" + scenario.name : a.out;
   a.spec.command_line = "skein compare " + shell_word(a.spec.scenario_file.string()) +
@@ -67,7 +107,7 @@ int compare(CompareArguments& a) {
   std::cout << comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out
             << "/ (report.html, compare.md, compare.csv, compare_curve.csv, "
             << (plotter ? "figures/, " : "") << "runs/)\n";
-  return exit_ok;
+  return report_failed_runs(comparison.rows);
 }
 
 struct CompareProblemsArguments {

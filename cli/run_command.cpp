@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "plotting.hpp"
 #include "progress.hpp"
+#include "skein/framework/error.hpp"
 #include "skein/framework/recorder.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
@@ -21,6 +22,7 @@ namespace {
 struct RunArguments {
   std::string scenario;
   std::string solver;
+  bool solver_given = false;  // --solver '' is an error, not the scenario's solver
   std::vector<std::string> sets;
   std::string seed;
   std::string out;
@@ -45,7 +47,10 @@ int run(const RunArguments& a) {
   // --solver replaces the scenario's solver, options included (they belong to the
   // other backend); --set then applies in order, so it can add options for it.
   std::vector<std::string> overrides;
-  if (!a.solver.empty()) overrides.push_back("solver={name: " + a.solver + "}");
+  if (a.solver_given && a.solver.empty()) {
+    throw InputError("--solver needs a solver name (see 'skein solvers')");
+  }
+  if (!a.solver.empty()) overrides.push_back(solver_override(a.solver));
   if (!a.seed.empty()) overrides.push_back("seed=" + a.seed);
   overrides.insert(overrides.end(), a.sets.begin(), a.sets.end());
   const Scenario scenario = load_scenario(a.scenario, overrides);
@@ -114,6 +119,14 @@ int run(const RunArguments& a) {
             << "step_times.csv, summary.json, scenario.yaml"
             << (outcome.step_metrics.columns.empty() ? "" : ", metrics.csv")
             << (plotter ? ", figures/" : "") << ")\n";
+  const SolveFailures failures = solve_failures(record);
+  if (failures.too_many()) {
+    std::cerr << "skein: failed: " << failures.describe() << "; more than "
+              << static_cast<int>(100 * max_failed_solve_share)
+              << " % of the solves failed, so the run directory " << out
+              << "/ describes the fallback, not the solver\n";
+    return exit_failure;
+  }
   return exit_ok;
 }
 
@@ -137,7 +150,10 @@ Action add_run_command(CLI::App& app) {
                    "Agents solved in parallel (default: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
   add_output_flags(*command, arguments->output);
-  return [arguments] { return run(*arguments); };
+  return [arguments, command] {
+    arguments->solver_given = command->count("--solver") > 0;
+    return run(*arguments);
+  };
 }
 
 }  // namespace skein::cli

@@ -24,7 +24,8 @@ skein_test(skein_framework_tests
   framework/network_test.cpp
   framework/dmpc_loop_test.cpp
   framework/recorder_test.cpp
-  framework/derivatives_test.cpp)
+  framework/derivatives_test.cpp
+  framework/hardening_test.cpp)
 skein_test(skein_solver_tests
   solvers/de_test.cpp
   solvers/stopping_rule_test.cpp
@@ -39,11 +40,13 @@ skein_test(skein_formation_tests
   formation/formation_test.cpp
   formation/formation_step_test.cpp
   formation/circle_guidance_test.cpp
-  formation/mission_test.cpp)
+  formation/mission_test.cpp
+  formation/formation_hardening_test.cpp)
 skein_test(skein_cli_tests
   cli/cli_test.cpp
   cli/compare_test.cpp
   cli/plot_test.cpp
+  cli/hardening_cli_test.cpp
   docs_test.cpp)
 add_dependencies(skein_cli_tests skein)
 

@@ -27,8 +27,8 @@ LambdaInterval lambda_interval(double speed_mps, double dt_s, double radius_m, d
     throw InputError(
         "lambda interval needs speed >= 0, dt > 0, radius > 0 and a tolerance in "
         "(0, 1); got speed " +
-        std::to_string(speed_mps) + ", dt " + std::to_string(dt_s) + ", radius " +
-        std::to_string(radius_m) + ", tolerance " + std::to_string(tolerance));
+        number_text(speed_mps) + ", dt " + number_text(dt_s) + ", radius " + number_text(radius_m) +
+        ", tolerance " + number_text(tolerance));
   }
   const double half_chord = speed_mps * dt_s / (2.0 * radius_m);
   const double reach = 1.0 - tolerance;

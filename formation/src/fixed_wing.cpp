@@ -11,7 +11,7 @@ namespace skein::formation {
 void VehicleLimits::validate() const {
   const auto positive = [](double value, const char* name) {
     if (!std::isfinite(value) || value <= 0.0) {
-      throw InputError(std::string(name) + " must be > 0 (got " + std::to_string(value) + ")");
+      throw InputError(std::string(name) + " must be > 0 (got " + number_text(value) + ")");
     }
   };
   positive(max_speed_mps, "max_speed_mps");
@@ -21,7 +21,7 @@ void VehicleLimits::validate() const {
   positive(max_flight_path_angle_rad, "max_flight_path_angle");
   if (!(min_speed_mps >= 0.0 && min_speed_mps < max_speed_mps)) {
     throw InputError("min_speed_mps must be in [0, max_speed_mps) (got " +
-                     std::to_string(min_speed_mps) + ")");
+                     number_text(min_speed_mps) + ")");
   }
 }
 

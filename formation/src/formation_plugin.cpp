@@ -179,9 +179,9 @@ void read_vehicle_parameters(const ScenarioNode& node, Vehicle& vehicle) {
 void check_speed(const ScenarioNode& where, const Vehicle& v) {
   const double speed = v.speed_mps.value_or(v.expected_speed_mps);
   if (speed < v.limits.min_speed_mps || speed > v.limits.max_speed_mps) {
-    where.fail("vehicle '" + v.name + "' starts at " + std::to_string(speed) +
-               " m/s, outside its speed range [" + std::to_string(v.limits.min_speed_mps) + ", " +
-               std::to_string(v.limits.max_speed_mps) + "]");
+    where.fail("vehicle '" + v.name + "' starts at " + number_text(speed) +
+               " m/s, outside its speed range [" + number_text(v.limits.min_speed_mps) + ", " +
+               number_text(v.limits.max_speed_mps) + "]");
   }
 }
 
@@ -251,9 +251,9 @@ MissionSettings read_mission(const ScenarioNode& node, const Horizon& horizon) {
   m.guidance = read_guidance(node, "mission.");
   m.guidance.orbit.altitude_m = node.positive_double("altitude_m", 100.0);
   if (!steps_per_period(horizon.dt_s, m.guidance.period_s)) {
-    const std::string message = "the DMPC period (horizon.dt_s = " + std::to_string(horizon.dt_s) +
+    const std::string message = "the DMPC period (horizon.dt_s = " + number_text(horizon.dt_s) +
                                 " s) must be a whole multiple of the guidance period (" +
-                                std::to_string(m.guidance.period_s) + " s)";
+                                number_text(m.guidance.period_s) + " s)";
     if (node.has("guidance_period_s")) node["guidance_period_s"].fail(message);
     node.fail(message);
   }
@@ -345,11 +345,11 @@ Config read_config(const ScenarioNode& problem, const PluginContext& context) {
         }
         if (v.limits.max_speed_mps < c.mission->rotation_speed_mps) {
           node.fail("vehicle '" + v.name + "' cannot reach the rotation speed " +
-                    std::to_string(c.mission->rotation_speed_mps) + " m/s");
+                    number_text(c.mission->rotation_speed_mps) + " m/s");
         }
         if (v.expected_speed_mps > v.limits.max_speed_mps) {
-          node.fail("vehicle '" + v.name + "' expects " + std::to_string(v.expected_speed_mps) +
-                    " m/s, above its max_speed_mps " + std::to_string(v.limits.max_speed_mps));
+          node.fail("vehicle '" + v.name + "' expects " + number_text(v.expected_speed_mps) +
+                    " m/s, above its max_speed_mps " + number_text(v.limits.max_speed_mps));
         }
         v.speed_mps = 0.0;
         v.departure_s = node.nonnegative_double("departure_s", 0.0);
@@ -577,7 +577,11 @@ class FormationInstance final : public ProblemInstance {
         {"final_summed_error_m", ticks ? sum(errors.back()) : 0.0, "summed wing error at the end"},
         {"final_max_wing_error_m", ticks ? largest(errors.back()) : 0.0,
          "largest wing-to-slot distance at the end"},
-        {"min_separation_m", min_separation_m, "closest approach of any " + pairs},
+        // No pair at all (one vehicle, or none airborne yet): not reached, not +inf.
+        {"min_separation_m",
+         std::isfinite(min_separation_m) ? min_separation_m
+                                         : std::numeric_limits<double>::quiet_NaN(),
+         "closest approach of any " + pairs},
         {"ticks_below_2D", static_cast<double>(below_2d),
          "recorded ticks with an " + pairs + " closer than 2D"},
         {"ticks_below_D", static_cast<double>(below_d),

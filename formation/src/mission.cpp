@@ -49,9 +49,9 @@ void MissionSettings::validate() const {
   const double circumference_m = 2.0 * std::numbers::pi * guidance.orbit.radius_m;
   if (assembly == AssemblyMode::circle &&
       static_cast<double>(fleet.size() - 1) * spacing_m >= circumference_m) {
-    throw InputError(std::to_string(fleet.size()) + " vehicles spaced " +
-                     std::to_string(spacing_m) + " m apart do not fit on an orbit of " +
-                     std::to_string(circumference_m) + " m: lower spacing_m or enlarge the orbit");
+    throw InputError(std::to_string(fleet.size()) + " vehicles spaced " + number_text(spacing_m) +
+                     " m apart do not fit on an orbit of " + number_text(circumference_m) +
+                     " m: lower spacing_m or enlarge the orbit");
   }
   for (std::size_t i = 0; i < fleet.size(); ++i) {
     SKEIN_ASSERT(fleet[i].agent_id == static_cast<int>(i), "fleet is indexed by agent id");

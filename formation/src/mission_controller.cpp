@@ -48,9 +48,9 @@ MissionController::MissionController(std::shared_ptr<const FixedWing> dynamics,
   const Horizon horizon = *mpc_->prediction_horizon();
   const auto ticks_per_plan = steps_per_period(horizon.dt_s, period_s());
   if (!ticks_per_plan) {
-    throw InputError("the DMPC period (horizon.dt_s = " + std::to_string(horizon.dt_s) +
+    throw InputError("the DMPC period (horizon.dt_s = " + number_text(horizon.dt_s) +
                      " s) must be a whole multiple of the mission's guidance period (" +
-                     std::to_string(period_s()) + " s)");
+                     number_text(period_s()) + " s)");
   }
   ticks_per_plan_ = *ticks_per_plan;
   // A neighbour deciding one guidance step from now needs N DMPC periods beyond that.

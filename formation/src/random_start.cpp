@@ -1,5 +1,6 @@
 #include "skein/formation/random_start.hpp"
 
+#include <cmath>
 #include <limits>
 
 #include "skein/framework/error.hpp"
@@ -17,7 +18,7 @@ std::vector<StartPose> random_starts(int count, const RandomStartBox& box,
   while (static_cast<int>(poses.size()) < count) {
     if (++draws > 10000) {
       throw InputError("cannot place " + std::to_string(count) + " vehicles " +
-                       std::to_string(box.min_separation_m) +
+                       number_text(box.min_separation_m) +
                        " m apart in the random_start box; enlarge it or lower min_separation_m");
     }
     const Eigen::Vector3d p(random.uniform(box.x_m[0], box.x_m[1]),
@@ -40,6 +41,18 @@ std::vector<int> assign_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m
   const auto cost = [&](int wing, int slot) {
     return (wing_offsets_m[wing] - slots_m[slot]).squaredNorm();
   };
+  // The augmenting paths below end only when a finite reduced cost is found: with an
+  // infinite (overflowing) or NaN cost they would search forever.
+  for (int wing = 0; wing < n; ++wing) {
+    for (int slot = 0; slot < n; ++slot) {
+      if (!std::isfinite(cost(wing, slot))) {
+        throw InputError(
+            "cannot assign slots: the squared distance from a wing's start to a "
+            "slot is not finite; starts and formation spacing must be within "
+            "skein's physical scale");
+      }
+    }
+  }
   // Shortest augmenting paths with potentials (Kuhn-Munkres), 1-based with a dummy 0.
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> u(n + 1, 0.0), v(n + 1, 0.0);

@@ -130,10 +130,26 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
   if (spec.runs < 1)
     throw InputError("--runs must be >= 1 (got " + std::to_string(spec.runs) + ")");
   if (spec.curve_step < 0) throw InputError("--curve-step must be >= 0");
-  for (const auto& name : spec.solvers) static_cast<void>(solvers.info(name));  // unknown: error
+  for (std::size_t i = 0; i < spec.solvers.size(); ++i) {
+    const std::string& name = spec.solvers[i];
+    static_cast<void>(solvers.info(name));  // unknown: error
+    // Each solver's runs live under runs/<solver>-seed<S>: a name given twice would
+    // write two runs into one directory.
+    if (std::find(spec.solvers.begin(), spec.solvers.begin() + static_cast<long>(i), name) !=
+        spec.solvers.begin() + static_cast<long>(i)) {
+      throw InputError("--solvers lists '" + name + "' twice; give each solver once");
+    }
+  }
   check_output_directory(out, "compare.csv");
   const Scenario base = load_scenario(spec.scenario_file, spec.overrides);
   const std::uint64_t first_seed = spec.base_seed.value_or(base.seed);
+  if (first_seed >
+      std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(spec.runs - 1)) {
+    throw InputError("--runs " + std::to_string(spec.runs) + " from seed " +
+                     std::to_string(first_seed) + " would pass the largest seed (" +
+                     std::to_string(std::numeric_limits<std::uint64_t>::max()) +
+                     "); choose a smaller first seed");
+  }
 
   Comparison comparison;
   comparison.scenario_name = base.name;
@@ -145,8 +161,7 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
       std::vector<std::vector<double>> logs;  // at curve_step, every agent and run
       for (int r = 0; r < spec.runs; ++r) {
         const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(r);
-        std::vector<std::string> overrides{"solver={name: " + solver + "}",
-                                           "seed=" + std::to_string(seed)};
+        std::vector<std::string> overrides{solver_override(solver), "seed=" + std::to_string(seed)};
         overrides.insert(overrides.end(), spec.overrides.begin(), spec.overrides.end());
         const Scenario scenario = load_scenario(spec.scenario_file, overrides);
         ScenarioRun run(scenario, plugins, solvers, spec.threads);

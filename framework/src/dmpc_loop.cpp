@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include <unistd.h>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -33,11 +38,62 @@ Mailbox post(const Dynamics& dynamics, Prediction prediction) {
 int whole_ratio(double numerator, double denominator, const std::string& what) {
   const auto steps = steps_per_period(numerator, denominator);
   if (!steps) {
-    throw InputError(what + " (" + std::to_string(numerator) +
+    throw InputError(what + " (" + number_text(numerator) +
                      " s) must be a whole multiple of the base period (" +
-                     std::to_string(denominator) + " s)");
+                     number_text(denominator) + " s)");
   }
   return *steps;
+}
+
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page_size = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page_size <= 0) return std::numeric_limits<double>::infinity();
+  return static_cast<double>(pages) * static_cast<double>(page_size);
+}
+
+std::string gibibytes(double bytes) {
+  std::ostringstream text;
+  text << std::setprecision(3) << bytes / (1024.0 * 1024.0 * 1024.0) << " GiB";
+  return text.str();
+}
+
+// A lower bound on what the run holds in memory at its end: the record of every tick,
+// every agent's inbox of neighbour predictions (all-to-all at worst) and one record per
+// decision. Heap overheads and solver work space come on top, so the bound is compared
+// with a share of the machine's memory, not all of it.
+void check_memory(const std::vector<Agent>& agents, const std::vector<int>& ticks_per_decision,
+                  long long tick_count) {
+  const double n = static_cast<double>(agents.size());
+  double per_tick = 0.0;
+  double inbox = 0.0;
+  double decisions = 0.0;
+  int longest_horizon = 0;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const Agent& agent = agents[i];
+    const double state = static_cast<double>(agent.dynamics->state_dim());
+    const double control = static_cast<double>(agent.dynamics->control_dim());
+    constexpr double vector_overhead_bytes = 32.0;  // each Eigen::VectorXd is an allocation
+    per_tick += 8.0 * (state + control + 3.0) + 2.0 * vector_overhead_bytes;
+    const auto horizon = agent.controller->prediction_horizon();
+    const double steps = horizon ? static_cast<double>(horizon->steps) : 0.0;
+    longest_horizon = std::max(longest_horizon, horizon ? horizon->steps : 0);
+    inbox += (n - 1.0) * (steps + 1.0) * 8.0 * (state + 3.0);
+    const double decision_count =
+        static_cast<double>(tick_count) / static_cast<double>(ticks_per_decision[i]) + 1.0;
+    decisions += decision_count * (256.0 + 16.0 * steps * control);
+  }
+  const double needed = static_cast<double>(tick_count + 1) * per_tick + inbox + decisions;
+  constexpr double usable_share = 0.75;
+  const double available = usable_share * physical_memory_bytes();
+  if (needed > available) {
+    throw InputError("this run would hold at least " + gibibytes(needed) + " in memory (" +
+                     number_text(static_cast<double>(tick_count)) + " ticks of " + number_text(n) +
+                     " agents, horizon up to " + std::to_string(longest_horizon) +
+                     " steps), more than the " + gibibytes(available) +
+                     " this machine allows a run; shorten duration_s, lengthen base_period_s, "
+                     "or use fewer agents or a shorter horizon");
+  }
 }
 
 }  // namespace
@@ -47,22 +103,36 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
     : agents_(std::move(agents)), network_(std::move(network)), settings_(settings) {
   if (!network_) network_ = std::make_unique<AllToAllNetwork>();
   if (!std::isfinite(settings_.base_period_s) || settings_.base_period_s <= 0.0) {
-    throw InputError("base_period_s must be > 0 (got " + std::to_string(settings_.base_period_s) +
+    throw InputError("base_period_s must be > 0 (got " + number_text(settings_.base_period_s) +
                      ")");
   }
   if (!std::isfinite(settings_.duration_s) || settings_.duration_s <= 0.0) {
-    throw InputError("duration_s must be > 0 (got " + std::to_string(settings_.duration_s) + ")");
+    throw InputError("duration_s must be > 0 (got " + number_text(settings_.duration_s) + ")");
   }
   if (settings_.threads < 0) throw InputError("threads must be >= 0");
+  // Ticks are counted in int; far below that a run is already days of wall time.
+  const double ticks = settings_.duration_s / settings_.base_period_s;
+  if (!(ticks <= static_cast<double>(max_tick_count))) {
+    throw InputError("duration_s / base_period_s = " + number_text(settings_.duration_s) + " / " +
+                     number_text(settings_.base_period_s) + " is " + number_text(ticks) +
+                     " ticks; a run may take at most " + std::to_string(max_tick_count) +
+                     " ticks (shorten duration_s or lengthen base_period_s)");
+  }
   tick_count_ = whole_ratio(settings_.duration_s, settings_.base_period_s, "duration_s");
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     Agent& agent = agents_[i];
     SKEIN_ASSERT(agent.id == static_cast<int>(i), "agent ids must be 0..n-1 in order");
     SKEIN_ASSERT(agent.dynamics && agent.controller, "agent needs dynamics and a controller");
     SKEIN_ASSERT(agent.state.size() == agent.dynamics->state_dim(), "agent state dimension");
-    ticks_per_decision_.push_back(whole_ratio(agent.controller->period_s(), settings_.base_period_s,
-                                              "controller period of agent '" + agent.name + "'"));
+    const double period_s = agent.controller->period_s();
+    const std::string what = "controller period of agent '" + agent.name + "'";
+    if (!(period_s <= settings_.duration_s * (1.0 + 1e-9))) {
+      throw InputError(what + " (" + number_text(period_s) + " s) is longer than duration_s (" +
+                       number_text(settings_.duration_s) + " s)");
+    }
+    ticks_per_decision_.push_back(whole_ratio(period_s, settings_.base_period_s, what));
   }
+  check_memory(agents_, ticks_per_decision_, tick_count_);
 }
 
 RunRecord DmpcLoop::run(LoopObserver* observer) {
@@ -127,8 +197,8 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         const long stride = std::lround(ratio);
         if (stride < 1 || std::abs(ratio - static_cast<double>(stride)) > 1e-9) {
           throw InputError("agent '" + agents_[j].name + "' predicts every " +
-                           std::to_string(box.prediction.dt_s) + " s but agent '" + agent.name +
-                           "' needs predictions every " + std::to_string(horizon->dt_s) +
+                           number_text(box.prediction.dt_s) + " s but agent '" + agent.name +
+                           "' needs predictions every " + number_text(horizon->dt_s) +
                            " s, which is not a whole multiple of it");
         }
         const double offset = (time_s - box.prediction.start_time_s) / box.prediction.dt_s;
@@ -188,6 +258,13 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       if (!last) {
         next.resize(agent.state.size());
         agent.dynamics->step(agent.state, held[i], base, next);
+        // A state that overflowed would make every later cost, metric and file nonsense;
+        // the run stops here instead of finishing as if it had worked.
+        if (!next.allFinite()) {
+          throw Error("agent '" + agent.name +
+                      "' reached a state that is not finite at t = " + number_text(time_s + base) +
+                      " s; the problem's scale overflows double precision");
+        }
         agent.state = next;
       }
     }

@@ -190,7 +190,7 @@ Prediction MpcProblem::predict(const Eigen::Ref<const Eigen::VectorXd>& decision
 }
 
 std::string MpcProblem::label() const {
-  return "agent " + std::to_string(agent_id_) + " at t = " + std::to_string(time_s_) + " s";
+  return "agent " + std::to_string(agent_id_) + " at t = " + number_text(time_s_) + " s";
 }
 
 }  // namespace skein

@@ -29,7 +29,7 @@ const std::string* OptionReader::take(std::string_view name) {
 void OptionReader::bad_value(std::string_view name, const std::string& text,
                              std::string_view expected) const {
   throw InputError("option '" + std::string(name) + "' of " + owner_ + ": expected " +
-                   std::string(expected) + ", got '" + text + "'");
+                   std::string(expected) + ", got " + quoted_input(text));
 }
 
 namespace {
@@ -90,7 +90,7 @@ void OptionReader::finish() const {
     bool claimed = false;
     for (const auto& name : known_) claimed = claimed || name == key;
     if (!claimed) {
-      throw InputError("unknown option '" + key + "' for " + owner_ +
+      throw InputError("unknown option " + quoted_input(key) + " for " + owner_ +
                        "; valid options: " + join(known_));
     }
   }
@@ -120,10 +120,18 @@ void OptionDescriber::operator()(std::string_view name, const std::string& field
   infos_.push_back({std::string(name), "string", field, std::string(description)});
 }
 
+namespace {
+// A value for a message: as it is when short and printable, else quoted_input's form.
+std::string printable(std::string_view text) {
+  const std::string quoted = quoted_input(text);
+  return quoted == "'" + std::string(text) + "'" ? std::string(text) : quoted;
+}
+}  // namespace
+
 void reject_option(std::string_view owner, std::string_view name, std::string_view requirement,
                    std::string_view got) {
   throw InputError("option '" + std::string(name) + "' of " + std::string(owner) + " must be " +
-                   std::string(requirement) + " (got " + std::string(got) + ")");
+                   std::string(requirement) + " (got " + printable(got) + ")");
 }
 
 }  // namespace skein

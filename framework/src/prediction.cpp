@@ -13,10 +13,10 @@ Eigen::MatrixXd Prediction::window(double time_s, int window_count, int stride) 
   const long offset = std::lround(offset_steps);
   if (std::abs(offset_steps - static_cast<double>(offset)) > 1e-6 || offset < 0 ||
       offset + static_cast<long>(window_count - 1) * stride >= count()) {
-    throw Error("prediction made for t = " + std::to_string(start_time_s) + " s with " +
-                std::to_string(count()) + " states every " + std::to_string(dt_s) +
+    throw Error("prediction made for t = " + number_text(start_time_s) + " s with " +
+                std::to_string(count()) + " states every " + number_text(dt_s) +
                 " s does not cover " + std::to_string(window_count) + " states every " +
-                std::to_string(stride * dt_s) + " s from t = " + std::to_string(time_s) + " s");
+                number_text(stride * dt_s) + " s from t = " + number_text(time_s) + " s");
   }
   return states(Eigen::all, Eigen::seqN(offset, window_count, stride));
 }

@@ -120,13 +120,13 @@ ProblemComparison run_problem_comparison(const ProblemComparisonSpec& spec,
   const std::string reference = spec.reference.empty() ? base.solver : spec.reference;
   // Without --reference the scenario's own solver steers, with its options.
   std::vector<std::string> overrides;
-  if (!spec.reference.empty()) overrides.push_back("solver={name: " + reference + "}");
+  if (!spec.reference.empty()) overrides.push_back(solver_override(reference));
   overrides.insert(overrides.end(), spec.overrides.begin(), spec.overrides.end());
   const Scenario scenario = load_scenario(spec.scenario_file, overrides);
   // Each compared solver as if it steered the run: unknown names, and solvers that
   // cannot take the problem's constraints, are refused before anything runs.
   for (const auto& name : spec.solvers) {
-    std::vector<std::string> as_reference{"solver={name: " + name + "}"};
+    std::vector<std::string> as_reference{solver_override(name)};
     as_reference.insert(as_reference.end(), spec.overrides.begin(), spec.overrides.end());
     ScenarioRun check(load_scenario(spec.scenario_file, as_reference), plugins, solvers, 1);
   }

@@ -1,8 +1,13 @@
 #include "skein/framework/recorder.hpp"
 
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
 #include <charconv>
+#include <climits>
 #include <fstream>
 #include <limits>
 #include <system_error>
@@ -135,15 +140,116 @@ nlohmann::json finite_or_null(double value) {
 
 }  // namespace
 
-void check_output_directory(const fs::path& directory, const std::string& marker) {
+namespace {
+
+// The staging and retired siblings of a target directory: ".NAME.tmp-PID-N" and
+// ".NAME.old-PID-N". The longest tag is a 10-digit pid and a 10-digit counter.
+std::string sibling_prefix(const fs::path& target, const char* kind) {
+  return "." + target.filename().string() + "." + kind + "-";
+}
+constexpr std::size_t longest_tag_chars = 21;
+
+// The nearest ancestor of `target` that exists (the target itself does not, or is
+// about to be replaced).
+fs::path existing_ancestor(const fs::path& target) {
+  fs::path ancestor = target.parent_path();
   std::error_code error;
-  if (!fs::exists(directory, error)) return;
-  if (!fs::is_directory(directory)) {
-    throw InputError(directory.string() + ": exists and is not a directory");
+  while (!ancestor.empty() && !fs::exists(ancestor, error)) {
+    if (ancestor == ancestor.parent_path()) break;
+    ancestor = ancestor.parent_path();
   }
-  if (!fs::is_empty(directory) && !fs::is_regular_file(directory / marker)) {
-    throw InputError(directory.string() + ": exists and is not a skein output directory (no " +
-                     marker + "); refusing to replace it — choose another --out");
+  return ancestor;
+}
+
+// Staging directories of skein processes that no longer run (killed mid-write) are
+// removed; a retired directory whose replacement never arrived is put back.
+void clean_stale_siblings(const fs::path& target) {
+  std::error_code error;
+  const fs::path parent = target.parent_path();
+  if (!fs::is_directory(parent, error)) return;
+  for (const char* kind : {"tmp", "old"}) {
+    const std::string prefix = sibling_prefix(target, kind);
+    for (const auto& entry : fs::directory_iterator(parent, error)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind(prefix, 0) != 0) continue;
+      long pid = 0;
+      const char* first = name.data() + prefix.size();
+      const auto parsed = std::from_chars(first, name.data() + name.size(), pid);
+      if (parsed.ec != std::errc() || pid <= 0 || parsed.ptr == first || *parsed.ptr != '-')
+        continue;
+      if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
+      std::error_code ignored;
+      if (std::string_view(kind) == "old" && !fs::exists(target, ignored)) {
+        fs::rename(entry.path(), target, ignored);
+      } else {
+        fs::remove_all(entry.path(), ignored);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void check_output_directory(const fs::path& directory, const std::string& marker) {
+  if (directory.empty()) throw InputError("the output directory name is empty; give --out DIR");
+  const std::string name = quoted_input(directory.string(), 80);
+  const fs::path target = fs::absolute(directory).lexically_normal();
+  if (target.filename().empty() || target == target.root_path()) {
+    throw InputError(name + ": not usable as an output directory (it has no name)");
+  }
+  std::error_code error;
+  if (fs::exists(directory, error)) {
+    if (!fs::is_directory(directory)) {
+      throw InputError(name + ": exists and is not a directory");
+    }
+    if (!fs::is_empty(directory, error) && !fs::is_regular_file(directory / marker)) {
+      throw InputError(name + ": exists and is not a skein output directory (no " + marker +
+                       "); refusing to replace it — choose another --out");
+    }
+  }
+  // Everything the write will need, checked before any work: a writable place to
+  // create the directory and its staging sibling, and names the file system takes.
+  const fs::path ancestor = existing_ancestor(target);
+  if (!fs::is_directory(ancestor, error)) {
+    throw InputError(name + ": cannot be created, " + ancestor.string() + " is not a directory");
+  }
+  long name_max = ::pathconf(ancestor.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = 255;
+  const std::size_t staging_chars = sibling_prefix(target, "tmp").size() + longest_tag_chars;
+  for (const auto& part : target.lexically_relative(ancestor)) {
+    if (part.string().size() > static_cast<std::size_t>(name_max)) {
+      throw InputError(name + ": the name '" + part.string().substr(0, 40) +
+                       "...' is longer than the file system's " + std::to_string(name_max) +
+                       " characters");
+    }
+  }
+  if (staging_chars > static_cast<std::size_t>(name_max)) {
+    throw InputError(name +
+                     ": the name is too long: skein writes through a staging "
+                     "directory named ." +
+                     target.filename().string().substr(0, 20) +
+                     "....tmp-PID-N, and that must fit the file system's " +
+                     std::to_string(name_max) + " characters (keep the name under " +
+                     std::to_string(name_max - static_cast<long>(staging_chars) +
+                                    static_cast<long>(target.filename().string().size())) +
+                     ")");
+  }
+  // A real probe, not access(): it answers for root, read-only mounts and /proc alike,
+  // and proves that a name as long as the staging directory's is taken.
+  const fs::path probe =
+      ancestor / (sibling_prefix(target, "tmp") + std::to_string(::getpid()) + "-probe" +
+                  std::string(longest_tag_chars - std::to_string(::getpid()).size() - 6, '0'));
+  if (::mkdir(probe.c_str(), 0700) != 0) {
+    throw InputError(name + ": cannot be written: creating a directory in " + ancestor.string() +
+                     " failed (" + std::generic_category().message(errno) + ")");
+  }
+  ::rmdir(probe.c_str());
+  constexpr std::size_t longest_inner_path_chars = 64;  // runs/<solver>-seed<S>/figures/...
+  if (target.string().size() + longest_inner_path_chars > PATH_MAX) {
+    throw InputError(name +
+                     ": the path is too long for the files skein writes "
+                     "inside it (at most " +
+                     std::to_string(PATH_MAX - longest_inner_path_chars) + " characters)");
   }
 }
 
@@ -262,10 +368,11 @@ void write_directory_atomically(const fs::path& directory, const std::string& ma
   const fs::path target = fs::absolute(directory).lexically_normal();
   const fs::path parent = target.parent_path();
   fs::create_directories(parent);
+  clean_stale_siblings(target);
   static std::atomic<int> counter = 0;
   const std::string tag = std::to_string(::getpid()) + "-" + std::to_string(++counter);
-  const fs::path staging = parent / ("." + target.filename().string() + ".tmp-" + tag);
-  const fs::path retired = parent / ("." + target.filename().string() + ".old-" + tag);
+  const fs::path staging = parent / (sibling_prefix(target, "tmp") + tag);
+  const fs::path retired = parent / (sibling_prefix(target, "old") + tag);
   try {
     fs::create_directory(staging);
     fill(staging);

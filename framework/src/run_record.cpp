@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "skein/framework/error.hpp"
+
 namespace skein {
 
 SeparationSummary min_separation(const RunRecord& record) {
@@ -32,6 +34,36 @@ int ticks_closer_than(const RunRecord& record, double distance_m) {
     ticks += close ? 1 : 0;
   }
   return ticks;
+}
+
+bool SolveFailures::too_many() const {
+  return solves > 0 &&
+         static_cast<double>(failed) > max_failed_solve_share * static_cast<double>(solves);
+}
+
+std::string SolveFailures::describe() const {
+  std::string text = std::to_string(failed) + " of " + std::to_string(solves) + " solves failed";
+  if (!first_message.empty()) text += " (first: " + first_message + ")";
+  return text;
+}
+
+SolveFailures solve_failures(const RunRecord& record) {
+  SolveFailures out;
+  for (const DecisionRecord& decision : record.decisions) {
+    if (!decision.solve) continue;
+    ++out.solves;
+    if (decision.solve->usable()) continue;
+    ++out.failed;
+    if (out.first_message.empty()) {
+      const auto agent = static_cast<std::size_t>(decision.agent_id);
+      out.first_message =
+          (agent < record.agents.size() ? record.agents[agent].name : std::string("agent")) +
+          " at t = " + number_text(decision.time_s) +
+          " s: " + std::string(to_string(decision.solve->status)) +
+          (decision.solve->message.empty() ? "" : ", " + decision.solve->message);
+    }
+  }
+  return out;
 }
 
 Spread spread_of(std::vector<double> values) {

@@ -1,7 +1,10 @@
 #include "skein/framework/scenario.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <string_view>
 
+#include "skein/framework/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
 
 namespace skein {
@@ -15,6 +18,68 @@ const std::vector<std::string>& Scenario::top_level_keys() {
 
 namespace {
 
+// The largest cost weight accepted. Weights are relative: next to a weight of 1, one
+// above 1e12 leaves the other terms below double precision's resolution, and weights
+// near 1e308 overflow the cost to infinity.
+constexpr double max_cost_weight = 1e12;
+
+double cost_weight(const ScenarioNode& node) {
+  const double weight = node.nonnegative_double_value();
+  if (weight > max_cost_weight) {
+    node.fail("a weight must be in [0, 1e12] (got " + number_text(weight) +
+              "); weights are relative, so scale every weight down together");
+  }
+  return weight;
+}
+
+// The physical scale of a scenario's numbers, by the unit its key names. Past these a
+// problem has no meaning for vehicles (10,000 km, 100 km/s) and its squared distances,
+// weighted and summed over a horizon, approach double precision's range; a number
+// without a unit (a count, a gain, a tolerance) is held to 1e9.
+struct ScaleLimit {
+  std::string_view suffix;
+  double limit;
+  std::string_view unit;
+};
+constexpr ScaleLimit scale_limits[] = {
+    {"_mps2", 1e5, "m/s^2"}, {"_mps", 1e5, "m/s"},   {"_m", 1e7, "m"},     {"_s", 1e9, "s"},
+    {"_deg", 1e6, "deg"},    {"_dps", 1e6, "deg/s"}, {"_rad", 1e6, "rad"},
+};
+constexpr double unitless_limit = 1e9;
+
+const ScaleLimit* limit_for(std::string_view key) {
+  for (const ScaleLimit& limit : scale_limits) {
+    if (key.size() > limit.suffix.size() &&
+        key.substr(key.size() - limit.suffix.size()) == limit.suffix) {
+      return &limit;
+    }
+  }
+  return nullptr;
+}
+
+// Walks every number under `node`; `unit` is the unit of the nearest enclosing key.
+void check_scale(const ScenarioNode& node, const ScaleLimit* unit) {
+  if (node.is_map()) {
+    for (const auto& key : node.keys()) check_scale(node[key], limit_for(key));
+  } else if (node.is_sequence()) {
+    for (const auto& item : node.items()) check_scale(item, unit);
+  } else if (node.is_scalar()) {
+    const std::string text = node.as_string();
+    double value = 0.0;
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (result.ec != std::errc() || result.ptr != text.data() + text.size())
+      return;                       // not a number
+    if (std::isnan(value)) return;  // the key's own reader names it
+    const double limit = unit ? unit->limit : unitless_limit;
+    if (!(std::abs(value) <= limit)) {
+      node.fail(number_text(value) +
+                " is beyond skein's physical scale (|value| <= " + number_text(limit) +
+                (unit ? " for a key in " + std::string(unit->unit) : std::string(" for a number")) +
+                ")");
+    }
+  }
+}
+
 // Term names are dotted ("rendezvous.effort"); a scenario may write them dotted or
 // nested (costs: {rendezvous: {effort: 2}}), which is also what --set costs.a.b=2
 // produces. A map whose keys are only weight/enabled is a term's setting; any other map
@@ -25,7 +90,7 @@ void read_cost_settings(const ScenarioNode& node, const std::string& prefix,
     const ScenarioNode entry = node[key];
     const std::string term = prefix + key;
     if (entry.is_scalar()) {
-      out.push_back({term, entry.nonnegative_double_value(), std::nullopt, entry});
+      out.push_back({term, cost_weight(entry), std::nullopt, entry});
       continue;
     }
     bool is_setting = entry.is_map();
@@ -34,7 +99,7 @@ void read_cost_settings(const ScenarioNode& node, const std::string& prefix,
     }
     if (is_setting) {
       CostSetting setting{term, std::nullopt, std::nullopt, entry};
-      if (entry.has("weight")) setting.weight = entry.nonnegative_double("weight");
+      if (entry.has("weight")) setting.weight = cost_weight(entry["weight"]);
       if (entry.has("enabled")) setting.enabled = entry["enabled"].as_bool();
       out.push_back(std::move(setting));
     } else if (entry.is_map()) {
@@ -67,25 +132,36 @@ Scenario read_scenario(ScenarioNode root) {
   s.description = root.get_string("description", "");
   s.plugin = root["plugin"].as_string();
   s.seed = root.has("seed") ? root["seed"].as_uint64() : 0;
+  for (const char* key : {"duration_s", "base_period_s"}) {
+    if (const auto node = root.find(key)) check_scale(*node, limit_for(key));
+  }
   s.duration_s = root.positive_double("duration_s");
   s.base_period_s = root.positive_double("base_period_s", 0.1);
 
   const ScenarioNode horizon = root["horizon"];
   horizon.expect_only({"steps", "dt_s"});
+  check_scale(horizon, nullptr);
   const long long steps = horizon["steps"].as_int();
-  if (steps < 1 || steps > 1000)
-    horizon["steps"].fail("must be in [1, 1000] (got " + std::to_string(steps) + ")");
+  if (steps < 1 || steps > max_horizon_steps) {
+    horizon["steps"].fail("must be in [1, " + std::to_string(max_horizon_steps) + "] (got " +
+                          std::to_string(steps) + ")");
+  }
   s.horizon.steps = static_cast<int>(steps);
   s.horizon.dt_s = horizon.positive_double("dt_s");
   const double ratio = s.horizon.dt_s / s.base_period_s;
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
     horizon["dt_s"].fail("must be a whole multiple of base_period_s (" +
-                         std::to_string(s.base_period_s) + " s)");
+                         number_text(s.base_period_s) + " s)");
   }
   const double ticks = s.duration_s / s.base_period_s;
+  if (!(ticks <= static_cast<double>(max_tick_count))) {
+    root["duration_s"].fail("is " + number_text(ticks) + " ticks of base_period_s (" +
+                            number_text(s.base_period_s) + " s); a run may take at most " +
+                            std::to_string(max_tick_count) + " ticks");
+  }
   if (std::abs(ticks - std::round(ticks)) > 1e-9 * ticks) {
     root["duration_s"].fail("must be a whole multiple of base_period_s (" +
-                            std::to_string(s.base_period_s) + " s)");
+                            number_text(s.base_period_s) + " s)");
   }
 
   if (const auto solver = root.find("solver")) {
@@ -117,7 +193,14 @@ Scenario read_scenario(ScenarioNode root) {
   if (const auto costs = root.find("costs")) read_cost_settings(*costs, "", s.costs);
 
   s.problem = root.find("problem");
+  if (s.problem) check_scale(*s.problem, nullptr);
   return s;
+}
+
+std::string solver_override(const std::string& name) {
+  std::string quoted = "'";
+  for (const char c : name) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  return "solver={name: " + quoted + "'}";
 }
 
 std::unique_ptr<Network> make_network(const NetworkSetting& setting) {

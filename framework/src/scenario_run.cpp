@@ -12,7 +12,7 @@ namespace {
 // Applies the scenario's `costs:` settings to every agent whose cost has the term
 // (a leader may carry fewer terms than its wings); a term no agent carries is an error
 // naming its line and listing every valid term.
-void apply_cost_settings(const std::vector<CostSetting>& settings,
+void apply_cost_settings(const std::vector<CostSetting>& settings, const ProblemPlugin& plugin,
                          std::vector<AgentSetup>& agents) {
   for (const auto& setting : settings) {
     bool applied = false;
@@ -29,6 +29,17 @@ void apply_cost_settings(const std::vector<CostSetting>& settings,
         for (const auto& name : agent.cost->names()) {
           if (std::find(valid.begin(), valid.end(), name) == valid.end()) valid.push_back(name);
         }
+      }
+      const auto declared = plugin.cost_terms();
+      const bool known = std::any_of(declared.begin(), declared.end(),
+                                     [&](const CostTermInfo& t) { return t.name == setting.term; });
+      if (known) {
+        // A real term that this fleet happens not to use (a fleet of one has no wings).
+        setting.node.fail("no agent of this problem carries cost term '" + setting.term + "' (" +
+                          std::to_string(agents.size()) + " agent" +
+                          (agents.size() == 1 ? "" : "s") +
+                          "; their terms: " + (valid.empty() ? std::string("none") : join(valid)) +
+                          "); remove the setting or add the agents that carry it");
       }
       setting.node.fail("unknown cost term '" + setting.term + "'; valid terms: " + join(valid));
     }
@@ -94,7 +105,7 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
 
   std::vector<AgentSetup> setups = instance_->agents();
   if (setups.empty()) scenario.problem->fail("the problem defines no agents");
-  apply_cost_settings(scenario.costs, setups);
+  apply_cost_settings(scenario.costs, *plugin, setups);
   check_constraint_support(scenario, solvers, setups);
   std::vector<Agent> agents;
   for (AgentSetup& setup : setups) {
@@ -104,6 +115,9 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
     agent.role = setup.role;
     agent.dynamics = setup.dynamics;
     agent.state = setup.initial_state;
+    if (!agent.state.allFinite()) {
+      scenario.problem->fail("agent '" + setup.name + "' starts in a state that is not finite");
+    }
     std::unique_ptr<MpcController> mpc;
     if (setup.cost) {
       mpc = std::make_unique<MpcController>(setup.dynamics, scenario.horizon, setup.cost,
@@ -129,7 +143,11 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   settings.threads = threads;
   auto network = make_network(scenario.network);
   outcome_.network = network->describe();
-  loop_ = std::make_unique<DmpcLoop>(std::move(agents), std::move(network), settings);
+  try {
+    loop_ = std::make_unique<DmpcLoop>(std::move(agents), std::move(network), settings);
+  } catch (const InputError& error) {
+    scenario.root.fail(error.what());
+  }
 
   outcome_.scenario_name = scenario.name;
   outcome_.scenario_yaml = scenario.root.dump();

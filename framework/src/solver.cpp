@@ -42,8 +42,8 @@ void check_input(const Solver& solver, const LocalProblem& problem, const WarmSt
   }
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(lower[i]) || !std::isfinite(upper[i]) || lower[i] > upper[i]) {
-      throw InputError(where + "bound " + std::to_string(i) + " is [" + std::to_string(lower[i]) +
-                       ", " + std::to_string(upper[i]) +
+      throw InputError(where + "bound " + std::to_string(i) + " is [" + number_text(lower[i]) +
+                       ", " + number_text(upper[i]) +
                        "]; every bound must be finite with lower <= upper");
     }
   }
@@ -94,11 +94,16 @@ SolveResult Solver::solve(const LocalProblem& problem, const WarmStart& warm_sta
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (result.status != SolveStatus::failed) {
-    if (result.best.size() != problem.dimension() || !result.best.allFinite() ||
-        std::isnan(result.cost)) {
+    // An infinite cost is no answer either: it cannot be compared with the previous
+    // plan's, and recording it as usable would let an overflowing problem look solved.
+    if (result.best.size() != problem.dimension() || !result.best.allFinite()) {
       result.status = SolveStatus::failed;
       result.message =
           "backend returned no finite answer of dimension " + std::to_string(problem.dimension());
+    } else if (!std::isfinite(result.cost)) {
+      result.status = SolveStatus::failed;
+      result.message = "the cost at the answer is not finite (" + number_text(result.cost) +
+                       "): the problem's scale overflows double precision";
     }
   }
   if (result.status != SolveStatus::failed && problem.constraint_count() > 0) {
@@ -107,8 +112,8 @@ SolveResult Solver::solve(const LocalProblem& problem, const WarmStart& warm_sta
     if (violation.amount > problem.constraint_tolerance()) {
       result.status = SolveStatus::infeasible;
       result.message = problem.constraint_label(violation.index) + " violated by " +
-                       std::to_string(violation.amount) + " (tolerance " +
-                       std::to_string(problem.constraint_tolerance()) + ")" +
+                       number_text(violation.amount) + " (tolerance " +
+                       number_text(problem.constraint_tolerance()) + ")" +
                        (result.message.empty() ? "" : "; " + result.message);
     }
   }

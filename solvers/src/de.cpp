@@ -7,7 +7,7 @@
 namespace skein::solvers {
 
 void DeOptions::validate(const std::string& owner) const {
-  if (population < 4) reject_option(owner, "population", ">= 4", std::to_string(population));
+  check_population(owner, population, 4);
   if (!(differential_weight > 0.0 && differential_weight <= 2.0)) {
     reject_option(owner, "differential_weight", "in (0, 2]",
                   format_option_value(differential_weight));

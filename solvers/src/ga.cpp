@@ -10,7 +10,7 @@ namespace skein::solvers {
 
 void GaOptions::validate() const {
   const std::string owner = "solver 'ga'";
-  if (population < 2) reject_option(owner, "population", ">= 2", std::to_string(population));
+  check_population(owner, population, 2);
   if (!(crossover_probability >= 0.0 && crossover_probability <= 1.0)) {
     reject_option(owner, "crossover_probability", "in [0, 1]",
                   format_option_value(crossover_probability));

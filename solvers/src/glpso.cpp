@@ -13,7 +13,7 @@ namespace skein::solvers {
 
 void GlpsoOptions::validate() const {
   const std::string owner = "solver 'glpso'";
-  if (population < 2) reject_option(owner, "population", ">= 2", std::to_string(population));
+  check_population(owner, population, 2);
   if (!(inertia >= 0.0 && inertia <= 1.0)) {
     reject_option(owner, "inertia", "in [0, 1]", format_option_value(inertia));
   }

@@ -1,8 +1,21 @@
 #include "skein/solvers/initial_population.hpp"
 
+#include <string>
+
+#include "skein/framework/options.hpp"
 #include "skein/solvers/bounds_policy.hpp"
 
 namespace skein::solvers {
+
+void check_population(std::string_view owner, int population, int least, bool zero_means_default) {
+  if (zero_means_default && population == 0) return;
+  if (population < least || population > max_population) {
+    reject_option(owner, "population",
+                  "in [" + std::to_string(least) + ", " + std::to_string(max_population) + "]" +
+                      (zero_means_default ? " or 0 (the backend's default)" : ""),
+                  std::to_string(population));
+  }
+}
 
 InitialPopulation random_population(const LocalProblem& problem, int size, Random& random,
                                     const std::optional<Eigen::VectorXd>& seeded) {

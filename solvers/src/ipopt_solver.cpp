@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "skein/framework/differentiable_function_problem.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/solvers/starting_point.hpp"
 
@@ -331,6 +332,7 @@ class IpoptSolver final : public Solver {
     if (app_->Initialize() != Ipopt::Solve_Succeeded) {
       throw InputError("solver 'ipopt': Ipopt rejected its options");
     }
+    if (!extra_names_.empty()) check_extra_options_solve();
   }
 
   std::string name() const override { return "ipopt"; }
@@ -438,6 +440,25 @@ class IpoptSolver final : public Solver {
 
   IpoptOptions options_;
   std::set<std::string> extra_names_;  // the Ipopt options `extra` set
+
+  // Ipopt's registry accepts some values only a solve can refuse: a linear_solver that
+  // is not in this build (Debian's Ipopt has MUMPS only) fails every solve. One solve
+  // of min x^2 on [-1, 1] tells before the run, not after it.
+  void check_extra_options_solve() {
+    const auto square = [](const auto& x) { return x[0] * x[0]; };
+    const DifferentiableFunctionProblem probe("the option check x^2",
+                                              Eigen::VectorXd::Constant(1, -1.0),
+                                              Eigen::VectorXd::Constant(1, 1.0), square);
+    WarmStart start;
+    start.previous_best = Eigen::VectorXd::Constant(1, 0.5);
+    const SolveResult result = do_solve(probe, start, 0);
+    last_multipliers_.reset();
+    if (result.status == SolveStatus::failed) {
+      throw InputError("option 'extra' of solver 'ipopt': Ipopt cannot solve with '" +
+                       options_.extra + "' (" + result.message +
+                       "); a linear_solver must be one this Ipopt was built with (mumps)");
+    }
+  }
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   std::optional<Multipliers> last_multipliers_;
 };

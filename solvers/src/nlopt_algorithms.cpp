@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "skein/solvers/initial_population.hpp"
+
 namespace skein::solvers {
 
 void NloptOptions::validate(const std::string& owner) const {
@@ -17,7 +19,7 @@ void NloptOptions::validate(const std::string& owner) const {
   if (max_evaluations < 0) {
     reject_option(owner, "max_evaluations", ">= 0", std::to_string(max_evaluations));
   }
-  if (population < 0) reject_option(owner, "population", ">= 0", std::to_string(population));
+  check_population(owner, population, 1, true);
   if (max_evaluations == 0 && max_time_s == 0.0 && ftol_rel == 0.0 && ftol_abs == 0.0 &&
       xtol_rel == 0.0) {
     reject_option(owner, "max_evaluations", "> 0 when no other stopping rule is set", "0");

@@ -15,7 +15,7 @@ namespace skein::solvers {
 
 void ShadeOptions::validate() const {
   const std::string owner = "solver 'shade'";
-  if (population < 4) reject_option(owner, "population", ">= 4", std::to_string(population));
+  check_population(owner, population, 4);
   if (memory_size < 1) reject_option(owner, "memory_size", ">= 1", std::to_string(memory_size));
   // Below 2/NP the pbest pool would be padded to two anyway, so p would mean nothing.
   const double p_min = 2.0 / population;

@@ -310,7 +310,7 @@ TEST(FormationScenario, ErrorsNameTheKey) {
   EXPECT_THAT(message({"problem.random_start={count: 3, x_m: [-100, 0], y_m: [-100, 100]}"}),
               HasSubstr("give exactly one of 'vehicles' (a list) and 'random_start'"));
   EXPECT_THAT(message({"problem.vehicle_defaults.max_speed_mps=70"}),
-              HasSubstr("starts at 80.000000 m/s, outside its speed range"));
+              HasSubstr("starts at 80 m/s, outside its speed range"));
   EXPECT_THAT(message({"problem.vehicle_defaults.max_heading_rate_dps=-1"}),
               HasSubstr("key 'problem.vehicle_defaults.max_heading_rate_dps': must be > 0"));
   EXPECT_THAT(message({"problem.vehicles=[{start_m: [0, 0]}]"}),

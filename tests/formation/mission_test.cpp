@@ -291,8 +291,8 @@ TEST(MissionScenario, ErrorsNameTheKeyAndWhatWouldBeValid) {
               HasSubstr("key 'problem.mission.orbit': 'orbit' applies to circle assembly only"));
   EXPECT_THAT(mission_error({"problem.mission.guidance_period_s=0.3"}),
               HasSubstr("key 'problem.mission.guidance_period_s': the DMPC period "
-                        "(horizon.dt_s = 0.500000 s) must be a whole multiple of the guidance "
-                        "period (0.300000 s)"));
+                        "(horizon.dt_s = 0.5 s) must be a whole multiple of the guidance "
+                        "period (0.3 s)"));
   EXPECT_THAT(mission_error({"problem.mission.orbit.altitude_m=50"}),
               HasSubstr("problem.mission.orbit.altitude_m"));
   EXPECT_THAT(mission_error({"problem.vehicles=[{start_m: [0, 0, 0]}, {start_m: [0, 0, 0], "
@@ -309,14 +309,13 @@ TEST(MissionScenario, ErrorsNameTheKeyAndWhatWouldBeValid) {
   EXPECT_THAT(mission_error({"problem.vehicles=[{start_m: [0, 0, 0], departure_s: -1}]"}),
               HasSubstr("key 'problem.vehicles[0].departure_s'"));
   EXPECT_THAT(mission_error({"problem.mission.spacing_m=300"}),
-              HasSubstr("5 vehicles spaced 300.000000 m apart do not fit on an orbit of "
-                        "942.477796 m"));
+              HasSubstr("5 vehicles spaced 300 m apart do not fit on an orbit of "
+                        "942.478 m"));
   EXPECT_THAT(mission_error({"problem.mission.climb_tolerance_m=3"}),
               HasSubstr("'climb_tolerance_m' applies to line assembly only"));
-  EXPECT_THAT(
-      mission_error({"problem.vehicle_defaults.expected_speed_mps=75"}),
-      HasSubstr("key 'problem.vehicles[0]': vehicle 'uav1' expects 75.000000 m/s, above its "
-                "max_speed_mps 60.000000"));
+  EXPECT_THAT(mission_error({"problem.vehicle_defaults.expected_speed_mps=75"}),
+              HasSubstr("key 'problem.vehicles[0]': vehicle 'uav1' expects 75 m/s, above its "
+                        "max_speed_mps 60"));
   EXPECT_THAT(mission_error({"problem.mission.altitude_m=-50"}),
               HasSubstr("key 'problem.mission.altitude_m': must be > 0"));
   EXPECT_EQ(mission_error({"duration_s=3"}), "no error");

@@ -126,8 +126,8 @@ TEST(DmpcLoop, APredictionThatCannotBeSampledIsBadInput) {
     loop.run();
     FAIL() << "no error";
   } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("agent 'coarse' predicts every 0.200000 s but agent "
-                                        "'planner' needs predictions every 0.500000 s, which is "
+    EXPECT_THAT(error.what(), HasSubstr("agent 'coarse' predicts every 0.2 s but agent "
+                                        "'planner' needs predictions every 0.5 s, which is "
                                         "not a whole multiple of it"));
   }
 }

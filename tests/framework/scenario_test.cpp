@@ -85,7 +85,7 @@ TEST(Scenario, ErrorsNameTheLineAndTheKey) {
             "scenario.yaml:7: key 'horizon.dt_s': must be > 0 (got -0.5)");
   EXPECT_EQ(load_error(replace(kValid, "dt_s: 0.5", "dt_s: 0.25")),
             "scenario.yaml:7: key 'horizon.dt_s': must be a whole multiple of base_period_s "
-            "(0.100000 s)");
+            "(0.1 s)");
   EXPECT_EQ(load_error(replace(kValid, "seed: 3", "seed: -3")),
             "scenario.yaml:3: key 'seed': expected a non-negative integer, got '-3'");
 }

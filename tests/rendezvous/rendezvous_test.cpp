@@ -142,10 +142,9 @@ TEST(Rendezvous, ScenarioErrorsNameTheKey) {
   EXPECT_THAT(
       message({"costs.rendezvous.colision=3"}),
       HasSubstr("unknown cost term 'rendezvous.colision'; valid terms: rendezvous.terminal"));
-  EXPECT_THAT(
-      message({"solver.options.population=2"}),
-      HasSubstr(
-          "rendezvous-4.yaml:12: key 'solver': option 'population' of solver 'de' must be >= 4"));
+  EXPECT_THAT(message({"solver.options.population=2"}),
+              HasSubstr("rendezvous-4.yaml:12: key 'solver': option 'population' of solver 'de' "
+                        "must be in [4, 100000]"));
   EXPECT_THAT(
       message({"plugin=swarm"}),
       HasSubstr("key 'plugin': unknown plugin 'swarm'; valid plugins: formation, rendezvous"));

@@ -118,7 +118,7 @@ TEST(De, InvalidOptionsAreRejectedByName) {
     return std::string("no error");
   };
   EXPECT_EQ(message({{"population", "3"}}),
-            "option 'population' of solver 'de' must be >= 4 (got 3)");
+            "option 'population' of solver 'de' must be in [4, 100000] (got 3)");
   EXPECT_THAT(message({{"crossover_rate", "1.5"}}),
               HasSubstr("'crossover_rate' of solver 'de' must be in [0, 1]"));
   EXPECT_THAT(message({{"differential_weight", "0"}}), HasSubstr("must be in (0, 2]"));

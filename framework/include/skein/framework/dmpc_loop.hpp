@@ -21,6 +21,10 @@
 
 namespace skein {
 
+// The most ticks (duration_s / base_period_s) one run may take. Past it a run is days of
+// wall time, and tick arithmetic is in int.
+inline constexpr int max_tick_count = 100'000'000;
+
 struct LoopSettings {
   double base_period_s = 0.1;  // simulation period
   double duration_s = 10.0;    // simulated time
@@ -37,8 +41,10 @@ class LoopObserver {
 
 class DmpcLoop {
  public:
-  // Throws InputError if a controller period is not a multiple of the base period,
-  // or settings are invalid.
+  // Throws InputError if a controller period is not a multiple of the base period or
+  // longer than the run, the run has more than max_tick_count ticks or would need more
+  // memory than the machine has (checked before anything is allocated), or settings
+  // are invalid.
   DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network, LoopSettings settings);
 
   // Runs the whole simulation once; the agents end in their final states, so a second

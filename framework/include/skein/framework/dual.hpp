@@ -9,6 +9,7 @@
 // (differentiable_dynamics.hpp, differentiable_term.hpp). Gradient backends then get
 // exact first and second derivatives, never finite differences.
 #include <algorithm>
+#include <cmath>
 #include <type_traits>
 
 #include <Eigen/Core>
@@ -94,13 +95,37 @@ typename A::Scalar squared_distance(const A& a, const B& b) {
     return sum;
   }
 }
+// On dual numbers the chain rule through sqrt divides by the distance, so at (or within
+// rounding of) zero it gives inf * 0 = NaN derivatives, which a gradient backend cannot
+// survive (Ipopt's linear solver crashes on them). Below `coincident_distance_m` the
+// distance is not differentiable in any useful sense; skein then takes the subgradient
+// along the first axis (d/dx of |x| at 0 is any unit vector), which is finite, keeps a
+// zero second derivative and points two coincident agents apart.
+inline constexpr double coincident_distance_m = 1e-9;
+
 template <class A, class B>
 typename A::Scalar distance(const A& a, const B& b) {
-  if constexpr (std::is_same_v<typename A::Scalar, double>) {
+  using T = typename A::Scalar;
+  if constexpr (std::is_same_v<T, double>) {
     return (a - b).norm();
   } else {
     using std::sqrt;
-    return sqrt(squared_distance(a, b));
+    const T squared = squared_distance(a, b);
+    if (value_of(squared) > coincident_distance_m * coincident_distance_m) return sqrt(squared);
+    T along_first_axis = a[0] - b[0];
+    along_first_axis +=
+        constant_like(along_first_axis, std::sqrt(value_of(squared)) - value_of(along_first_axis));
+    return along_first_axis;
+  }
+}
+// ||v|| for a vector of any scalar, with the same finite derivative at zero.
+template <class V>
+typename V::Scalar norm_of(const V& v) {
+  using T = typename V::Scalar;
+  if constexpr (std::is_same_v<T, double>) {
+    return v.norm();
+  } else {
+    return distance(v, Eigen::Matrix<double, V::RowsAtCompileTime, 1>::Zero(v.size()));
   }
 }
 

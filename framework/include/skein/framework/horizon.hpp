@@ -4,12 +4,16 @@
 
 namespace skein {
 
+// The longest horizon skein accepts: 1000 steps is already a problem of thousands of
+// variables per agent per step; past it a run only exhausts memory.
+inline constexpr int max_horizon_steps = 1000;
+
 struct Horizon {
   int steps = 0;      // N
   double dt_s = 0.0;  // prediction and control period
 
   double duration_s() const { return steps * dt_s; }
-  // Throws InputError unless steps >= 1 and dt_s > 0.
+  // Throws InputError unless 1 <= steps <= max_horizon_steps and dt_s > 0.
   void validate() const;
 };
 

@@ -59,6 +59,19 @@ SeparationSummary min_separation(const RunRecord& record);
 // Ticks at which some pair was closer than `distance_m`.
 int ticks_closer_than(const RunRecord& record, double distance_m);
 
+// Solves that gave no usable answer (failed or infeasible), out of all that ran.
+struct SolveFailures {
+  long long solves = 0;
+  long long failed = 0;
+  std::string first_message;  // the first failure's message, with its agent and time
+  // More than max_failed_solve_share of the solves failed: the shifted previous plan then
+  // flew most of the run, and its metrics describe no solver. `skein` exits 1.
+  bool too_many() const;
+  std::string describe() const;  // "20 of 20 solves failed (first: ...)"
+};
+inline constexpr double max_failed_solve_share = 0.5;
+SolveFailures solve_failures(const RunRecord& record);
+
 // Median, 95th percentile and maximum of a sample (nearest-rank percentile); zeros
 // for an empty sample.
 struct Spread {

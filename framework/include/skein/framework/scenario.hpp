@@ -66,6 +66,10 @@ Scenario load_scenario(const std::filesystem::path& file,
                        const std::vector<std::string>& overrides = {});
 Scenario read_scenario(ScenarioNode root);
 
+// The override that replaces a scenario's solver by `name`, options and all
+// ("solver={name: 'de'}"); the name is quoted, so no name can inject YAML.
+std::string solver_override(const std::string& name);
+
 std::unique_ptr<Network> make_network(const NetworkSetting& setting);
 
 }  // namespace skein

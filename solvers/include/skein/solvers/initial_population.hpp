@@ -2,6 +2,7 @@
 // The initial population every evolutionary backend starts from: points drawn
 // uniformly in the problem's box, each evaluated once and counted.
 #include <optional>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -16,6 +17,15 @@ struct InitialPopulation {
   Eigen::Index best = 0;    // index of the lowest cost (the first of equals)
   long long evaluations = 0;
 };
+
+// The population sizes a population-based backend accepts: at least `least` (what its
+// operators draw from), at most max_population. A larger one is never a useful local
+// search, and its members alone would need gigabytes per agent and step.
+inline constexpr int max_population = 100000;
+// Throws InputError naming the option unless least <= population <= max_population
+// (population 0 passes when `zero_means_default`: the backend then picks its own).
+void check_population(std::string_view owner, int population, int least,
+                      bool zero_means_default = false);
 
 // `size` uniform draws from the box. A `seeded` individual (clipped into the box)
 // takes the place of the first draw, which is drawn all the same, so the random stream

@@ -29,7 +29,7 @@ class DoubleIntegrator final : public DifferentiableDynamics<DoubleIntegrator> {
         state.template head<2>() + state.template tail<2>() * dt_s + 0.5 * control * dt_s * dt_s;
     next.template tail<2>() = state.template tail<2>() + control * dt_s;
     using T = typename State::Scalar;  // never `auto`: AutoDiff yields expression types
-    const T speed = next.template tail<2>().norm();
+    const T speed = norm_of(next.template tail<2>());
     if (value_of(speed) > max_speed_mps_) next.template tail<2>() *= max_speed_mps_ / speed;
   }
 

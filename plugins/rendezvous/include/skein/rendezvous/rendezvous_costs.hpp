@@ -99,10 +99,10 @@ T closest_approach_m(const Eigen::Matrix<T, 2, 1>& offset_start,
                      const Eigen::Matrix<T, 2, 1>& offset_end) {
   const Eigen::Matrix<T, 2, 1> change = offset_end - offset_start;
   const T length_squared = change.squaredNorm();
-  if (!(value_of(length_squared) > 0.0)) return offset_start.norm();
+  if (!(value_of(length_squared) > 0.0)) return norm_of(offset_start);
   const T unclamped = -offset_start.dot(change) / length_squared;
   const T tau = clamp_to(unclamped, 0.0, 1.0);
-  return (offset_start + tau * change).norm();
+  return norm_of(Eigen::Matrix<T, 2, 1>(offset_start + tau * change));
 }
 inline double closest_approach_m(const Eigen::Vector2d& offset_start,
                                  const Eigen::Vector2d& offset_end) {
