@@ -32,7 +32,7 @@ SolverCapabilities nlopt_capabilities(const NloptAlgorithm& algorithm) {
   c.stochastic = algorithm.stochastic;
   c.handles_constraints = algorithm.inequality_constraints;
   c.handles_equality_constraints = algorithm.equality_constraints;
-  c.uses_previous_best = true;
+  c.uses_previous_best = algorithm.uses_start_point;
   return c;
 }
 
@@ -62,8 +62,9 @@ const std::vector<NloptAlgorithm>& nlopt_algorithms() {
       {"crs2", "GN_CRS2_LM", "NLopt CRS2 with local mutation: controlled random search (global)",
        false, true},
       {"esch", "GN_ESCH", "NLopt ESCH: evolutionary algorithm (global)", false, true},
+      // DIRECT-L samples the box from its centre and never evaluates the start point.
       {"direct", "GN_DIRECT_L", "NLopt DIRECT-L: deterministic division of the box (global)", false,
-       false},
+       false, false, false, false},
   };
   return algorithms;
 }

@@ -179,7 +179,10 @@ class NloptSolver final : public Solver {
     // NLopt's generator is per thread; seeding it here makes each solve reproducible.
     nlopt_srand(static_cast<unsigned long>(seed));
 
-    Eigen::VectorXd x = starting_point(problem, warm_start);
+    // An algorithm that never evaluates its start (DIRECT-L) declares no warm start and
+    // gets none, so that what it is handed cannot matter.
+    Eigen::VectorXd x =
+        starting_point(problem, algorithm_.uses_start_point ? warm_start : WarmStart{});
     double cost = 0.0;
     const nlopt_result code = nlopt_optimize(optimizer.handle, x.data(), &cost);
     if (evaluation.error) std::rethrow_exception(evaluation.error);

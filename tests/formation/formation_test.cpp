@@ -198,6 +198,28 @@ TEST(FormationCosts, EachTermMatchesAHandComputedValue) {
   EXPECT_NEAR(HeadingTerm(Eigen::Vector2d(100, 100)).value(c.context()), e0 * e0 + e1 * e1, 1e-12);
 }
 
+// The slot turns with the leader's heading at each step of its prediction: here the
+// leader heads north, then west, then south (heading row 4 of its states).
+TEST(FormationCosts, SlotsFollowTheLeadersHeadingAtEveryHorizonStep) {
+  TinyCase c;
+  c.neighbours[0].states.row(FixedWing::heading) << std::numbers::pi / 2, std::numbers::pi,
+      -std::numbers::pi / 2;
+  const Eigen::Vector3d offset(-40, 10, 0);  // 40 m behind, 10 m to the left
+  // Slots: q = 0 (50,0,60) + R(90 deg)(-40,10) = (40,-40,60);
+  //        q = 1 (60,0,60) + R(180 deg)(-40,10) = (100,-10,60);
+  //        q = 2 (70,0,60) + R(-90 deg)(-40,10) = (80,40,60).
+  // Own positions (0,0,60), (10,0,60), (20,0,60).
+  // Tracking: (40^2 + 40^2) + (90^2 + 10^2) = 3200 + 8200.
+  EXPECT_NEAR(SlotTrackingTerm(0, offset).value(c.context()), 11400.0, 1e-9);
+  // Terminal: (20 - 80)^2 + (0 - 40)^2.
+  EXPECT_NEAR(TerminalSlotTerm(0, offset).value(c.context()), 5200.0, 1e-9);
+  // Only the last step's heading moves the terminal slot: west puts it at (110,-10,60),
+  // (20 - 110)^2 + 10^2, and leaves the tracking term alone.
+  c.neighbours[0].states(FixedWing::heading, 2) = std::numbers::pi;
+  EXPECT_NEAR(TerminalSlotTerm(0, offset).value(c.context()), 8200.0, 1e-9);
+  EXPECT_NEAR(SlotTrackingTerm(0, offset).value(c.context()), 11400.0, 1e-9);  // q = 0, 1 only
+}
+
 TEST(FormationCosts, HeadingErrorWrapsTheShortWayRound) {
   TinyCase c;
   c.states.row(4).setConstant(std::numbers::pi - 0.1);  // heading nearly west
@@ -336,6 +358,20 @@ RunOutcome run_sim2(const std::vector<std::string>& sets) {
   return run.run();
 }
 
+// The whole record, tick by tick and decision by decision, is the same on one thread
+// as on two, for the paper's warm-started DE (population and plan carried over).
+TEST(PaperSim2, TheSameSeedRecordsTheSameRunOnOneThreadAndOnTwo) {
+  const std::vector<std::string> sets{"duration_s=3", "solver={name: pre-dmpc-de}", "seed=4"};
+  const Scenario scenario = load_scenario(testing::source_path("scenarios/paper-sim2.yaml"), sets);
+  const RunOutcome one =
+      ScenarioRun(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 1).run();
+  const RunOutcome two =
+      ScenarioRun(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2).run();
+  ASSERT_EQ(one.record.tick_count(), 31);
+  ASSERT_EQ(one.record.decisions.size(), 5u * 6u);
+  EXPECT_TRUE(testing::same_run(one.record, two.record));
+}
+
 // Measured with DE, seeds 1-5: formed (summed wing error below 30 m and staying) at
 // 10.9 s, closest pair about 69 m; the test allows up to 25 s and asserts D.
 TEST(PaperSim2, DeBuildsTheFormationBefore25SecondsWithoutASeparationBelowD) {
@@ -421,6 +457,59 @@ TEST(FormationPlugin, CollisionHandlingIsPenaltyOrConstraint) {
     EXPECT_THAT(error.what(), HasSubstr("collision"));
     EXPECT_THAT(error.what(), HasSubstr("unknown collision handling 'hard'; valid: penalty, "
                                         "constraint"));
+  }
+}
+
+// Every wing's slot terms as paper-sim2 builds them, against a leader prediction that
+// turns 20 degrees a step: each step's slot is the leader's position there plus its
+// offset (Table 6) turned by the leader's heading there, computed here by hand.
+TEST(FormationPlugin, WingSlotTermsTurnWithTheLeaderAcrossTheHorizon) {
+  Horizon horizon;
+  const auto agents = testing::agents_of("scenarios/paper-sim2.yaml", &horizon);
+  ASSERT_EQ(agents.size(), 5u);
+  const int n = horizon.steps;
+  ASSERT_GE(n, 2);
+  const Eigen::Vector2d table6[] = {{-50, 50}, {-50, -50}, {-100, 100}, {-100, -100}};
+  for (int w = 1; w <= 4; ++w) {
+    SCOPED_TRACE("wing " + std::to_string(w));
+    auto neighbours = testing::neighbours_of(agents, w, horizon);
+    ASSERT_EQ(neighbours[0].agent_id, 0);
+    NeighbourPrediction& leader = neighbours[0];
+    for (int q = 0; q <= n; ++q) leader.states(FixedWing::heading, q) = 0.3 + 20.0 * kDeg * q;
+    const Eigen::MatrixXd controls = agents[w].dynamics->neutral_control().replicate(1, n);
+    const Prediction own = rollout(*agents[w].dynamics, agents[w].initial_state,
+                                   ControlSequence(controls), horizon.dt_s, 0.0);
+    const auto slot = [&](int q) {
+      const double chi = leader.states(FixedWing::heading, q);
+      const Eigen::Vector2d l = table6[w - 1];
+      return Eigen::Vector3d(
+          leader.positions_m(0, q) + std::cos(chi) * l.x() - std::sin(chi) * l.y(),
+          leader.positions_m(1, q) + std::sin(chi) * l.x() + std::cos(chi) * l.y(),
+          leader.positions_m(2, q));
+    };
+    double tracking = 0.0;
+    for (int q = 0; q < n; ++q) tracking += (own.states.col(q).head<3>() - slot(q)).squaredNorm();
+    const double terminal = (own.states.col(n).head<3>() - slot(n)).squaredNorm();
+
+    const Eigen::Ref<const Eigen::MatrixXd> states_view(own.states);
+    const Eigen::Ref<const Eigen::MatrixXd> controls_view(controls);
+    const CostContext context{w,           0.0,           horizon,   *agents[w].dynamics,
+                              states_view, controls_view, neighbours};
+    const auto& cost = *agents[w].cost;
+    int checked = 0;
+    for (const auto& [name, value] : cost.breakdown(context)) {
+      const double weight = cost.weight(name);
+      if (name == "formation.slot_tracking") {
+        EXPECT_NEAR(value, weight * tracking, 1e-9 * weight * tracking);
+        ++checked;
+      } else if (name == "formation.terminal") {
+        EXPECT_NEAR(value, weight * terminal, 1e-9 * weight * terminal);
+        ++checked;
+      }
+    }
+    EXPECT_EQ(checked, 2);
+    EXPECT_GT(cost.weight("formation.slot_tracking"), 0.0);
+    EXPECT_GT(cost.weight("formation.terminal"), 0.0);
   }
 }
 

@@ -152,8 +152,17 @@ TEST(DmpcLoop, SeedsComeFromScenarioAgentAndStep) {
   std::vector<MarkerController*> controllers;
   DmpcLoop loop(marker_agents(2, 0.5, controllers), nullptr, {0.1, 1.0, 99, 1});
   loop.run();
-  EXPECT_EQ(controllers[1]->seeds[1], derive_seed(99, 1, 1));
-  EXPECT_EQ(controllers[0]->seeds[0], derive_seed(99, 0, 0));
+  ASSERT_EQ(controllers[0]->seeds.size(), 2u);  // steps 0 and 1 (t = 0, 0.5 s)
+  ASSERT_EQ(controllers[1]->seeds.size(), 2u);
+  for (std::uint64_t agent = 0; agent < 2; ++agent) {
+    for (std::uint64_t step = 0; step < 2; ++step) {
+      EXPECT_EQ(controllers[agent]->seeds[step], derive_seed(99, agent, step))
+          << "agent " << agent << " step " << step;
+    }
+  }
+  // Agent 0 at step 1 and agent 1 at step 0: a seed taken as (step, agent) fails here.
+  EXPECT_EQ(controllers[0]->seeds[1], 4366331385193625680ULL);
+  EXPECT_EQ(controllers[1]->seeds[0], 17460244432007188681ULL);
 }
 
 TEST(DmpcLoop, RangeLimitedNetworkFiltersWhatArrives) {
@@ -165,6 +174,46 @@ TEST(DmpcLoop, RangeLimitedNetworkFiltersWhatArrives) {
   ASSERT_EQ(controllers[0]->heard[0].size(), 1u);
   EXPECT_EQ(controllers[0]->heard[0][0].agent_id, 1);
   EXPECT_EQ(controllers[1]->heard[0].size(), 2u);
+}
+
+// Agent 1 starts 30 m east of agent 0 and closes at 10 m/s (both get the same
+// accelerations, so the gap is 30 - 10 t exactly), passes it at t = 3 s and opens again.
+// With a 12 m range they hear each other only while the gap is under 12 m: at the
+// decisions of t = 2.0 .. 4.0 s, not before and not after.
+TEST(DmpcLoop, RangeLimitedNetworkFollowsThePositionsAtEveryStep) {
+  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  std::vector<MarkerController*> controllers;
+  std::vector<Agent> agents;
+  const Eigen::Vector4d starts[] = {{0, 0, 0, 0}, {30, 0, -10, 0}, {0, 500, 0, 0}};
+  for (int i = 0; i < 3; ++i) {
+    auto controller = std::make_unique<MarkerController>(i, 0.5, 3);
+    controllers.push_back(controller.get());
+    agents.push_back(
+        {i, "a" + std::to_string(i), "test", dynamics, starts[i], std::move(controller)});
+  }
+  DmpcLoop loop(std::move(agents), std::make_unique<RangeLimitedNetwork>(12.0), {0.1, 5.5, 1, 1});
+  const RunRecord record = loop.run();
+  const auto& heard = controllers[0]->heard;
+  ASSERT_EQ(heard.size(), 11u);  // t = 0, 0.5, ..., 5.0
+  for (std::size_t k = 0; k < heard.size(); ++k) {
+    const double gap_m = std::abs(30.0 - 10.0 * 0.5 * static_cast<double>(k));
+    const bool in_range = k >= 4 && k <= 8;  // gaps 10, 5, 0, 5, 10 m
+    ASSERT_EQ(heard[k].size(), in_range ? 1u : 0u) << "t = " << 0.5 * k << " s, gap " << gap_m;
+    if (in_range) {
+      EXPECT_EQ(heard[k][0].agent_id, 1);
+      // It is agent 1's latest broadcast (step k - 1), not a stale one.
+      EXPECT_DOUBLE_EQ(heard[k][0].states(0, 0), 1000.0 + 10.0 * static_cast<double>(k - 1) + 1.0);
+    }
+    // The same, read from where the run recorded the two agents at that tick.
+    const auto tick = static_cast<std::size_t>(5 * k);
+    const double recorded_gap_m =
+        (record.positions_m[1][tick] - record.positions_m[0][tick]).norm();
+    EXPECT_NEAR(recorded_gap_m, gap_m, 1e-9) << "t = " << 0.5 * k << " s";
+    EXPECT_EQ(heard[k].size(), recorded_gap_m <= 12.0 ? 1u : 0u) << "t = " << 0.5 * k << " s";
+    // Agent 2, 500 m north, is never heard; agent 1 hears agent 0 exactly when 0 hears 1.
+    EXPECT_EQ(controllers[1]->heard[k].size(), heard[k].size()) << "t = " << 0.5 * k << " s";
+    EXPECT_TRUE(controllers[2]->heard[k].empty()) << "t = " << 0.5 * k << " s";
+  }
 }
 
 TEST(DmpcLoop, RejectsAPeriodThatIsNotAMultipleOfTheBasePeriod) {

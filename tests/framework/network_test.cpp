@@ -19,6 +19,25 @@ TEST(Network, RangeLimitedDeliversWithinItsRangeOnly) {
   EXPECT_THROW(RangeLimitedNetwork(0.0), InputError);
 }
 
+// The same pair asked again and again as they move: each answer is about the positions
+// it is given, never remembered from an earlier call.
+TEST(Network, RangeLimitedFollowsThePairAsItMoves) {
+  const RangeLimitedNetwork network(12.0);
+  const Eigen::Vector3d receiver(5, -3, 60);
+  // The sender passes the receiver along x at 10 m per step: 30, 20, 10, 0, -10, -20 m off,
+  // then climbs straight above it.
+  const double along_m[] = {30, 20, 10, 0, -10, -20};
+  const bool expected[] = {false, false, true, true, true, false};
+  for (int k = 0; k < 6; ++k) {
+    const Eigen::Vector3d sender = receiver + Eigen::Vector3d(along_m[k], 0, 0);
+    EXPECT_EQ(network.delivers(1, 0, sender, receiver), expected[k]) << "step " << k;
+    EXPECT_EQ(network.delivers(0, 1, receiver, sender), expected[k]) << "step " << k;
+  }
+  EXPECT_TRUE(network.delivers(1, 0, receiver + Eigen::Vector3d(0, 0, 12), receiver));
+  EXPECT_FALSE(network.delivers(1, 0, receiver + Eigen::Vector3d(0, 0, 12.001), receiver));
+  EXPECT_TRUE(network.delivers(1, 0, receiver + Eigen::Vector3d(0, 0, 11.999), receiver));
+}
+
 TEST(Network, MadeFromTheScenarioSetting) {
   EXPECT_EQ(make_network({"all-to-all", 0.0})->describe(), "all-to-all");
   EXPECT_EQ(make_network({"range", 25.0})->describe(), "range-limited (25.000000 m)");

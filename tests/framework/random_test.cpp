@@ -13,14 +13,37 @@ TEST(Random, SameSeedSameStream) {
   for (int i = 0; i < 1000; ++i) ASSERT_EQ(a.uniform(), b.uniform());
 }
 
+// The literals below were computed outside skein (splitmix64 and mt19937_64 written out
+// in Python from their definitions), so a change of engine, seeding, mixing or of our
+// conversions fails here rather than silently changing every run.
 TEST(Random, StreamIsPinnedAcrossBuilds) {
-  // The conversions are ours, so these values must not change with the standard library.
+  EXPECT_EQ(mix_seed(1), 10451216379200822465ULL);
+  Random raw(1);  // the engine is seeded with mix_seed(1)
+  EXPECT_EQ(raw.engine()(), 9822250072823399003ULL);
+  EXPECT_EQ(raw.engine()(), 16467381930425171000ULL);
   Random random(1);
-  const double first = random.uniform();
-  Random again(1);
-  EXPECT_EQ(first, again.uniform());
-  EXPECT_GE(first, 0.0);
-  EXPECT_LT(first, 1.0);
+  EXPECT_EQ(random.uniform(), 0.5324652433825516);  // 9822250072823399003 >> 11, * 2^-53
+  EXPECT_EQ(random.uniform(), 0.8926985632057755);
+  EXPECT_EQ(random.uniform(), 0.8904958874189624);
+  EXPECT_EQ(random.uniform(), 0.5553191281704938);
+  Random indices(3);
+  const std::uint64_t expected_indices[] = {0, 6, 1, 4, 1, 4};
+  for (const std::uint64_t expected : expected_indices) EXPECT_EQ(indices.index(7), expected);
+  // Box-Muller through the C library's log and cos: equal to the last bit or two.
+  Random normals(11);
+  EXPECT_NEAR(normals.normal(), 0.11488167137263662, 1e-15);
+  EXPECT_NEAR(normals.normal(), 0.7872828532631091, 1e-15);
+  EXPECT_NEAR(normals.normal(), -0.10448151338878346, 1e-15);
+}
+
+TEST(Random, DerivedSeedsArePinnedAndTellTheAgentFromTheStep) {
+  // Agent != step throughout, so a seed that swapped them (or dropped one) fails.
+  EXPECT_EQ(derive_seed(7, 1, 2), 1650069959653123811ULL);
+  EXPECT_EQ(derive_seed(7, 2, 1), 7657004998645395394ULL);
+  EXPECT_EQ(derive_seed(7, 3, 11), 8055240834621979715ULL);
+  EXPECT_EQ(derive_seed(7, 11, 3), 8548497205895631766ULL);
+  EXPECT_EQ(derive_seed(99, 0, 1), 4366331385193625680ULL);
+  EXPECT_EQ(derive_seed(99, 1, 0), 17460244432007188681ULL);
 }
 
 TEST(Random, DerivedSeedsDifferForEveryAgentAndStep) {

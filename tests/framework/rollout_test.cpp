@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <utility>
+
 #include "skein/framework/error.hpp"
 #include "skein/framework/prediction.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
@@ -32,14 +35,47 @@ TEST(Rollout, MatchesStepsComputedByHand) {
   EXPECT_NEAR(p.states(3, 2), 1.0, 1e-12);
 }
 
-TEST(Rollout, IntoAPreallocatedBufferGivesTheSameStates) {
+// A different acceleration every step from a moving start, against the closed form:
+// control a_j acts for one step from t_j, so at t_k
+//   v = v0 + sum_{j<k} a_j dt,   p = p0 + v0 t_k + sum_{j<k} a_j (dt^2 / 2 + dt (t_k - t_{j+1}))
+// (the speed stays under the cap).
+TEST(Rollout, IntoAPreallocatedBufferMatchesTheClosedForm) {
   const DoubleIntegrator dynamics(3.0, 10.0);
-  const Eigen::VectorXd x0 = Eigen::Vector4d(1.0, -2.0, 0.5, 0.25);
-  const Eigen::MatrixXd u = Eigen::MatrixXd::Constant(2, 4, 0.3);
-  Eigen::MatrixXd states(4, 5);
-  rollout_into(dynamics, x0, u, 0.2, states);
-  const Prediction p = rollout(dynamics, x0, ControlSequence(u), 0.2, 0.0);
-  EXPECT_TRUE(states.isApprox(p.states, 1e-15));
+  const Eigen::Vector2d p0(1.0, -2.0);
+  const Eigen::Vector2d v0(0.5, 0.25);
+  const Eigen::VectorXd x0 = Eigen::Vector4d(p0.x(), p0.y(), v0.x(), v0.y());
+  Eigen::MatrixXd u(2, 4);
+  u << 0.3, 0.2, 0.1, 0.0,  //
+      -0.6, -0.35, -0.1, 0.15;
+  const double dt = 0.2;
+  // Filled with NaN first: every column must be written.
+  Eigen::MatrixXd states = Eigen::MatrixXd::Constant(4, 5, std::nan(""));
+  rollout_into(dynamics, x0, u, dt, states);
+  const Prediction p = rollout(dynamics, x0, ControlSequence(u), dt, 3.0);
+  ASSERT_EQ(p.count(), 5);
+  EXPECT_DOUBLE_EQ(p.start_time_s, 3.0);
+  EXPECT_DOUBLE_EQ(p.dt_s, dt);
+  for (int k = 0; k <= 4; ++k) {
+    const double t_k = dt * k;
+    Eigen::Vector2d position = p0 + v0 * t_k;
+    Eigen::Vector2d velocity = v0;
+    for (int j = 0; j < k; ++j) {
+      velocity += u.col(j) * dt;
+      position += u.col(j) * (0.5 * dt * dt + dt * (t_k - dt * (j + 1)));
+    }
+    for (const Eigen::MatrixXd* m : {&std::as_const(states), &p.states}) {
+      EXPECT_NEAR((*m)(0, k), position.x(), 1e-12) << "k=" << k;
+      EXPECT_NEAR((*m)(1, k), position.y(), 1e-12) << "k=" << k;
+      EXPECT_NEAR((*m)(2, k), velocity.x(), 1e-12) << "k=" << k;
+      EXPECT_NEAR((*m)(3, k), velocity.y(), 1e-12) << "k=" << k;
+    }
+  }
+  // At t = 0.8 s by hand: x = 1.4 + 0.04 (0.3 * 3.5 + 0.2 * 2.5 + 0.1 * 1.5),
+  // y = -1.8 + 0.04 (-0.6 * 3.5 - 0.35 * 2.5 - 0.1 * 1.5 + 0.15 * 0.5), v = v0 + 0.2 sum a.
+  EXPECT_NEAR(states(0, 4), 1.468, 1e-12);
+  EXPECT_NEAR(states(1, 4), -1.922, 1e-12);
+  EXPECT_NEAR(states(2, 4), 0.62, 1e-12);
+  EXPECT_NEAR(states(3, 4), 0.07, 1e-12);
 }
 
 TEST(ControlSequence, ShiftDropsTheFirstAndHoldsTheLast) {

@@ -96,15 +96,13 @@ TEST(Rendezvous, TheSameSeedGivesIdenticalTrajectoriesForAnyThreadCount) {
   const RunOutcome again = run_rendezvous(shorter, 1);
   const RunOutcome two = run_rendezvous(shorter, 2);
   ASSERT_EQ(one.record.tick_count(), 61);
-  for (int a = 0; a < one.record.agent_count(); ++a) {
-    for (int t = 0; t < one.record.tick_count(); ++t) {
-      ASSERT_EQ(one.record.states[a][t], again.record.states[a][t]) << a << " " << t;
-      ASSERT_EQ(one.record.states[a][t], two.record.states[a][t]) << a << " " << t;
-    }
-  }
+  ASSERT_EQ(one.record.decisions.size(), 4u * 12u);  // every 0.5 s for t < 6 s
+  EXPECT_TRUE(testing::same_run(one.record, again.record));
+  EXPECT_TRUE(testing::same_run(one.record, two.record));
   std::vector<std::string> other_seed = shorter;
   other_seed.push_back("seed=8");
   const RunOutcome different = run_rendezvous(other_seed, 1);
+  EXPECT_FALSE(testing::same_run(one.record, different.record));
   EXPECT_NE(one.record.states[0].back(), different.record.states[0].back());
 }
 
@@ -115,9 +113,8 @@ TEST(Rendezvous, AStochasticNloptRunIsTheSameForAnyThreadCount) {
       "duration_s=3", "solver={name: nlopt:isres, options: {max_evaluations: 400}}"};
   const RunOutcome one = run_rendezvous(sets, 1);
   const RunOutcome two = run_rendezvous(sets, 2);
-  for (int a = 0; a < one.record.agent_count(); ++a) {
-    ASSERT_EQ(one.record.states[a].back(), two.record.states[a].back()) << "agent " << a;
-  }
+  ASSERT_EQ(one.record.decisions.size(), 4u * 6u);
+  EXPECT_TRUE(testing::same_run(one.record, two.record));
 }
 
 TEST(Rendezvous, ScenarioErrorsNameTheKey) {

@@ -1,6 +1,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <memory>
+#include <vector>
+
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/de.hpp"
@@ -97,6 +101,89 @@ TEST(De, StallRuleStopsEarlyOnAFlatProblem) {
   EXPECT_EQ(result.status, SolveStatus::stalled);
   EXPECT_EQ(result.iterations, 30);
   EXPECT_EQ(result.iterations_to_best, 0);
+}
+
+// A box problem that keeps every point it is asked about, in order: the first
+// `population` are the initial members, then one trial per target, target by target.
+struct RecordingProblem {
+  std::shared_ptr<std::vector<Eigen::VectorXd>> points =
+      std::make_shared<std::vector<Eigen::VectorXd>>();
+  FunctionProblem problem;
+  RecordingProblem(int dim, std::function<double(const Eigen::VectorXd&)> cost)
+      : problem(
+            "recording", Eigen::VectorXd::Constant(dim, -2.0), Eigen::VectorXd::Constant(dim, 3.0),
+            [points = points, cost = std::move(cost)](const Eigen::Ref<const Eigen::VectorXd>& x) {
+              points->push_back(x);
+              return cost(x);
+            }) {}
+};
+
+int components_that_differ(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return static_cast<int>((a.array() != b.array()).count());
+}
+
+// Binomial crossover always takes one component (j_rand) from the mutant: with a
+// crossover rate of 0 every trial differs from its target in exactly that one.
+TEST(De, WithCrossoverRateZeroEveryTrialDiffersFromItsTargetInExactlyOneComponent) {
+  for (const std::string name : {"de", "pre-dmpc-de"}) {
+    const auto solver = builtin_solvers().make(name, {{"population", "10"},
+                                                      {"crossover_rate", "0"},
+                                                      {"max_generations", "1"},
+                                                      {"stall_generations", "0"}});
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      RecordingProblem recording(6, [](const Eigen::VectorXd& x) { return x.squaredNorm(); });
+      const auto result = solver->solve(recording.problem, {}, seed);
+      const auto& points = *recording.points;
+      ASSERT_EQ(points.size(), 20u) << name;
+      EXPECT_EQ(result.evaluations, 20) << name;
+      for (std::size_t i = 0; i < 10; ++i) {
+        EXPECT_EQ(components_that_differ(points[10 + i], points[i]), 1)
+            << name << " seed " << seed << " target " << i;
+      }
+    }
+  }
+}
+
+// The same in one dimension for SHADE, whose crossover rate is drawn per trial: a trial
+// that took no component from its mutant would be its target again.
+TEST(Shade, EveryTrialTakesAComponentFromItsMutant) {
+  const auto solver = builtin_solvers().make(
+      "shade", {{"population", "10"}, {"max_generations", "1"}, {"stall_generations", "0"}});
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    RecordingProblem recording(1, [](const Eigen::VectorXd& x) { return x.squaredNorm(); });
+    const auto result = solver->solve(recording.problem, {}, seed);
+    const auto& points = *recording.points;
+    ASSERT_EQ(points.size(), 20u);
+    EXPECT_EQ(result.evaluations, 20);
+    for (std::size_t i = 0; i < 10; ++i) {
+      EXPECT_NE(points[10 + i][0], points[i][0]) << "seed " << seed << " target " << i;
+    }
+  }
+}
+
+// Selection keeps a trial that is as good as its target (<=, Storn and Price): on a
+// flat cost every target is replaced, so the final population is the last generation's
+// trials; a strict < would keep the initial population instead.
+TEST(De, ATrialAsGoodAsItsTargetReplacesIt) {
+  for (const std::string name : {"de", "pre-dmpc-de", "shade"}) {
+    const auto solver = builtin_solvers().make(
+        name, {{"population", "10"}, {"max_generations", "1"}, {"stall_generations", "0"}});
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      RecordingProblem recording(4, [](const Eigen::VectorXd&) { return 1.0; });
+      const auto result = solver->solve(recording.problem, {}, seed);
+      const auto& points = *recording.points;
+      ASSERT_EQ(points.size(), 20u) << name;
+      ASSERT_EQ(result.final_population.cols(), 10) << name;
+      for (Eigen::Index i = 0; i < 10; ++i) {
+        const auto target = static_cast<std::size_t>(i);
+        EXPECT_EQ(Eigen::VectorXd(result.final_population.col(i)), points[10 + target])
+            << name << " seed " << seed << " member " << i;
+        EXPECT_NE(Eigen::VectorXd(result.final_population.col(i)), points[target])
+            << name << " seed " << seed << " member " << i;
+      }
+      EXPECT_EQ(result.cost, 1.0);
+    }
+  }
 }
 
 TEST(De, DefaultsAreThePapersTable4) {

@@ -80,19 +80,45 @@ TEST_P(Nlopt, TheBudgetIsHardAndTheSameSeedRepeats) {
   EXPECT_EQ(a.best, b.best);
 }
 
-TEST_P(Nlopt, LocalAlgorithmsStartFromTheShiftedPreviousPlan) {
+// The warm-start claim is true for every algorithm that makes it: started at the
+// optimum, a tiny budget gives the optimum (a global algorithm puts the start in its
+// first population). One that makes no claim must indeed not depend on the start.
+TEST_P(Nlopt, AWarmStartIsClaimedExactlyWhenItIsUsed) {
   const auto& algorithms = nlopt_algorithms();
   const auto it = std::find_if(algorithms.begin(), algorithms.end(),
                                [&](const auto& a) { return a.name == GetParam().algorithm; });
   ASSERT_NE(it, algorithms.end());
-  EXPECT_TRUE(make()->capabilities().uses_previous_best);
-  if (it->nlopt_name[0] == 'G') GTEST_SKIP() << "global algorithms sample the box themselves";
-  WarmStart warm;
-  warm.previous_best = Eigen::VectorXd::Ones(15);  // the optimum
-  const auto result = make()->solve(testing::smooth_rosenbrock(15), warm, 1);
-  EXPECT_EQ(result.best_cost_log.front(), 0.0);  // the first evaluation is the start
-  EXPECT_EQ(result.cost, 0.0);
-  EXPECT_EQ(result.iterations_to_best, 0);
+  const auto solver = make({{"max_evaluations", "30"}});
+  const bool claimed = solver->capabilities().uses_previous_best;
+  EXPECT_EQ(claimed, it->uses_start_point);
+  WarmStart at_optimum;
+  at_optimum.previous_best = Eigen::VectorXd::Ones(15);  // Rosenbrock's optimum, cost 0
+  const auto warm = solver->solve(testing::smooth_rosenbrock(15), at_optimum, 1);
+  ASSERT_TRUE(warm.usable()) << warm.message;
+  EXPECT_LE(warm.evaluations, 30);
+  if (claimed) {
+    EXPECT_EQ(warm.cost, 0.0);
+    EXPECT_EQ(warm.best, Eigen::VectorXd::Ones(15));
+    if (it->nlopt_name[0] == 'L') {
+      // A local algorithm's first evaluation is the start.
+      EXPECT_EQ(warm.best_cost_log.front(), 0.0);
+      EXPECT_EQ(warm.iterations_to_best, 0);
+    }
+  } else {
+    // Not even close at this budget, and exactly what it does without a warm start.
+    EXPECT_GT(warm.cost, 1.0);
+    const auto cold = solver->solve(testing::smooth_rosenbrock(15), {}, 1);
+    EXPECT_EQ(warm.best_cost_log, cold.best_cost_log);
+    EXPECT_EQ(warm.best, cold.best);
+  }
+}
+
+TEST(NloptBackends, OnlyDirectIgnoresItsStartPoint) {
+  for (const auto& algorithm : nlopt_algorithms()) {
+    EXPECT_EQ(algorithm.uses_start_point, algorithm.name != "direct") << algorithm.name;
+  }
+  EXPECT_FALSE(builtin_solvers().info("nlopt:direct").capabilities.uses_previous_best);
+  EXPECT_TRUE(builtin_solvers().info("nlopt:isres").capabilities.uses_previous_best);
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryAlgorithm, Nlopt, ::testing::ValuesIn(kCases),

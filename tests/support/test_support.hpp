@@ -19,6 +19,7 @@
 #include "skein/framework/constrained_function_problem.hpp"
 #include "skein/framework/differentiable_function_problem.hpp"
 #include "skein/framework/function_problem.hpp"
+#include "skein/framework/run_record.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 
@@ -274,6 +275,74 @@ struct CommandResult {
   std::string out;
   std::string err;
 };
+
+// Whether two runs recorded the same thing to the bit: every tick's time, every agent's
+// state, control and position at every tick, and every decision in order with its
+// solver's statistics. Only wall-clock times may differ. Says where the first
+// difference is.
+inline ::testing::AssertionResult same_run(const RunRecord& a, const RunRecord& b) {
+  const auto same = [](const auto& x, const auto& y) {
+    if (x.rows() != y.rows() || x.cols() != y.cols()) return false;
+    // NaN where both have NaN is the same record.
+    return ((x.array() == y.array()) || (x.array().isNaN() && y.array().isNaN())).all();
+  };
+  const auto differ = [](const std::string& what) {
+    return ::testing::AssertionFailure() << what << " differs";
+  };
+  // The first tick at which agent i's series differ, or -1.
+  const auto first_difference = [&](const auto& xs, const auto& ys) -> long {
+    if (xs.size() != ys.size()) return 0;
+    for (std::size_t t = 0; t < xs.size(); ++t) {
+      if (!same(xs[t], ys[t])) return static_cast<long>(t);
+    }
+    return -1;
+  };
+  if (a.agent_count() != b.agent_count()) return differ("the agent count");
+  if (a.times_s != b.times_s) return differ("the tick times");
+  for (int i = 0; i < a.agent_count(); ++i) {
+    const std::string agent = " of agent " + std::to_string(i) + " at tick ";
+    if (const long t = first_difference(a.states[i], b.states[i]); t >= 0) {
+      return differ("the state" + agent + std::to_string(t));
+    }
+    if (const long t = first_difference(a.controls[i], b.controls[i]); t >= 0) {
+      return differ("the control" + agent + std::to_string(t));
+    }
+    if (const long t = first_difference(a.positions_m[i], b.positions_m[i]); t >= 0) {
+      return differ("the position" + agent + std::to_string(t));
+    }
+  }
+  if (a.step_times_s != b.step_times_s) return differ("the decision-step times");
+  if (a.decisions.size() != b.decisions.size()) return differ("the number of decisions");
+  for (std::size_t k = 0; k < a.decisions.size(); ++k) {
+    const DecisionRecord& x = a.decisions[k];
+    const DecisionRecord& y = b.decisions[k];
+    const std::string where = "decision " + std::to_string(k) + " (agent " +
+                              std::to_string(x.agent_id) + ", step " + std::to_string(x.step) +
+                              "): ";
+    if (x.agent_id != y.agent_id || x.step != y.step || x.time_s != y.time_s) {
+      return differ(where + "whose decision it is");
+    }
+    if (x.controller != y.controller || x.fell_back != y.fell_back || x.events != y.events) {
+      return differ(where + "the controller, fallback or events");
+    }
+    if (x.solve.has_value() != y.solve.has_value()) return differ(where + "whether a solver ran");
+    if (!x.solve) continue;
+    const SolveResult& r = *x.solve;
+    const SolveResult& s = *y.solve;
+    if (r.status != s.status || r.message != s.message)
+      return differ(where + "the status or message");
+    if (!same(r.best, s.best) || r.cost != s.cost) return differ(where + "the answer or its cost");
+    if (r.iterations != s.iterations || r.iterations_to_best != s.iterations_to_best ||
+        r.evaluations != s.evaluations) {
+      return differ(where + "the iteration or evaluation counts");
+    }
+    if (r.best_cost_log != s.best_cost_log) return differ(where + "the log");
+    if (r.constraint_violation != s.constraint_violation) return differ(where + "the violation");
+    if (!same(r.final_population, s.final_population))
+      return differ(where + "the final population");
+  }
+  return ::testing::AssertionSuccess();
+}
 
 // Runs the skein binary with `arguments` (shell words), capturing stdout and stderr;
 // `environment` ("NAME=value ...") is set for it alone.

@@ -1,7 +1,9 @@
 #pragma once
 // NLopt backends: `nlopt:<algorithm>` for the NLopt algorithms that suit a
 // box-bounded local problem. Local algorithms start from the warm start's shifted
-// previous plan (or the middle of the box on the first step); derivative-based ones
+// previous plan (or the middle of the box on the first step), and ISRES, CRS2 and ESCH
+// put it in their first population; DIRECT-L divides the box from its centre whatever
+// the start, so it declares no warm start. Derivative-based ones
 // (LD_*) get exact gradients from the problem (dual.hpp) and refuse a problem that has
 // none. SLSQP, MMA, CCSAQ, COBYLA and ISRES take the problem's inequality constraints
 // (SLSQP, COBYLA and ISRES its equalities too); the others refuse a problem that has
@@ -50,9 +52,13 @@ struct NloptAlgorithm {
   bool stochastic = false;
   bool inequality_constraints = false;  // NLopt takes c(z) <= 0 with this algorithm
   bool equality_constraints = false;    // ... and h(z) = 0
+  // NLopt evaluates the start point it is given (the warm start's plan): false for
+  // DIRECT-L, which never looks at it.
+  bool uses_start_point = true;
 };
 
-// What the backend for `algorithm` declares (it starts from the warm start's plan).
+// What the backend for `algorithm` declares; it uses the warm start's plan exactly when
+// the algorithm uses its start point.
 SolverCapabilities nlopt_capabilities(const NloptAlgorithm& algorithm);
 
 // Every algorithm skein offers, in the order `skein solvers` lists them.
