@@ -59,3 +59,14 @@ add_test(NAME build.without_gradient_backends
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/without_gradient_backends
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_without_backends.cmake)
 set_tests_properties(build.without_gradient_backends PROPERTIES TIMEOUT 1200)
+
+# Seeded scalar mutations of every shipped scenario's numeric keys, each a short `skein
+# run`: exit 0 with finite results or exit 2 with one error line (see the file's header
+# for SKEIN_MUTATION_BUDGET and friends). Select it with `ctest -L mutation`.
+add_executable(skein_mutation_tests cli/mutation_property_test.cpp)
+target_link_libraries(skein_mutation_tests PRIVATE skein_test_support yaml-cpp)
+target_compile_definitions(skein_mutation_tests PRIVATE
+  SKEIN_MUTATION_KEEP_DIR="${CMAKE_CURRENT_BINARY_DIR}/mutation_failures")
+add_dependencies(skein_mutation_tests skein)
+gtest_discover_tests(skein_mutation_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "mutation."
+                     PROPERTIES LABELS mutation TIMEOUT 3600)
