@@ -37,6 +37,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -676,6 +677,15 @@ class TempRoot {
 
 // ---------------------------------------------------------------------------------------
 
+// The test's name for a scenario file: its stem, with '_' for anything but letters and digits.
+std::string test_name_of(const fs::path& file) {
+  std::string name = file.stem().string();
+  for (char& c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c)) == 0) c = '_';
+  }
+  return name;
+}
+
 class ShippedScenario : public ::testing::TestWithParam<fs::path> {};
 
 TEST_P(ShippedScenario, SurvivesScalarMutationsOfEveryNumericKey) {
@@ -728,7 +738,8 @@ TEST_P(ShippedScenario, SurvivesScalarMutationsOfEveryNumericKey) {
     ADD_FAILURE() << v.id << ": " << v.problem << "\n  stderr: " << v.stderr_first_line
                   << "\n  rerun:  " << v.command
                   << "\n  or:     SKEIN_MUTATION_ONLY=" << shell_word(v.id) << " "
-                  << ::testing::internal::GetArgvs()[0];
+                  << ::testing::internal::GetArgvs()[0] << " --gtest_filter='*/"
+                  << test_name_of(scenario.file) << "'";
   }
   std::cout << scenario.name << ": " << cases.size() << " cases (";
   for (const auto& [status, count] : statuses) {
@@ -738,11 +749,7 @@ TEST_P(ShippedScenario, SurvivesScalarMutationsOfEveryNumericKey) {
 }
 
 std::string test_name(const ::testing::TestParamInfo<fs::path>& info) {
-  std::string name = info.param.stem().string();
-  for (char& c : name) {
-    if (std::isalnum(static_cast<unsigned char>(c)) == 0) c = '_';
-  }
-  return name;
+  return test_name_of(info.param);
 }
 
 INSTANTIATE_TEST_SUITE_P(Mutation, ShippedScenario, ::testing::ValuesIn(shipped_scenarios()),
