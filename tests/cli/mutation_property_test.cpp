@@ -6,8 +6,9 @@
 //   - exit 0 or 2: never a signal, never another status, never run past a wall-clock bound;
 //   - on exit 2, print exactly one line on stderr, starting with "skein: error:" and
 //     naming the scenario file or --set;
-//   - on exit 0, leave a run directory whose summary.json holds only finite, plausible
-//     numbers (see check_finished_run), and not have every solve failed.
+//   - on exit 0, leave a run directory whose summary.json, printed metrics and
+//     trajectories.csv hold only finite, plausible numbers (null only for a metric not
+//     reached; see check_finished_run), with at least one tick and not every solve failed.
 //
 // The cases are drawn with a fixed seed, so a case id (printed on failure) names one run
 // for good; a failure reproduces with SKEIN_MUTATION_ONLY=<id> or with the skein command
