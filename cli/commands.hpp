@@ -2,6 +2,9 @@
 // The `skein` subcommands. Each adds itself to the CLI11 app and returns the action
 // to run once parsing succeeded; actions return the process exit status.
 #include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -24,6 +27,13 @@ struct OutputFlags {
   bool show_progress() const;
 };
 void add_output_flags(CLI::App& command, OutputFlags& flags);
+
+// The flags of `command` that were given with an empty value (--out ''), which would
+// otherwise silently mean their default; reject_empty_flags throws InputError naming
+// the first.
+std::vector<std::string> empty_flags(
+    const CLI::App& command, const std::vector<std::pair<std::string, std::string>>& values);
+void reject_empty_flags(const std::vector<std::string>& flags);
 
 Action add_run_command(CLI::App& app);
 Action add_compare_command(CLI::App& app);

@@ -23,6 +23,7 @@ namespace skein::cli {
 namespace {
 
 struct CompareArguments {
+  std::vector<std::string> given_empty;
   ComparisonSpec spec;
   std::string solvers;
   std::string seed;
@@ -77,6 +78,7 @@ int report_failed_runs(const std::vector<ComparisonRow>& rows) {
 }
 
 int compare(CompareArguments& a) {
+  reject_empty_flags(a.given_empty);
   a.spec.solvers = split_names(a.solvers);
   if (!a.seed.empty()) a.spec.base_seed = parse_seed(a.seed);
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
@@ -111,6 +113,7 @@ int compare(CompareArguments& a) {
 }
 
 struct CompareProblemsArguments {
+  std::vector<std::string> given_empty;
   ProblemComparisonSpec spec;
   std::string solvers;
   std::string out;
@@ -118,6 +121,7 @@ struct CompareProblemsArguments {
 };
 
 int compare_problems(CompareProblemsArguments& a) {
+  reject_empty_flags(a.given_empty);
   a.spec.solvers = split_names(a.solvers);
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
   const std::string out = a.out.empty() ? "runs/problems-" + scenario.name : a.out;
@@ -156,13 +160,17 @@ Action add_compare_problems_command(CLI::App& app) {
   command
       ->add_option("--every", arguments->spec.every,
                    "Compare at every K-th controller step (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   command->add_option("--set", arguments->spec.overrides, "Override a scenario key (repeatable)");
   command->add_option("--out", arguments->out, "Output directory (default runs/problems-<name>)");
   command->add_option("--threads", arguments->spec.threads, "Agents solved in parallel")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   command->add_flag("--quiet", arguments->quiet, "No progress line on stderr");
-  return [arguments] { return compare_problems(*arguments); };
+  return [arguments, command] {
+    arguments->given_empty = empty_flags(
+        *command, {{"--reference", arguments->spec.reference}, {"--out", arguments->out}});
+    return compare_problems(*arguments);
+  };
 }
 
 Action add_compare_command(CLI::App& app) {
@@ -172,20 +180,23 @@ Action add_compare_command(CLI::App& app) {
   command->add_option("scenario", arguments->spec.scenario_file, "Scenario YAML file")->required();
   command->add_option("--solvers", arguments->solvers, "Comma-separated solver names")->required();
   command->add_option("--runs", arguments->spec.runs, "Seeds per solver (default 1)")
-      ->check(CLI::PositiveNumber);
-  command->add_option("--seed", arguments->seed, "First seed (default: the scenario's)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(1, std::numeric_limits<int>::max()));
+  command->add_option("--seed", arguments->seed, "First seed (default: the scenario's)");
   command->add_option("--set", arguments->spec.overrides, "Override a scenario key (repeatable)");
   command
       ->add_option("--curve-step", arguments->spec.curve_step,
                    "Each agent's local solve (counted from 0) whose convergence curves are "
                    "averaged (default 10: the controller step under DMPC alone)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   command->add_option("--out", arguments->out, "Compare directory (default runs/compare-<name>)");
   command->add_option("--threads", arguments->spec.threads, "Agents solved in parallel")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   add_output_flags(*command, arguments->output);
-  return [arguments] { return compare(*arguments); };
+  return [arguments, command] {
+    arguments->given_empty =
+        empty_flags(*command, {{"--seed", arguments->seed}, {"--out", arguments->out}});
+    return compare(*arguments);
+  };
 }
 
 }  // namespace skein::cli

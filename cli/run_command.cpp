@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -22,7 +23,7 @@ namespace {
 struct RunArguments {
   std::string scenario;
   std::string solver;
-  bool solver_given = false;  // --solver '' is an error, not the scenario's solver
+  std::vector<std::string> given_empty;  // flags given as '': an error, not the default
   std::vector<std::string> sets;
   std::string seed;
   std::string out;
@@ -47,9 +48,7 @@ int run(const RunArguments& a) {
   // --solver replaces the scenario's solver, options included (they belong to the
   // other backend); --set then applies in order, so it can add options for it.
   std::vector<std::string> overrides;
-  if (a.solver_given && a.solver.empty()) {
-    throw InputError("--solver needs a solver name (see 'skein solvers')");
-  }
+  reject_empty_flags(a.given_empty);
   if (!a.solver.empty()) overrides.push_back(solver_override(a.solver));
   if (!a.seed.empty()) overrides.push_back("seed=" + a.seed);
   overrides.insert(overrides.end(), a.sets.begin(), a.sets.end());
@@ -142,16 +141,17 @@ Action add_run_command(CLI::App& app) {
       ->add_option("--set", arguments->sets,
                    "Override a scenario key: --set horizon.steps=10 (repeatable)")
       ->allow_extra_args(false);
-  command->add_option("--seed", arguments->seed, "Scenario seed (replaces the file's)")
-      ->check(CLI::NonNegativeNumber);
+  command->add_option("--seed", arguments->seed, "Scenario seed (replaces the file's)");
   command->add_option("--out", arguments->out, "Run directory (default runs/<scenario name>)");
   command
       ->add_option("--threads", arguments->threads,
                    "Agents solved in parallel (default: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   add_output_flags(*command, arguments->output);
   return [arguments, command] {
-    arguments->solver_given = command->count("--solver") > 0;
+    arguments->given_empty = empty_flags(
+        *command,
+        {{"--solver", arguments->solver}, {"--seed", arguments->seed}, {"--out", arguments->out}});
     return run(*arguments);
   };
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -45,11 +46,17 @@ int whole_ratio(double numerator, double denominator, const std::string& what) {
   return *steps;
 }
 
+// The machine's memory, or the container's where a cgroup (v2) limits it lower.
 double physical_memory_bytes() {
   const long pages = ::sysconf(_SC_PHYS_PAGES);
   const long page_size = ::sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || page_size <= 0) return std::numeric_limits<double>::infinity();
-  return static_cast<double>(pages) * static_cast<double>(page_size);
+  double bytes = pages > 0 && page_size > 0
+                     ? static_cast<double>(pages) * static_cast<double>(page_size)
+                     : std::numeric_limits<double>::infinity();
+  std::ifstream cgroup("/sys/fs/cgroup/memory.max");
+  double limit = 0.0;
+  if (cgroup >> limit && limit > 0.0) bytes = std::min(bytes, limit);  // "max" reads as no limit
+  return bytes;
 }
 
 std::string gibibytes(double bytes) {
@@ -124,13 +131,8 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
     SKEIN_ASSERT(agent.id == static_cast<int>(i), "agent ids must be 0..n-1 in order");
     SKEIN_ASSERT(agent.dynamics && agent.controller, "agent needs dynamics and a controller");
     SKEIN_ASSERT(agent.state.size() == agent.dynamics->state_dim(), "agent state dimension");
-    const double period_s = agent.controller->period_s();
-    const std::string what = "controller period of agent '" + agent.name + "'";
-    if (!(period_s <= settings_.duration_s * (1.0 + 1e-9))) {
-      throw InputError(what + " (" + number_text(period_s) + " s) is longer than duration_s (" +
-                       number_text(settings_.duration_s) + " s)");
-    }
-    ticks_per_decision_.push_back(whole_ratio(period_s, settings_.base_period_s, what));
+    ticks_per_decision_.push_back(whole_ratio(agent.controller->period_s(), settings_.base_period_s,
+                                              "controller period of agent '" + agent.name + "'"));
   }
   check_memory(agents_, ticks_per_decision_, tick_count_);
 }

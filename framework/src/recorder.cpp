@@ -149,6 +149,13 @@ std::string sibling_prefix(const fs::path& target, const char* kind) {
 }
 constexpr std::size_t longest_tag_chars = 21;
 
+// The absolute target without a trailing separator ("runs/x/" names "runs/x").
+fs::path normal_target(const fs::path& directory) {
+  fs::path target = fs::absolute(directory).lexically_normal();
+  if (!target.has_filename() && target.has_parent_path()) target = target.parent_path();
+  return target;
+}
+
 // The nearest ancestor of `target` that exists (the target itself does not, or is
 // about to be replaced).
 fs::path existing_ancestor(const fs::path& target) {
@@ -161,28 +168,59 @@ fs::path existing_ancestor(const fs::path& target) {
   return ancestor;
 }
 
-// Staging directories of skein processes that no longer run (killed mid-write) are
-// removed; a retired directory whose replacement never arrived is put back.
+// What a staging directory holds while skein fills it: the writer's pid and host, so
+// that a later run removes only staging directories it can prove abandoned. Removed
+// before the directory is renamed into place.
+constexpr const char* staging_marker = ".skein-staging";
+
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "";
+  return name;
+}
+
+// The pid of a sibling named exactly PREFIX + PID + "-" + N, else 0.
+long sibling_pid(const std::string& name, const std::string& prefix) {
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return 0;
+  const char* end = name.data() + name.size();
+  long pid = 0;
+  const auto parsed = std::from_chars(name.data() + prefix.size(), end, pid);
+  if (parsed.ec != std::errc() || pid <= 0 || pid > std::numeric_limits<pid_t>::max() ||
+      parsed.ptr == end || *parsed.ptr != '-') {
+    return 0;
+  }
+  long counter = 0;
+  const auto rest = std::from_chars(parsed.ptr + 1, end, counter);
+  return rest.ec == std::errc() && rest.ptr == end && rest.ptr != parsed.ptr + 1 ? pid : 0;
+}
+
+bool process_gone(long pid) { return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH; }
+
+// A killed run leaves its staging directory: removed once its marker shows it was this
+// host's and its process is gone. A retired directory whose replacement never arrived
+// is put back under the target's name, and never removed.
 void clean_stale_siblings(const fs::path& target) {
   std::error_code error;
   const fs::path parent = target.parent_path();
   if (!fs::is_directory(parent, error)) return;
-  for (const char* kind : {"tmp", "old"}) {
-    const std::string prefix = sibling_prefix(target, kind);
-    for (const auto& entry : fs::directory_iterator(parent, error)) {
-      const std::string name = entry.path().filename().string();
-      if (name.rfind(prefix, 0) != 0) continue;
-      long pid = 0;
-      const char* first = name.data() + prefix.size();
-      const auto parsed = std::from_chars(first, name.data() + name.size(), pid);
-      if (parsed.ec != std::errc() || pid <= 0 || parsed.ptr == first || *parsed.ptr != '-')
+  const std::string staging_prefix = sibling_prefix(target, "tmp");
+  const std::string retired_prefix = sibling_prefix(target, "old");
+  const std::string host = host_name();
+  for (const auto& entry : fs::directory_iterator(parent, error)) {
+    const std::string name = entry.path().filename().string();
+    std::error_code ignored;
+    if (const long pid = sibling_pid(name, staging_prefix); pid != 0) {
+      std::ifstream marker(entry.path() / staging_marker);
+      long marked_pid = 0;
+      std::string marked_host;
+      if (!(marker >> marked_pid >> marked_host) || marked_pid != pid || marked_host != host ||
+          !process_gone(pid)) {
         continue;
-      if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
-      std::error_code ignored;
-      if (std::string_view(kind) == "old" && !fs::exists(target, ignored)) {
+      }
+      fs::remove_all(entry.path(), ignored);
+    } else if (const long old_pid = sibling_pid(name, retired_prefix); old_pid != 0) {
+      if (process_gone(old_pid) && !fs::exists(target, ignored)) {
         fs::rename(entry.path(), target, ignored);
-      } else {
-        fs::remove_all(entry.path(), ignored);
       }
     }
   }
@@ -193,7 +231,7 @@ void clean_stale_siblings(const fs::path& target) {
 void check_output_directory(const fs::path& directory, const std::string& marker) {
   if (directory.empty()) throw InputError("the output directory name is empty; give --out DIR");
   const std::string name = quoted_input(directory.string(), 80);
-  const fs::path target = fs::absolute(directory).lexically_normal();
+  const fs::path target = normal_target(directory);
   if (target.filename().empty() || target == target.root_path()) {
     throw InputError(name + ": not usable as an output directory (it has no name)");
   }
@@ -202,7 +240,7 @@ void check_output_directory(const fs::path& directory, const std::string& marker
     if (!fs::is_directory(directory)) {
       throw InputError(name + ": exists and is not a directory");
     }
-    if (!fs::is_empty(directory, error) && !fs::is_regular_file(directory / marker)) {
+    if (!fs::is_empty(directory, error) && !fs::is_regular_file(directory / marker, error)) {
       throw InputError(name + ": exists and is not a skein output directory (no " + marker +
                        "); refusing to replace it — choose another --out");
     }
@@ -244,7 +282,8 @@ void check_output_directory(const fs::path& directory, const std::string& marker
                      " failed (" + std::generic_category().message(errno) + ")");
   }
   ::rmdir(probe.c_str());
-  constexpr std::size_t longest_inner_path_chars = 64;  // runs/<solver>-seed<S>/figures/...
+  // runs/<solver>-seed<20 digits>/figures/<file>, under the staging name.
+  constexpr std::size_t longest_inner_path_chars = 160;
   if (target.string().size() + longest_inner_path_chars > PATH_MAX) {
     throw InputError(name +
                      ": the path is too long for the files skein writes "
@@ -365,7 +404,7 @@ void write_run_files(const fs::path& directory, const RunOutcome& outcome,
 void write_directory_atomically(const fs::path& directory, const std::string& marker,
                                 const std::function<void(const fs::path&)>& fill) {
   check_output_directory(directory, marker);
-  const fs::path target = fs::absolute(directory).lexically_normal();
+  const fs::path target = normal_target(directory);
   const fs::path parent = target.parent_path();
   fs::create_directories(parent);
   clean_stale_siblings(target);
@@ -375,7 +414,10 @@ void write_directory_atomically(const fs::path& directory, const std::string& ma
   const fs::path retired = parent / (sibling_prefix(target, "old") + tag);
   try {
     fs::create_directory(staging);
+    write_text_file(staging / staging_marker,
+                    std::to_string(::getpid()) + " " + host_name() + "\n");
     fill(staging);
+    fs::remove(staging / staging_marker);
     const bool replacing = fs::exists(target);
     if (replacing) fs::rename(target, retired);
     fs::rename(staging, target);

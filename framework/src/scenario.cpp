@@ -57,12 +57,25 @@ const ScaleLimit* limit_for(std::string_view key) {
   return nullptr;
 }
 
-// Walks every number under `node`; `unit` is the unit of the nearest enclosing key.
-void check_scale(const ScenarioNode& node, const ScaleLimit* unit) {
+// The most values one section may expand to. YAML aliases share nodes, so a few lines
+// can expand to billions ("alias bombs"); a real problem of 1000 vehicles is a few
+// tens of thousands.
+constexpr long long max_section_values = 200000;
+
+// Walks every number under `node`; `unit` is the unit of the nearest enclosing key,
+// `budget` what is left of max_section_values.
+void check_scale(const ScenarioNode& node, const ScaleLimit* unit, long long& budget) {
+  if (--budget < 0) {
+    node.fail("this section expands to more than " + std::to_string(max_section_values) +
+              " values (through YAML aliases?); write the values out");
+  }
   if (node.is_map()) {
-    for (const auto& key : node.keys()) check_scale(node[key], limit_for(key));
+    for (const auto& key : node.keys()) {
+      const ScaleLimit* inner = limit_for(key);
+      check_scale(node[key], inner ? inner : unit, budget);
+    }
   } else if (node.is_sequence()) {
-    for (const auto& item : node.items()) check_scale(item, unit);
+    for (const auto& item : node.items()) check_scale(item, unit, budget);
   } else if (node.is_scalar()) {
     const std::string text = node.as_string();
     double value = 0.0;
@@ -78,6 +91,11 @@ void check_scale(const ScenarioNode& node, const ScaleLimit* unit) {
                 ")");
     }
   }
+}
+
+void check_scale(const ScenarioNode& node, const ScaleLimit* unit = nullptr) {
+  long long budget = max_section_values;
+  check_scale(node, unit, budget);
 }
 
 // Term names are dotted ("rendezvous.effort"); a scenario may write them dotted or
@@ -140,7 +158,7 @@ Scenario read_scenario(ScenarioNode root) {
 
   const ScenarioNode horizon = root["horizon"];
   horizon.expect_only({"steps", "dt_s"});
-  check_scale(horizon, nullptr);
+  check_scale(horizon);
   const long long steps = horizon["steps"].as_int();
   if (steps < 1 || steps > max_horizon_steps) {
     horizon["steps"].fail("must be in [1, " + std::to_string(max_horizon_steps) + "] (got " +
@@ -193,7 +211,7 @@ Scenario read_scenario(ScenarioNode root) {
   if (const auto costs = root.find("costs")) read_cost_settings(*costs, "", s.costs);
 
   s.problem = root.find("problem");
-  if (s.problem) check_scale(*s.problem, nullptr);
+  if (s.problem) check_scale(*s.problem);
   return s;
 }
 

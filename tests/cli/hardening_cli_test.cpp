@@ -158,7 +158,11 @@ TEST(CliHardening, UnclearInputGetsAClearMessage) {
   testing::TempDir dir;
   const std::string out = " --set duration_s=1 --out " + (dir / "r").string();
   expect_input_error(skein("run " + scenario("paper-sim2") + " --solver ''" + out),
-                     "--solver needs a solver name");
+                     "--solver was given an empty value");
+  expect_input_error(skein("run " + scenario("paper-sim2") + " --set duration_s=1 --out ''"),
+                     "--out was given an empty value");
+  expect_input_error(skein("compare " + scenario("paper-sim2") + " --solvers de --seed ''" + out),
+                     "--seed was given an empty value");
   expect_input_error(skein("compare " + scenario("paper-sim2") + " --solvers de,de" + out),
                      "--solvers lists 'de' twice");
   expect_input_error(skein("compare " + scenario("paper-sim2") + " --solvers de," + out),
@@ -182,6 +186,10 @@ TEST(CliHardening, UnclearInputGetsAClearMessage) {
   const auto range = skein("run " + scenario("paper-sim2") + " --set horizon.dt_s=1e300" + out);
   expect_input_error(range, "1e+300");
   EXPECT_LT(range.err.size(), 400u) << "no 300-digit numbers";
+  // CLI11's own range checks once printed DBL_MAX in full.
+  const auto threads = skein("run " + scenario("paper-sim2") + " --threads -1" + out);
+  EXPECT_EQ(threads.status, 2);
+  EXPECT_LT(threads.err.size(), 200u) << threads.err;
 }
 
 }  // namespace

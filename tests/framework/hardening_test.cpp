@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <limits>
@@ -56,8 +57,10 @@ TEST(Hardening, DistanceAtZeroHasAFiniteSubgradientOnDualNumbers) {
   const Eigen::Vector3d tiny = x + Eigen::Vector3d(1e-200, 0, 0);
   const Dual near = distance(dual_variables(tiny), x);
   EXPECT_EQ(near.value(), 0.0);  // 1e-200 squared underflows; the distance is 0 to double
-  const Dual small = distance(dual_variables(Eigen::Vector3d(x + Eigen::Vector3d(1e-10, 0, 0))), x);
-  EXPECT_NEAR(small.value(), 1e-10, 1e-24);
+  const Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  const Dual small = distance(dual_variables(Eigen::Vector3d(-1e-10, 0, 0)), origin);
+  EXPECT_DOUBLE_EQ(small.value(), 1e-10);
+  EXPECT_DOUBLE_EQ(small.derivatives()[0], -1.0) << "signed as the offset";
   EXPECT_TRUE(near.derivatives().allFinite());
 }
 
@@ -204,15 +207,6 @@ TEST(Hardening, LoopRefusesARunLargerThanTheMachineBeforeAllocating) {
   EXPECT_NO_THROW(DmpcLoop(hold_agents(10, 0.5, 10), nullptr, {0.1, 10.0, 1, 1}));
 }
 
-TEST(Hardening, LoopRefusesAControllerPeriodLongerThanTheRun) {
-  try {
-    DmpcLoop loop(hold_agents(1, 1e6, 1), nullptr, {0.1, 1.0, 1, 1});
-    FAIL() << "expected an InputError";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("longer than duration_s"));
-  }
-}
-
 // A state that overflows stops the run with an Error (the tool's exit 1), instead of
 // finishing with infinite trajectories and metrics.
 class ExplodingDynamics final : public Dynamics {
@@ -296,7 +290,7 @@ TEST(Hardening, ScenarioRefusesNumbersBeyondThePhysicalScale) {
   const std::string huge_length = input_error_of({"problem.max_speed_mps=1e300"});
   EXPECT_THAT(huge_length, HasSubstr("key 'problem.max_speed_mps'"));
   EXPECT_THAT(huge_length, HasSubstr("1e+300 is beyond skein's physical scale"));
-  EXPECT_THAT(huge_length, HasSubstr("<= 1e+05 for a key in m/s"));
+  EXPECT_THAT(huge_length, HasSubstr("<= 100000 for a key in m/s"));
   EXPECT_THAT(huge_length, Not(HasSubstr("000000000000")));
   EXPECT_THAT(input_error_of({"duration_s=1e300"}), HasSubstr("for a key in s"));
   EXPECT_THAT(input_error_of({"horizon.dt_s=1e300"}), HasSubstr("key 'horizon.dt_s'"));
@@ -343,6 +337,7 @@ TEST(Hardening, OutputDirectoryIsCheckedBeforeAnyWork) {
   EXPECT_THROW(check_run_directory_target(dir / std::string(300, 'r')), InputError);
   testing::write_text(dir / "file", "x");
   EXPECT_THROW(check_run_directory_target(dir / "file" / "run"), InputError);
+  EXPECT_NO_THROW(check_run_directory_target((dir / "run").string() + "/"));  // runs/x/
   const auto leftovers = std::distance(std::filesystem::directory_iterator(dir.path()),
                                        std::filesystem::directory_iterator());
   EXPECT_EQ(leftovers, 1) << "no probe directory is left behind";
@@ -354,14 +349,27 @@ TEST(Hardening, StaleStagingDirectoriesOfDeadProcessesAreRemoved) {
   const auto dead = dir / ".run.tmp-4194305-1";
   const auto alive = dir / ".run.tmp-1-1";
   const auto retired = dir / ".other.old-4194305-3";
-  for (const auto& path : {dead, alive, retired}) std::filesystem::create_directories(path);
+  // Named like staging, without skein's marker: a user's directory, never touched.
+  const auto unmarked = dir / ".run.tmp-4194305-2";
+  const auto lookalike = dir / ".run.tmp-4194305-2x";
+  for (const auto& path : {dead, alive, retired, unmarked, lookalike}) {
+    std::filesystem::create_directories(path);
+  }
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  testing::write_text(dead / ".skein-staging", "4194305 " + std::string(host) + "\n");
+  testing::write_text(alive / ".skein-staging", "1 " + std::string(host) + "\n");
+  testing::write_text(lookalike / ".skein-staging", "4194305 " + std::string(host) + "\n");
   testing::write_text(retired / "summary.json", "{}");
   write_directory_atomically(dir / "run", "summary.json", [](const std::filesystem::path& staging) {
     testing::write_text(staging / "summary.json", "{}");
   });
   EXPECT_FALSE(std::filesystem::exists(dead));
   EXPECT_TRUE(std::filesystem::exists(alive)) << "another skein may still be writing it";
+  EXPECT_TRUE(std::filesystem::exists(unmarked));
+  EXPECT_TRUE(std::filesystem::exists(lookalike));
   EXPECT_TRUE(std::filesystem::exists(dir / "run" / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / ".skein-staging"));
   // A retired directory of another name is that name's business.
   EXPECT_TRUE(std::filesystem::exists(retired));
   write_directory_atomically(dir / "other", "summary.json", [](const std::filesystem::path& s) {

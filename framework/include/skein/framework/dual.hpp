@@ -98,9 +98,11 @@ typename A::Scalar squared_distance(const A& a, const B& b) {
 // On dual numbers the chain rule through sqrt divides by the distance, so at (or within
 // rounding of) zero it gives inf * 0 = NaN derivatives, which a gradient backend cannot
 // survive (Ipopt's linear solver crashes on them). Below `coincident_distance_m` the
-// distance is not differentiable in any useful sense; skein then takes the subgradient
-// along the first axis (d/dx of |x| at 0 is any unit vector), which is finite, keeps a
-// zero second derivative and points two coincident agents apart.
+// distance is not differentiable in any useful sense; skein then takes the derivative
+// along the first axis, signed as the first component's offset (+ at exactly 0): a
+// subgradient (the derivative of |x| at 0 is any unit vector), finite, with a zero
+// second derivative. It leaves a gradient backend a direction out of the collision
+// penalty's peak; two agents at exactly one point may both take the same one.
 inline constexpr double coincident_distance_m = 1e-9;
 
 template <class A, class B>
@@ -113,6 +115,7 @@ typename A::Scalar distance(const A& a, const B& b) {
     const T squared = squared_distance(a, b);
     if (value_of(squared) > coincident_distance_m * coincident_distance_m) return sqrt(squared);
     T along_first_axis = a[0] - b[0];
+    if (value_of(along_first_axis) < 0.0) along_first_axis = -along_first_axis;
     along_first_axis +=
         constant_like(along_first_axis, std::sqrt(value_of(squared)) - value_of(along_first_axis));
     return along_first_axis;

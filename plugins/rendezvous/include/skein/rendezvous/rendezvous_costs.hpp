@@ -99,7 +99,11 @@ T closest_approach_m(const Eigen::Matrix<T, 2, 1>& offset_start,
                      const Eigen::Matrix<T, 2, 1>& offset_end) {
   const Eigen::Matrix<T, 2, 1> change = offset_end - offset_start;
   const T length_squared = change.squaredNorm();
-  if (!(value_of(length_squared) > 0.0)) return norm_of(offset_start);
+  // Dividing by a squared length near zero would square it again on dual numbers and
+  // overflow; an offset that barely changes is as close at the start as anywhere.
+  if (!(value_of(length_squared) > coincident_distance_m * coincident_distance_m)) {
+    return norm_of(offset_start);
+  }
   const T unclamped = -offset_start.dot(change) / length_squared;
   const T tau = clamp_to(unclamped, 0.0, 1.0);
   return norm_of(Eigen::Matrix<T, 2, 1>(offset_start + tau * change));
