@@ -21,6 +21,7 @@ skein_test(skein_framework_tests
   framework/cost_test.cpp
   framework/solver_test.cpp
   framework/scenario_test.cpp
+  framework/scenario_node_test.cpp
   framework/network_test.cpp
   framework/dmpc_loop_test.cpp
   framework/recorder_test.cpp

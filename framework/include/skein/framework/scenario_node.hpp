@@ -67,11 +67,19 @@ class ScenarioNode {
   [[noreturn]] void fail(const std::string& what) const;
 
   // Overrides a value by dotted path ("solver.options.population"), creating maps on
-  // the way; `value` is parsed as YAML so lists work ("[1, 2]"). Used by --set.
+  // the way; `value` is parsed as YAML so lists work ("[1, 2]"). A key followed by
+  // [N] picks entry N of an existing list ("problem.vehicles[1].speed_mps"). Used by
+  // --set; InputError for an empty key, a bad index or a value that is not YAML.
   void set_path(const std::string& dotted_path, const std::string& value);
+  // One --set assignment, "key.path=value" (split at the first '='), as set_path.
+  void apply_override(const std::string& assignment);
 
   // The document as YAML text.
   std::string dump() const;
+
+  // Throws InputError for a duplicate key or a key that is not a single value, in any
+  // map of the document (yaml-cpp would silently keep the first of two equal keys).
+  void check_keys() const;
 
   struct Impl;
 
@@ -80,5 +88,14 @@ class ScenarioNode {
   ScenarioNode child(std::string key_path, const void* yaml_node) const;
   std::shared_ptr<Impl> impl_;
 };
+
+// A user's value as an error message may show it: in single quotes, every byte that is
+// not printable UTF-8 text written as \xNN, and a value longer than 60 characters cut
+// to its first 60 with "..." and its length in bytes ('aaaa...' (5000 bytes)), so that
+// binary input and megabyte scalars never reach the terminal raw.
+std::string quote_input(std::string_view value);
+// The same without the quotes and with the given cut, for names in the message's
+// prefix (file names, key paths).
+std::string printable_input(std::string_view value, std::size_t max_characters = 60);
 
 }  // namespace skein
