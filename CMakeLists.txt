@@ -16,6 +16,9 @@ option(SKEIN_WITH_MPI "Build the MPI transport (Boost.MPI over Open MPI)" OFF)
 option(SKEIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SKEIN_BUILD_EXAMPLES "Build the documented examples (run by ctest)" ON)
 option(SKEIN_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(SKEIN_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+set(SKEIN_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, as -fsanitize= takes them: \"address,undefined\" or \"thread\"")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -50,6 +53,27 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   target_compile_options(skein_warnings INTERFACE -Wno-restrict)
 endif()
 
+# Sanitizers apply to every target so that a report can point at any of skein's code;
+# prebuilt dependencies (yaml-cpp, oneTBB, GoogleTest) stay uninstrumented. Every
+# report halts the program (except ThreadSanitizer's, which halt via TSAN_OPTIONS), so
+# a sanitizer finding fails its test instead of scrolling past.
+if(SKEIN_SANITIZE)
+  add_compile_options(-fsanitize=${SKEIN_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SKEIN_SANITIZE})
+  if(NOT SKEIN_SANITIZE MATCHES "thread")
+    add_compile_options(-fno-sanitize-recover=all)
+  endif()
+endif()
+if(SKEIN_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SKEIN_BUILD_FUZZERS needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage feedback from every library the fuzz targets link; the targets add
+  # -fsanitize=fuzzer (libFuzzer's main) themselves.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(framework)
 add_subdirectory(solvers)
 add_subdirectory(formation)
@@ -65,6 +89,12 @@ endif()
 if(SKEIN_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(SKEIN_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+if(SKEIN_SANITIZE)
+  add_subdirectory(tests/sanitizers)
 endif()
 if(SKEIN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,0 +1,31 @@
+# Table 7 scaling scenario: 40 fixed-wing UAVs from random, seeded, collision-free starts
+# (at least 30 m apart) behind the leader into a generalised gable with 50 m spacing; no
+# assembly phase. Slots go to wings by least summed squared distance. Weights as
+# paper-sim2 (Table 5).
+name: table7-40
+description: Table 7 scaling - 40 UAVs into a gable
+plugin: formation
+seed: 1
+duration_s: 80                 # the farthest wings close at 10 m/s (90 vs 80 m/s): 50 s is too short
+base_period_s: 0.1
+horizon: {steps: 5, dt_s: 0.5}
+solver: {name: de}
+costs:
+  formation.slot_tracking: 100
+  formation.effort: 10
+  formation.heading: 50
+  formation.speed: 50
+problem:
+  destination_m: [10000, 0]     # far enough that no run reaches it (eq. 3-10 has no arrival behaviour)
+  collision_radius_m: 5
+  formation_threshold_m: 292.5        # 7.5 m per wing (30 m for 4 wings, Fig. 11)
+  vehicle_defaults: {expected_speed_mps: 80, max_speed_mps: 90}
+  random_start:
+    count: 40
+    leader_start_m: [0, 0, 60]
+    x_m: [-900, -50]
+    y_m: [-1000, 1000]
+    h_m: [55, 65]
+    heading_deg: [-15, 15]
+    min_separation_m: 30
+  formation: {shape: gable, spacing_m: 50}
