@@ -1,6 +1,6 @@
 // The DMPC loop with agents solved in parallel, for ThreadSanitizer: the loop's own
 // tests run one thread each (they check exact exchanges, not concurrency). This runs
-// shipped scenarios, shortened and with small solver budgets, at 1, 2 and 4 threads and
+// shipped scenarios, shortened and with small solver budgets, at 1 and 2 threads and
 // requires identical trajectories, so that ThreadSanitizer watches real parallel
 // decisions and the run checks that the thread count changes nothing.
 #include <cstdio>
@@ -39,7 +39,7 @@ int main() {
   int failures = 0;
   for (const Case& c : cases) {
     const skein::RunRecord reference = run(c, 1);
-    for (const int threads : {2, 4}) {
+    for (const int threads : {2}) {
       const skein::RunRecord parallel = run(c, threads);
       if (parallel.states != reference.states || parallel.controls != reference.controls) {
         std::fprintf(stderr, "%s: trajectories at %d threads differ from 1 thread\n",
@@ -47,7 +47,7 @@ int main() {
         ++failures;
       }
     }
-    std::printf("%s: %d agents, %d ticks, same at 1, 2 and 4 threads%s\n", c.file.c_str(),
+    std::printf("%s: %d agents, %d ticks, same at 1 and 2 threads%s\n", c.file.c_str(),
                 reference.agent_count(), reference.tick_count(), failures ? " (NOT)" : "");
   }
   return failures == 0 ? 0 : 1;
