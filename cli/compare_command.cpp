@@ -41,7 +41,7 @@ std::vector<std::string> split_names(const std::string& names) {
     const std::string name =
         names.substr(start, comma == std::string::npos ? comma : comma - start);
     if (name.empty()) {
-      throw InputError("--solvers " + quoted_input(names) +
+      throw InputError("--solvers " + quote_input(names) +
                        ": an empty solver name; give comma-separated names (see 'skein solvers')");
     }
     out.push_back(name);
@@ -54,7 +54,7 @@ std::uint64_t parse_seed(const std::string& text) {
   std::uint64_t seed = 0;
   const auto result = std::from_chars(text.data(), text.data() + text.size(), seed);
   if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
-    throw InputError("--seed " + quoted_input(text) + ": expected an integer in [0, " +
+    throw InputError("--seed " + quote_input(text) + ": expected an integer in [0, " +
                      std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]");
   }
   return seed;

@@ -2,6 +2,7 @@ skein_add_library(skein_framework EXPORT_NAME framework
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES
     src/error.cpp
+    src/input_text.cpp
     src/random.cpp
     src/options.cpp
     src/horizon.cpp

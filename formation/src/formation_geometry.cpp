@@ -18,7 +18,8 @@ Shape parse_shape(const std::string& name) {
   if (name == "line_abreast") return Shape::line_abreast;
   if (name == "column") return Shape::column;
   if (name == "circle") return Shape::circle;
-  throw InputError("unknown formation shape '" + name + "'; valid shapes: " + join(shape_names()));
+  throw InputError("unknown formation shape " + quote_input(name) +
+                   "; valid shapes: " + join(shape_names()));
 }
 
 std::vector<Eigen::Vector3d> make_slots(Shape shape, int wings, double s) {

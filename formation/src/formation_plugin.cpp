@@ -211,7 +211,7 @@ CircleGuidanceSettings read_guidance(const ScenarioNode& node, const std::string
         g.fixed_lambda_rad = std::stod(text, &used);
         if (used != text.size()) throw std::invalid_argument(text);
       } catch (const std::logic_error&) {
-        lambda->fail("expected 'adaptive' or a lead angle in rad, got '" + text + "'");
+        lambda->fail("expected 'adaptive' or a lead angle in rad, got " + quote_input(text));
       }
       if (!(*g.fixed_lambda_rad > 0.0 && *g.fixed_lambda_rad < std::numbers::pi)) {
         lambda->fail("a fixed lambda must be in (0, pi) rad, got " + text);

@@ -30,7 +30,7 @@ const Cost::Entry& Cost::find(const std::string& name) const {
   for (const auto& entry : entries_) {
     if (entry.term->name() == name) return entry;
   }
-  throw InputError("unknown cost term '" + name + "'; valid terms: " + join(names()));
+  throw InputError("unknown cost term " + quote_input(name) + "; valid terms: " + join(names()));
 }
 
 Cost::Entry& Cost::find(const std::string& name) {

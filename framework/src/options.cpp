@@ -29,7 +29,7 @@ const std::string* OptionReader::take(std::string_view name) {
 void OptionReader::bad_value(std::string_view name, const std::string& text,
                              std::string_view expected) const {
   throw InputError("option '" + std::string(name) + "' of " + owner_ + ": expected " +
-                   std::string(expected) + ", got " + quoted_input(text));
+                   std::string(expected) + ", got " + quote_input(text));
 }
 
 namespace {
@@ -90,7 +90,7 @@ void OptionReader::finish() const {
     bool claimed = false;
     for (const auto& name : known_) claimed = claimed || name == key;
     if (!claimed) {
-      throw InputError("unknown option " + quoted_input(key) + " for " + owner_ +
+      throw InputError("unknown option " + quote_input(key) + " for " + owner_ +
                        "; valid options: " + join(known_));
     }
   }
@@ -121,9 +121,9 @@ void OptionDescriber::operator()(std::string_view name, const std::string& field
 }
 
 namespace {
-// A value for a message: as it is when short and printable, else quoted_input's form.
+// A value for a message: as it is when short and printable, else quote_input's form.
 std::string printable(std::string_view text) {
-  const std::string quoted = quoted_input(text);
+  const std::string quoted = quote_input(text);
   return quoted == "'" + std::string(text) + "'" ? std::string(text) : quoted;
 }
 }  // namespace

@@ -133,13 +133,7 @@ void read_cost_settings(const ScenarioNode& node, const std::string& prefix,
 Scenario load_scenario(const std::filesystem::path& file,
                        const std::vector<std::string>& overrides) {
   ScenarioNode root = ScenarioNode::parse_file(file);
-  for (const auto& assignment : overrides) {
-    const auto equals = assignment.find('=');
-    if (equals == std::string::npos || equals == 0) {
-      throw InputError("--set expects key=value (got '" + assignment + "')");
-    }
-    root.set_path(assignment.substr(0, equals), assignment.substr(equals + 1));
-  }
+  for (const auto& assignment : overrides) root.apply_override(assignment);
   return read_scenario(std::move(root));
 }
 
@@ -203,8 +197,8 @@ Scenario read_scenario(ScenarioNode root) {
       if (network->has("range_m"))
         (*network)["range_m"].fail("only a 'range' network takes range_m");
     } else {
-      (*network)["type"].fail("unknown network type '" + s.network.type +
-                              "'; valid types: all-to-all, range");
+      (*network)["type"].fail("unknown network type " + quote_input(s.network.type) +
+                              "; valid types: all-to-all, range");
     }
   }
 

@@ -13,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "skein/framework/error.hpp"
+#include "utf8.hpp"
 
 namespace skein {
 
@@ -43,59 +44,8 @@ ScenarioNode ScenarioNode::child(std::string key_path, const void* yaml_node) co
 
 namespace {
 
-constexpr std::size_t kMaxShownCharacters = 60;
 // Key paths are names the user wrote, usually short; long enough for deep real ones.
 constexpr std::size_t kMaxShownPath = 200;
-
-// The code point of the well-formed UTF-8 sequence starting at text[at] and its length
-// in bytes; length 0 for a byte that does not start one (overlong forms, surrogates and
-// values past U+10FFFF are not well formed).
-struct Utf8Char {
-  char32_t code_point = 0;
-  std::size_t length = 0;
-};
-Utf8Char decode_utf8(std::string_view text, std::size_t at) {
-  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
-  const unsigned char lead = byte(at);
-  if (lead < 0x80) return {lead, 1};
-  std::size_t length = 0;
-  char32_t code_point = 0;
-  char32_t smallest = 0;
-  if ((lead & 0xE0) == 0xC0) {
-    length = 2, code_point = lead & 0x1F, smallest = 0x80;
-  } else if ((lead & 0xF0) == 0xE0) {
-    length = 3, code_point = lead & 0x0F, smallest = 0x800;
-  } else if ((lead & 0xF8) == 0xF0) {
-    length = 4, code_point = lead & 0x07, smallest = 0x10000;
-  } else {
-    return {};
-  }
-  if (at + length > text.size()) return {};
-  for (std::size_t i = 1; i < length; ++i) {
-    if ((byte(at + i) & 0xC0) != 0x80) return {};
-    code_point = (code_point << 6) | (byte(at + i) & 0x3F);
-  }
-  if (code_point < smallest || code_point > 0x10FFFF ||
-      (code_point >= 0xD800 && code_point <= 0xDFFF)) {
-    return {};
-  }
-  return {code_point, length};
-}
-
-// Characters a terminal shows as themselves: printable ASCII and UTF-8 past the C1
-// controls, without the invisible direction and line-separator controls that could
-// make a message read differently from what it says.
-bool shows_as_itself(char32_t c) {
-  if (c < 0x80) return c >= 0x20 && c < 0x7F;
-  if (c < 0xA0) return false;
-  return !(c == 0x061C || c == 0x200E || c == 0x200F || (c >= 0x2028 && c <= 0x202E) ||
-           (c >= 0x2066 && c <= 0x2069) || c == 0xFEFF);
-}
-
-std::string hex_byte(unsigned char byte) {
-  static constexpr char kDigits[] = "0123456789ABCDEF";
-  return std::string("\\x") + kDigits[byte >> 4] + kDigits[byte & 0xF];
-}
 
 // Where text stops being what a scenario can be: a byte that is not UTF-8, NUL or
 // another control character YAML does not allow (tab, line feed and carriage return
@@ -109,7 +59,7 @@ std::optional<NotText> find_non_text(std::string_view text) {
   std::size_t line = 1;
   std::size_t line_start = 0;
   for (std::size_t at = 0; at < text.size();) {
-    const Utf8Char c = decode_utf8(text, at);
+    const text::Utf8Char c = text::decode_utf8(text, at);
     const bool control = c.length == 1 && ((c.code_point < 0x20 && c.code_point != '\t' &&
                                             c.code_point != '\n' && c.code_point != '\r') ||
                                            c.code_point == 0x7F);
@@ -141,52 +91,13 @@ std::string join_path(const std::string& path, const std::string& key) {
 
 }  // namespace
 
-namespace {
-
-struct Shown {
-  std::string text;
-  bool cut = false;
-};
-Shown show(std::string_view value, std::size_t max_characters) {
-  Shown out;
-  for (std::size_t at = 0; at < value.size();) {
-    if (out.text.size() >= max_characters) {
-      out.text += "...";
-      out.cut = true;
-      return out;
-    }
-    const Utf8Char c = decode_utf8(value, at);
-    if (c.length > 0 && shows_as_itself(c.code_point)) {
-      out.text.append(value.substr(at, c.length));
-      at += c.length;
-    } else {
-      out.text += hex_byte(static_cast<unsigned char>(value[at]));
-      ++at;
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
-std::string printable_input(std::string_view value, std::size_t max_characters) {
-  return show(value, max_characters).text;
-}
-
-std::string quote_input(std::string_view value) {
-  const Shown shown = show(value, kMaxShownCharacters);
-  std::string out = "'" + shown.text + "'";
-  if (shown.cut) out += " (" + std::to_string(value.size()) + " bytes)";
-  return out;
-}
-
 ScenarioNode ScenarioNode::parse_text(const std::string& text, const std::string& source_name) {
   auto impl = std::make_shared<Impl>();
   impl->source = std::make_shared<const std::string>(source_name);
   impl->overridden = std::make_shared<std::vector<std::string>>();
   if (const auto bad = find_non_text(text)) {
     throw InputError(printable_input(source_name, kMaxShownPath) + ":" + std::to_string(bad->line) +
-                     ": not UTF-8 text: byte " + hex_byte(bad->byte) + " at column " +
+                     ": not UTF-8 text: byte " + text::hex_byte(bad->byte) + " at column " +
                      std::to_string(bad->column) + "; a scenario is a YAML text file in UTF-8");
   }
   try {
@@ -559,7 +470,7 @@ void ScenarioNode::set_path(const std::string& dotted_path, const std::string& v
   const std::vector<PathStep> steps = parse_set_path(dotted_path);
   const std::string shown = "--set " + quote_input(dotted_path);
   if (const auto bad = find_non_text(value)) {
-    throw InputError(shown + ": the value is not UTF-8 text: byte " + hex_byte(bad->byte) +
+    throw InputError(shown + ": the value is not UTF-8 text: byte " + text::hex_byte(bad->byte) +
                      (bad->line > 1 ? " on its line " + std::to_string(bad->line) : std::string()) +
                      " at column " + std::to_string(bad->column));
   }

@@ -15,7 +15,7 @@ bool SolverRegistry::contains(const std::string& name) const { return entries_.c
 const SolverRegistry::Entry& SolverRegistry::find(const std::string& name) const {
   const auto it = entries_.find(name);
   if (it == entries_.end()) {
-    throw InputError("unknown solver " + quoted_input(name) + "; valid solvers: " + join(names()));
+    throw InputError("unknown solver " + quote_input(name) + "; valid solvers: " + join(names()));
   }
   return it->second;
 }

@@ -12,7 +12,7 @@ BoundsPolicy parse_bounds_policy(const std::string& text, const std::string& own
   if (text == "reflect") return BoundsPolicy::reflect;
   if (text == "midpoint") return BoundsPolicy::midpoint;
   if (text == "resample") return BoundsPolicy::resample;
-  reject_option(owner, "bounds", "one of clip, reflect, midpoint, resample", "'" + text + "'");
+  reject_option(owner, "bounds", "one of clip, reflect, midpoint, resample", quote_input(text));
 }
 
 void validate_bounds_policy(const std::string& text, const std::string& owner) {

@@ -271,12 +271,13 @@ std::set<std::string> apply_extra_options(Ipopt::IpoptApplication& app, const st
     if (item.empty()) continue;
     const auto equals = item.find('=');
     if (equals == std::string::npos) {
-      throw InputError(owner + ": expected name=value, got '" + item + "'");
+      throw InputError(owner + ": expected name=value, got " + quote_input(item));
     }
     const std::string name = trim(item.substr(0, equals));
     const std::string value = trim(item.substr(equals + 1));
     const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option = app.RegOptions()->GetOption(name);
-    if (!Ipopt::IsValid(option)) throw InputError(owner + ": Ipopt has no option '" + name + "'");
+    if (!Ipopt::IsValid(option))
+      throw InputError(owner + ": Ipopt has no option " + quote_input(name));
     bool accepted = false;
     std::size_t used = 0;
     try {
@@ -298,8 +299,8 @@ std::set<std::string> apply_extra_options(Ipopt::IpoptApplication& app, const st
       accepted = false;
     }
     if (!accepted) {
-      throw InputError(owner + ": '" + value + "' is not a valid value for Ipopt's '" + name +
-                       "' (" + option->ShortDescription() + ")");
+      throw InputError(owner + ": " + quote_input(value) + " is not a valid value for Ipopt's '" +
+                       name + "' (" + option->ShortDescription() + ")");
     }
     names.insert(name);
   }

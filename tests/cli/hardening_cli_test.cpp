@@ -181,7 +181,7 @@ TEST(CliHardening, UnclearInputGetsAClearMessage) {
   // Bytes that would drive a terminal are shown escaped.
   const auto escape =
       skein("run " + scenario("paper-sim2") + " --solver \"$(printf '\\033[31mred')\"" + out);
-  expect_input_error(escape, "unknown solver '\\x1B[31mred'");
+  expect_input_error(escape, "byte \\x1B");
   EXPECT_EQ(escape.err.find('\x1b'), std::string::npos);
   const auto range = skein("run " + scenario("paper-sim2") + " --set horizon.dt_s=1e300" + out);
   expect_input_error(range, "1e+300");

@@ -87,12 +87,12 @@ TEST(Hardening, NumbersInMessagesAreShort) {
 }
 
 TEST(Hardening, UserTextInMessagesIsEscapedAndCut) {
-  EXPECT_EQ(quoted_input("de"), "'de'");
-  EXPECT_EQ(quoted_input(std::string("a\x01\xff", 3)), "'a\\x01\\xFF'");
+  EXPECT_EQ(quote_input("de"), "'de'");
+  EXPECT_EQ(quote_input(std::string("a\x01\xff", 3)), "'a\\x01\\xFF'");
   const std::string blob(500, 'x');
-  const std::string quoted = quoted_input(blob);
+  const std::string quoted = quote_input(blob);
   EXPECT_LT(quoted.size(), 120u);
-  EXPECT_THAT(quoted, HasSubstr("500 characters in all"));
+  EXPECT_THAT(quoted, HasSubstr("(500 bytes)"));
 }
 
 // ---- solves ----
@@ -134,10 +134,11 @@ TEST(Hardening, FailureShareAboveHalfIsTooMany) {
 
 // ---- the loop's size checks ----
 
-// Holds a zero control and listens over a horizon of `steps`.
+// Holds a zero control (of `control_dim` entries) and listens over a horizon of `steps`.
 class HoldController final : public Controller {
  public:
-  HoldController(double period_s, int steps) : period_s_(period_s), steps_(steps) {}
+  HoldController(double period_s, int steps, int control_dim = 2)
+      : period_s_(period_s), steps_(steps), control_dim_(control_dim) {}
   std::string name() const override { return "hold"; }
   double period_s() const override { return period_s_; }
   std::optional<Horizon> prediction_horizon() const override { return Horizon{steps_, period_s_}; }
@@ -146,12 +147,12 @@ class HoldController final : public Controller {
     p.start_time_s = time_s;
     p.dt_s = period_s_;
     p.states = state.replicate(1, steps_ + 2);
-    p.controls = ControlSequence(2, steps_ + 1);
+    p.controls = ControlSequence(control_dim_, steps_ + 1);
     return p;
   }
   ControlDecision decide(const ControlInput& input) override {
     ControlDecision decision;
-    decision.control = Eigen::Vector2d::Zero();
+    decision.control = Eigen::VectorXd::Zero(control_dim_);
     decision.broadcast = initial_broadcast(input.state, input.time_s);
     return decision;
   }
@@ -159,6 +160,7 @@ class HoldController final : public Controller {
  private:
   double period_s_;
   int steps_;
+  int control_dim_;
 };
 
 std::vector<Agent> hold_agents(int count, double period_s, int steps) {
@@ -231,28 +233,7 @@ TEST(Hardening, LoopStopsWhenAStateStopsBeingFinite) {
   std::vector<Agent> agents;
   agents.push_back({0, "boom", "test", std::make_shared<ExplodingDynamics>(),
                     Eigen::VectorXd::Constant(1, 1.0), nullptr});
-  // A controller of the right control size for the exploding dynamics.
-  class One final : public Controller {
-   public:
-    std::string name() const override { return "one"; }
-    double period_s() const override { return 0.1; }
-    std::optional<Horizon> prediction_horizon() const override { return std::nullopt; }
-    Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override {
-      Prediction p;
-      p.start_time_s = time_s;
-      p.dt_s = 0.1;
-      p.states = state.replicate(1, 2);
-      p.controls = ControlSequence(1, 1);
-      return p;
-    }
-    ControlDecision decide(const ControlInput& input) override {
-      ControlDecision decision;
-      decision.control = Eigen::VectorXd::Zero(1);
-      decision.broadcast = initial_broadcast(input.state, input.time_s);
-      return decision;
-    }
-  };
-  agents[0].controller = std::make_unique<One>();
+  agents[0].controller = std::make_unique<HoldController>(0.1, 1, /*control_dim=*/1);
   DmpcLoop loop(std::move(agents), nullptr, {0.1, 1.0, 1, 1});
   try {
     loop.run();

@@ -63,7 +63,7 @@ Config read_config(const ScenarioNode& problem) {
   const std::string shape = goal["shape"].as_string();
   const Eigen::Vector2d center = pair(goal["center_m"]);
   if (shape != "point" && shape != "polygon") {
-    goal["shape"].fail("unknown shape '" + shape + "'; valid shapes: point, polygon");
+    goal["shape"].fail("unknown shape " + quote_input(shape) + "; valid shapes: point, polygon");
   }
   if (shape == "point") {
     for (const char* key : {"radius_m", "rotation_deg"}) {

@@ -28,10 +28,14 @@ std::string join(const std::vector<std::string>& items, std::string_view separat
 // digits std::to_string prints for 1e300; "inf", "nan").
 std::string number_text(double value);
 
-// A user's text for a message: at most `max_chars` characters (longer text is cut and
-// says how long it was), control and non-ASCII bytes shown as \xNN, so that a binary
-// file or a pasted blob never reaches the terminal raw.
-std::string quoted_input(std::string_view text, std::size_t max_chars = 60);
+// A user's value as an error message may show it: in single quotes, every byte that is
+// not printable UTF-8 text written as \xNN, and a value longer than 60 characters cut
+// to its first 60 with "..." and its length in bytes ('aaaa...' (5000 bytes)), so that
+// binary input and megabyte scalars never reach the terminal raw.
+std::string quote_input(std::string_view value);
+// The same without the quotes and with the given cut, for names in the message's
+// prefix (file names, key paths).
+std::string printable_input(std::string_view value, std::size_t max_characters = 60);
 
 // Always-on invariant check: a violated invariant is a bug in skein, not bad input.
 [[noreturn]] void invariant_failed(const char* condition, const char* file, int line,

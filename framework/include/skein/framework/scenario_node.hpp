@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "skein/framework/error.hpp"
+
 namespace skein {
 
 class ScenarioNode {
@@ -88,14 +90,5 @@ class ScenarioNode {
   ScenarioNode child(std::string key_path, const void* yaml_node) const;
   std::shared_ptr<Impl> impl_;
 };
-
-// A user's value as an error message may show it: in single quotes, every byte that is
-// not printable UTF-8 text written as \xNN, and a value longer than 60 characters cut
-// to its first 60 with "..." and its length in bytes ('aaaa...' (5000 bytes)), so that
-// binary input and megabyte scalars never reach the terminal raw.
-std::string quote_input(std::string_view value);
-// The same without the quotes and with the given cut, for names in the message's
-// prefix (file names, key paths).
-std::string printable_input(std::string_view value, std::size_t max_characters = 60);
 
 }  // namespace skein
