@@ -15,7 +15,6 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
-#include "tsan_annotations.hpp"
 
 namespace skein {
 
@@ -219,16 +218,12 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
 
     // 2. Decide together, in parallel; each controller touches only its own state.
     const auto decide_start = std::chrono::steady_clock::now();
-    detail::tsan_release(&due);  // the fork: inputs written above, read by the tasks
     arena.execute([&] {
       tbb::parallel_for(std::size_t{0}, due.size(), [&](std::size_t slot) {
-        detail::tsan_acquire(&due);
         const int i = due[slot];
         decisions[i] = agents_[i].controller->decide(inputs[i]);
-        detail::tsan_release(&decisions);
       });
     });
-    detail::tsan_acquire(&decisions);  // the join: every decision, read below
     // A decision step, for timing, is a tick at which some controller ran an optimiser;
     // ticks of guidance laws alone (microseconds) would only dilute the figure.
     const bool solved =

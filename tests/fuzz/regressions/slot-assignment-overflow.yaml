@@ -1,0 +1,33 @@
+#set problem.random_start.y_m=[-350, 1e200]
+#set duration_s=2
+# Table 7 scaling scenario: 5 fixed-wing UAVs from random, seeded, collision-free starts
+# (at least 30 m apart) behind the leader into a generalised gable with 50 m spacing; no
+# assembly phase. Slots go to wings by least summed squared distance. Weights as
+# paper-sim2 (Table 5).
+name: table7-5
+description: Table 7 scaling - 5 UAVs into a gable
+plugin: formation
+seed: 1
+duration_s: 50
+base_period_s: 0.1
+horizon: {steps: 5, dt_s: 0.5}
+solver: {name: de}
+costs:
+  formation.slot_tracking: 100
+  formation.effort: 10
+  formation.heading: 50
+  formation.speed: 50
+problem:
+  destination_m: [10000, 0]     # far enough that no run reaches it (eq. 3-10 has no arrival behaviour)
+  collision_radius_m: 5
+  formation_threshold_m: 30.0        # 7.5 m per wing (30 m for 4 wings, Fig. 11)
+  vehicle_defaults: {expected_speed_mps: 80, max_speed_mps: 90}
+  random_start:
+    count: 5
+    leader_start_m: [0, 0, 60]
+    x_m: [-300, -50]
+    y_m: [-250, 250]
+    h_m: [55, 65]
+    heading_deg: [-15, 15]
+    min_separation_m: 30
+  formation: {shape: gable, spacing_m: 50}
