@@ -22,6 +22,9 @@ set(SKEIN_SANITIZE "" CACHE STRING
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+# skein's libraries are shared (cmake/SkeinLibrary.cmake); installed binaries find them
+# beside themselves.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SkeinLibrary)
 
@@ -34,6 +37,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Boost.DLL, header-only, for run-time plugins
 
 # The gradient backends and MPI transport arrive with their own issues; the options
 # exist now so that scripts, CI and users can set them, and so that a compiled-out
@@ -75,6 +79,7 @@ if(SKEIN_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(framework)
+add_subdirectory(experiment)
 add_subdirectory(solvers)
 add_subdirectory(formation)
 add_subdirectory(plugins)

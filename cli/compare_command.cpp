@@ -7,16 +7,16 @@
 #include <limits>
 #include <optional>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "plotting.hpp"
 #include "progress.hpp"
-#include "skein/framework/comparison.hpp"
+#include "registries.hpp"
+#include "skein/experiment/comparison.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/problem_comparison.hpp"
-#include "skein/framework/recorder.hpp"
-#include "skein/framework/report.hpp"
-#include "skein/plugins/builtin_plugins.hpp"
-#include "skein/solvers/builtin_solvers.hpp"
+#include "skein/experiment/problem_comparison.hpp"
+#include "skein/experiment/recorder.hpp"
+#include "skein/experiment/report.hpp"
 
 namespace skein::cli {
 
@@ -24,6 +24,7 @@ namespace {
 
 struct CompareArguments {
   std::vector<std::string> given_empty;
+  std::vector<std::string> plugins;
   ComparisonSpec spec;
   std::string solvers;
   std::string seed;
@@ -84,13 +85,16 @@ int compare(CompareArguments& a) {
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
   const std::string out = a.out.empty() ? "runs/compare-" + scenario.name : a.out;
   a.spec.command_line = "skein compare " + shell_word(a.spec.scenario_file.string()) +
-                        " --solvers " + shell_word(a.solvers) + " --runs " +
+                        plugin_flags(a.plugins) + " --solvers " + shell_word(a.solvers) + " --runs " +
                         std::to_string(a.spec.runs) + (a.seed.empty() ? "" : " --seed " + a.seed);
   if (a.spec.curve_step != ComparisonSpec{}.curve_step) {
     a.spec.command_line += " --curve-step " + std::to_string(a.spec.curve_step);
   }
   for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + shell_word(set);
   a.spec.command_line += " --out " + shell_word(out);
+  a.spec.run_command = [&a](const std::string& solver, std::uint64_t seed) {
+    return run_command_line({a.spec.scenario_file, a.plugins, solver, a.spec.overrides, seed, {}});
+  };
   if (a.output.show_progress()) {
     a.spec.observe_run = [](const std::string& label) -> std::unique_ptr<LoopObserver> {
       return std::make_unique<ProgressDisplay>(label, true);
@@ -98,8 +102,8 @@ int compare(CompareArguments& a) {
   }
   std::optional<PlotTool> plotter;
   if (a.output.plot) plotter = find_plot_tool();  // before the runs: fail in a second, not an hour
-  const Comparison comparison =
-      run_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
+  const Registries registries = command_registries(a.plugins, &scenario);
+  const Comparison comparison = run_comparison(a.spec, registries.problems, registries.solvers, out);
   if (plotter) {
     // The comparison and every run in it, so that each linked report has its figures.
     std::vector<std::filesystem::path> directories = compare_runs(out);
@@ -114,6 +118,7 @@ int compare(CompareArguments& a) {
 
 struct CompareProblemsArguments {
   std::vector<std::string> given_empty;
+  std::vector<std::string> plugins;
   ProblemComparisonSpec spec;
   std::string solvers;
   std::string out;
@@ -126,17 +131,21 @@ int compare_problems(CompareProblemsArguments& a) {
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
   const std::string out = a.out.empty() ? "runs/problems-" + scenario.name : a.out;
   a.spec.command_line =
-      "skein compare-problems " + shell_word(a.spec.scenario_file.string()) + " --solvers " +
+      "skein compare-problems " + shell_word(a.spec.scenario_file.string()) +
+      plugin_flags(a.plugins) + " --solvers " +
       shell_word(a.solvers) +
       (a.spec.reference.empty() ? "" : " --reference " + shell_word(a.spec.reference)) +
       " --every " + std::to_string(a.spec.every);
   for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + shell_word(set);
   a.spec.command_line += " --out " + shell_word(out);
+  a.spec.reference_command =
+      run_command_line({a.spec.scenario_file, a.plugins, a.spec.reference, a.spec.overrides, {}, {}});
   OutputFlags output;  // compare-problems has no --plot or --progress, only --quiet
   output.quiet = a.quiet;
   a.spec.progress = output.show_progress();
+  const Registries registries = command_registries(a.plugins, &scenario);
   const ProblemComparison comparison =
-      run_problem_comparison(a.spec, plugins::builtin_plugins(), solvers::builtin_solvers(), out);
+      run_problem_comparison(a.spec, registries.problems, registries.solvers, out);
   std::cout << problem_comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out
             << "/ (problems.md, problems.csv, reference/)\n";
   return exit_ok;
@@ -151,6 +160,7 @@ Action add_compare_problems_command(CLI::App& app) {
       "Solve the same local problems with several solvers while one steers the run; write "
       "problems.md and problems.csv");
   command->add_option("scenario", arguments->spec.scenario_file, "Scenario YAML file")->required();
+  add_plugin_option(*command, arguments->plugins);
   command
       ->add_option("--solvers", arguments->solvers,
                    "Comma-separated solver names, each with its default options")
@@ -178,6 +188,7 @@ Action add_compare_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "compare", "Run a scenario with several solvers and seeds; write compare.md and compare.csv");
   command->add_option("scenario", arguments->spec.scenario_file, "Scenario YAML file")->required();
+  add_plugin_option(*command, arguments->plugins);
   command->add_option("--solvers", arguments->solvers, "Comma-separated solver names")->required();
   command->add_option("--runs", arguments->spec.runs, "Seeds per solver (default 1)")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));

@@ -2,15 +2,15 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "registries.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/options.hpp"
 #include "skein/framework/scenario.hpp"
-#include "skein/plugins/builtin_plugins.hpp"
-#include "skein/solvers/builtin_solvers.hpp"
 
 namespace skein::cli {
 
@@ -45,9 +45,12 @@ std::string describe(const SolverCapabilities& c) {
 }  // namespace
 
 Action add_solvers_command(CLI::App& app) {
-  app.add_subcommand("solvers", "List every solver backend with its options and defaults");
-  return [] {
-    for (const auto& solver : solvers::builtin_solvers().list()) {
+  CLI::App* command =
+      app.add_subcommand("solvers", "List every solver backend with its options and defaults");
+  auto plugins = std::make_shared<std::vector<std::string>>();
+  add_plugin_option(*command, *plugins);
+  return [plugins] {
+    for (const auto& solver : command_registries(*plugins).solvers.list()) {
       std::cout << solver.name << " — " << solver.summary;
       if (!solver.available) std::cout << " [" << solver.unavailable_reason << "]";
       std::cout << "\n    " << describe(solver.capabilities) << "\n";
@@ -68,11 +71,14 @@ Action add_solvers_command(CLI::App& app) {
 }
 
 Action add_plugins_command(CLI::App& app) {
-  app.add_subcommand("plugins", "List every problem type with its scenario keys");
-  return [] {
+  CLI::App* command =
+      app.add_subcommand("plugins", "List every problem type with its scenario keys");
+  auto plugins = std::make_shared<std::vector<std::string>>();
+  add_plugin_option(*command, *plugins);
+  return [plugins] {
     std::cout << "Scenario keys common to every plugin: " << join(Scenario::top_level_keys())
               << "\n\n";
-    for (const auto& plugin : plugins::builtin_plugins().list()) {
+    for (const auto& plugin : command_registries(*plugins).problems.list()) {
       std::cout << plugin->name() << " — " << plugin->summary() << "\n  problem: keys\n";
       std::size_t width = 0;
       for (const auto& key : plugin->keys()) width = std::max(width, key.key.size() + 2);

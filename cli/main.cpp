@@ -5,12 +5,13 @@
 
 #include "commands.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace skein::cli;
   CLI::App app{"skein: distributed model predictive control for multi-agent systems"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "skein 0.1.0");
+  app.set_version_flag("--version", std::string("skein ") + skein::library_version());
 
   std::vector<std::pair<CLI::App*, Action>> commands;
   const auto add = [&](Action action) {

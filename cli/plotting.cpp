@@ -9,7 +9,7 @@
 #include <cstdlib>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/report.hpp"
+#include "skein/experiment/report.hpp"
 
 extern char** environ;
 

@@ -1,4 +1,5 @@
-// skein run SCENARIO [--solver NAME] [--set key=value ...] [--seed S] [--out DIR] [--plot]
+// skein run SCENARIO [--plugin LIB] [--solver NAME] [--set key=value ...] [--seed S]
+//           [--out DIR] [--plot]
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -7,14 +8,14 @@
 #include <optional>
 #include <sstream>
 
+#include "command_line.hpp"
 #include "commands.hpp"
 #include "plotting.hpp"
 #include "progress.hpp"
+#include "registries.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/recorder.hpp"
+#include "skein/experiment/recorder.hpp"
 #include "skein/framework/scenario_run.hpp"
-#include "skein/plugins/builtin_plugins.hpp"
-#include "skein/solvers/builtin_solvers.hpp"
 
 namespace skein::cli {
 
@@ -22,6 +23,7 @@ namespace {
 
 struct RunArguments {
   std::string scenario;
+  std::vector<std::string> plugins;
   std::string solver;
   std::vector<std::string> given_empty;  // flags given as '': an error, not the default
   std::vector<std::string> sets;
@@ -59,14 +61,16 @@ int run(const RunArguments& a) {
   // Plotting is checked before the run, so that a missing matplotlib fails in a second.
   std::optional<PlotTool> plotter;
   if (a.output.plot) plotter = find_plot_tool();
-  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), a.threads);
+  const Registries registries = command_registries(a.plugins, &scenario);
+  ScenarioRun run(scenario, registries.problems, registries.solvers, a.threads);
   RunOutcome outcome;
   {
     ProgressDisplay progress(scenario.name, a.output.show_progress());
     outcome = run.run(&progress);
   }
   const auto seed = a.seed.empty() ? std::nullopt : std::optional<std::uint64_t>(scenario.seed);
-  write_run_directory(out, outcome, run_command_line(a.scenario, a.solver, a.sets, seed, out));
+  write_run_directory(out, outcome,
+                      run_command_line({a.scenario, a.plugins, a.solver, a.sets, seed, out}));
   if (plotter) plot_directories(*plotter, {out});
 
   // The summary: results only, on stdout.
@@ -135,6 +139,7 @@ Action add_run_command(CLI::App& app) {
   auto arguments = std::make_shared<RunArguments>();
   CLI::App* command = app.add_subcommand("run", "Run a scenario and write its run directory");
   command->add_option("scenario", arguments->scenario, "Scenario YAML file")->required();
+  add_plugin_option(*command, arguments->plugins);
   command->add_option("--solver", arguments->solver,
                       "Solver backend by name (replaces the scenario's solver and its options)");
   command

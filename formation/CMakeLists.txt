@@ -6,9 +6,19 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/formation_costs.cpp
     src/random_start.cpp
     src/formation_plugin.cpp
+    src/paper_figures.cpp
     src/circle_guidance.cpp
     src/circle_controller.cpp
     src/flight_holds.cpp
     src/mission.cpp
     src/mission_controller.cpp)
 target_link_libraries(skein_formation PUBLIC skein_framework)
+
+# The paper's published figures, from the repository's copy, compiled in so that a
+# comparison can print them beside ours with nothing from outside the build.
+find_package(nlohmann_json 3.10 REQUIRED)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/paper-results.json SKEIN_PAPER_RESULTS_JSON)
+configure_file(src/paper_results_json.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_results_json.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/paper-results.json)
+target_include_directories(skein_formation PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(skein_formation PRIVATE nlohmann_json::nlohmann_json)

@@ -1,7 +1,10 @@
+# version.hpp is generated from the project's version, and installed with the headers.
+configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/skein/framework/version.hpp @ONLY)
 skein_add_library(skein_framework EXPORT_NAME framework
-  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include
   SOURCES
     src/error.cpp
+    src/version.cpp
     src/input_text.cpp
     src/random.cpp
     src/options.cpp
@@ -20,23 +23,12 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/scenario.cpp
     src/plugin.cpp
     src/run_record.cpp
-    src/recorder.cpp
-    src/report.cpp
     src/scenario_run.cpp
-    src/comparison.cpp
     src/dual.cpp
     src/dynamics.cpp
     src/cost_term.cpp
-    src/plan_constraint.cpp
-    src/problem_comparison.cpp)
-# The core API exposes Eigen only; YAML, JSON and TBB stay behind the sources.
+    src/plan_constraint.cpp)
+# The core API exposes Eigen only; YAML and TBB stay behind the sources.
 target_link_libraries(skein_framework
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json TBB::tbb)
-
-# The paper's published figures, from the repository's copy, compiled in so that
-# reports can print them beside ours with nothing from outside the build.
-file(READ ${PROJECT_SOURCE_DIR}/data/paper-results.json SKEIN_PAPER_RESULTS_JSON)
-configure_file(src/paper_results_json.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_results_json.hpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/paper-results.json)
-target_include_directories(skein_framework PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  PRIVATE yaml-cpp TBB::tbb)

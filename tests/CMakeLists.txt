@@ -9,7 +9,7 @@ target_link_libraries(skein_test_support INTERFACE GTest::gtest_main nlohmann_js
 
 function(skein_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE skein_framework skein_solvers skein_rendezvous skein_formation skein_plugins
+  target_link_libraries(${name} PRIVATE skein_framework skein_experiment skein_solvers skein_rendezvous skein_formation skein_plugins
                         skein_test_support)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -74,3 +74,21 @@ target_compile_definitions(skein_mutation_tests PRIVATE
 add_dependencies(skein_mutation_tests skein)
 gtest_discover_tests(skein_mutation_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "mutation."
                      PROPERTIES LABELS mutation TIMEOUT 3600)
+
+# Run-time plugins for the loader's tests: one source, built as a good plugin and as
+# the ways a plugin can be wrong (tests/plugins/test_plugin.cpp).
+foreach(variant "" _old _throws _clash _no_entry)
+  add_library(skein_test_plugin${variant} MODULE plugins/test_plugin.cpp)
+  target_link_libraries(skein_test_plugin${variant} PRIVATE skein_framework skein_rendezvous skein_warnings)
+  set_target_properties(skein_test_plugin${variant} PROPERTIES
+    PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+endforeach()
+target_compile_definitions(skein_test_plugin_old PRIVATE SKEIN_TEST_PLUGIN_VERSION="0.0.1")
+target_compile_definitions(skein_test_plugin_throws PRIVATE SKEIN_TEST_PLUGIN_THROWS)
+target_compile_definitions(skein_test_plugin_clash PRIVATE SKEIN_TEST_PLUGIN_CLASH)
+target_compile_definitions(skein_test_plugin_no_entry PRIVATE SKEIN_TEST_PLUGIN_NO_ENTRY)
+skein_test(skein_plugin_tests plugins/plugin_loader_test.cpp)
+target_compile_definitions(skein_plugin_tests PRIVATE
+  SKEIN_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
+add_dependencies(skein_plugin_tests skein skein_test_plugin skein_test_plugin_old
+  skein_test_plugin_throws skein_test_plugin_clash skein_test_plugin_no_entry)

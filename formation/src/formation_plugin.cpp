@@ -15,6 +15,7 @@
 #include "skein/formation/mission_controller.hpp"
 #include "skein/formation/random_start.hpp"
 #include "skein/framework/error.hpp"
+#include "paper_figures.hpp"
 
 namespace skein::formation {
 
@@ -891,6 +892,12 @@ class FormationPlugin final : public ProblemPlugin {
   std::unique_ptr<ProblemInstance> build(const ScenarioNode& problem,
                                          const PluginContext& context) const override {
     return std::make_unique<FormationInstance>(read_config(problem, context));
+  }
+  std::vector<HeadlineMetric> headline_metrics() const override {
+    return formation_headline_metrics();
+  }
+  PublishedFigures published_figures(int agent_count) const override {
+    return paper_figures(agent_count);
   }
 };
 

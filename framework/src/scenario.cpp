@@ -12,7 +12,7 @@ namespace skein {
 const std::vector<std::string>& Scenario::top_level_keys() {
   static const std::vector<std::string> keys{"name",       "description",   "plugin",  "seed",
                                              "duration_s", "base_period_s", "horizon", "solver",
-                                             "network",    "costs",         "problem"};
+                                             "network",    "costs",         "problem", "plugins"};
   return keys;
 }
 
@@ -143,6 +143,17 @@ Scenario read_scenario(ScenarioNode root) {
   s.name = root.get_string("name", std::filesystem::path(root.source()).stem().string());
   s.description = root.get_string("description", "");
   s.plugin = root["plugin"].as_string();
+  if (const auto plugins = root.find("plugins")) {
+    if (!plugins->is_sequence()) plugins->fail("expected a list of shared-library paths");
+    // Relative to the scenario file, so that a scenario and its plugin can move together.
+    const std::filesystem::path base = std::filesystem::path(root.source()).parent_path();
+    for (const ScenarioNode& entry : plugins->items()) {
+      const std::string text = entry.as_string();
+      if (text.empty()) entry.fail("an empty path; give the path of a plugin's shared library");
+      const std::filesystem::path path(text);
+      s.plugins.push_back({path.is_absolute() ? path : base / path, entry});
+    }
+  }
   s.seed = root.has("seed") ? root["seed"].as_uint64() : 0;
   for (const char* key : {"duration_s", "base_period_s"}) {
     if (const auto node = root.find(key)) check_scale(*node, limit_for(key));

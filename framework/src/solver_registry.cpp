@@ -6,7 +6,11 @@ namespace skein {
 
 void SolverRegistry::add(SolverInfo info, Factory factory) {
   const std::string name = info.name;
-  if (entries_.count(name) != 0) throw Error("solver '" + name + "' registered twice");
+  if (entries_.count(name) != 0) {
+    throw Error("solver " + quote_input(name) +
+                " registered twice (it is built in or was added by an earlier plugin); give the "
+                "new backend a name of its own");
+  }
   entries_.emplace(name, Entry{std::move(info), std::move(factory)});
 }
 

@@ -24,11 +24,8 @@ struct Availability {
 template <class Options, class Make>
 void add_backend(SolverRegistry& registry, const std::string& name, const std::string& summary,
                  Make make, SolverCapabilities capabilities, Availability availability = {}) {
-  registry.add({name, summary, describe_options<Options>(), availability.compiled_in,
-                availability.reason, capabilities},
-               [name, make](const OptionMap& values) -> std::unique_ptr<Solver> {
-                 return make(parse_options<Options>(values, "solver '" + name + "'"));
-               });
+  add_solver<Options>(registry, name, summary, make, capabilities, availability.compiled_in,
+                      availability.reason);
 }
 
 // The evolutionary backends are always built: their capabilities come from a default one.

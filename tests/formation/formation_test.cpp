@@ -11,7 +11,7 @@
 #include "skein/formation/random_start.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
-#include "skein/framework/recorder.hpp"
+#include "skein/experiment/recorder.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"

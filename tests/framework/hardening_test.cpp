@@ -16,7 +16,7 @@
 #include "skein/framework/error.hpp"
 #include "skein/framework/function_problem.hpp"
 #include "skein/framework/horizon.hpp"
-#include "skein/framework/recorder.hpp"
+#include "skein/experiment/recorder.hpp"
 #include "skein/framework/run_record.hpp"
 #include "skein/framework/scenario.hpp"
 #include "skein/framework/solver.hpp"

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/recorder.hpp"
+#include "skein/experiment/recorder.hpp"
 #include "test_support.hpp"
 
 namespace skein {

@@ -15,6 +15,7 @@
 #include "skein/framework/horizon.hpp"
 #include "skein/framework/mpc_controller.hpp"
 #include "skein/framework/plan_constraint.hpp"
+#include "skein/framework/published_figures.hpp"
 #include "skein/framework/run_record.hpp"
 #include "skein/framework/scenario_node.hpp"
 
@@ -90,6 +91,10 @@ class ProblemPlugin {
   // Throws InputError naming the file, line and key of any bad `problem:` entry.
   virtual std::unique_ptr<ProblemInstance> build(const ScenarioNode& problem,
                                                  const PluginContext& context) const = 0;
+  // For comparisons of solvers (published_figures.hpp): the metrics that get a column,
+  // and what was published for a fleet of `agent_count`. None by default.
+  virtual std::vector<HeadlineMetric> headline_metrics() const { return {}; }
+  virtual PublishedFigures published_figures(int /*agent_count*/) const { return {}; }
 };
 
 class PluginRegistry {

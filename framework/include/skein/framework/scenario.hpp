@@ -4,6 +4,7 @@
 //
 //   name: rendezvous-4
 //   plugin: rendezvous
+//   plugins: [build/libmine.so]   # run-time plugins to load first, relative to this file
 //   seed: 7
 //   duration_s: 30
 //   base_period_s: 0.1            # simulation period (default 0.1)
@@ -39,6 +40,13 @@ struct NetworkSetting {
   double range_m = 0.0;
 };
 
+// A run-time plugin the scenario needs (plugin_export.hpp), resolved against the
+// scenario file's directory; its node names the entry in errors.
+struct ScenarioPlugin {
+  std::filesystem::path path;
+  ScenarioNode node;
+};
+
 struct Scenario {
   explicit Scenario(ScenarioNode document) : root(std::move(document)) {}
 
@@ -46,6 +54,7 @@ struct Scenario {
   std::string name;
   std::string description;
   std::string plugin;
+  std::vector<ScenarioPlugin> plugins;
   std::uint64_t seed = 0;
   double duration_s = 0.0;
   double base_period_s = 0.1;

@@ -47,4 +47,24 @@ class SolverRegistry {
   std::map<std::string, Entry, std::less<>> entries_;
 };
 
+// Registers a backend from its options struct (options.hpp) and a maker taking the
+// parsed options: the listing is described from the struct's `visit`, and every
+// make() parses and validates the string map into it first, naming the backend in
+// errors. `capabilities` is what the backend's capabilities() answers, stated for the
+// listing (known without building one).
+//
+//   add_solver<MyOptions>(registry, "my-search", "one line for `skein solvers`",
+//                         [](MyOptions o) { return std::make_unique<MySearch>(o); },
+//                         SolverCapabilities{.stochastic = true});
+template <class Options, class Make>
+void add_solver(SolverRegistry& registry, const std::string& name, const std::string& summary,
+                Make make, SolverCapabilities capabilities, bool available = true,
+                std::string unavailable_reason = {}) {
+  registry.add({name, summary, describe_options<Options>(), available,
+                std::move(unavailable_reason), capabilities},
+               [name, make](const OptionMap& values) -> std::unique_ptr<Solver> {
+                 return make(parse_options<Options>(values, "solver '" + name + "'"));
+               });
+}
+
 }  // namespace skein

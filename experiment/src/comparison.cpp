@@ -1,4 +1,4 @@
-#include "skein/framework/comparison.hpp"
+#include "skein/experiment/comparison.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -9,12 +9,9 @@
 #include <limits>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
-#include "paper_results_json.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/recorder.hpp"
-#include "skein/framework/report.hpp"
+#include "skein/experiment/recorder.hpp"
+#include "skein/experiment/report.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "text_format.hpp"
 
@@ -154,6 +151,8 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
   Comparison comparison;
   comparison.scenario_name = base.name;
   comparison.curve_step = spec.curve_step;
+  const ProblemPlugin& plugin = plugins.get(base.plugin);
+  comparison.headline = plugin.headline_metrics();
   const int total = static_cast<int>(spec.solvers.size()) * spec.runs;
   int done = 0;
   write_directory_atomically(out, "compare.csv", [&](const fs::path& staging) {
@@ -174,7 +173,7 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
         std::replace(run_name.begin(), run_name.end(), ':', '-');
         fs::create_directories(staging / "runs" / run_name);
         write_run_files(staging / "runs" / run_name, outcome,
-                        run_command_line(spec.scenario_file, solver, spec.overrides, seed));
+                        spec.run_command ? spec.run_command(solver, seed) : std::string());
         comparison.rows.push_back(summarise(solver, seed, outcome));
         comparison.agents = outcome.record.agent_count();
         // Each agent's solve number curve_step (from 0): its controller step under DMPC
@@ -190,6 +189,7 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
       }
       if (!logs.empty()) comparison.curves[solver] = mean_curve(logs);
     }
+    comparison.published = plugin.published_figures(comparison.agents);
     write_csv(staging / "compare.csv", comparison);
     write_curves(staging / "compare_curve.csv", comparison);
     {
@@ -215,15 +215,6 @@ double mean_over(const std::vector<const ComparisonRow*>& rows, Get get) {
   return rows.empty() ? std::nan("") : sum / static_cast<double>(rows.size());
 }
 
-bool has_metric(const Comparison& c, const std::string& name) {
-  for (const auto& row : c.rows) {
-    for (const auto& m : row.metrics) {
-      if (m.name == name) return true;
-    }
-  }
-  return false;
-}
-
 // A plugin metric that some runs leave undefined (e.g. a formation never formed): the
 // mean over the runs that define it, and how many do.
 std::string mean_where_defined(const std::vector<const ComparisonRow*>& rows,
@@ -242,20 +233,16 @@ std::string mean_where_defined(const std::vector<const ComparisonRow*>& rows,
   return mean + " (" + std::to_string(defined) + " of " + std::to_string(rows.size()) + ")";
 }
 
-// The paper's name for a solver's figures: SHADE stands in for HHDE.
-std::string paper_key(const std::string& solver) { return solver == "shade" ? "hhde" : solver; }
-
 }  // namespace
 
 std::string comparison_markdown(const Comparison& c, const std::string& command_line) {
-  const nlohmann::json paper = nlohmann::json::parse(kPaperResultsJson);
+  using text::fixed;
   std::vector<std::string> order;
   std::map<std::string, std::vector<const ComparisonRow*>> by_solver;
   for (const auto& row : c.rows) {
     if (by_solver[row.solver].empty()) order.push_back(row.solver);
     by_solver[row.solver].push_back(&row);
   }
-  const bool formation = has_metric(c, "formation_time_s");
   std::ostringstream md;
   md << "# Comparison: " << c.scenario_name << "\n\n";
   if (!command_line.empty()) md << "Command: `" << command_line << "`\n\n";
@@ -265,21 +252,19 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
      << "wall-clock on the machine that ran this.\n\n";
 
   md << "| solver | iterations to best | iterations run |";
-  if (formation) md << " formed at (s) | final summed error (m) |";
+  for (const auto& headline : c.headline) md << " " << headline.heading << " |";
   md << " closest pair, any run (m) | decision step median / p95 (ms) | one solve, median (ms) | "
         "run (s) "
         "| failed / fell back |\n|---|---|---|";
-  if (formation) md << "---|---|";
+  for (std::size_t i = 0; i < c.headline.size(); ++i) md << "---|";
   md << "---|---|---|---|---|\n";
   for (const auto& solver : order) {
     const auto& rows = by_solver[solver];
     md << "| " << solver << " | "
        << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations_to_best; }), 1) << " | "
        << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations; }), 1) << " |";
-    if (formation) {
-      md << " " << mean_where_defined(rows, "formation_time_s", 1) << " | "
-         << fixed(mean_over(rows, [](auto& r) { return metric_of(r, "final_summed_error_m"); }), 1)
-         << " |";
+    for (const auto& headline : c.headline) {
+      md << " " << mean_where_defined(rows, headline.metric, headline.digits) << " |";
     }
     double closest = std::numeric_limits<double>::infinity();
     for (const auto* row : rows) closest = std::min(closest, row->min_separation_m);
@@ -297,54 +282,38 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
         "closest pair is the plugin's `min_separation_m` where it reports one (a formation "
         "mission counts only airborne pairs); the decision step is timed at the ticks where "
         "some agent ran its optimiser.\n";
-  if (formation) {
-    md << "\n\"formed at\" is the mean over the runs that formed; \"(k of R)\" says how many "
-          "did, \"never\" that none did.\n";
+  if (!c.headline.empty()) {
+    md << "\nThe problem's own columns are means over the runs where the metric is defined; "
+          "\"(k of R)\" says how many runs that was, \"never\" that none.\n";
   }
-  if (by_solver.count("de") && by_solver.count("pre-dmpc-de")) {
-    const double de = mean_over(by_solver["de"], [](auto& r) { return r.mean_iterations_to_best; });
-    const double warm =
-        mean_over(by_solver["pre-dmpc-de"], [](auto& r) { return r.mean_iterations_to_best; });
-    md << "\nWarm start: pre-dmpc-de reaches its best after " << fixed(100.0 * (de - warm) / de, 1)
-       << " % fewer generations than de on average (the paper claims 16-30 %).\n";
+  const PublishedFigures& published = c.published;
+  for (const auto& claim : published.iteration_claims) {
+    if (!by_solver.count(claim.solver) || !by_solver.count(claim.baseline)) continue;
+    const auto to_best = [](auto& r) { return r.mean_iterations_to_best; };
+    const double baseline = mean_over(by_solver[claim.baseline], to_best);
+    const double solver = mean_over(by_solver[claim.solver], to_best);
+    md << "\n" << claim.solver << " reaches its best after "
+       << fixed(100.0 * (baseline - solver) / baseline, 1) << " % fewer iterations than "
+       << claim.baseline << " on average (published: " << claim.claim << ").\n";
   }
 
-  md << "\n## The paper's figures\n\n"
-     << "From `data/paper-results.json` (" << paper["source"].get<std::string>() << "). "
-     << "shade stands in for HHDE, whose internals are unpublished.\n\n";
-  const auto& fleets = paper["table7_computation_ms"]["fleet_sizes"];
-  int fleet_index = -1;
-  for (std::size_t i = 0; i < fleets.size(); ++i) {
-    if (fleets[i].get<int>() == c.agents) fleet_index = static_cast<int>(i);
-  }
-  md << "| solver | Fig. 9b iterations | Fig. 11 below 30 m (s) | Table 7, "
-     << (fleet_index >= 0 ? std::to_string(c.agents) + " UAVs (ms)"
-                          : "no entry for this fleet size")
-     << " |\n|---|---|---|---|\n";
-  const auto& fig9b = paper["fig9b_mean_iterations_to_best"];
-  const auto& fig11 = paper["fig11_time_summed_error_below_30m_s"];
-  for (const auto& solver : order) {
-    const std::string key = paper_key(solver);
-    std::string iterations = "-";
-    if (key == "de")
-      iterations = "~" + fixed(fig9b["de"].get<double>(), 0);
-    else if (key == "pre-dmpc-de")
-      iterations = "< " + fixed(fig9b["pre-dmpc-de_upper_bound"].get<double>(), 0);
-    else if (key == "pso" || key == "ga" || key == "glpso" || key == "hhde")
-      iterations = "~" + fixed(fig9b["other_baselines"].get<double>(), 0) + " (baselines)";
-    std::string formed = "-";
-    if (key == "pre-dmpc-de")
-      formed = fixed(fig11["pre-dmpc-de"].get<double>(), 1);
-    else if (key == "de" || key == "pso" || key == "ga" || key == "glpso" || key == "hhde")
-      formed = ">= " + fixed(fig11["others_at_least"].get<double>(), 0);
-    std::string table7 = "-";
-    if (fleet_index >= 0 && paper["table7_computation_ms"].contains(key)) {
-      table7 = fixed(paper["table7_computation_ms"][key][fleet_index].get<double>(), 0);
+  if (!published.heading.empty()) {
+    md << "\n## " << published.heading << "\n\n" << published.source << "\n\n| solver |";
+    for (const auto& column : published.columns) md << " " << column << " |";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < published.columns.size(); ++i) md << "---|";
+    md << "\n";
+    for (const auto& solver : order) {
+      md << "| " << solver << " |";
+      const auto it = published.by_solver.find(solver);
+      for (std::size_t i = 0; i < published.columns.size(); ++i) {
+        const bool have = it != published.by_solver.end() && i < it->second.size();
+        md << " " << (have ? it->second[i] : std::string("-")) << " |";
+      }
+      md << "\n";
     }
-    md << "| " << solver << " | " << iterations << " | " << formed << " | " << table7 << " |\n";
+    for (const auto& note : published.notes) md << "\n" << note << "\n";
   }
-  md << "\nTable 7 does not say whether its times are per MPC step or per run; compare with "
-        "the decision step (per step) and run (per run) columns above.\n";
 
   md << "\n## Convergence at local solve " << c.curve_step << " of each agent (Fig. 9a)\n\n"
      << "Mean best cost after each generation over every agent and run "

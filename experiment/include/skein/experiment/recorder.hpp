@@ -38,19 +38,8 @@ void check_run_directory_target(const std::filesystem::path& directory);  // mar
 void write_directory_atomically(const std::filesystem::path& directory, const std::string& marker,
                                 const std::function<void(const std::filesystem::path&)>& fill);
 
-// `word` as one POSIX shell word: unchanged when it holds only characters no shell
-// treats specially, single-quoted otherwise.
-std::string shell_word(const std::string& word);
-
-// The `skein run` command that reproduces a run of `scenario` with `solver` (none: the
-// scenario's), the seed and run directory (if given) and the --set overrides, every word
-// shell-quoted; recorded in summary.json.
-std::string run_command_line(const std::filesystem::path& scenario, const std::string& solver,
-                             const std::vector<std::string>& overrides,
-                             std::optional<std::uint64_t> seed = std::nullopt,
-                             const std::optional<std::filesystem::path>& out = std::nullopt);
-
-// The files of a run directory, written into an existing directory.
+// The files of a run directory, written into an existing directory. `command_line`
+// (the command that reproduces the run, if known) is recorded in summary.json.
 void write_run_files(const std::filesystem::path& directory, const RunOutcome& outcome,
                      const std::string& command_line);
 

@@ -30,7 +30,8 @@ struct ProblemComparisonSpec {
   std::vector<std::string> solvers;    // each with its default options
   int every = 1;                       // sample every `every`-th controller step
   int threads = 0;
-  std::string command_line;  // recorded in problems.md
+  std::string command_line;       // recorded in problems.md
+  std::string reference_command;  // reproduces the reference run: its summary.json
   bool progress = false;     // a line on stderr as the run starts
 };
 

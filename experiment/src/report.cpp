@@ -1,4 +1,4 @@
-#include "skein/framework/report.hpp"
+#include "skein/experiment/report.hpp"
 
 #include <unistd.h>
 

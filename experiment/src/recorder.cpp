@@ -1,4 +1,4 @@
-#include "skein/framework/recorder.hpp"
+#include "skein/experiment/recorder.hpp"
 
 #include <signal.h>
 #include <sys/stat.h>
@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/report.hpp"
+#include "skein/experiment/report.hpp"
 #include "text_format.hpp"
 
 namespace skein {
@@ -355,28 +355,6 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   }
   summary["final_states"] = final_states;
   return summary.dump(2) + "\n";
-}
-
-std::string shell_word(const std::string& word) {
-  const bool plain = !word.empty() && word.find_first_not_of(
-                                          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                          "0123456789_./=:,@%+-") == std::string::npos;
-  if (plain) return word;
-  std::string out = "'";
-  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string run_command_line(const fs::path& scenario, const std::string& solver,
-                             const std::vector<std::string>& overrides,
-                             std::optional<std::uint64_t> seed,
-                             const std::optional<fs::path>& out) {
-  std::string command = "skein run " + shell_word(scenario.string());
-  if (!solver.empty()) command += " --solver " + shell_word(solver);
-  if (seed) command += " --seed " + std::to_string(*seed);
-  for (const auto& set : overrides) command += " --set " + shell_word(set);
-  if (out) command += " --out " + shell_word(out->string());
-  return command;
 }
 
 void write_run_files(const fs::path& directory, const RunOutcome& outcome,

@@ -1,4 +1,4 @@
-#include "skein/framework/problem_comparison.hpp"
+#include "skein/experiment/problem_comparison.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include <tuple>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/recorder.hpp"
+#include "skein/experiment/recorder.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "text_format.hpp"
 
@@ -182,8 +182,7 @@ ProblemComparison run_problem_comparison(const ProblemComparisonSpec& spec,
     md << problem_comparison_markdown(comparison, spec.command_line);
     if (!md) throw Error("failed writing problems.md");
     fs::create_directories(staging / "reference");
-    write_run_files(staging / "reference", outcome,
-                    run_command_line(spec.scenario_file, reference, spec.overrides));
+    write_run_files(staging / "reference", outcome, spec.reference_command);
   });
   return comparison;
 }

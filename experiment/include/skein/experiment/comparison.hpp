@@ -1,12 +1,13 @@
 #pragma once
-// Comparison: one scenario run with several solvers over several seeds, summarised the
-// way the paper compares its algorithms (Fig. 9, Fig. 11, Table 7).
+// Comparison: one scenario run with several solvers over several seeds, summarised per
+// solver: iterations, convergence curves, step and solve times, the plugin's metrics.
 //
 // The compare directory holds
 //   compare.csv        one row per (solver, seed): solves, failures, iterations,
 //                      iterations-to-best, step and run times, every plugin metric
 //   compare_curve.csv  mean best cost per generation at one controller step (Fig. 9a)
-//   compare.md         the means per solver, beside the paper's figures
+//   compare.md         the means per solver, beside the figures published for the
+//                      problem (ProblemPlugin::published_figures) where it has any
 //   runs/<solver>-seed<S>/   each run's own run directory
 // written atomically like a run directory.
 #include <cstdint>
@@ -20,6 +21,7 @@
 
 #include "skein/framework/dmpc_loop.hpp"
 #include "skein/framework/plugin.hpp"
+#include "skein/framework/published_figures.hpp"
 #include "skein/framework/scenario.hpp"
 #include "skein/framework/solver_registry.hpp"
 
@@ -34,6 +36,9 @@ struct ComparisonSpec {
   int threads = 0;
   int curve_step = 10;       // each agent's local solve (from 0) whose curves are averaged
   std::string command_line;  // recorded in compare.md
+  // The command that reproduces one (solver, seed) run, recorded in its summary.json;
+  // none if unset.
+  std::function<std::string(const std::string& solver, std::uint64_t seed)> run_command;
   // Progress of each run, if set: called with a label ("de seed 1 (1/6)") before each
   // run, it returns the observer that run reports its ticks to.
   std::function<std::unique_ptr<LoopObserver>(const std::string& label)> observe_run;
@@ -65,6 +70,8 @@ struct Comparison {
   // solver -> mean best cost after each generation at curve_step, over agents and runs
   // (a log that stopped early holds its last value).
   std::map<std::string, std::vector<double>> curves;
+  std::vector<HeadlineMetric> headline;  // the plugin's columns
+  PublishedFigures published;            // what was published for this problem
 };
 
 // Runs the comparison and writes the compare directory `out` atomically. Every solver
@@ -72,7 +79,7 @@ struct Comparison {
 Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plugins,
                           const SolverRegistry& solvers, const std::filesystem::path& out);
 
-// compare.md from a comparison (the paper's figures from the repository's copy).
+// compare.md from a comparison.
 std::string comparison_markdown(const Comparison& comparison, const std::string& command_line);
 
 }  // namespace skein
