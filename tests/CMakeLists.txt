@@ -92,3 +92,14 @@ target_compile_definitions(skein_plugin_tests PRIVATE
   SKEIN_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
 add_dependencies(skein_plugin_tests skein skein_test_plugin skein_test_plugin_old
   skein_test_plugin_throws skein_test_plugin_clash skein_test_plugin_no_entry)
+
+# A plugin built outside the tree: examples/plugin-unicycle against an installed tree,
+# loaded by the installed `skein` (--plugin and a scenario's plugins:), run with three
+# solvers by name.
+add_test(NAME install.plugin_unicycle
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/plugin_unicycle
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          "-DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_plugin.cmake)
+set_tests_properties(install.plugin_unicycle PROPERTIES TIMEOUT 300)

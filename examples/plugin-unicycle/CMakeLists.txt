@@ -1,0 +1,34 @@
+# A skein plugin built outside skein's tree, against an installed skein:
+#
+#   cmake --install build --prefix ~/skein          (in skein's checkout)
+#   cmake -S examples/plugin-unicycle -B build-unicycle -DCMAKE_PREFIX_PATH=~/skein
+#   cmake --build build-unicycle
+#   ~/skein/bin/skein run examples/plugin-unicycle/hexagon.yaml \
+#       --plugin build-unicycle/libskein_unicycle.so
+#
+# It adds the problem type `unicycle` and the solver `unicycle:coordinate-search`.
+cmake_minimum_required(VERSION 3.25)
+project(skein_unicycle LANGUAGES CXX)
+
+# A plugin runs inside the `skein` tool and shares its libraries, so it is built
+# against exactly the skein it runs in: the tool refuses any other version by name.
+find_package(skein 0.1.0 EXACT CONFIG REQUIRED)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+add_library(skein_unicycle MODULE
+  unicycle.cpp
+  formation_config.cpp
+  formation_metrics.cpp
+  formation_problem.cpp
+  coordinate_search.cpp
+  register_plugin.cpp)
+target_link_libraries(skein_unicycle PRIVATE skein::framework)
+target_compile_options(skein_unicycle PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+# GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string&&`
+# (GCC bug 105329, fixed in GCC 13).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(skein_unicycle PRIVATE -Wno-restrict)
+endif()

@@ -1,0 +1,26 @@
+#pragma once
+// What a finished unicycle run is judged by. With e_i(t) = |p_i(t) - slot_i(t)| and
+// E(t) = max_i e_i(t):
+//
+//   final_max_slot_error_m  E at the last tick
+//   formed_at_s             the first time from which E stays below formed_tolerance_m
+//                           to the end (null: never formed)
+//   closest_pair_m          the smallest distance between any two robots over the run
+//   ticks_below_separation  recorded ticks with a pair closer than separation_m
+//
+// and per tick (metrics.csv): time_s, max_slot_error_m, closest_pair_m.
+#include <vector>
+
+#include <skein/framework/plugin.hpp>
+#include <skein/framework/run_record.hpp>
+
+#include "formation_config.hpp"
+
+namespace unicycle {
+
+std::vector<skein::Metric> formation_metrics(const skein::RunRecord& record,
+                                             const FormationConfig& config);
+skein::MetricTable formation_step_metrics(const skein::RunRecord& record,
+                                          const FormationConfig& config);
+
+}  // namespace unicycle
