@@ -141,13 +141,24 @@ std::map<std::string, std::string> documents() {
 const std::set<std::string> kCpp = {"cpp", "c++", "cxx", "cc"};
 const std::set<std::string> kPython = {"python", "py"};
 
+// Every C++ source and header under examples/, its subdirectories too: the programs
+// ctest builds and runs, and the plugin project examples/plugin-unicycle/, which ctest
+// builds against an installed tree and runs through the installed tool
+// (install.plugin_unicycle).
 Sources examples() {
   Sources sources{kCpp, {}};
-  for (const auto& entry : std::filesystem::directory_iterator(testing::source_path("examples"))) {
-    if (entry.path().extension() == ".cpp") {
-      sources.files["examples/" + entry.path().filename().string()] =
-          testing::read_text(entry.path());
+  const std::filesystem::path root = testing::source_path("examples");
+  for (auto it = std::filesystem::recursive_directory_iterator(root);
+       it != std::filesystem::recursive_directory_iterator(); ++it) {
+    // A build directory made inside the plugin project holds generated code, no example.
+    if (it->is_directory() && it->path().filename().string().starts_with("build")) {
+      it.disable_recursion_pending();
+      continue;
     }
+    const auto extension = it->path().extension();
+    if (!it->is_regular_file() || (extension != ".cpp" && extension != ".hpp")) continue;
+    sources.files["examples/" + it->path().lexically_relative(root).generic_string()] =
+        testing::read_text(it->path());
   }
   return sources;
 }
@@ -157,7 +168,19 @@ TEST(Docs, EveryCppSnippetIsQuotedInFullFromATestedExample) {
   for (const auto& problem : check_snippets(documents(), examples(), checked)) {
     ADD_FAILURE() << problem;
   }
-  EXPECT_GE(checked, 4);  // docs/guide.md quotes four
+  EXPECT_GE(checked, 15);  // docs/guide.md quotes four programs and eleven plugin excerpts
+}
+
+// The plugin project's sources are among the files a snippet may come from; its build
+// directories are not.
+TEST(Docs, SnippetSourcesIncludeThePluginProjectUnderExamples) {
+  const Sources sources = examples();
+  EXPECT_TRUE(sources.files.contains("examples/minimise_function.cpp"));
+  EXPECT_TRUE(sources.files.contains("examples/plugin-unicycle/unicycle.hpp"));
+  EXPECT_TRUE(sources.files.contains("examples/plugin-unicycle/coordinate_search.cpp"));
+  for (const auto& [name, text] : sources.files) {
+    EXPECT_EQ(name.find("/build"), std::string::npos) << name;
+  }
 }
 
 // The Python in the docs is quoted from the plotting script, whose every figure the plot

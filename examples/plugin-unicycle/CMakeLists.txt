@@ -6,7 +6,8 @@
 #   ~/skein/bin/skein run examples/plugin-unicycle/hexagon.yaml \
 #       --plugin build-unicycle/libskein_unicycle.so
 #
-# It adds the problem type `unicycle` and the solver `unicycle:coordinate-search`.
+# It adds the problem type `unicycle` and the solver `unicycle:coordinate-search`;
+# check_unicycle_derivatives checks the plugin's exact derivatives.
 cmake_minimum_required(VERSION 3.25)
 project(skein_unicycle LANGUAGES CXX)
 
@@ -32,3 +33,9 @@ target_compile_options(skein_unicycle PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(skein_unicycle PRIVATE -Wno-restrict)
 endif()
+
+# Not part of the plugin: a program that checks its exact derivatives against central
+# differences (the install.plugin_unicycle test runs it).
+add_executable(check_unicycle_derivatives check_derivatives.cpp unicycle.cpp)
+target_link_libraries(check_unicycle_derivatives PRIVATE skein::framework)
+target_compile_options(check_unicycle_derivatives PRIVATE -Wall -Wextra -Wpedantic -Wshadow)

@@ -3,10 +3,11 @@
 # plugin with the *installed* `skein`: `plugins` and `solvers` list what it adds, and
 # `run` flies the hexagon scenario with three solvers chosen by name — the plugin's
 # own, an evolutionary one of skein's and a gradient one (which needs the plugin's exact
-# derivatives) — each judged by the plugin's metrics in summary.json.
+# derivatives, checked first against central differences) — each judged by the
+# plugin's metrics in summary.json.
 #
 # Bounds, from the measured runs (seed 3; pre-dmpc-de also seeds 1-6): formed at
-# 6.9-8.3 s, final largest slot error 2e-5-0.07 m, closest pair 1.51-1.67 m. Without the
+# 7.4-8.3 s, final largest slot error 2e-5-0.07 m, closest pair 1.51-1.67 m. Without the
 # separation term the closest pair is 0.11 m, so the closest-pair bound has teeth.
 file(REMOVE_RECURSE ${WORK_DIR})
 include(${CMAKE_CURRENT_LIST_DIR}/step.cmake)
@@ -30,6 +31,10 @@ step("build plugin" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 if(NOT EXISTS ${plugin})
   message(FATAL_ERROR "the plugin's build made no ${plugin}")
 endif()
+# The dynamics' and terms' derivatives, which the gradient solver below relies on,
+# against central differences.
+step("check the plugin's derivatives" ${WORK_DIR}/build/check_unicycle_derivatives)
+message(STATUS "${last_output}")
 
 # expect_in(<what> <text> <fragment>...): every fragment occurs in the text.
 function(expect_in what text)

@@ -1,0 +1,64 @@
+// Checks the plugin's exact derivatives against central differences: one robot's MPC
+// problem (unicycle dynamics, the three cost terms, a neighbour close enough for the
+// separation term to act) at plans that turn and at one that drives straight (the
+// dynamics' Taylor branch). Prints the worst relative errors; exits 1 above 1e-5.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <skein/framework/mpc_problem.hpp>
+
+#include "formation_costs.hpp"
+#include "unicycle.hpp"
+
+int main() {
+  const auto dynamics = std::make_shared<unicycle::Unicycle>(2.0, 1.5);
+  auto cost = std::make_shared<skein::Cost>();
+  cost->add(
+      std::make_shared<unicycle::SlotTerm>(Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(0.5, 0.0)),
+      1.0);
+  cost->add(std::make_shared<unicycle::SeparationTerm>(2.0), 100.0);
+  cost->add(std::make_shared<unicycle::EffortTerm>(), 0.05);
+
+  const skein::Horizon horizon{5, 0.5};
+  skein::NeighbourPrediction neighbour;
+  neighbour.agent_id = 1;
+  neighbour.states = Eigen::MatrixXd::Zero(3, horizon.steps + 1);
+  neighbour.positions_m = Eigen::Matrix3Xd::Zero(3, horizon.steps + 1);
+  for (int q = 0; q <= horizon.steps; ++q) neighbour.positions_m.col(q) << 0.5 + 0.3 * q, 0.4, 0.0;
+  const skein::MpcProblem problem(0, 1.0, dynamics, horizon, Eigen::Vector3d(0.0, 0.0, 0.3), cost,
+                                  {neighbour});
+  const int n = problem.dimension();
+
+  double gradient_error = 0.0;
+  double hessian_error = 0.0;
+  for (int trial = 0; trial < 6; ++trial) {
+    Eigen::VectorXd plan(n);
+    for (int i = 0; i < n; i += 2) {
+      plan[i] = 0.3 + 0.15 * ((i + trial) % 5);                          // speed, m/s
+      plan[i + 1] = trial == 0 ? 0.0 : 0.4 * std::sin(i + 1.0 + trial);  // turn rate, rad/s
+    }
+    Eigen::VectorXd gradient(n);
+    Eigen::MatrixXd hessian(n, n);
+    problem.evaluate_with_hessian(plan, gradient, hessian);
+    for (int i = 0; i < n; ++i) {
+      const double h = 1e-6;
+      Eigen::VectorXd up = plan, down = plan;
+      up[i] += h;
+      down[i] -= h;
+      const double difference = (problem.evaluate(up) - problem.evaluate(down)) / (2.0 * h);
+      gradient_error = std::max(
+          gradient_error, std::abs(difference - gradient[i]) / std::max(1.0, std::abs(difference)));
+      Eigen::VectorXd gradient_up(n), gradient_down(n);
+      problem.evaluate_with_gradient(up, gradient_up);
+      problem.evaluate_with_gradient(down, gradient_down);
+      const Eigen::VectorXd column = (gradient_up - gradient_down) / (2.0 * h);
+      hessian_error = std::max(hessian_error, (column - hessian.col(i)).cwiseAbs().maxCoeff() /
+                                                  std::max(1.0, column.cwiseAbs().maxCoeff()));
+    }
+  }
+  std::printf("unicycle derivatives: worst relative error %.3g (gradient), %.3g (Hessian)\n",
+              gradient_error, hessian_error);
+  return gradient_error < 1e-5 && hessian_error < 1e-5 ? 0 : 1;
+}
