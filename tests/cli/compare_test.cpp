@@ -88,8 +88,9 @@ TEST(Compare, AFormationComparisonPrintsThePapersFiguresBesideOurs) {
   EXPECT_THAT(md, HasSubstr("| pre-dmpc-de | < 150 | 12.5 | 51 |"));
   EXPECT_THAT(md, HasSubstr("| shade | ~170 (baselines) | >= 14 | 61 |"));
   EXPECT_THAT(md, HasSubstr("shade stands in for HHDE"));
-  EXPECT_THAT(md, ::testing::ContainsRegex("Warm start: pre-dmpc-de reaches its best after "
-                                           "-?[0-9.]+ % fewer generations than de"));
+  EXPECT_THAT(md, ::testing::ContainsRegex("pre-dmpc-de reaches its best after -?[0-9.]+ % "
+                                           "fewer iterations than de on average \\(published: "
+                                           "16-30 %\\)"));
   const auto csv = testing::read_csv(out / "compare.csv");
   EXPECT_GE(csv.column("final_summed_error_m"), 0);
 }
@@ -102,6 +103,11 @@ TEST(Compare, SolverNamesWithAColonMakePlainDirectoryNames) {
   ASSERT_EQ(result.status, 0) << result.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "cmp" / "runs" / "nlopt-slsqp-seed1" / "summary.json"));
   EXPECT_EQ(testing::read_csv(dir / "cmp" / "compare.csv").at(0, "solver"), "nlopt:slsqp");
+  // The paper's figures and the formation's columns belong to the formation plugin.
+  const auto md = testing::read_text(dir / "cmp" / "compare.md");
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("paper")));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("formed at")));
+  EXPECT_THAT(md, HasSubstr("| solver | iterations to best | iterations run | closest pair"));
 }
 
 TEST(Compare, BadInputExitsTwoAndWritesNothing) {

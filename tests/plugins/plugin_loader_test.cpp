@@ -66,7 +66,9 @@ TEST(PluginLoader, AddsTheProblemTypesAndSolversItRegisters) {
   EXPECT_EQ(outcome.plugin, "test-rendezvous");
   EXPECT_GT(outcome.record.decisions.size(), 0u);
   for (const auto& d : outcome.record.decisions) {
-    if (d.solve) EXPECT_EQ(d.solve->evaluations, 1);
+    if (d.solve) {
+      EXPECT_EQ(d.solve->evaluations, 1);
+    }
   }
 }
 
@@ -155,7 +157,7 @@ TEST(PluginCommandLine, ListsAndRefusesThroughTheTool) {
   testing::write_text(dir / "s.yaml", std::string(kScenario) + "plugins: [missing.so]\n");
   const auto missing = testing::run_skein("run " + (dir / "s.yaml").string() + " --quiet");
   EXPECT_EQ(missing.status, 2);
-  EXPECT_THAT(missing.err, HasSubstr("s.yaml:13"));
+  EXPECT_THAT(missing.err, HasSubstr("s.yaml:12: key 'plugins[0]'"));
   EXPECT_THAT(missing.err, HasSubstr("missing.so"));
   EXPECT_THAT(missing.err, HasSubstr("no such file"));
 }
