@@ -62,6 +62,30 @@ inline Dual2 constant_like(const Dual2& like, double value) {
   return Dual2(constant_like(like.value(), value), derivatives);
 }
 
+// A constant on the scalar of a term's context (CostContext or DualCostContext), with
+// derivatives of the decision's size, all zero. Start a sum in a template term with
+//
+//   typename Context::Scalar sum = skein::zero(c);
+//
+// The natural `typename Context::Scalar sum = 0.0;` cannot compile for Dual2: Eigen's
+// nested AutoDiffScalar converts only from its inner Dual, and C++ allows one
+// user-defined conversion, not double -> Dual -> Dual2. (For Dual it compiles but starts
+// with no derivatives at all, which Eigen patches up on the first addition only.)
+template <class Context>
+typename Context::Scalar constant(const Context& context, double value) {
+  if constexpr (std::is_same_v<typename Context::Scalar, double>) {
+    return value;
+  } else {
+    // The controls are the decision variables, so every entry carries a full-size
+    // derivative; column 0 of the states is x(k) and may carry none.
+    return constant_like(context.controls(0, 0), value);
+  }
+}
+template <class Context>
+typename Context::Scalar zero(const Context& context) {
+  return constant(context, 0.0);
+}
+
 // x limited to [lower, upper]; outside, a constant (zero derivative). The double case
 // is std::clamp exactly.
 // (Overloads, not a template: Eigen's AutoDiff arithmetic yields expression types,
