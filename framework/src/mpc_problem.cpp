@@ -90,6 +90,34 @@ bool MpcProblem::has_gradient() const {
   return true;
 }
 
+std::string MpcProblem::missing_derivatives() const {
+  std::vector<std::string> missing;
+  if (!dynamics_->differentiable()) {
+    std::string states;
+    for (const auto& name : dynamics_->state_names()) states += (states.empty() ? "" : ", ") + name;
+    missing.push_back("the dynamics (state " + states +
+                      ") offer no derivatives: derive them from skein::DifferentiableDynamics "
+                      "(differentiable_dynamics.hpp)");
+  }
+  for (const auto& entry : cost_->entries()) {
+    if (entry.enabled && entry.weight != 0.0 && !entry.term->differentiable()) {
+      missing.push_back("cost term " + quote_input(entry.term->name()) +
+                        " offers no derivatives: derive it from skein::DifferentiableTerm "
+                        "(differentiable_term.hpp), or switch it off");
+    }
+  }
+  for (const auto& family : constraints_) {
+    if (!family->differentiable()) {
+      missing.push_back("constraint " + quote_input(family->name()) +
+                        " offers no derivatives: derive it from skein::DifferentiableConstraint "
+                        "(differentiable_constraint.hpp)");
+    }
+  }
+  std::string out;
+  for (const auto& item : missing) out += (out.empty() ? "" : "; ") + item;
+  return out;
+}
+
 template <class T>
 VectorX<T> MpcProblem::constraints_dual(const VectorX<T>& decision) const {
   return with_dual_context(decision, [&](const DualCostContext<T>& context) {

@@ -61,7 +61,9 @@ void check_input(const Solver& solver, const LocalProblem& problem, const WarmSt
   }
   const SolverCapabilities capabilities = solver.capabilities();
   if (capabilities.needs_gradient && !problem.has_gradient()) {
-    throw InputError(where + "this solver needs gradients and the problem offers none");
+    const std::string missing = problem.missing_derivatives();
+    throw InputError(where + "this solver needs gradients and the problem offers none" +
+                     (missing.empty() ? std::string() : ": " + missing));
   }
   if (problem.inequality_constraint_count() > 0 && !capabilities.handles_constraints) {
     throw InputError(where + "the problem has " +

@@ -28,6 +28,10 @@ class LocalProblem {
   virtual bool has_gradient() const { return false; }
   virtual double evaluate_with_gradient(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                         Eigen::Ref<Eigen::VectorXd> gradient) const;
+  // Why has_gradient() is false, naming what has no derivatives ("cost term
+  // 'cart.goal' offers no derivatives"), for the refusal of a gradient backend; empty
+  // when the problem cannot say.
+  virtual std::string missing_derivatives() const { return {}; }
   // Second derivatives for Newton-type backends: value, gradient and the (symmetric)
   // Hessian, dimension() x dimension(). Same contract as the gradient hook.
   virtual bool has_hessian() const { return false; }

@@ -33,6 +33,9 @@ class MpcProblem final : public LocalProblem {
   // Exact derivatives when the dynamics and every active cost term offer them: the
   // plan is rolled out on dual numbers (dual.hpp), never finite differences.
   bool has_gradient() const override;
+  // The dynamics, active cost terms and constraint families without derivatives, by
+  // name.
+  std::string missing_derivatives() const override;
   double evaluate_with_gradient(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                 Eigen::Ref<Eigen::VectorXd> gradient) const override;
   bool has_hessian() const override { return has_gradient(); }
