@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string_view>
 
+#include <yaml-cpp/yaml.h>
+
 #include "skein/framework/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
 
@@ -128,12 +130,29 @@ void read_cost_settings(const ScenarioNode& node, const std::string& prefix,
   }
 }
 
+// `--set solver=NAME` means what `--solver NAME` does: the backend NAME with its
+// defaults, the old backend's options dropped, later --set adding options for the new
+// one (solver.options.x=... needs a map to go into). Any other assignment, a map value
+// included, is left as it is.
+std::string solver_name_as_override(const std::string& assignment) {
+  constexpr std::string_view key = "solver=";
+  if (assignment.compare(0, key.size(), key) != 0) return assignment;
+  YAML::Node value;
+  try {
+    value = YAML::Load(assignment.substr(key.size()));
+  } catch (const YAML::Exception&) {
+    return assignment;  // apply_override reports it
+  }
+  if (!value.IsScalar()) return assignment;
+  return solver_override(value.Scalar());
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::filesystem::path& file,
                        const std::vector<std::string>& overrides) {
   ScenarioNode root = ScenarioNode::parse_file(file);
-  for (const auto& assignment : overrides) root.apply_override(assignment);
+  for (const auto& assignment : overrides) root.apply_override(solver_name_as_override(assignment));
   return read_scenario(std::move(root));
 }
 
