@@ -28,7 +28,17 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/dynamics.cpp
     src/cost_term.cpp
     src/plan_constraint.cpp
-    src/problem_comparison.cpp)
+    src/problem_comparison.cpp
+    src/position_selector.cpp
+    src/reference.cpp
+    src/separation_term.cpp
+    src/tracking_term.cpp
+    src/terminal_term.cpp
+    src/effort_term.cpp
+    src/consistency_term.cpp
+    src/closest_pair.cpp
+    src/settled_time.cpp
+    src/formation_error.cpp)
 # The core API exposes Eigen only; YAML, JSON and TBB stay behind the sources.
 target_link_libraries(skein_framework
   PUBLIC Eigen3::Eigen

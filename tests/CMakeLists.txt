@@ -26,7 +26,8 @@ skein_test(skein_framework_tests
   framework/dmpc_loop_test.cpp
   framework/recorder_test.cpp
   framework/derivatives_test.cpp
-  framework/hardening_test.cpp)
+  framework/hardening_test.cpp
+  framework/terms_test.cpp)
 skein_test(skein_solver_tests
   solvers/de_test.cpp
   solvers/stopping_rule_test.cpp

@@ -1,0 +1,59 @@
+#pragma once
+// PositionSelector: which state components a generic term reads as the agent's
+// position, e.g. {0, 1} for a planar model whose state starts with (x, y), or {0, 1, 2}.
+//
+// The reusable terms (separation_term.hpp, tracking_term.hpp, ...) work on any dynamics
+// through it. Neighbours are read from their broadcast world-frame positions
+// (NeighbourPrediction::positions_m), rows 0 .. size()-1, so the selected components
+// must be the world x, y[, z] in that order, in metres. Terms that compare the agent with
+// a target of its own (tracking, terminal, consistency) may select any components, the
+// velocity too.
+#include <initializer_list>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "skein/framework/dual.hpp"
+
+namespace skein {
+
+class PositionSelector {
+ public:
+  // Enough for a position and a velocity in 3-D; a fixed bound keeps the selected
+  // point on the stack, so that a plain evaluation allocates nothing.
+  static constexpr int max_components = 6;
+
+  // Throws Error for no index, more than max_components, a negative or a repeated one.
+  PositionSelector(std::initializer_list<int> indices);
+  explicit PositionSelector(std::vector<int> indices);
+
+  int size() const { return static_cast<int>(indices_.size()); }
+  int operator[](int i) const { return indices_[static_cast<std::size_t>(i)]; }
+  const std::vector<int>& indices() const { return indices_; }
+  // Throws Error naming `term` unless every index is below state_rows.
+  void check(Eigen::Index state_rows, const char* term) const;
+
+ private:
+  std::vector<int> indices_;
+};
+
+// A selected point on any scalar, at most PositionSelector::max_components entries.
+template <class T>
+using SelectedPoint = Eigen::Matrix<T, Eigen::Dynamic, 1, 0, PositionSelector::max_components, 1>;
+
+// The selected components of column q of `states` (n x (N + 1)).
+template <class States>
+SelectedPoint<typename States::Scalar> select(const PositionSelector& selector,
+                                              const States& states, Eigen::Index q) {
+  SelectedPoint<typename States::Scalar> point(selector.size());
+  for (int i = 0; i < selector.size(); ++i) point[i] = states(selector[i], q);
+  return point;
+}
+
+// Rows 0 .. size()-1 of column q of a neighbour's positions_m (3 x (N + 1)).
+inline SelectedPoint<double> neighbour_point(const PositionSelector& selector,
+                                             const Eigen::Matrix3Xd& positions_m, Eigen::Index q) {
+  return positions_m.col(q).head(selector.size());
+}
+
+}  // namespace skein
