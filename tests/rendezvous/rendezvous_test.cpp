@@ -63,9 +63,10 @@ TEST(RendezvousCosts, EachTermMatchesAHandComputedValue) {
 
 TEST(RendezvousCosts, ClosestApproachSeesPassingBetweenSamples) {
   // Offsets (-2, 0.5) then (2, 0.5): the pair passes 0.5 m apart halfway.
-  EXPECT_NEAR(closest_approach_m({-2.0, 0.5}, {2.0, 0.5}), 0.5, 1e-12);
-  EXPECT_NEAR(closest_approach_m({3.0, 4.0}, {6.0, 8.0}), 5.0, 1e-12);  // receding
-  EXPECT_NEAR(closest_approach_m({1.0, 0.0}, {1.0, 0.0}), 1.0, 1e-12);  // no relative motion
+  using V = Eigen::Vector2d;
+  EXPECT_NEAR(closest_approach_m(V(-2.0, 0.5), V(2.0, 0.5)), 0.5, 1e-12);
+  EXPECT_NEAR(closest_approach_m(V(3.0, 4.0), V(6.0, 8.0)), 5.0, 1e-12);  // receding
+  EXPECT_NEAR(closest_approach_m(V(1.0, 0.0), V(1.0, 0.0)), 1.0, 1e-12);  // no relative motion
 }
 
 const std::string kScenario = testing::source_path("scenarios/rendezvous-4.yaml");
