@@ -7,7 +7,7 @@
 
 #include "skein/framework/dmpc_loop.hpp"
 #include "skein/framework/mpc_controller.hpp"
-#include "skein/solvers/de.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
 
 namespace {
 
@@ -93,12 +93,13 @@ int main() {
     cost->add(std::make_shared<GoalTerm>(0.0));  // both want x = 0
     cost->add(std::make_shared<ClearanceTerm>(), 1000.0);
     cost->add(std::make_shared<ConsistencyTerm>(), 5.0);
-    skein::solvers::DeOptions options;
-    options.stopping.max_generations = 150;
+    // Solvers by name, as a scenario file names them: any backend `skein solvers` lists
+    // ("pso", "shade", ...) fits here; an unknown name or option is an error that lists
+    // the valid ones.
+    auto solver = skein::solvers::builtin_solvers().make("de", {{"max_generations", "150"}});
     agents.push_back(
         {i, "cart" + std::to_string(i), "cart", cart, Eigen::Vector2d(starts_m[i], 0.0),
-         std::make_unique<skein::MpcController>(
-             cart, horizon, cost, std::make_unique<skein::solvers::DeSolver>(options))});
+         std::make_unique<skein::MpcController>(cart, horizon, cost, std::move(solver))});
   }
 
   skein::LoopSettings settings;
