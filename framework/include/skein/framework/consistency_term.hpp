@@ -24,15 +24,20 @@ class ConsistencyTerm : public DifferentiableTerm<ConsistencyTerm> {
 
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
-    typename Context::Scalar sum = zero(c);
-    if (c.own_previous_states == nullptr) return sum;
+    using T = typename Context::Scalar;
+    if (c.own_previous_states == nullptr) return zero(c);
     selector_.check(c.states.rows(), "consistency term");
     const Eigen::MatrixXd& previous = *c.own_previous_states;
-    const Eigen::Index end = std::min(steps_.end(c.states.cols()), previous.cols());
-    for (Eigen::Index q = steps_.first; q < end; ++q) {
-      sum += squared_distance(select(selector_, c.states, q), select(selector_, previous, q));
-    }
-    return sum;
+    return with_point_size(selector_, [&](auto size) -> T {
+      constexpr int D = decltype(size)::value;
+      T sum = zero(c);
+      const Eigen::Index end = std::min(steps_.end(c.states.cols()), previous.cols());
+      for (Eigen::Index q = steps_.first; q < end; ++q) {
+        sum +=
+            squared_distance(select<D>(selector_, c.states, q), select<D>(selector_, previous, q));
+      }
+      return sum;
+    });
   }
 
  private:

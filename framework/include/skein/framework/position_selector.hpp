@@ -9,6 +9,7 @@
 // a target of its own (tracking, terminal, consistency) may select any components, the
 // velocity too.
 #include <initializer_list>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,19 +42,50 @@ class PositionSelector {
 template <class T>
 using SelectedPoint = Eigen::Matrix<T, Eigen::Dynamic, 1, 0, PositionSelector::max_components, 1>;
 
+// A point of D components (Eigen::Dynamic: the selector's count, up to max_components).
+// Fixed sizes let Eigen unroll the arithmetic on 2- and 3-component points, which the
+// evolutionary backends evaluate millions of times.
+template <class T, int D>
+using PointOf = std::conditional_t<D == Eigen::Dynamic, SelectedPoint<T>, Eigen::Matrix<T, D, 1>>;
+
+// Calls f(std::integral_constant<int, D>{}) with D = selector.size() for 1, 2 or 3
+// components, else D = Eigen::Dynamic: a term writes its loop once, as a generic
+// lambda, and runs it on fixed-size points.
+template <class F>
+decltype(auto) with_point_size(const PositionSelector& selector, F&& f) {
+  switch (selector.size()) {
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
+    default:
+      return f(std::integral_constant<int, Eigen::Dynamic>{});
+  }
+}
+
 // The selected components of column q of `states` (n x (N + 1)).
-template <class States>
-SelectedPoint<typename States::Scalar> select(const PositionSelector& selector,
-                                              const States& states, Eigen::Index q) {
-  SelectedPoint<typename States::Scalar> point(selector.size());
-  for (int i = 0; i < selector.size(); ++i) point[i] = states(selector[i], q);
+template <int D = Eigen::Dynamic, class States>
+PointOf<typename States::Scalar, D> select(const PositionSelector& selector, const States& states,
+                                           Eigen::Index q) {
+  PointOf<typename States::Scalar, D> point;
+  if constexpr (D == Eigen::Dynamic) point.resize(selector.size());
+  // A compile-time count lets the compiler keep a fixed-size point in registers.
+  const int count = D == Eigen::Dynamic ? selector.size() : D;
+  for (int i = 0; i < count; ++i) point[i] = states(selector[i], q);
   return point;
 }
 
 // Rows 0 .. size()-1 of column q of a neighbour's positions_m (3 x (N + 1)).
-inline SelectedPoint<double> neighbour_point(const PositionSelector& selector,
-                                             const Eigen::Matrix3Xd& positions_m, Eigen::Index q) {
-  return positions_m.col(q).head(selector.size());
+template <int D = Eigen::Dynamic>
+PointOf<double, D> neighbour_point(const PositionSelector& selector,
+                                   const Eigen::Matrix3Xd& positions_m, Eigen::Index q) {
+  if constexpr (D == Eigen::Dynamic) {
+    return positions_m.col(q).head(selector.size());
+  } else {
+    return positions_m.col(q).template head<D>();
+  }
 }
 
 }  // namespace skein

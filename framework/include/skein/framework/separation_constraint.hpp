@@ -40,15 +40,16 @@ class SeparationConstraint final : public DifferentiableConstraint<SeparationCon
   template <class Context, class Out>
   void compute(const Context& c, Out& out) const {
     selector_.check(c.states.rows(), "separation constraint");
-    const Eigen::Index per = steps_per_neighbour(c.horizon);
-    for (std::size_t j = 0; j < c.neighbours.size(); ++j) {
-      for (Eigen::Index s = 0; s < per; ++s) {
-        const Eigen::Index q = settings_.steps.first + s;
-        out[static_cast<Eigen::Index>(j) * per + s] =
-            settings_.distance_m -
-            separation_distance_m(c, selector_, c.neighbours[j], q, settings_.sampling);
-      }
-    }
+    with_point_size(selector_, [&](auto size) {
+      constexpr int D = decltype(size)::value;
+      const Eigen::Index per = steps_per_neighbour(c.horizon);
+      using T = typename Context::Scalar;
+      for_each_separation<D>(c, selector_, settings_.sampling, settings_.steps,
+                             [&](std::size_t j, Eigen::Index q, const T& d) {
+                               out[static_cast<Eigen::Index>(j) * per + q - settings_.steps.first] =
+                                   settings_.distance_m - d;
+                             });
+    });
   }
 
  private:

@@ -25,18 +25,28 @@ namespace skein {
 enum class SeparationSampling { intervals, samples };
 enum class SeparationPenalty { squared, linear };
 
-// The distance from the agent's plan to neighbour j's prediction at step q, on any scalar.
-template <class Context>
-typename Context::Scalar separation_distance_m(const Context& c, const PositionSelector& selector,
-                                               const NeighbourPrediction& neighbour, Eigen::Index q,
-                                               SeparationSampling sampling) {
-  using Point = SelectedPoint<typename Context::Scalar>;
-  const Point after =
-      select(selector, c.states, q) - neighbour_point(selector, neighbour.positions_m, q);
-  if (sampling == SeparationSampling::samples || q == 0) return norm_of(after);
-  const Point before =
-      select(selector, c.states, q - 1) - neighbour_point(selector, neighbour.positions_m, q - 1);
-  return closest_approach_m(before, after);
+// Calls visit(j, q, d_jq) for every neighbour j and step q in `steps`, on any scalar,
+// with D the number of selected components (with_point_size). Each offset is computed
+// once and reused as the start of the next interval.
+template <int D, class Context, class Visit>
+void for_each_separation(const Context& c, const PositionSelector& selector,
+                         SeparationSampling sampling, const StepRange& steps, Visit&& visit) {
+  using Point = PointOf<typename Context::Scalar, D>;
+  const Eigen::Index end = steps.end(c.states.cols());
+  if (steps.first >= end) return;
+  for (std::size_t j = 0; j < c.neighbours.size(); ++j) {
+    const Eigen::Matrix3Xd& other = c.neighbours[j].positions_m;
+    const auto offset = [&](Eigen::Index q) -> Point {
+      return select<D>(selector, c.states, q) - neighbour_point<D>(selector, other, q);
+    };
+    const bool intervals = sampling == SeparationSampling::intervals;
+    Point before = offset(intervals && steps.first > 0 ? steps.first - 1 : steps.first);
+    for (Eigen::Index q = steps.first; q < end; ++q) {
+      const Point after = offset(q);
+      visit(j, q, intervals && q > 0 ? closest_approach_m(before, after) : norm_of(after));
+      if (intervals) before = after;
+    }
+  }
 }
 
 class SeparationTerm : public DifferentiableTerm<SeparationTerm> {
@@ -59,21 +69,21 @@ class SeparationTerm : public DifferentiableTerm<SeparationTerm> {
   typename Context::Scalar compute(const Context& c) const {
     using T = typename Context::Scalar;
     selector_.check(c.states.rows(), "separation term");
-    T sum = zero(c);
-    const Eigen::Index end = settings_.steps.end(c.states.cols());
-    for (const auto& neighbour : c.neighbours) {
-      for (Eigen::Index q = settings_.steps.first; q < end; ++q) {
-        const T d = separation_distance_m(c, selector_, neighbour, q, settings_.sampling);
-        if (!(value_of(d) < settings_.activation_distance_m)) continue;
-        const T intrusion = settings_.activation_distance_m - d;
-        if (settings_.penalty == SeparationPenalty::squared) {
-          sum += intrusion * intrusion;
-        } else {
-          sum += intrusion;
-        }
-      }
-    }
-    return sum;
+    return with_point_size(selector_, [&](auto size) -> T {
+      constexpr int D = decltype(size)::value;
+      T sum = zero(c);
+      for_each_separation<D>(c, selector_, settings_.sampling, settings_.steps,
+                             [&](std::size_t, Eigen::Index, const T& d) {
+                               if (!(value_of(d) < settings_.activation_distance_m)) return;
+                               const T intrusion = settings_.activation_distance_m - d;
+                               if (settings_.penalty == SeparationPenalty::squared) {
+                                 sum += intrusion * intrusion;
+                               } else {
+                                 sum += intrusion;
+                               }
+                             });
+      return sum;
+    });
   }
 
  private:

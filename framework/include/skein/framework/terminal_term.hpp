@@ -32,7 +32,13 @@ class TerminalTerm : public DifferentiableTerm<TerminalTerm> {
     const Eigen::Index last = c.states.cols() - 1;
     const SelectedPoint<double> goal =
         target_.at(c.time_s + static_cast<double>(last) * c.horizon.dt_s);
-    if (weights_.size() == 0) return squared_distance(select(selector_, c.states, last), goal);
+    if (weights_.size() == 0) {
+      return with_point_size(selector_, [&](auto size) -> T {
+        constexpr int D = decltype(size)::value;
+        const PointOf<double, D> target = goal;
+        return squared_distance(select<D>(selector_, c.states, last), target);
+      });
+    }
     T sum = zero(c);
     for (int i = 0; i < selector_.size(); ++i) {
       const T error = c.states(selector_[i], last) - goal[i];

@@ -26,14 +26,19 @@ class TrackingTerm : public DifferentiableTerm<TrackingTerm> {
 
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
+    using T = typename Context::Scalar;
     selector_.check(c.states.rows(), "tracking term");
-    typename Context::Scalar sum = zero(c);
-    const Eigen::Index end = steps_.end(c.states.cols());
-    for (Eigen::Index q = steps_.first; q < end; ++q) {
-      const double time_s = c.time_s + static_cast<double>(q) * c.horizon.dt_s;
-      sum += squared_distance(select(selector_, c.states, q), reference_.at(time_s));
-    }
-    return sum;
+    return with_point_size(selector_, [&](auto size) -> T {
+      constexpr int D = decltype(size)::value;
+      T sum = zero(c);
+      const Eigen::Index end = steps_.end(c.states.cols());
+      for (Eigen::Index q = steps_.first; q < end; ++q) {
+        const double time_s = c.time_s + static_cast<double>(q) * c.horizon.dt_s;
+        const PointOf<double, D> target = reference_.at(time_s);
+        sum += squared_distance(select<D>(selector_, c.states, q), target);
+      }
+      return sum;
+    });
   }
 
  private:
