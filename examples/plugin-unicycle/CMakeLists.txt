@@ -19,23 +19,29 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+# The model and the cost, compiled once for the plugin and the derivative check below.
+add_library(unicycle_model OBJECT unicycle.cpp formation_cost.cpp)
+set_target_properties(unicycle_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(unicycle_model PUBLIC skein::framework)
+
 add_library(skein_unicycle MODULE
-  unicycle.cpp
   formation_config.cpp
   formation_metrics.cpp
   formation_problem.cpp
   coordinate_search.cpp
   register_plugin.cpp)
-target_link_libraries(skein_unicycle PRIVATE skein::framework)
-target_compile_options(skein_unicycle PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
-# GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string&&`
-# (GCC bug 105329, fixed in GCC 13).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-  target_compile_options(skein_unicycle PRIVATE -Wno-restrict)
-endif()
+target_link_libraries(skein_unicycle PRIVATE unicycle_model skein::framework)
 
 # Not part of the plugin: a program that checks its exact derivatives against central
 # differences (the install.plugin_unicycle test runs it).
-add_executable(check_unicycle_derivatives check_derivatives.cpp unicycle.cpp)
-target_link_libraries(check_unicycle_derivatives PRIVATE skein::framework)
-target_compile_options(check_unicycle_derivatives PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+add_executable(check_unicycle_derivatives check_derivatives.cpp)
+target_link_libraries(check_unicycle_derivatives PRIVATE unicycle_model skein::framework)
+
+foreach(target unicycle_model skein_unicycle check_unicycle_derivatives)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  # GCC 12 reports a false -Wrestrict inside libstdc++ for `"literal" + std::string&&`
+  # (GCC bug 105329, fixed in GCC 13).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
+endforeach()

@@ -1,5 +1,5 @@
 // Checks the plugin's exact derivatives against central differences: one robot's MPC
-// problem (unicycle dynamics, the three cost terms, a neighbour close enough for the
+// problem (unicycle dynamics, its whole cost, a neighbour close enough for the
 // separation term to act) at plans that turn and at one that drives straight (the
 // dynamics' Taylor branch). Prints the worst relative errors; exits 1 above 1e-5.
 #include <algorithm>
@@ -9,17 +9,16 @@
 
 #include <skein/framework/mpc_problem.hpp>
 
-#include "formation_costs.hpp"
+#include "formation_cost.hpp"
 #include "unicycle.hpp"
 
 int main() {
   const auto dynamics = std::make_shared<unicycle::Unicycle>(2.0, 1.5);
-  auto cost = std::make_shared<skein::Cost>();
-  cost->add(
-      std::make_shared<unicycle::SlotTerm>(Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(0.5, 0.0)),
-      1.0);
-  cost->add(std::make_shared<unicycle::SeparationTerm>(2.0), 100.0);
-  cost->add(std::make_shared<unicycle::EffortTerm>(), 0.05);
+  unicycle::FormationConfig config;  // the defaults: the centre drives east at 0.5 m/s
+  unicycle::Robot robot;
+  robot.offset_m = Eigen::Vector2d(3.0, 0.0);
+  config.robots.push_back(robot);
+  const auto cost = unicycle::robot_cost(config, robot);
 
   const skein::Horizon horizon{5, 0.5};
   skein::NeighbourPrediction neighbour;

@@ -8,7 +8,8 @@
 //   closest_pair_m          the smallest distance between any two robots over the run
 //   ticks_below_separation  recorded ticks with a pair closer than separation_m
 //
-// and per tick (metrics.csv): time_s, max_slot_error_m, closest_pair_m.
+// and per tick (metrics.csv): time_s, max_slot_error_m, closest_pair_m. The core measures
+// them (formation_error.hpp, closest_pair.hpp); the plugin says where the slots are.
 #include <vector>
 
 #include <skein/framework/plugin.hpp>

@@ -1,25 +1,13 @@
 #include "formation_problem.hpp"
 
 #include "formation_config.hpp"
-#include "formation_costs.hpp"
+#include "formation_cost.hpp"
 #include "formation_metrics.hpp"
 #include "unicycle.hpp"
 
 namespace unicycle {
 
 namespace {
-
-// A robot's cost with the default weights; a scenario's `costs:` reweights or switches
-// off any term by name.
-std::shared_ptr<skein::Cost> default_cost(const FormationConfig& config, const Robot& robot) {
-  auto cost = std::make_shared<skein::Cost>();
-  cost->add(std::make_shared<SlotTerm>(config.reference_start_m + robot.offset_m,
-                                       config.reference_velocity_mps),
-            1.0);
-  cost->add(std::make_shared<SeparationTerm>(config.separation_activation_m), 100.0);
-  cost->add(std::make_shared<EffortTerm>(), 0.05);
-  return cost;
-}
 
 class FormationInstance final : public skein::ProblemInstance {
  public:
@@ -35,7 +23,7 @@ class FormationInstance final : public skein::ProblemInstance {
       agent.role = "robot";
       agent.dynamics = dynamics;
       agent.initial_state = robot.start;
-      agent.cost = default_cost(config_, robot);
+      agent.cost = robot_cost(config_, robot);
       out.push_back(std::move(agent));
     }
     return out;
@@ -62,7 +50,7 @@ class FormationProblem final : public skein::ProblemPlugin {
   std::vector<skein::CostTermInfo> cost_terms() const override {
     FormationConfig config;
     config.robots.push_back({});
-    return skein::describe_cost(*default_cost(config, config.robots.front()));
+    return skein::describe_cost(*robot_cost(config, config.robots.front()));
   }
   std::unique_ptr<skein::ProblemInstance> build(const skein::ScenarioNode& problem,
                                                 const skein::PluginContext&) const override {

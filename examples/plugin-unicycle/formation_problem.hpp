@@ -1,7 +1,7 @@
 #pragma once
 // The problem type `unicycle`: ground robots (unicycle.hpp) holding a regular polygon
 // around a reference point that moves at a constant velocity (formation_config.hpp),
-// each planning with the cost terms of formation_costs.hpp and judged by the metrics of
+// each planning with the cost of formation_cost.hpp and judged by the metrics of
 // formation_metrics.hpp.
 #include <memory>
 

@@ -7,8 +7,8 @@
 # plugin's metrics in summary.json.
 #
 # Bounds, from the measured runs (seed 3; pre-dmpc-de also seeds 1-6): formed at
-# 7.4-8.3 s, final largest slot error 2e-5-0.07 m, closest pair 1.51-1.67 m. Without the
-# separation term the closest pair is 0.11 m, so the closest-pair bound has teeth.
+# 7.4-8.4 s, final largest slot error 2e-5-0.072 m, closest pair 1.60-1.67 m. Without
+# the separation term the closest pair is 0.11 m, so the closest-pair bound has teeth.
 file(REMOVE_RECURSE ${WORK_DIR})
 include(${CMAKE_CURRENT_LIST_DIR}/step.cmake)
 
@@ -27,7 +27,7 @@ if(CXX_COMPILER_LAUNCHER)
   list(APPEND configure_args -DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_COMPILER_LAUNCHER})
 endif()
 step("configure plugin" ${CMAKE_COMMAND} ${configure_args})
-step("build plugin" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+step("build plugin" ${CMAKE_COMMAND} --build ${WORK_DIR}/build --parallel 2)
 if(NOT EXISTS ${plugin})
   message(FATAL_ERROR "the plugin's build made no ${plugin}")
 endif()
@@ -50,6 +50,7 @@ step("skein plugins --plugin" ${skein} plugins --plugin ${plugin})
 expect_in("skein plugins --plugin" "${last_output}"
   "unicycle — ground robots" "formation.radius_m" "reference.velocity_mps"
   "robots[].position_m" "unicycle.slot" "unicycle.separation" "unicycle.effort"
+  "unicycle.heading"
   # the built-in ones are still there
   "rendezvous")
 step("skein solvers --plugin" ${skein} solvers --plugin ${plugin})
