@@ -17,6 +17,7 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/mpc_controller.cpp
     src/dmpc_loop.cpp
     src/scenario_node.cpp
+    src/scenario_keys.cpp
     src/scenario.cpp
     src/plugin.cpp
     src/run_record.cpp

@@ -22,6 +22,7 @@ skein_test(skein_framework_tests
   framework/solver_test.cpp
   framework/scenario_test.cpp
   framework/scenario_node_test.cpp
+  framework/scenario_keys_test.cpp
   framework/network_test.cpp
   framework/dmpc_loop_test.cpp
   framework/recorder_test.cpp

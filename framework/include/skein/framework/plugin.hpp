@@ -16,14 +16,10 @@
 #include "skein/framework/mpc_controller.hpp"
 #include "skein/framework/plan_constraint.hpp"
 #include "skein/framework/run_record.hpp"
+#include "skein/framework/scenario_keys.hpp"
 #include "skein/framework/scenario_node.hpp"
 
 namespace skein {
-
-struct ScenarioKey {
-  std::string key;      // under problem:, dotted for nested keys
-  std::string meaning;  // with unit and default
-};
 
 struct CostTermInfo {
   std::string name;
@@ -84,6 +80,8 @@ class ProblemPlugin {
   virtual ~ProblemPlugin() = default;
   virtual std::string name() const = 0;
   virtual std::string summary() const = 0;
+  // Every `problem:` key with its default, valid values and meaning; a plugin that
+  // declares its keys (scenario_keys.hpp) returns describe_keys<ItsKeys>().
   virtual std::vector<ScenarioKey> keys() const = 0;
   // Every cost term its agents may carry, with default weights, for `skein plugins`.
   virtual std::vector<CostTermInfo> cost_terms() const = 0;
@@ -104,8 +102,9 @@ class PluginRegistry {
   std::vector<std::shared_ptr<const ProblemPlugin>> plugins_;
 };
 
-// The keys of each entry of a plugin's `problem:` map, checked in one place:
-// rejects unknown ones, listing the valid keys.
+// For a plugin that lists its keys by hand rather than declaring them (read_keys does
+// this itself): rejects any key of `node` not listed under `prefix`, naming the valid
+// ones.
 void expect_keys(const ScenarioNode& node, const std::vector<ScenarioKey>& keys,
                  const std::string& prefix = "");
 
