@@ -5,6 +5,8 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/formation_geometry.cpp
     src/formation_costs.cpp
     src/random_start.cpp
+    src/formation_setup.cpp
+    src/formation_metrics.cpp
     src/formation_plugin.cpp
     src/circle_guidance.cpp
     src/circle_controller.cpp

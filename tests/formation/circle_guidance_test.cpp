@@ -109,8 +109,10 @@ TEST(CircleGuidance, BadAssemblySettingsNameTheirKey) {
     return std::string("no error");
   };
   EXPECT_THAT(message({"problem.assembly.lambda=fast"}),
-              HasSubstr("key 'problem.assembly.lambda': expected 'adaptive' or a lead angle"));
-  EXPECT_THAT(message({"problem.assembly.lambda=4"}), HasSubstr("must be in (0, pi) rad"));
+              HasSubstr("key 'problem.assembly.lambda': expected 'adaptive' or a real number in "
+                        "(0, pi), got 'fast'"));
+  EXPECT_THAT(message({"problem.assembly.lambda=4"}),
+              HasSubstr("key 'problem.assembly.lambda': must be in (0, pi) (got 4)"));
   EXPECT_THAT(message({"problem.assembly.orbit.direction=up"}),
               HasSubstr("unknown direction 'up'; valid: ccw, cw"));
   EXPECT_THAT(message({"problem.destination_m=[5000, 0]"}),

@@ -337,7 +337,62 @@ TEST(FormationScenario, ErrorsNameTheKey) {
               HasSubstr("key 'problem.vehicle_defaults.max_heading_rate_dps': must be > 0"));
   EXPECT_THAT(message({"problem.vehicles=[{start_m: [0, 0]}]"}),
               HasSubstr("key 'problem.vehicles[0].start_m': expected a list of 3 numbers, got 2"));
+  EXPECT_THAT(message({"problem.vehicles[2].max_speed_mps=0"}),
+              HasSubstr("key 'problem.vehicles[2].max_speed_mps': must be > 0 (got 0)"));
+  EXPECT_THAT(message({"problem.vehicles[1].speed=3"}),
+              HasSubstr("key 'problem.vehicles[1].speed': unknown key; valid keys here: name, "
+                        "start_m, heading_deg, departure_s, expected_speed_mps, speed_mps"));
+  EXPECT_THAT(message({"problem.collision_radius=5"}),
+              HasSubstr("key 'problem.collision_radius': unknown key; valid keys here: "
+                        "destination_m, collision_radius_m, collision, formation_threshold_m"));
+  EXPECT_THAT(message({"problem.formation={shape: gable}"}),
+              HasSubstr("key 'problem.formation': missing required key 'spacing_m'"));
+  EXPECT_THAT(message({"problem.collision=hard"}),
+              HasSubstr("key 'problem.collision': unknown collision handling 'hard'; valid: "
+                        "penalty, constraint"));
   EXPECT_EQ(message({"problem.formation={shape: gable, spacing_m: 50}"}), "no error");
+  const auto random_message = [](const std::string& set) {
+    try {
+      build_agents("scenarios/table7-5.yaml", {set});
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(random_message("problem.random_start.count=0"),
+              HasSubstr("key 'problem.random_start.count': must be in [1, 1000] (got 0)"));
+  EXPECT_THAT(random_message("problem.random_start.x_m=[0, -10]"),
+              HasSubstr("key 'problem.random_start.x_m': expected [min, max] with min <= max"));
+}
+
+// Every key is declared once, nested and per-entry ones included, with its default.
+TEST(FormationScenario, PluginListsEveryKeyOnceWithDefaultAndRange) {
+  const auto keys = plugins::builtin_plugins().get("formation").keys();
+  std::vector<std::string> names;
+  for (const auto& key : keys) names.push_back(key.key);
+  auto sorted = names;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());
+  const auto find = [&](const std::string& name) {
+    for (const auto& key : keys) {
+      if (key.key == name) return key;
+    }
+    ADD_FAILURE() << "no key " << name;
+    return ScenarioKey{};
+  };
+  EXPECT_EQ(find("collision_radius_m").default_value, "5");
+  EXPECT_EQ(find("collision_radius_m").valid, "> 0");
+  EXPECT_EQ(find("vehicles[].max_speed_mps").default_value, "80");
+  EXPECT_EQ(find("vehicle_defaults.max_heading_rate_dps").default_value, "36");
+  EXPECT_EQ(find("vehicles[].start_m").default_value, "required");
+  EXPECT_EQ(find("mission.exit_heading_tolerance_deg").valid, "in (0, 180]");
+  EXPECT_EQ(find("mission.assembly").valid, "circle, line");
+  EXPECT_EQ(find("assembly.orbit.altitude_m").default_value, "100");
+  EXPECT_EQ(find("random_start.count").valid, "in [1, 1000]");
+  EXPECT_EQ(find("random_start.h_m").default_value, "[60, 60]");
+  EXPECT_EQ(find("assembly.lambda").valid, "adaptive, or a real in (0, pi)");
+  // A mission's orbit takes its altitude from mission.altitude_m.
+  EXPECT_EQ(std::find(names.begin(), names.end(), "mission.orbit.altitude_m"), names.end());
 }
 
 TEST(FormationScenario, GableShapeGivesTheSameSlotsAsTable6) {

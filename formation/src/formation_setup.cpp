@@ -1,0 +1,337 @@
+#include "formation_setup.hpp"
+
+#include <string>
+
+#include "formation_keys.hpp"
+#include "skein/formation/circle_controller.hpp"
+#include "skein/formation/formation_constraints.hpp"
+#include "skein/formation/formation_costs.hpp"
+#include "skein/formation/formation_geometry.hpp"
+#include "skein/formation/mission_controller.hpp"
+#include "skein/formation/random_start.hpp"
+#include "skein/framework/error.hpp"
+
+namespace skein::formation {
+
+namespace {
+
+Eigen::Vector3d vector3(const std::array<double, 3>& values) {
+  return {values[0], values[1], values[2]};
+}
+Eigen::Vector2d interval(const Interval& range) { return {range.min, range.max}; }
+
+// The vehicle parameters on top of `vehicle`; `where` reports limits that do not fit
+// together.
+void apply_parameters(const VehicleParameterKeys& p, const ScenarioNode& where, Vehicle& vehicle) {
+  vehicle.expected_speed_mps = p.expected_speed_mps;
+  vehicle.speed_mps = p.speed_mps;
+  VehicleLimits& l = vehicle.limits;
+  l.min_speed_mps = p.min_speed_mps;
+  l.max_speed_mps = p.max_speed_mps;
+  l.max_acceleration_mps2 = p.max_acceleration_mps2;
+  l.max_heading_rate_radps = p.max_heading_rate_dps * kDegree;
+  l.max_flight_path_rate_radps = p.max_flight_path_rate_dps * kDegree;
+  l.max_flight_path_angle_rad = p.max_flight_path_angle_deg * kDegree;
+  try {
+    l.validate();
+  } catch (const InputError& error) {
+    where.fail(error.what());
+  }
+}
+
+void check_speed(const ScenarioNode& where, const Vehicle& v) {
+  const double speed = v.speed_mps.value_or(v.expected_speed_mps);
+  if (speed < v.limits.min_speed_mps || speed > v.limits.max_speed_mps) {
+    where.fail("vehicle '" + v.name + "' starts at " + number_text(speed) +
+               " m/s, outside its speed range [" + number_text(v.limits.min_speed_mps) + ", " +
+               number_text(v.limits.max_speed_mps) + "]");
+  }
+}
+
+// The orbit and its law, as assembly: and mission: share them.
+CircleGuidanceSettings guidance_settings(const GuidanceKeys& keys, const OrbitKeys& orbit) {
+  CircleGuidanceSettings g;
+  g.orbit.centre_m = {orbit.centre_m[0], orbit.centre_m[1]};
+  g.orbit.radius_m = orbit.radius_m;
+  g.orbit.counter_clockwise = orbit.direction == "ccw";
+  g.fixed_lambda_rad = keys.lambda.number;
+  g.tolerance = keys.tolerance;
+  g.period_s = keys.guidance_period_s;
+  g.aim_ahead = keys.aim_ahead;
+  g.altitude_lookahead_s = keys.altitude_lookahead_s;
+  return g;
+}
+
+// The mission block; the fleet and destination are filled in once the vehicles are read.
+MissionSettings mission_settings(const MissionKeys& keys, const ScenarioNode& node,
+                                 const Horizon& horizon) {
+  MissionSettings m;
+  m.assembly = keys.assembly == "circle" ? AssemblyMode::circle : AssemblyMode::line;
+  if (m.assembly == AssemblyMode::line) {
+    for (const char* key :
+         {"orbit", "lambda", "tolerance", "aim_ahead", "spacing_m", "spacing_tolerance_m",
+          "spacing_gain_per_s", "spacing_speed_band_mps", "exit_heading_tolerance_deg"}) {
+      if (node.has(key)) {
+        node[key].fail(std::string("'") + key +
+                       "' applies to circle assembly only; this mission's assembly is line");
+      }
+    }
+  } else if (node.has("climb_tolerance_m")) {
+    node["climb_tolerance_m"].fail(
+        "'climb_tolerance_m' applies to line assembly only; this mission's assembly is circle");
+  }
+  m.guidance = guidance_settings(keys.guidance, keys.orbit);
+  m.guidance.orbit.altitude_m = keys.altitude_m;
+  if (!steps_per_period(horizon.dt_s, m.guidance.period_s)) {
+    const std::string message = "the DMPC period (horizon.dt_s = " + number_text(horizon.dt_s) +
+                                " s) must be a whole multiple of the guidance period (" +
+                                number_text(m.guidance.period_s) + " s)";
+    if (node.has("guidance_period_s")) node["guidance_period_s"].fail(message);
+    node.fail(message);
+  }
+  m.rotation_speed_mps = keys.rotation_speed_mps;
+  m.climb_tolerance_m = keys.climb_tolerance_m;
+  m.spacing_m = keys.spacing_m;
+  m.spacing_tolerance_m = keys.spacing_tolerance_m;
+  m.spacing_gain_per_s = keys.spacing_gain_per_s;
+  m.spacing_speed_band_mps = keys.spacing_speed_band_mps;
+  m.exit_heading_tolerance_rad = keys.exit_heading_tolerance_deg * kDegree;
+  m.stable.tolerance_m = keys.stable_tolerance_m;
+  m.stable.hold_s = keys.stable_hold_s;
+  return m;
+}
+
+// A listed vehicle, with the checks a mission adds.
+Vehicle listed_vehicle(const VehicleKeys& keys, std::size_t index, const ScenarioNode& node,
+                       const Config& c) {
+  Vehicle v;
+  v.name = keys.name.value_or("uav" + std::to_string(index + 1));
+  v.start_m = vector3(keys.start_m);
+  v.heading_rad = keys.heading_deg * kDegree;
+  apply_parameters(keys.parameters, node, v);
+  if (c.mission) {
+    // Every vehicle waits on the runway, at rest, for its departure.
+    if (node.has("speed_mps")) {
+      node["speed_mps"].fail("a mission's vehicles start at rest on the runway");
+    }
+    if (v.limits.min_speed_mps > 0.0) {
+      node.fail("vehicle '" + v.name +
+                "' has a stall speed, but a mission's vehicles start at rest (min_speed_mps "
+                "must be 0)");
+    }
+    if (v.limits.max_speed_mps < c.mission->rotation_speed_mps) {
+      node.fail("vehicle '" + v.name + "' cannot reach the rotation speed " +
+                number_text(c.mission->rotation_speed_mps) + " m/s");
+    }
+    if (v.expected_speed_mps > v.limits.max_speed_mps) {
+      node.fail("vehicle '" + v.name + "' expects " + number_text(v.expected_speed_mps) +
+                " m/s, above its max_speed_mps " + number_text(v.limits.max_speed_mps));
+    }
+    v.speed_mps = 0.0;
+    v.departure_s = keys.departure_s;
+  } else if (node.has("departure_s")) {
+    node["departure_s"].fail("applies only to a mission (problem.mission)");
+  }
+  check_speed(node, v);
+  return v;
+}
+
+// The leader at leader_start_m and the wings drawn in the box, seeded by the scenario.
+void add_random_vehicles(const RandomStartKeys& keys, const Vehicle& defaults,
+                         const ScenarioNode& node, std::uint64_t seed, Config& c) {
+  RandomStartBox box;
+  box.x_m = interval(keys.x_m);
+  box.y_m = interval(keys.y_m);
+  box.h_m = interval(keys.h_m);
+  box.heading_rad = interval(keys.heading_deg) * kDegree;
+  box.min_separation_m = keys.min_separation_m;
+  const Eigen::Vector3d leader = vector3(keys.leader_start_m);
+  Vehicle lead = defaults;
+  lead.name = "uav1";
+  lead.start_m = leader;
+  c.vehicles.push_back(lead);
+  std::vector<StartPose> poses;
+  try {
+    poses = random_starts(static_cast<int>(keys.count) - 1, box, {leader}, seed);
+  } catch (const InputError& error) {
+    node.fail(error.what());
+  }
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    Vehicle v = defaults;
+    v.name = "uav" + std::to_string(i + 2);
+    v.start_m = poses[i].position_m;
+    v.heading_rad = poses[i].heading_rad;
+    c.vehicles.push_back(v);
+  }
+  for (const auto& v : c.vehicles) check_speed(node, v);
+}
+
+// The wings' offsets: explicit slots, or a named shape (assigned to random starts so as
+// to minimise the summed squared distance).
+std::vector<Eigen::Vector3d> wing_slots(const FormationShapeKeys& keys,
+                                        const ScenarioNode& formation, bool listed,
+                                        const Config& c) {
+  const int wings = static_cast<int>(c.vehicles.size()) - 1;
+  std::vector<Eigen::Vector3d> out;
+  if (keys.slots) {
+    if (formation.has("shape") || formation.has("spacing_m")) {
+      formation.fail("give either 'slots' or 'shape' with 'spacing_m', not both");
+    }
+    if (static_cast<int>(keys.slots->size()) != wings) {
+      formation["slots"].fail("has " + std::to_string(keys.slots->size()) + " slots for " +
+                              std::to_string(wings) + " wings");
+    }
+    for (const auto& slot : *keys.slots) out.push_back(vector3(slot));
+    return out;
+  }
+  if (!keys.shape) (void)formation["shape"];  // throws: missing required key
+  const Shape shape = parse_shape(*keys.shape);
+  if (!keys.spacing_m) (void)formation["spacing_m"];
+  const auto generated = make_slots(shape, wings, *keys.spacing_m);
+  if (listed) return generated;
+  std::vector<Eigen::Vector3d> offsets;
+  for (int w = 1; w <= wings; ++w) offsets.push_back(c.vehicles[w].start_m - c.vehicles[0].start_m);
+  const auto slot_of = assign_slots(offsets, generated);
+  for (int w = 0; w < wings; ++w) out.push_back(generated[slot_of[w]]);
+  return out;
+}
+
+}  // namespace
+
+Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
+                   const PluginContext& context) {
+  Config c;
+  if (keys.mission) {
+    if (keys.assembly) {
+      problem["assembly"].fail(
+          "give either 'assembly' (every vehicle on the orbit for the whole run) or "
+          "'mission' (take-off, assembly and reconfiguration; its orbit is mission.orbit)");
+    }
+    c.mission = mission_settings(*keys.mission, problem["mission"], context.horizon);
+  }
+  if (keys.assembly) {
+    c.assembly = guidance_settings(keys.assembly->guidance, keys.assembly->orbit.orbit);
+    c.assembly->orbit.altitude_m = keys.assembly->orbit.altitude_m;
+    for (const char* key : {"formation", "destination_m", "collision"}) {
+      if (problem.has(key)) {
+        problem[key].fail(std::string("'") + key +
+                          "' does not apply with 'assembly': every vehicle flies circle "
+                          "guidance for the whole run; use 'mission' to take off, assemble "
+                          "and reconfigure");
+      }
+    }
+  } else {
+    if (!keys.destination_m) (void)problem["destination_m"];  // throws: missing required key
+    c.destination_m = {(*keys.destination_m)[0], (*keys.destination_m)[1]};
+  }
+  c.collision_radius_m = keys.collision_radius_m;
+  c.collision_as_constraint = keys.collision == "constraint";
+  c.formation_threshold_m = keys.formation_threshold_m;
+
+  Vehicle defaults;
+  if (const auto node = problem.find("vehicle_defaults")) {
+    apply_parameters(keys.vehicle_defaults, *node, defaults);
+  }
+
+  if (keys.vehicles.has_value() == keys.random_start.has_value()) {
+    problem.fail("give exactly one of 'vehicles' (a list) and 'random_start'");
+  }
+  if (keys.mission && keys.random_start) {
+    problem["random_start"].fail(
+        "a mission takes off from listed departure points; give 'vehicles'");
+  }
+  if (keys.vehicles) {
+    const ScenarioNode listed = problem["vehicles"];
+    for (std::size_t i = 0; i < keys.vehicles->size(); ++i) {
+      c.vehicles.push_back(listed_vehicle((*keys.vehicles)[i], i, listed.at(i), c));
+    }
+  } else {
+    add_random_vehicles(*keys.random_start, defaults, problem["random_start"], context.seed, c);
+  }
+
+  if (c.assembly) return c;
+  const ScenarioNode formation = problem["formation"];
+  c.wing_slots_m = wing_slots(*keys.formation, formation, keys.vehicles.has_value(), c);
+  if (c.mission) {
+    c.mission->destination_m = c.destination_m;
+    for (std::size_t i = 0; i < c.vehicles.size(); ++i) {
+      FleetMember member;
+      member.agent_id = static_cast<int>(i);
+      member.departure_s = c.vehicles[i].departure_s;
+      if (i > 0) member.slot_m = c.wing_slots_m[i - 1];
+      c.mission->fleet.push_back(member);
+    }
+    try {
+      c.mission->validate();
+    } catch (const InputError& error) {
+      problem["mission"].fail(error.what());
+    }
+  }
+  return c;
+}
+
+std::shared_ptr<Cost> leader_cost(const Config& c, const Vehicle& v) {
+  auto cost = std::make_shared<Cost>();
+  cost->add(std::make_shared<EffortTerm>(), 10.0);                     // beta
+  cost->add(std::make_shared<HeadingTerm>(c.destination_m), 50.0);     // r
+  cost->add(std::make_shared<SpeedTerm>(v.expected_speed_mps), 50.0);  // h
+  // With collision: constraint, formation.separation replaces the penalty.
+  if (!c.collision_as_constraint) {
+    cost->add(std::make_shared<CollisionTerm>(c.collision_radius_m), 1.0e4);  // eta
+  }
+  return cost;
+}
+
+// Weights: Table 5 (alpha, beta, r, h = 100, 10, 50, 50), eta = 1e4 (a reading).
+std::shared_ptr<Cost> wing_cost(const Config& c, const Vehicle& v, const Eigen::Vector3d& slot_m) {
+  auto cost = std::make_shared<Cost>();
+  cost->add(std::make_shared<TerminalSlotTerm>(0, slot_m), 1.0);
+  cost->add(std::make_shared<SlotTrackingTerm>(0, slot_m), 100.0);  // alpha
+  const auto shared = leader_cost(c, v);  // the terms every vehicle carries
+  for (const auto& entry : shared->entries()) cost->add(entry.term, entry.weight);
+  return cost;
+}
+
+std::vector<AgentSetup> make_agents(const Config& config,
+                                    const std::shared_ptr<const MissionSettings>& mission) {
+  std::vector<AgentSetup> out;
+  for (std::size_t i = 0; i < config.vehicles.size(); ++i) {
+    const Vehicle& v = config.vehicles[i];
+    Eigen::VectorXd state(6);
+    state << v.start_m, v.speed_mps.value_or(v.expected_speed_mps), v.heading_rad, 0.0;
+    auto vehicle = std::make_shared<FixedWing>(v.limits);
+    AgentSetup agent;
+    agent.name = v.name;
+    agent.dynamics = vehicle;
+    agent.initial_state = state;
+    if (config.assembly) {
+      agent.role = "orbiter";
+      CircleGuidanceSettings guidance = *config.assembly;
+      guidance.expected_speed_mps = v.expected_speed_mps;
+      agent.controller = [vehicle, guidance](std::unique_ptr<MpcController>) {
+        return std::unique_ptr<Controller>(
+            std::make_unique<CircleController>(vehicle, CircleGuidance(guidance)));
+      };
+      out.push_back(std::move(agent));
+      continue;
+    }
+    agent.role = i == 0 ? "leader" : "wing";
+    agent.cost = i == 0 ? leader_cost(config, v) : wing_cost(config, v, config.wing_slots_m[i - 1]);
+    if (config.collision_as_constraint) {
+      agent.constraints.push_back(
+          std::make_shared<SeparationConstraint>(config.collision_radius_m));
+    }
+    if (mission) {
+      const MissionController::Vehicle flying{static_cast<int>(i), v.expected_speed_mps,
+                                              v.heading_rad};
+      agent.controller = [vehicle, mission, flying](std::unique_ptr<MpcController> mpc) {
+        return std::unique_ptr<Controller>(
+            std::make_unique<MissionController>(vehicle, mission, flying, std::move(mpc)));
+      };
+    }
+    out.push_back(std::move(agent));
+  }
+  return out;
+}
+
+}  // namespace skein::formation

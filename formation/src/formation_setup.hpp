@@ -1,0 +1,57 @@
+#pragma once
+// The formation plugin's settings, made from its declared keys (formation_keys.hpp) with
+// the checks that relate several keys, and the agents they set up: dynamics, costs
+// (eq. 3-10) and controllers.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "skein/formation/circle_guidance.hpp"
+#include "skein/formation/fixed_wing.hpp"
+#include "skein/formation/mission.hpp"
+#include "skein/framework/plugin.hpp"
+
+namespace skein::formation {
+
+struct FormationKeys;
+
+struct Vehicle {
+  std::string name;
+  Eigen::Vector3d start_m = Eigen::Vector3d::Zero();
+  double heading_rad = 0.0;
+  double expected_speed_mps = 80.0;
+  std::optional<double> speed_mps;
+  double departure_s = 0.0;  // mission only
+  VehicleLimits limits;
+};
+
+struct Config {
+  // With `assembly`, every vehicle flies CTFAP circle guidance for the whole run.
+  std::optional<CircleGuidanceSettings> assembly;
+  // With `mission`, every vehicle takes off, assembles and reconfigures (mission.hpp).
+  std::optional<MissionSettings> mission;
+  Eigen::Vector2d destination_m = Eigen::Vector2d::Zero();
+  double collision_radius_m = 5.0;
+  bool collision_as_constraint = false;
+  double formation_threshold_m = 30.0;
+  std::vector<Vehicle> vehicles;              // [0] is the leader
+  std::vector<Eigen::Vector3d> wing_slots_m;  // offset of wing i at [i - 1]
+};
+
+// Throws InputError naming the file, line and key of any bad or conflicting entry;
+// `keys` was read from `problem`.
+Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
+                   const PluginContext& context);
+
+std::shared_ptr<Cost> leader_cost(const Config& config, const Vehicle& vehicle);
+std::shared_ptr<Cost> wing_cost(const Config& config, const Vehicle& vehicle,
+                                const Eigen::Vector3d& slot_m);
+
+// One AgentSetup per vehicle; a mission's controllers share `mission`.
+std::vector<AgentSetup> make_agents(const Config& config,
+                                    const std::shared_ptr<const MissionSettings>& mission);
+
+}  // namespace skein::formation
