@@ -128,14 +128,26 @@ TEST(Rendezvous, ScenarioErrorsNameTheKey) {
   };
   EXPECT_THAT(
       message({"problem.goal.shape=triangle"}),
-      HasSubstr(
-          "key 'problem.goal.shape': unknown shape 'triangle'; valid shapes: point, polygon"));
+      HasSubstr("key 'problem.goal.shape': unknown shape 'triangle'; valid: point, polygon"));
   EXPECT_THAT(
       message({"problem.agents=[{position_m: [0, 0], slot: 0}, {position_m: [5, 0], slot: 0}]"}),
       HasSubstr("slot 0 is taken by another agent"));
   EXPECT_THAT(message({"problem.max_speed_mps=0"}),
               HasSubstr("key 'problem.max_speed_mps': must be > 0"));
   EXPECT_THAT(message({"problem.speed=3"}), HasSubstr("key 'problem.speed': unknown key"));
+  EXPECT_THAT(message({"problem.agents[2].speed=3"}),
+              HasSubstr("key 'problem.agents[2].speed': unknown key; valid keys here: name, "
+                        "position_m, velocity_mps, slot"));
+  EXPECT_THAT(message({"problem.agents[1].slot=-1"}),
+              HasSubstr("key 'problem.agents[1].slot': must be >= 0 (got -1)"));
+  EXPECT_THAT(message({"problem.agents[1].slot=4"}),
+              HasSubstr("key 'problem.agents[1].slot': must be in [0, 3]"));
+  EXPECT_THAT(message({"problem.agents=[]"}),
+              HasSubstr("key 'problem.agents': needs at least one agent"));
+  EXPECT_THAT(message({"problem.goal={shape: point, center_m: [0, 0], radius_m: 3}"}),
+              HasSubstr("key 'problem.goal.radius_m': only a polygon goal takes this key"));
+  EXPECT_THAT(message({"problem.goal={shape: polygon, center_m: [0, 0]}"}),
+              HasSubstr("key 'problem.goal': missing required key 'radius_m'"));
   EXPECT_THAT(
       message({"costs.rendezvous.colision=3"}),
       HasSubstr("unknown cost term 'rendezvous.colision'; valid terms: rendezvous.terminal"));
@@ -145,6 +157,26 @@ TEST(Rendezvous, ScenarioErrorsNameTheKey) {
   EXPECT_THAT(
       message({"plugin=swarm"}),
       HasSubstr("key 'plugin': unknown plugin 'swarm'; valid plugins: formation, rendezvous"));
+}
+
+// The declared keys, as `skein plugins` lists them.
+TEST(Rendezvous, PluginListsItsKeysWithDefaults) {
+  const auto keys = plugins::builtin_plugins().get("rendezvous").keys();
+  const auto find = [&](const std::string& name) {
+    for (const auto& key : keys) {
+      if (key.key == name) return key;
+    }
+    ADD_FAILURE() << "no key " << name;
+    return ScenarioKey{};
+  };
+  EXPECT_EQ(find("max_speed_mps").default_value, "5");
+  EXPECT_EQ(find("max_speed_mps").valid, "> 0");
+  EXPECT_EQ(find("collision_activation_m").default_value, "2 x safety_distance_m");
+  EXPECT_EQ(find("goal.shape").valid, "point, polygon");
+  EXPECT_EQ(find("goal.shape").default_value, "required");
+  EXPECT_EQ(find("agents[].velocity_mps").default_value, "[0, 0]");
+  EXPECT_EQ(find("agents[].slot").default_value, "its index");
+  EXPECT_EQ(keys.size(), 15u);  // 13 keys, and the goal map and agents list themselves
 }
 
 }  // namespace

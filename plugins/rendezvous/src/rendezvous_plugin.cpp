@@ -1,10 +1,13 @@
 #include "skein/rendezvous/rendezvous_plugin.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "skein/framework/error.hpp"
+#include "skein/framework/scenario_keys.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 #include "skein/rendezvous/rendezvous_costs.hpp"
 
@@ -12,25 +15,67 @@ namespace skein::rendezvous {
 
 namespace {
 
-const std::vector<ScenarioKey>& rendezvous_keys() {
-  static const std::vector<ScenarioKey> keys{
-      {"max_acceleration_mps2", "acceleration limit per axis, m/s^2 (default 2)"},
-      {"max_speed_mps", "speed limit, m/s (default 5)"},
-      {"safety_distance_m", "no two agents may come closer (default 2); reported in metrics"},
-      {"collision_activation_m",
-       "distance below which the collision penalty acts, m (default 2 x safety_distance_m)"},
-      {"arrival_tolerance_m", "distance to the goal counted as arrived, m (default 0.5)"},
-      {"goal.shape", "point (all meet at the centre) or polygon (one vertex each)"},
-      {"goal.center_m", "[x, y] of the meeting point or polygon centre, m"},
-      {"goal.radius_m", "polygon circumradius, m (polygon only)"},
-      {"goal.rotation_deg", "angle of vertex 0 from east, degrees (polygon only, default 0)"},
-      {"agents[].name", "agent name (default r1, r2, ...)"},
-      {"agents[].position_m", "[x, y] start, m"},
-      {"agents[].velocity_mps", "[vx, vy] start, m/s (default [0, 0])"},
-      {"agents[].slot", "polygon vertex this agent takes (default its index)"},
-  };
-  return keys;
-}
+// The `problem:` keys, each declared once (scenario_keys.hpp): read_config reads them
+// and `skein plugins` lists them.
+struct GoalKeys {
+  std::string shape;
+  std::array<double, 2> center_m{};
+  std::optional<double> radius_m;
+  double rotation_deg = 0.0;
+
+  template <class V>
+  void visit(V& v) {
+    v("shape", shape, "point (all meet at the centre) or polygon (one vertex each)",
+      KeyRules::one_of({"point", "polygon"}).as_required());
+    v("center_m", center_m, "[x, y] of the meeting point or polygon centre",
+      KeyRules::required_key());
+    v("radius_m", radius_m, "polygon circumradius (polygon only)",
+      KeyRules::positive().with_default("required for a polygon"));
+    v("rotation_deg", rotation_deg, "angle of vertex 0 from east (polygon only)");
+  }
+};
+
+struct AgentKeys {
+  std::optional<std::string> name;
+  std::array<double, 2> position_m{};
+  std::array<double, 2> velocity_mps{0.0, 0.0};
+  std::optional<long long> slot;
+
+  template <class V>
+  void visit(V& v) {
+    v("name", name, "agent name", KeyRules::defaults_to("r1, r2, ..."));
+    v("position_m", position_m, "[x, y] start", KeyRules::required_key());
+    v("velocity_mps", velocity_mps, "[vx, vy] start");
+    v("slot", slot, "polygon vertex this agent takes, below the number of agents",
+      KeyRules::nonnegative().with_default("its index"));
+  }
+};
+
+struct RendezvousKeys {
+  double max_acceleration_mps2 = 2.0;
+  double max_speed_mps = 5.0;
+  double safety_distance_m = 2.0;
+  std::optional<double> collision_activation_m;
+  double arrival_tolerance_m = 0.5;
+  GoalKeys goal;
+  std::vector<AgentKeys> agents;
+
+  template <class V>
+  void visit(V& v) {
+    const KeyRules positive = KeyRules::positive();
+    v("max_acceleration_mps2", max_acceleration_mps2, "acceleration limit per axis", positive);
+    v("max_speed_mps", max_speed_mps, "speed limit", positive);
+    v("safety_distance_m", safety_distance_m, "no two agents may come closer; reported in metrics",
+      positive);
+    v("collision_activation_m", collision_activation_m,
+      "distance below which the collision penalty acts",
+      positive.with_default("2 x safety_distance_m"));
+    v("arrival_tolerance_m", arrival_tolerance_m, "distance to the goal counted as arrived",
+      positive);
+    v.map("goal", goal, "where the agents meet", KeyRules::required_key());
+    v.list("agents", agents, "one entry per agent", KeyRules::entries(1, "agent").as_required());
+  }
+};
 
 struct Config {
   double max_acceleration_mps2 = 2.0;
@@ -43,65 +88,51 @@ struct Config {
   std::vector<Eigen::Vector2d> goals;
 };
 
-Eigen::Vector2d pair(const ScenarioNode& node) {
-  const auto values = node.as_doubles(2);
-  return {values[0], values[1]};
-}
-
 Config read_config(const ScenarioNode& problem) {
-  expect_keys(problem, rendezvous_keys());
+  const auto keys = read_keys<RendezvousKeys>(problem);
   Config c;
-  c.max_acceleration_mps2 = problem.positive_double("max_acceleration_mps2", 2.0);
-  c.max_speed_mps = problem.positive_double("max_speed_mps", 5.0);
-  c.safety_distance_m = problem.positive_double("safety_distance_m", 2.0);
-  c.collision_activation_m =
-      problem.positive_double("collision_activation_m", 2.0 * c.safety_distance_m);
-  c.arrival_tolerance_m = problem.positive_double("arrival_tolerance_m", 0.5);
+  c.max_acceleration_mps2 = keys.max_acceleration_mps2;
+  c.max_speed_mps = keys.max_speed_mps;
+  c.safety_distance_m = keys.safety_distance_m;
+  c.collision_activation_m = keys.collision_activation_m.value_or(2.0 * c.safety_distance_m);
+  c.arrival_tolerance_m = keys.arrival_tolerance_m;
 
   const ScenarioNode goal = problem["goal"];
-  expect_keys(goal, rendezvous_keys(), "goal.");
-  const std::string shape = goal["shape"].as_string();
-  const Eigen::Vector2d center = pair(goal["center_m"]);
-  if (shape != "point" && shape != "polygon") {
-    goal["shape"].fail("unknown shape " + quote_input(shape) + "; valid shapes: point, polygon");
-  }
-  if (shape == "point") {
+  const GoalKeys& g = keys.goal;
+  const Eigen::Vector2d center(g.center_m[0], g.center_m[1]);
+  if (g.shape == "point") {
     for (const char* key : {"radius_m", "rotation_deg"}) {
       if (goal.has(key)) goal[key].fail("only a polygon goal takes this key");
     }
   }
 
   const ScenarioNode agents = problem["agents"];
-  const std::size_t count = agents.size();
-  if (count < 1) agents.fail("needs at least one agent");
+  const std::size_t count = keys.agents.size();
   std::vector<bool> taken(count, false);
   for (std::size_t i = 0; i < count; ++i) {
+    const AgentKeys& a = keys.agents[i];
     const ScenarioNode agent = agents.at(i);
-    expect_keys(agent, rendezvous_keys(), "agents[].");
-    c.names.push_back(agent.get_string("name", "r" + std::to_string(i + 1)));
-    const Eigen::Vector2d position = pair(agent["position_m"]);
-    const Eigen::Vector2d velocity =
-        agent.has("velocity_mps") ? pair(agent["velocity_mps"]) : Eigen::Vector2d::Zero();
-    c.starts.push_back({position.x(), position.y(), velocity.x(), velocity.y()});
-    if (shape == "point") {
-      if (agent.has("slot")) agent["slot"].fail("only a polygon goal has slots");
+    c.names.push_back(a.name.value_or("r" + std::to_string(i + 1)));
+    c.starts.push_back({a.position_m[0], a.position_m[1], a.velocity_mps[0], a.velocity_mps[1]});
+    if (g.shape == "point") {
+      if (a.slot) agent["slot"].fail("only a polygon goal has slots");
       c.goals.push_back(center);
       continue;
     }
-    const long long slot = agent.get_int("slot", static_cast<long long>(i));
-    if (slot < 0 || slot >= static_cast<long long>(count)) {
+    const long long slot = a.slot.value_or(static_cast<long long>(i));
+    if (slot >= static_cast<long long>(count)) {
       agent["slot"].fail("must be in [0, " + std::to_string(count - 1) + "]");
     }
     if (taken[static_cast<std::size_t>(slot)]) {
-      agent[agent.has("slot") ? "slot" : "position_m"].fail("slot " + std::to_string(slot) +
-                                                            " is taken by another agent");
+      agent[a.slot ? "slot" : "position_m"].fail("slot " + std::to_string(slot) +
+                                                 " is taken by another agent");
     }
     taken[static_cast<std::size_t>(slot)] = true;
-    const double radius = goal.positive_double("radius_m");
-    const double angle =
-        goal.get_double("rotation_deg", 0.0) * std::numbers::pi / 180.0 +
-        2.0 * std::numbers::pi * static_cast<double>(slot) / static_cast<double>(count);
-    c.goals.push_back(center + radius * Eigen::Vector2d(std::cos(angle), std::sin(angle)));
+    if (!g.radius_m) (void)goal["radius_m"];  // throws: missing required key
+    const double angle = g.rotation_deg * std::numbers::pi / 180.0 + 2.0 * std::numbers::pi *
+                                                                         static_cast<double>(slot) /
+                                                                         static_cast<double>(count);
+    c.goals.push_back(center + *g.radius_m * Eigen::Vector2d(std::cos(angle), std::sin(angle)));
   }
   return c;
 }
@@ -182,7 +213,7 @@ class RendezvousPlugin final : public ProblemPlugin {
     return "planar double integrators meeting at a point or holding a polygon, with a "
            "collision penalty";
   }
-  std::vector<ScenarioKey> keys() const override { return rendezvous_keys(); }
+  std::vector<ScenarioKey> keys() const override { return describe_keys<RendezvousKeys>(); }
   std::vector<CostTermInfo> cost_terms() const override {
     return describe_cost(*default_cost(Eigen::Vector2d::Zero(), 4.0));
   }
