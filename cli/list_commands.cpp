@@ -9,6 +9,7 @@
 #include "skein/framework/error.hpp"
 #include "skein/framework/options.hpp"
 #include "skein/framework/scenario.hpp"
+#include "skein/framework/scenario_keys.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 
@@ -42,6 +43,31 @@ std::string describe(const SolverCapabilities& c) {
   return out;
 }
 
+// One line per key: name, type, default, valid values, meaning, in columns.
+void print_keys(const std::vector<ScenarioKey>& keys) {
+  std::size_t key_width = 3;
+  std::size_t type_width = 4;
+  std::size_t default_width = 7;
+  std::size_t valid_width = 5;
+  for (const auto& key : keys) {
+    key_width = std::max(key_width, key.key.size());
+    type_width = std::max(type_width, key.type.size());
+    default_width = std::max(default_width, key.default_value.size());
+    valid_width = std::max(valid_width, key.valid.size());
+  }
+  const auto row = [&](const std::string& key, const std::string& type,
+                       const std::string& default_value, const std::string& valid,
+                       const std::string& meaning) {
+    std::cout << "    " << std::left << std::setw(static_cast<int>(key_width + 2)) << key
+              << std::setw(static_cast<int>(type_width + 2)) << type
+              << std::setw(static_cast<int>(default_width + 2)) << default_value
+              << std::setw(static_cast<int>(valid_width + 2)) << valid << meaning << "\n";
+  };
+  std::cout << "  problem: keys (a[].b is key b of every entry of the list a)\n";
+  row("key", "type", "default", "valid", "meaning");
+  for (const auto& key : keys) row(key.key, key.type, key.default_value, key.valid, key.meaning);
+}
+
 }  // namespace
 
 Action add_solvers_command(CLI::App& app) {
@@ -73,13 +99,8 @@ Action add_plugins_command(CLI::App& app) {
     std::cout << "Scenario keys common to every plugin: " << join(Scenario::top_level_keys())
               << "\n\n";
     for (const auto& plugin : plugins::builtin_plugins().list()) {
-      std::cout << plugin->name() << " — " << plugin->summary() << "\n  problem: keys\n";
-      std::size_t width = 0;
-      for (const auto& key : plugin->keys()) width = std::max(width, key.key.size() + 2);
-      for (const auto& key : plugin->keys()) {
-        std::cout << "    " << std::left << std::setw(static_cast<int>(width)) << key.key
-                  << key.meaning << "\n";
-      }
+      std::cout << plugin->name() << " — " << plugin->summary() << "\n";
+      print_keys(plugin->keys());
       std::cout << "  cost terms (reweight or disable under costs:), default weight, meaning\n";
       for (const auto& term : plugin->cost_terms()) {
         std::cout << "    " << std::left << std::setw(26) << term.name << std::setw(10)

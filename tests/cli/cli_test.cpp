@@ -116,6 +116,16 @@ TEST(Cli, PluginsListsEveryProblemWithItsKeys) {
   EXPECT_THAT(result.out, HasSubstr("rendezvous.collision"));
   EXPECT_THAT(result.out, HasSubstr("formation — fixed-wing UAVs"));
   EXPECT_THAT(result.out, ::testing::ContainsRegex("formation.slot_tracking +100 "));
+  // Each key with its type, default, valid values and meaning.
+  EXPECT_THAT(result.out,
+              ::testing::ContainsRegex("\n +collision_radius_m +real +5 +> 0 +D of eq. 3-9"));
+  EXPECT_THAT(result.out, ::testing::ContainsRegex(
+                              "\n +vehicles\\[\\]\\.max_speed_mps +real +80 +> 0 +V_max_i"));
+  EXPECT_THAT(result.out,
+              ::testing::ContainsRegex(
+                  "\n +mission.assembly +string +circle +circle, line +circle \\(CTFAP"));
+  EXPECT_THAT(result.out,
+              ::testing::ContainsRegex("\n +agents\\[\\]\\.position_m +\\[2 reals\\] +required"));
 }
 
 TEST(Cli, HelpAndVersionExitZero) {
