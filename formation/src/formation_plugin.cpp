@@ -3,6 +3,7 @@
 #include "formation_keys.hpp"
 #include "formation_metrics.hpp"
 #include "formation_setup.hpp"
+#include "paper_figures.hpp"
 
 namespace skein::formation {
 
@@ -45,6 +46,12 @@ class FormationPlugin final : public ProblemPlugin {
                                          const PluginContext& context) const override {
     const auto keys = read_keys<FormationKeys>(problem);
     return std::make_unique<FormationInstance>(make_config(keys, problem, context));
+  }
+  std::vector<HeadlineMetric> headline_metrics() const override {
+    return formation_headline_metrics();
+  }
+  PublishedFigures published_figures(int agent_count) const override {
+    return paper_figures(agent_count);
   }
 };
 
