@@ -5,13 +5,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "skein/experiment/recorder.hpp"
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/formation/formation_costs.hpp"
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/random_start.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
-#include "skein/experiment/recorder.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
