@@ -1,6 +1,7 @@
 #pragma once
-// The `problem:` keys of the unicycle plugin, declared once (name and meaning, default
-// included, for `skein plugins`), and what they are read into. Every slot of the
+// The `problem:` keys of the unicycle plugin, declared once (formation_config.cpp: name,
+// default, valid values and meaning, for reading and for `skein plugins`), and what they
+// are read into. Every slot of the
 // regular polygon is a fixed offset from a reference point moving at a constant
 // velocity:
 //
@@ -14,7 +15,7 @@
 
 namespace unicycle {
 
-const std::vector<skein::ScenarioKey>& formation_keys();
+std::vector<skein::ScenarioKey> formation_keys();
 
 struct Robot {
   std::string name;
