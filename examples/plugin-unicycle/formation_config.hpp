@@ -1,9 +1,8 @@
 #pragma once
 // The `problem:` keys of the unicycle plugin, declared once (formation_config.cpp: name,
 // default, valid values and meaning, for reading and for `skein plugins`), and what they
-// are read into. Every slot of the
-// regular polygon is a fixed offset from a reference point moving at a constant
-// velocity:
+// are read into. Every slot of the regular polygon is a fixed offset from a reference
+// point moving at a constant velocity:
 //
 //   slot_i(t) = start + velocity t + radius (cos a_i, sin a_i),
 //   a_i = rotation + 2 pi slot_i / (number of robots)
