@@ -26,7 +26,9 @@ const ProblemPlugin& PluginRegistry::get(const std::string& name) const {
   for (const auto& plugin : plugins_) {
     if (plugin->name() == name) return *plugin;
   }
-  throw InputError("unknown plugin " + quote_input(name) + "; valid plugins: " + join(names()));
+  throw InputError("unknown plugin " + quote_input(name) + "; valid plugins: " + join(names()) +
+                   " (a problem type from a shared library is loaded with --plugin PATH or "
+                   "the scenario's plugins: [PATH])");
 }
 
 std::vector<std::shared_ptr<const ProblemPlugin>> PluginRegistry::list() const { return plugins_; }
