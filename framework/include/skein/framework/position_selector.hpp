@@ -8,7 +8,9 @@
 // must be the world x, y[, z] in that order, in metres. Terms that compare the agent with
 // a target of its own (tracking, terminal, consistency) may select any components, the
 // velocity too.
+#include <array>
 #include <initializer_list>
+#include <span>
 #include <type_traits>
 #include <vector>
 
@@ -28,14 +30,24 @@ class PositionSelector {
   PositionSelector(std::initializer_list<int> indices);
   explicit PositionSelector(std::vector<int> indices);
 
-  int size() const { return static_cast<int>(indices_.size()); }
+  int size() const { return size_; }
   int operator[](int i) const { return indices_[static_cast<std::size_t>(i)]; }
-  const std::vector<int>& indices() const { return indices_; }
-  // Throws Error naming `term` unless every index is below state_rows.
-  void check(Eigen::Index state_rows, const char* term) const;
+  std::span<const int> indices() const {
+    return {indices_.data(), static_cast<std::size_t>(size_)};
+  }
+  // Throws Error naming `term` unless every index is below state_rows. Terms call it on
+  // every evaluation, so the test is one comparison here and the message is built apart.
+  void check(Eigen::Index state_rows, const char* term) const {
+    if (state_rows < rows_needed_) throw_too_few_rows(state_rows, term);
+  }
 
  private:
-  std::vector<int> indices_;
+  [[noreturn]] void throw_too_few_rows(Eigen::Index state_rows, const char* term) const;
+
+  // Held in the selector itself, not behind a pointer: terms read them per step.
+  std::array<int, max_components> indices_{};
+  int size_ = 0;
+  int rows_needed_ = 0;  // 1 + the largest index
 };
 
 // A selected point on any scalar, at most PositionSelector::max_components entries.

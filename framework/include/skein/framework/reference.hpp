@@ -28,14 +28,30 @@ class Reference {
   static Reference fixed(const Eigen::Ref<const Eigen::VectorXd>& point);
 
   int size() const { return static_cast<int>(offset_.size()); }
-  const Eigen::VectorXd& offset() const { return offset_; }
-  SelectedPoint<double> at(double time_s) const;
+  const SelectedPoint<double>& offset() const { return offset_; }
+  // Whether r depends on time; a term hoists a fixed target out of its loop over steps.
+  bool moves() const { return static_cast<bool>(function_); }
+
+  // r(t) + offset as a point of D components (position_selector.hpp's PointOf; D is
+  // size() or Eigen::Dynamic). Inline, so that a fixed target costs a copy and a moving
+  // one a single call of the function.
+  template <int D = Eigen::Dynamic>
+  PointOf<double, D> at(double time_s) const {
+    PointOf<double, D> target = offset_;
+    if (moves()) {
+      PointOf<double, D> moving;
+      if constexpr (D == Eigen::Dynamic) moving.resize(offset_.size());
+      function_(time_s, moving);
+      target += moving;
+    }
+    return target;
+  }
 
  private:
-  explicit Reference(Eigen::VectorXd point) : offset_(std::move(point)) {}
+  explicit Reference(SelectedPoint<double> point) : offset_(std::move(point)) {}
 
-  Function function_;       // empty for a fixed point
-  Eigen::VectorXd offset_;  // the fixed point itself when function_ is empty
+  Function function_;             // empty for a fixed point
+  SelectedPoint<double> offset_;  // the fixed point itself when function_ is empty
 };
 
 }  // namespace skein

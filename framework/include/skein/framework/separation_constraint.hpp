@@ -7,6 +7,7 @@
 // with D the least distance and d_jq as in SeparationTerm (separation_term.hpp): by
 // default the closest approach within each interval (q-1, q], else the sampled distance.
 // Value j * (number of steps) + (q - first) belongs to neighbour j and step q.
+#include <limits>
 #include <string>
 
 #include "skein/framework/differentiable_constraint.hpp"
@@ -44,7 +45,9 @@ class SeparationConstraint final : public DifferentiableConstraint<SeparationCon
       constexpr int D = decltype(size)::value;
       const Eigen::Index per = steps_per_neighbour(c.horizon);
       using T = typename Context::Scalar;
+      // Every value is needed, near or far.
       for_each_separation<D>(c, selector_, settings_.sampling, settings_.steps,
+                             std::numeric_limits<double>::infinity(),
                              [&](std::size_t j, Eigen::Index q, const T& d) {
                                out[static_cast<Eigen::Index>(j) * per + q - settings_.steps.first] =
                                    settings_.distance_m - d;

@@ -13,6 +13,7 @@
 // S is the position selector (position_selector.hpp); p_j the neighbour's broadcast
 // world position, rows 0 .. S.size()-1.
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "skein/framework/closest_approach.hpp"
@@ -25,26 +26,65 @@ namespace skein {
 enum class SeparationSampling { intervals, samples };
 enum class SeparationPenalty { squared, linear };
 
-// Calls visit(j, q, d_jq) for every neighbour j and step q in `steps`, on any scalar,
-// with D the number of selected components (with_point_size). Each offset is computed
-// once and reused as the start of the next interval.
+// Calls visit(j, q, d_jq) for every neighbour j and step q in `steps` where d_jq may be
+// below within_m (infinity: everywhere), on any scalar, with D the number of selected
+// components (with_point_size). Each offset is computed once and reused as the start of
+// the next interval. Intervals are screened on plain values (certainly_apart, which
+// passes every interval whose computed d_jq is below within_m, so results do not change
+// in any bit); on dual numbers the dual offsets are built only for those that pass.
 template <int D, class Context, class Visit>
 void for_each_separation(const Context& c, const PositionSelector& selector,
-                         SeparationSampling sampling, const StepRange& steps, Visit&& visit) {
-  using Point = PointOf<typename Context::Scalar, D>;
+                         SeparationSampling sampling, const StepRange& steps, double within_m,
+                         Visit&& visit) {
+  using T = typename Context::Scalar;
+  using Point = PointOf<T, D>;
+  using PlainPoint = PointOf<double, D>;
   const Eigen::Index end = steps.end(c.states.cols());
   if (steps.first >= end) return;
+  const bool intervals = sampling == SeparationSampling::intervals;
+  const Eigen::Index start = intervals && steps.first > 0 ? steps.first - 1 : steps.first;
   for (std::size_t j = 0; j < c.neighbours.size(); ++j) {
     const Eigen::Matrix3Xd& other = c.neighbours[j].positions_m;
     const auto offset = [&](Eigen::Index q) -> Point {
       return select<D>(selector, c.states, q) - neighbour_point<D>(selector, other, q);
     };
-    const bool intervals = sampling == SeparationSampling::intervals;
-    Point before = offset(intervals && steps.first > 0 ? steps.first - 1 : steps.first);
-    for (Eigen::Index q = steps.first; q < end; ++q) {
-      const Point after = offset(q);
-      visit(j, q, intervals && q > 0 ? closest_approach_m(before, after) : norm_of(after));
-      if (intervals) before = after;
+    if constexpr (std::is_same_v<T, double>) {
+      Point before = offset(start);
+      for (Eigen::Index q = steps.first; q < end; ++q) {
+        const Point after = offset(q);
+        const bool interval = intervals && q > 0;
+        if (!certainly_apart(interval ? before : after, after, within_m)) {
+          visit(j, q, interval ? closest_approach_m(before, after) : norm_of(after));
+        }
+        before = after;
+      }
+    } else {
+      const auto value_offset = [&](Eigen::Index q) -> PlainPoint {
+        PlainPoint value = neighbour_point<D>(selector, other, q);
+        for (Eigen::Index i = 0; i < value.size(); ++i) {
+          value[i] = value_of(c.states(selector[static_cast<int>(i)], q)) - value[i];
+        }
+        return value;
+      };
+      PlainPoint before_value = value_offset(start);
+      Point before;               // the dual offset at q - 1, if built
+      bool before_built = false;  // (not when the interval before was screened out)
+      for (Eigen::Index q = steps.first; q < end; ++q) {
+        const PlainPoint after_value = value_offset(q);
+        const bool interval = intervals && q > 0;
+        const bool apart =
+            certainly_apart(interval ? before_value : after_value, after_value, within_m);
+        before_value = after_value;
+        if (apart) {
+          before_built = false;
+          continue;
+        }
+        Point after = offset(q);
+        if (interval && !before_built) before = offset(q - 1);
+        visit(j, q, interval ? closest_approach_m(before, after) : norm_of(after));
+        before = std::move(after);
+        before_built = true;
+      }
     }
   }
 }
@@ -72,7 +112,9 @@ class SeparationTerm : public DifferentiableTerm<SeparationTerm> {
     return with_point_size(selector_, [&](auto size) -> T {
       constexpr int D = decltype(size)::value;
       T sum = zero(c);
+      // Intervals at or beyond the activation distance add nothing: not visited.
       for_each_separation<D>(c, selector_, settings_.sampling, settings_.steps,
+                             settings_.activation_distance_m,
                              [&](std::size_t, Eigen::Index, const T& d) {
                                if (!(value_of(d) < settings_.activation_distance_m)) return;
                                const T intrusion = settings_.activation_distance_m - d;

@@ -30,15 +30,14 @@ class TerminalTerm : public DifferentiableTerm<TerminalTerm> {
     using T = typename Context::Scalar;
     selector_.check(c.states.rows(), "terminal term");
     const Eigen::Index last = c.states.cols() - 1;
-    const SelectedPoint<double> goal =
-        target_.at(c.time_s + static_cast<double>(last) * c.horizon.dt_s);
+    const double time_s = c.time_s + static_cast<double>(last) * c.horizon.dt_s;
     if (weights_.size() == 0) {
       return with_point_size(selector_, [&](auto size) -> T {
         constexpr int D = decltype(size)::value;
-        const PointOf<double, D> target = goal;
-        return squared_distance(select<D>(selector_, c.states, last), target);
+        return squared_distance(select<D>(selector_, c.states, last), target_.at<D>(time_s));
       });
     }
+    const SelectedPoint<double> goal = target_.at(time_s);
     T sum = zero(c);
     for (int i = 0; i < selector_.size(); ++i) {
       const T error = c.states(selector_[i], last) - goal[i];

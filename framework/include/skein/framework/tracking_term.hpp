@@ -32,10 +32,16 @@ class TrackingTerm : public DifferentiableTerm<TrackingTerm> {
       constexpr int D = decltype(size)::value;
       T sum = zero(c);
       const Eigen::Index end = steps_.end(c.states.cols());
+      if (!reference_.moves()) {
+        const PointOf<double, D> target = reference_.offset();
+        for (Eigen::Index q = steps_.first; q < end; ++q) {
+          sum += squared_distance(select<D>(selector_, c.states, q), target);
+        }
+        return sum;
+      }
       for (Eigen::Index q = steps_.first; q < end; ++q) {
         const double time_s = c.time_s + static_cast<double>(q) * c.horizon.dt_s;
-        const PointOf<double, D> target = reference_.at(time_s);
-        sum += squared_distance(select<D>(selector_, c.states, q), target);
+        sum += squared_distance(select<D>(selector_, c.states, q), reference_.at<D>(time_s));
       }
       return sum;
     });
