@@ -4,6 +4,7 @@
 // refusal, --set solver=NAME).
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -106,6 +107,26 @@ TEST(ClosestApproach, FindsThePassBetweenSamples) {
   // 3-D, not moving.
   EXPECT_NEAR(closest_approach_m(Eigen::Vector3d(1.0, 2.0, 2.0), Eigen::Vector3d(1.0, 2.0, 2.0)),
               3.0, 1e-12);
+}
+
+// The screen the separation family runs before the exact closest approach: it may
+// only reject intervals that the exact test would reject too, or results would move.
+TEST(ClosestApproach, TheScreenRejectsOnlyIntervalsThatStayApart) {
+  EXPECT_TRUE(certainly_apart(Eigen::Vector2d(10.0, 0.0), Eigen::Vector2d(10.0, 1.0), 5.0));
+  EXPECT_FALSE(certainly_apart(Eigen::Vector2d(-2.0, 0.5), Eigen::Vector2d(2.0, 0.5), 1.0));
+  std::mt19937_64 engine(20261215);
+  std::uniform_real_distribution<double> coordinate(-12.0, 12.0), radius(0.5, 10.0);
+  long long rejected = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const double r = radius(engine);
+    const Eigen::Vector3d a(coordinate(engine), coordinate(engine), coordinate(engine) * 0.1);
+    const Eigen::Vector3d b(coordinate(engine), coordinate(engine), coordinate(engine) * 0.1);
+    if (!certainly_apart(a, b, r)) continue;
+    ++rejected;
+    ASSERT_GE(closest_approach_m(a, b), r) << "a = " << a.transpose() << ", b = " << b.transpose();
+  }
+  // The screen does reject a good share, or it would save nothing.
+  EXPECT_GT(rejected, 20000);
 }
 
 TEST(SeparationTerm, ChargesTheClosestApproachWithinAnInterval) {
