@@ -11,6 +11,9 @@
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/mission.hpp"
+#include "skein/framework/closest_pair.hpp"
+#include "skein/framework/formation_error.hpp"
+#include "skein/framework/settled_time.hpp"
 
 namespace skein::formation {
 
@@ -22,55 +25,27 @@ class Metrics {
       : config_(config), mission_(config.mission ? &*config.mission : nullptr) {}
 
   // Distance of every wing to its slot around the leader's actual state, per tick.
-  std::vector<std::vector<double>> wing_errors(const RunRecord& record) const {
-    std::vector<std::vector<double>> errors(record.tick_count());
-    for (int t = 0; t < record.tick_count(); ++t) {
-      const Eigen::VectorXd& leader = record.states[0][t];
-      for (int w = 1; w < record.agent_count(); ++w) {
-        const Eigen::Vector3d slot = slot_position(
-            record.positions_m[0][t], leader[FixedWing::heading], config_.wing_slots_m[w - 1]);
-        errors[t].push_back((record.positions_m[w][t] - slot).norm());
-      }
-    }
-    return errors;
-  }
-
-  static double sum(const std::vector<double>& values) {
-    double total = 0.0;
-    for (const double v : values) total += v;
-    return total;
-  }
-  static double largest(const std::vector<double>& values) {
-    double top = 0.0;
-    for (const double v : values) top = std::max(top, v);
-    return top;
-  }
-
-  // When a quantity settled (formed, converged): the first time from which value(t) stays
-  // below `limit` through tick end - 1, and not before from_s; NaN unless it is below the
-  // limit at tick end - 1.
-  template <class Value>
-  static double settled_since_s(const RunRecord& record, const Value& value, double limit, int end,
-                                double from_s = -std::numeric_limits<double>::infinity()) {
-    double since = std::numeric_limits<double>::quiet_NaN();
-    for (int t = end - 1; t >= 0 && value(t) < limit && record.times_s[t] >= from_s; --t) {
-      since = record.times_s[t];
-    }
-    return since;
+  FormationError wing_errors(const RunRecord& record) const {
+    std::vector<int> wings;
+    for (int w = 1; w < record.agent_count(); ++w) wings.push_back(w);
+    return formation_error(record, std::move(wings), [this](const RunRecord& r, int w, int t) {
+      return slot_position(r.positions_m[0][t], r.states[0][t][FixedWing::heading],
+                           config_.wing_slots_m[static_cast<std::size_t>(w - 1)]);
+    });
   }
 
   std::vector<Metric> metrics(const RunRecord& record) const {
     if (config_.assembly) return assembly_metrics(record);
     const auto errors = wing_errors(record);
     const int ticks = record.tick_count();
-    const double formed_s = settled_since_s(
-        record, [&](int t) { return sum(errors[t]); }, config_.formation_threshold_m, ticks);
+    const FormationSummary summary = summarise(errors, record, config_.formation_threshold_m);
     const double d = config_.collision_radius_m;
     const auto closest = closest_pairs(record);
     double min_separation_m = std::numeric_limits<double>::infinity();
     int below_2d = 0;
     int below_d = 0;
-    for (const double c : closest) {
+    for (const ClosestPair& pair : closest) {
+      const double c = pair.distance_m;
       min_separation_m = std::min(min_separation_m, c);
       below_2d += c < 2.0 * d ? 1 : 0;
       below_d += c < d ? 1 : 0;
@@ -78,12 +53,12 @@ class Metrics {
     // A mission's vehicles share the runway: only pairs in the air count.
     const std::string pairs = mission_ ? "airborne pair" : "pair";
     std::vector<Metric> out{
-        {"initial_summed_error_m", ticks ? sum(errors.front()) : 0.0,
+        {"initial_summed_error_m", summary.initial_summed_m,
          "sum of wing-to-slot distances at t = 0"},
-        {"formation_time_s", formed_s,
+        {"formation_time_s", summary.formed_at_s,
          "first time from which the summed wing error stays below formation_threshold_m (Fig. 11)"},
-        {"final_summed_error_m", ticks ? sum(errors.back()) : 0.0, "summed wing error at the end"},
-        {"final_max_wing_error_m", ticks ? largest(errors.back()) : 0.0,
+        {"final_summed_error_m", summary.final_summed_m, "summed wing error at the end"},
+        {"final_max_wing_error_m", summary.final_largest_m,
          "largest wing-to-slot distance at the end"},
         // No pair at all (one vehicle, or none airborne yet): not reached, not +inf.
         {"min_separation_m",
@@ -147,10 +122,12 @@ class Metrics {
     const auto errors = wing_errors(record);
     const auto closest = closest_pairs(record);
     const auto tracking =
-        on_orbit ? tracking_errors(record, mission_->guidance.orbit) : decltype(errors){};
+        on_orbit ? tracking_errors(record, mission_->guidance.orbit) : decltype(errors.per_tick){};
     for (int t = 0; t < record.tick_count(); ++t) {
-      std::vector<double> row{record.times_s[t], sum(errors[t]), largest(errors[t]), closest[t]};
-      row.insert(row.end(), errors[t].begin(), errors[t].end());
+      const auto i = static_cast<std::size_t>(t);
+      std::vector<double> row{record.times_s[t], errors.summed[i], errors.largest[i],
+                              closest[i].distance_m};
+      row.insert(row.end(), errors.per_tick[i].begin(), errors.per_tick[i].end());
       if (mission_) {
         for (int w = 1; w < record.agent_count(); ++w)
           row.push_back((record.positions_m[w][t] - record.positions_m[0][t]).norm());
@@ -203,34 +180,25 @@ class Metrics {
     return std::isnan(circle) ? entered(entries, MissionPhase::climb) : circle;
   }
 
-  // Per tick, the distance of the closest pair (+inf: none); in a mission, of the closest
-  // pair of airborne vehicles.
-  std::vector<double> closest_pairs(const RunRecord& record) const {
-    std::vector<double> airborne(record.agent_count(), -std::numeric_limits<double>::infinity());
-    if (mission_) {
-      const auto entries = phase_entries(record);
-      for (int a = 0; a < record.agent_count(); ++a) {
-        const double from = airborne_s(entries[a]);
-        airborne[a] = std::isnan(from) ? std::numeric_limits<double>::infinity() : from;
-      }
+  // Per tick, the closest pair (+inf: none); in a mission, the closest pair of airborne
+  // vehicles.
+  std::vector<ClosestPair> closest_pairs(const RunRecord& record) const {
+    if (!mission_) return closest_pair_per_tick(record);
+    std::vector<double> airborne(record.agent_count());
+    const auto entries = phase_entries(record);
+    for (int a = 0; a < record.agent_count(); ++a) {
+      const double from = airborne_s(entries[a]);
+      airborne[a] = std::isnan(from) ? std::numeric_limits<double>::infinity() : from;
     }
-    std::vector<double> closest(record.tick_count(), std::numeric_limits<double>::infinity());
-    for (int t = 0; t < record.tick_count(); ++t) {
-      for (int a = 0; a < record.agent_count(); ++a) {
-        if (record.times_s[t] < airborne[a]) continue;
-        for (int b = a + 1; b < record.agent_count(); ++b) {
-          if (record.times_s[t] < airborne[b]) continue;
-          closest[t] =
-              std::min(closest[t], (record.positions_m[a][t] - record.positions_m[b][t]).norm());
-        }
-      }
-    }
-    return closest;
+    return closest_pair_per_tick(record, [&](int agent, int tick) {
+      return !(record.times_s[static_cast<std::size_t>(tick)] <
+               airborne[static_cast<std::size_t>(agent)]);
+    });
   }
 
   // Table 3, Figs. 7 and 8 (mission.hpp; docs/formation.md has the definitions).
   std::vector<Metric> mission_metrics(const RunRecord& record,
-                                      const std::vector<std::vector<double>>& wing_errors) const {
+                                      const FormationError& wing_errors) const {
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     const MissionSettings& m = *mission_;
     const int ticks = record.tick_count();
@@ -241,7 +209,7 @@ class Metrics {
     double stable_s = nan;
     int stable_tick = -1;
     for (int t = 0, start = -1; t < ticks && stable_tick < 0; ++t) {
-      if (!(largest(wing_errors[t]) < m.stable.tolerance_m)) {
+      if (!(wing_errors.largest[static_cast<std::size_t>(t)] < m.stable.tolerance_m)) {
         start = -1;
         continue;
       }
@@ -315,8 +283,8 @@ class Metrics {
       int end = ticks;  // the first tick off the orbit
       while (end > 0 && !std::isnan(exit_s) && record.times_s[end - 1] >= exit_s) --end;
       const double converged_s = settled_since_s(
-          record, [&](int t) { return tracking[a][t]; }, m.guidance.tolerance, end,
-          entered(entries[a], MissionPhase::circle));
+          record.times_s, [&](int t) { return tracking[a][t]; }, m.guidance.tolerance,
+          SettledWindow{.end = end, .from_s = entered(entries[a], MissionPhase::circle)});
       const std::string& name = record.agents[a].name;
       out.push_back({"circle_converged_time_s." + name, converged_s,
                      "first time from which the tracking error stays below the tolerance until "
@@ -338,7 +306,7 @@ class Metrics {
       const auto& e = errors[a];
       // Converged: below the tolerance from some time on, to the end of the run.
       const double converged_s = settled_since_s(
-          record, [&](int t) { return e[t]; }, g.tolerance, ticks);
+          record.times_s, [&](int t) { return e[t]; }, g.tolerance);
       // Spread over the last 10 s: large for an oscillation, small once settled.
       double low = std::numeric_limits<double>::infinity();
       double high = 0.0;

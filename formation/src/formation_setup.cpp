@@ -318,8 +318,7 @@ std::vector<AgentSetup> make_agents(const Config& config,
     agent.role = i == 0 ? "leader" : "wing";
     agent.cost = i == 0 ? leader_cost(config, v) : wing_cost(config, v, config.wing_slots_m[i - 1]);
     if (config.collision_as_constraint) {
-      agent.constraints.push_back(
-          std::make_shared<SeparationConstraint>(config.collision_radius_m));
+      agent.constraints.push_back(separation_constraint(config.collision_radius_m));
     }
     if (mission) {
       const MissionController::Vehicle flying{static_cast<int>(i), v.expected_speed_mps,

@@ -2,24 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
+#include "skein/framework/closest_pair.hpp"
 #include "skein/framework/error.hpp"
 
 namespace skein {
 
 SeparationSummary min_separation(const RunRecord& record) {
-  SeparationSummary best;
-  best.min_distance_m = std::numeric_limits<double>::infinity();
-  for (int t = 0; t < record.tick_count(); ++t) {
-    for (int a = 0; a < record.agent_count(); ++a) {
-      for (int b = a + 1; b < record.agent_count(); ++b) {
-        const double d = (record.positions_m[a][t] - record.positions_m[b][t]).norm();
-        if (d < best.min_distance_m) best = {d, record.times_s[t], a, b};
-      }
-    }
-  }
-  return best;
+  const ClosestApproach closest = closest_pair(record);
+  if (closest.tick < 0) return {closest.distance_m, 0.0, -1, -1};  // no pair: +inf, as before
+  return {closest.distance_m, closest.time_s, closest.agent_a, closest.agent_b};
 }
 
 int ticks_closer_than(const RunRecord& record, double distance_m) {

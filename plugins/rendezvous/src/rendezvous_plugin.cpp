@@ -1,12 +1,15 @@
 #include "skein/rendezvous/rendezvous_plugin.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <numbers>
+#include <numeric>
 #include <optional>
 
+#include "skein/framework/closest_pair.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/formation_error.hpp"
 #include "skein/framework/scenario_keys.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 #include "skein/rendezvous/rendezvous_costs.hpp"
@@ -172,30 +175,28 @@ class RendezvousInstance final : public ProblemInstance {
   std::vector<Metric> metrics(const RunRecord& record) const override {
     const int n = record.agent_count();
     const int ticks = record.tick_count();
-    const auto error_at = [&](int agent, int tick) {
-      return (record.states[agent][tick].head<2>() - config_.goals[agent]).norm();
-    };
-    double final_error = 0.0;
+    // Each agent's slot is its goal (a planar point, at z = 0 as the positions are).
+    std::vector<int> everyone(static_cast<std::size_t>(n));
+    std::iota(everyone.begin(), everyone.end(), 0);
+    const FormationError errors =
+        formation_error(record, std::move(everyone), [this](const RunRecord&, int agent, int) {
+          const Eigen::Vector2d& goal = config_.goals[static_cast<std::size_t>(agent)];
+          return Eigen::Vector3d(goal.x(), goal.y(), 0.0);
+        });
     double final_speed = 0.0;
     for (int i = 0; i < n && ticks > 0; ++i) {
-      final_error = std::max(final_error, error_at(i, ticks - 1));
       final_speed = std::max(final_speed, record.states[i][ticks - 1].tail<2>().norm());
     }
     // First time from which every agent stays within the arrival tolerance.
-    double arrived_s = std::numeric_limits<double>::quiet_NaN();
-    for (int t = ticks - 1; t >= 0; --t) {
-      bool all = true;
-      for (int i = 0; i < n && all; ++i) all = error_at(i, t) <= config_.arrival_tolerance_m;
-      if (!all) break;
-      arrived_s = record.times_s[t];
-    }
+    const FormationSummary arrival = summarise(errors, record, config_.arrival_tolerance_m,
+                                               FormationMeasure::largest, Bound::at_or_below);
     return {
-        {"final_max_goal_error_m", final_error, "largest distance to its goal at the end"},
+        {"final_max_goal_error_m", ticks > 0 ? errors.largest.back() : 0.0,
+         "largest distance to its goal at the end"},
         {"final_max_speed_mps", final_speed, "largest speed at the end"},
-        {"arrival_time_s", arrived_s,
+        {"arrival_time_s", arrival.formed_at_s,
          "first time from which every agent stays within arrival_tolerance_m (null: never)"},
-        {"min_separation_m", min_separation(record).min_distance_m,
-         "closest approach of any two agents"},
+        {"min_separation_m", closest_pair(record).distance_m, "closest approach of any two agents"},
         {"ticks_below_safety",
          static_cast<double>(ticks_closer_than(record, config_.safety_distance_m)),
          "recorded ticks with a pair closer than safety_distance_m"},

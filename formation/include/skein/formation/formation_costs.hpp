@@ -17,13 +17,20 @@
 // slot is built on the leader's prediction at k+N (its step-(k-1) prediction extended by
 // one held step), not on its state at k; the effort term sums the controls in their SI
 // units (m/s^2, rad/s) unscaled; a wing that does not hear the leader has slot terms 0.
+// Effort and speed are the core's reusable terms (framework/*_term.hpp) under the
+// formation's names. The collision term equals the core SeparationTerm (linear, sampled,
+// activation 2D, q = 0 .. N-2) for N >= 2 but stays hand-written: on paper-sim2 (de) the
+// core term cost about 8 % more CPU.
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <Eigen/Core>
 
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/framework/differentiable_term.hpp"
+#include "skein/framework/effort_term.hpp"
+#include "skein/framework/tracking_term.hpp"
 
 namespace skein::formation {
 
@@ -77,15 +84,11 @@ class SlotTrackingTerm final : public DifferentiableTerm<SlotTrackingTerm, SlotT
   }
 };
 
-class EffortTerm final : public DifferentiableTerm<EffortTerm> {
+class EffortTerm final : public skein::EffortTerm {
  public:
-  std::string name() const override { return "formation.effort"; }
+  EffortTerm() : skein::EffortTerm("formation.effort") {}
   std::string description() const override {
     return "sum of squared controls (m/s^2, rad/s, rad/s), q = 0..N-1 (beta)";
-  }
-  template <class Context>
-  typename Context::Scalar compute(const Context& c) const {
-    return c.controls.squaredNorm();
   }
 };
 
@@ -116,26 +119,16 @@ class HeadingTerm final : public DifferentiableTerm<HeadingTerm> {
   Eigen::Vector2d destination_m_;
 };
 
-class SpeedTerm final : public DifferentiableTerm<SpeedTerm> {
+// (V - V_0)^2 is the tracking of a fixed one-component reference, the speed.
+class SpeedTerm final : public skein::TrackingTerm {
  public:
-  explicit SpeedTerm(double expected_speed_mps) : expected_speed_mps_(expected_speed_mps) {}
-  std::string name() const override { return "formation.speed"; }
+  explicit SpeedTerm(double expected_speed_mps)
+      : skein::TrackingTerm("formation.speed", {FixedWing::speed},
+                            Reference::fixed(Eigen::VectorXd::Constant(1, expected_speed_mps)),
+                            StepRange{.first = 0, .end_offset = 1}) {}
   std::string description() const override {
     return "squared deviation from the expected speed V_0, q = 0..N-1 (h)";
   }
-  template <class Context>
-  typename Context::Scalar compute(const Context& c) const {
-    using T = typename Context::Scalar;
-    T sum = constant_like(c.controls(0, 0), 0.0);
-    for (Eigen::Index q = 0; q + 1 < c.states.cols(); ++q) {
-      const T error = c.states(FixedWing::speed, q) - expected_speed_mps_;
-      sum += error * error;
-    }
-    return sum;
-  }
-
- private:
-  double expected_speed_mps_;
 };
 
 class CollisionTerm final : public DifferentiableTerm<CollisionTerm> {
