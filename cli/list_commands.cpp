@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "registries.hpp"
+#include "skein/framework/common_keys.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/options.hpp"
 #include "skein/framework/scenario.hpp"
@@ -43,8 +44,9 @@ std::string describe(const SolverCapabilities& c) {
   return out;
 }
 
-// One line per key: name, type, default, valid values, meaning, in columns.
-void print_keys(const std::vector<ScenarioKey>& keys) {
+// One line per key: name, type, default, valid values, meaning, in columns, under
+// `heading`.
+void print_keys(const std::string& heading, const std::vector<ScenarioKey>& keys) {
   std::size_t key_width = 3;
   std::size_t type_width = 4;
   std::size_t default_width = 7;
@@ -63,7 +65,7 @@ void print_keys(const std::vector<ScenarioKey>& keys) {
               << std::setw(static_cast<int>(default_width + 2)) << default_value
               << std::setw(static_cast<int>(valid_width + 2)) << valid << meaning << "\n";
   };
-  std::cout << "  problem: keys (a[].b is key b of every entry of the list a)\n";
+  std::cout << heading << "\n";
   row("key", "type", "default", "valid", "meaning");
   for (const auto& key : keys) row(key.key, key.type, key.default_value, key.valid, key.meaning);
 }
@@ -102,11 +104,11 @@ Action add_plugins_command(CLI::App& app) {
   auto plugins = std::make_shared<std::vector<std::string>>();
   add_plugin_option(*command, *plugins);
   return [plugins] {
-    std::cout << "Scenario keys common to every plugin: " << join(Scenario::top_level_keys())
-              << "\n\n";
+    print_keys("Scenario keys common to every plugin", common_scenario_keys());
+    std::cout << "\n";
     for (const auto& plugin : command_registries(*plugins).problems.list()) {
       std::cout << plugin->name() << " — " << plugin->summary() << "\n";
-      print_keys(plugin->keys());
+      print_keys("  problem: keys (a[].b is key b of every entry of the list a)", plugin->keys());
       std::cout << "  cost terms (reweight or disable under costs:), default weight, meaning\n";
       for (const auto& term : plugin->cost_terms()) {
         std::cout << "    " << std::left << std::setw(26) << term.name << std::setw(10)

@@ -6,15 +6,62 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "skein/framework/common_keys.hpp"
 #include "skein/framework/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/plugin.hpp"
 
 namespace skein {
 
+const std::vector<ScenarioKey>& common_scenario_keys() {
+  static const std::vector<ScenarioKey> keys = [] {
+    // The defaults a Scenario starts from, written once in scenario.hpp.
+    const Scenario defaults(ScenarioNode::parse_text("{}", "(defaults)"));
+    const std::string period = format_option_value(defaults.base_period_s);
+    return std::vector<ScenarioKey>{
+        {"name", "names the run; the default run directory is runs/<name>", "string",
+         "the file's name", ""},
+        {"description", "free text for people", "string", "\"\"", ""},
+        {"plugin", "the problem type", "string", "required", "skein plugins lists them"},
+        {"plugins", "run-time plugins (shared libraries) to load first, relative to this file",
+         "list of paths", "none", ""},
+        {"seed", "seeds every random draw (with the agent and step)", "integer",
+         std::to_string(defaults.seed), "[0, 2^64 - 1]"},
+        {"duration_s", "simulated time", "real", "required",
+         "> 0, a whole multiple of base_period_s"},
+        {"base_period_s", "simulation period: every agent advances each tick", "real", period,
+         "> 0"},
+        {"horizon", "the plan", "map", "", ""},
+        {"horizon.steps", "N, controls in a plan", "integer", "required",
+         "[1, " + std::to_string(max_horizon_steps) + "]"},
+        {"horizon.dt_s", "a plan step, and the DMPC period", "real", "required",
+         "> 0, a whole multiple of base_period_s"},
+        {"solver", "the backend: a name, or a map of name and options", "string or map",
+         defaults.solver, "skein solvers lists them"},
+        {"solver.name", "the backend", "string", defaults.solver, "skein solvers lists them"},
+        {"solver.options", "the backend's options by name", "map", "its defaults",
+         "skein solvers lists them"},
+        {"network", "who hears whom", "map", "", ""},
+        {"network.type", "all-to-all, or only within range_m", "string", defaults.network.type,
+         "all-to-all, range"},
+        {"network.range_m", "hearing range of a range network", "real", "required for range",
+         "> 0"},
+        {"costs", "term: W, or term: {weight: W, enabled: false}; dotted or nested names", "map",
+         "the plugin's weights", "weights in [0, 1e12]"},
+        {"problem", "the plugin's keys, listed below", "map", "", ""},
+    };
+  }();
+  return keys;
+}
+
 const std::vector<std::string>& Scenario::top_level_keys() {
-  static const std::vector<std::string> keys{"name",       "description",   "plugin",  "seed",
-                                             "duration_s", "base_period_s", "horizon", "solver",
-                                             "network",    "costs",         "problem", "plugins"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> names;
+    for (const auto& key : common_scenario_keys()) {
+      if (key.key.find('.') == std::string::npos) names.push_back(key.key);
+    }
+    return names;
+  }();
   return keys;
 }
 
@@ -173,15 +220,15 @@ Scenario read_scenario(ScenarioNode root) {
       s.plugins.push_back({path.is_absolute() ? path : base / path, entry});
     }
   }
-  s.seed = root.has("seed") ? root["seed"].as_uint64() : 0;
+  if (root.has("seed")) s.seed = root["seed"].as_uint64();
   for (const char* key : {"duration_s", "base_period_s"}) {
     if (const auto node = root.find(key)) check_scale(*node, limit_for(key));
   }
   s.duration_s = root.positive_double("duration_s");
-  s.base_period_s = root.positive_double("base_period_s", 0.1);
+  s.base_period_s = root.positive_double("base_period_s", s.base_period_s);
 
   const ScenarioNode horizon = root["horizon"];
-  horizon.expect_only({"steps", "dt_s"});
+  expect_keys(horizon, common_scenario_keys(), "horizon.");
   check_scale(horizon);
   const long long steps = horizon["steps"].as_int();
   if (steps < 1 || steps > max_horizon_steps) {
@@ -210,7 +257,7 @@ Scenario read_scenario(ScenarioNode root) {
     if (solver->is_scalar()) {
       s.solver = solver->as_string();
     } else {
-      solver->expect_only({"name", "options"});
+      expect_keys(*solver, common_scenario_keys(), "solver.");
       s.solver = (*solver)["name"].as_string();
       if (const auto options = solver->find("options")) {
         for (const auto& key : options->keys()) s.solver_options[key] = (*options)[key].as_string();
@@ -219,7 +266,7 @@ Scenario read_scenario(ScenarioNode root) {
   }
 
   if (const auto network = root.find("network")) {
-    network->expect_only({"type", "range_m"});
+    expect_keys(*network, common_scenario_keys(), "network.");
     s.network.type = (*network)["type"].as_string();
     if (s.network.type == "range") {
       s.network.range_m = network->positive_double("range_m");

@@ -126,6 +126,15 @@ TEST(Cli, PluginsListsEveryProblemWithItsKeys) {
                   "\n +mission.assembly +string +circle +circle, line +circle \\(CTFAP"));
   EXPECT_THAT(result.out,
               ::testing::ContainsRegex("\n +agents\\[\\]\\.position_m +\\[2 reals\\] +required"));
+  // The keys every scenario has, from the same declaration read_scenario checks against.
+  EXPECT_THAT(result.out, HasSubstr("Scenario keys common to every plugin"));
+  EXPECT_THAT(result.out,
+              ::testing::ContainsRegex("\n +base_period_s +real +0.1 +> 0 +simulation"));
+  EXPECT_THAT(result.out,
+              ::testing::ContainsRegex("\n +horizon.steps +integer +required +\\[1, 1000\\]"));
+  EXPECT_THAT(result.out,
+              ::testing::ContainsRegex("\n +network.type +string +all-to-all +all-to-all, range"));
+  EXPECT_THAT(result.out, ::testing::ContainsRegex("\n +plugins +list of paths +none"));
 }
 
 TEST(Cli, HelpAndVersionExitZero) {

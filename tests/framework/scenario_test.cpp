@@ -93,7 +93,7 @@ TEST(Scenario, ErrorsNameTheLineAndTheKey) {
 TEST(Scenario, UnknownKeysListTheValidOnes) {
   const std::string message = load_error(replace(kValid, "seed: 3", "sead: 3"));
   EXPECT_THAT(message, HasSubstr("scenario.yaml:3: key 'sead': unknown key; valid keys: name, "
-                                 "description, plugin, seed"));
+                                 "description, plugin, plugins, seed"));
   EXPECT_THAT(
       load_error(replace(kValid, "  dt_s: 0.5", "  dt_s: 0.5\n  dt: 1")),
       HasSubstr("scenario.yaml:8: key 'horizon.dt': unknown key; valid keys here: steps, dt_s"));
