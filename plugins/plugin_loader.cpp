@@ -37,7 +37,7 @@ std::string abi_text(const PluginAbi& abi) {
 }
 
 [[noreturn]] void refuse(const fs::path& path, const std::string& why) {
-  throw InputError("plugin " + quote_input(path.string()) + ": " + why);
+  throw InputError("plugin " + quote_path(path.string()) + ": " + why);
 }
 
 std::vector<std::string> added_names(const std::vector<std::string>& before,

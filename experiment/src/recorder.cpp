@@ -230,7 +230,7 @@ void clean_stale_siblings(const fs::path& target) {
 
 void check_output_directory(const fs::path& directory, const std::string& marker) {
   if (directory.empty()) throw InputError("the output directory name is empty; give --out DIR");
-  const std::string name = quote_input(directory.string());
+  const std::string name = quote_path(directory.string());
   const fs::path target = normal_target(directory);
   if (target.filename().empty() || target == target.root_path()) {
     throw InputError(name + ": not usable as an output directory (it has no name)");

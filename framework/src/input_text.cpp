@@ -49,6 +49,7 @@ using text::hex_byte;
 using text::Utf8Char;
 
 constexpr std::size_t kMaxShownCharacters = 60;
+constexpr std::size_t kMaxShownPathCharacters = 200;
 
 // Characters a terminal shows as themselves: printable ASCII and UTF-8 past the C1
 // controls, without the invisible direction and line-separator controls that could
@@ -84,17 +85,21 @@ Shown show(std::string_view value, std::size_t max_characters) {
   return out;
 }
 
+std::string quoted(std::string_view value, std::size_t max_characters) {
+  const Shown shown = show(value, max_characters);
+  std::string out = "'" + shown.text + "'";
+  if (shown.cut) out += " (" + std::to_string(value.size()) + " bytes)";
+  return out;
+}
+
 }  // namespace
 
 std::string printable_input(std::string_view value, std::size_t max_characters) {
   return show(value, max_characters).text;
 }
 
-std::string quote_input(std::string_view value) {
-  const Shown shown = show(value, kMaxShownCharacters);
-  std::string out = "'" + shown.text + "'";
-  if (shown.cut) out += " (" + std::to_string(value.size()) + " bytes)";
-  return out;
-}
+std::string quote_input(std::string_view value) { return quoted(value, kMaxShownCharacters); }
+
+std::string quote_path(std::string_view path) { return quoted(path, kMaxShownPathCharacters); }
 
 }  // namespace skein

@@ -206,6 +206,15 @@ TEST(QuoteInput, CutsLongValuesAndGivesTheirLength) {
       }() + "...' (100 bytes)");
 }
 
+TEST(QuotePath, ShowsPathsOfBuildAndCiTreesWhole) {
+  // A path is what the user needs to find the file: one of 150 characters (a CI
+  // checkout's build tree) is shown whole, a runaway one is still cut.
+  const std::string deep = "/" + std::string(148, 'd') + "/";
+  EXPECT_EQ(quote_path(deep), "'" + deep + "'");
+  EXPECT_EQ(quote_path(std::string(5000, 'p')), "'" + std::string(200, 'p') + "...' (5000 bytes)");
+  EXPECT_EQ(quote_path("a\nb"), "'a\\x0Ab'");
+}
+
 TEST(ScenarioNodeMessages, ValuesInMessagesAreQuotedSafely) {
   const auto root = ScenarioNode::parse_text(
       "a: \"\\x1b[2Jgone\"\nb: " + std::string(300, '7') + "x\n" + "c: \"\\0\"\n\"k\\x07ey\": 1\n",

@@ -36,6 +36,10 @@ std::string quote_input(std::string_view value);
 // The same without the quotes and with the given cut, for names in the message's
 // prefix (file names, key paths).
 std::string printable_input(std::string_view value, std::size_t max_characters = 60);
+// A file or directory name as a message shows it: quoted like quote_input, but cut
+// only past 200 characters, because a path is what the user needs to find the file
+// and build or CI trees easily pass 60.
+std::string quote_path(std::string_view path);
 
 // Always-on invariant check: a violated invariant is a bug in skein, not bad input.
 [[noreturn]] void invariant_failed(const char* condition, const char* file, int line,
