@@ -77,9 +77,11 @@ int run(const RunArguments& a) {
   const RunRecord& record = outcome.record;
   std::vector<double> solve_times;
   int fallbacks = 0;
+  int refused = 0;
   for (const auto& d : record.decisions) {
     if (d.solve) solve_times.push_back(d.solve->wall_time_s);
     fallbacks += d.fell_back ? 1 : 0;
+    refused += d.refused ? 1 : 0;
   }
   const Spread per_agent = spread_of(solve_times);
   const Spread per_step = spread_of(record.step_wall_times_s);
@@ -98,6 +100,10 @@ int run(const RunArguments& a) {
               << "\n";
   }
   std::cout << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
+  if (outcome.safety != "none") {
+    std::cout << "safety      " << outcome.safety << "; " << refused
+              << " proposals refused (the committed plan flew on)\n";
+  }
   const SeparationSummary separation = min_separation(record);
   if (std::isfinite(separation.min_distance_m)) {
     // Every pair counts here, on the ground too; a plugin's own separation metrics may

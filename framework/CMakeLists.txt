@@ -24,6 +24,7 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/scenario.cpp
     src/plugin.cpp
     src/run_record.cpp
+  src/safety.cpp
     src/scenario_run.cpp
     src/dual.cpp
     src/dynamics.cpp
@@ -37,6 +38,7 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/effort_term.cpp
     src/consistency_term.cpp
     src/closest_pair.cpp
+  src/committed_plan.cpp
     src/settled_time.cpp
     src/formation_error.cpp)
 # The core API exposes Eigen only; YAML and TBB stay behind the sources.

@@ -307,6 +307,7 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   summary["seed"] = outcome.seed;
   summary["command"] = command_line;
   summary["network"] = outcome.network;
+  summary["safety"] = outcome.safety;
   summary["agents"] = record.agent_count();
   summary["base_period_s"] = outcome.base_period_s;
   summary["duration_s"] = outcome.duration_s;
@@ -317,9 +318,11 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   std::vector<double> solve_times;
   long long failed = 0;
   long long fallbacks = 0;
+  long long refused = 0;
   long long evaluations = 0;
   for (const auto& d : record.decisions) {
     fallbacks += d.fell_back ? 1 : 0;
+    refused += d.refused ? 1 : 0;
     if (!d.solve) continue;
     solve_times.push_back(d.solve->wall_time_s);
     failed += d.solve->usable() ? 0 : 1;
@@ -329,6 +332,7 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
                           {"solves", solve_times.size()},
                           {"failed", failed},
                           {"fell_back", fallbacks},
+                          {"refused_by_safety", refused},
                           {"evaluations", evaluations}};
   summary["solve_time_per_agent_s"] = spread_json(spread_of(solve_times));
   summary["decision_step_time_s"] = spread_json(spread_of(record.step_wall_times_s));

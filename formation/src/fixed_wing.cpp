@@ -53,4 +53,16 @@ Eigen::Vector3d FixedWing::position_m(const Eigen::Ref<const Eigen::VectorXd>& s
   return {state[x], state[y], state[h]};
 }
 
+std::optional<Eigen::VectorXd> FixedWing::stopping_control(
+    const Eigen::Ref<const Eigen::VectorXd>& state, double dt_s) const {
+  if (limits_.min_speed_mps > 0.0) return std::nullopt;
+  // Aim a hair past zero speed so that the clamp at V_min = 0 lands on exactly 0: a stop
+  // that left 1e-17 m/s would never be `at_rest`.
+  constexpr double past_zero = 1.0 + 1e-9;
+  const double brake = std::min(limits_.max_acceleration_mps2, state[speed] / dt_s * past_zero);
+  const double level = std::clamp(-state[flight_path] / dt_s, -limits_.max_flight_path_rate_radps,
+                                  limits_.max_flight_path_rate_radps);
+  return Eigen::Vector3d(-brake, 0.0, level);
+}
+
 }  // namespace skein::formation

@@ -22,6 +22,10 @@ class FormationInstance final : public ProblemInstance {
   MetricTable step_metrics(const RunRecord& record) const override {
     return formation_step_metrics(config_, record);
   }
+  // D is the collision radius (the metrics' "ticks below D").
+  SafetyDefaults safety_defaults() const override {
+    return {config_.collision_radius_m, std::nullopt, PositionSelector{0, 1, 2}};
+  }
 
  private:
   Config config_;

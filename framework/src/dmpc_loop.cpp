@@ -103,6 +103,56 @@ void check_memory(const std::vector<Agent>& agents, const std::vector<int>& tick
   }
 }
 
+std::string at_time(int tick, double base_period_s) {
+  return "t = " + number_text(tick * base_period_s) + " s";
+}
+
+// A committed plan as neighbours hear it: its states every base period from `tick`,
+// covering `count` ticks (the rest state repeated past its rest tick).
+Prediction committed_broadcast(const CommittedPlan& plan, int tick, int count, double base_period_s,
+                               int mode) {
+  Prediction out;
+  out.start_time_s = tick * base_period_s;
+  out.dt_s = base_period_s;
+  out.mode = mode;
+  const Eigen::VectorXd first = plan.state_at(tick);
+  out.states.resize(first.size(), count);
+  for (int q = 0; q < count; ++q) out.states.col(q) = plan.state_at(tick + q);
+  return out;
+}
+
+// Why `proposal` may not be adopted, or empty when it may: the floor, and separation
+// from the committed plans of the agents `heard` and from the proposals of those of
+// them with lower ids (safety.hpp).
+std::string refusal(int i, int tick, const CommittedPlan& proposal,
+                    const std::vector<CommittedPlan>& committed,
+                    const std::vector<std::optional<CommittedPlan>>& proposals,
+                    const std::vector<int>& heard, const std::vector<Agent>& agents,
+                    const SafetySettings& safety, double base_period_s) {
+  if (safety.floor_m) {
+    if (const auto low = first_floor_breach(proposal, tick, *safety.floor_m)) {
+      return "would descend to " + number_text(low->distance_m) + " m, below the floor of " +
+             number_text(*safety.floor_m) + " m, at " + at_time(low->tick, base_period_s);
+    }
+  }
+  const auto too_close = [&](const Conflict& c, int j, const char* whose) {
+    return "would come within " + number_text(c.distance_m) + " m of " + agents[j].name + "'s " +
+           whose + " at " + at_time(c.tick, base_period_s) + " (separation " +
+           number_text(safety.separation_m) + " m)";
+  };
+  for (const int j : heard) {
+    if (const auto c = first_conflict(proposal, committed[j], tick, safety.separation_m)) {
+      return too_close(*c, j, "committed plan");
+    }
+    if (j < i && proposals[j]) {
+      if (const auto c = first_conflict(proposal, *proposals[j], tick, safety.separation_m)) {
+        return too_close(*c, j, "proposal");
+      }
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
@@ -135,6 +185,54 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
                                               "controller period of agent '" + agent.name + "'"));
   }
   check_memory(agents_, ticks_per_decision_, tick_count_);
+  if (settings_.safety.on()) start_safety();
+}
+
+void DmpcLoop::start_safety() {
+  const SafetySettings& safety = settings_.safety;
+  safety.validate();
+  const int n = static_cast<int>(agents_.size());
+  for (const Agent& agent : agents_) {
+    const auto horizon = agent.controller->prediction_horizon();
+    if (!agent.controller->proposes_plans() || !horizon) {
+      throw InputError("safety: verified covers agents under DMPC alone, but agent '" +
+                       agent.name + "' flies controller '" + agent.controller->name() +
+                       "', which proposes no plans the scheme can verify (use safety: none)");
+    }
+    ticks_per_plan_step_.push_back(
+        whole_ratio(horizon->dt_s, settings_.base_period_s,
+                    "the horizon's dt_s of agent '" + agent.name + "'"));
+    try {
+      committed_.push_back(
+          CommittedPlan::build(*agent.dynamics, agent.state, 0, {}, 1, settings_.base_period_s));
+    } catch (const InputError& error) {
+      throw InputError("safety: verified needs agents that can stop: agent '" + agent.name +
+                       "': " + error.what());
+    }
+  }
+  // The scheme's induction starts from committed plans that are safe already: every
+  // agent stopping from where it starts.
+  for (int i = 0; i < n; ++i) {
+    if (safety.floor_m) {
+      if (const auto low = first_floor_breach(committed_[i], 0, *safety.floor_m)) {
+        throw InputError("safety: verified cannot start: agent '" + agents_[i].name +
+                         "', stopping from its start, reaches " + number_text(low->distance_m) +
+                         " m at " + at_time(low->tick, settings_.base_period_s) +
+                         ", below the floor of " + number_text(*safety.floor_m) +
+                         " m; start it higher or lower the floor");
+      }
+    }
+    for (int j = i + 1; j < n; ++j) {
+      if (const auto c = first_conflict(committed_[i], committed_[j], 0, safety.separation_m)) {
+        throw InputError("safety: verified cannot start: agents '" + agents_[i].name + "' and '" +
+                         agents_[j].name + "', each stopping from its start, come within " +
+                         number_text(c->distance_m) + " m at " +
+                         at_time(c->tick, settings_.base_period_s) + " (separation " +
+                         number_text(safety.separation_m) +
+                         " m); start them farther apart or on courses that do not converge");
+      }
+    }
+  }
 }
 
 RunRecord DmpcLoop::run(LoopObserver* observer) {
@@ -150,13 +248,26 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   record.positions_m.resize(n);
   std::vector<Mailbox> mailboxes;
   std::vector<Eigen::VectorXd> held(n);
+  std::vector<int> modes(n, 0);  // each agent's last broadcast mode
   for (const Agent& agent : agents_) {
     record.agents.push_back({agent.id, agent.name, agent.role, agent.dynamics->state_names(),
                              agent.dynamics->control_names()});
     mailboxes.push_back(
         post(*agent.dynamics, agent.controller->initial_broadcast(agent.state, 0.0)));
+    modes[agent.id] = mailboxes.back().prediction.mode;
     held[agent.id] = agent.dynamics->neutral_control();
   }
+  // With the safety scheme on, what an agent broadcasts is its committed plan, and the
+  // ticks a broadcast must cover are the longest horizon's.
+  const bool safety_on = settings_.safety.on();
+  int broadcast_ticks = 1;
+  for (int i = 0; safety_on && i < n; ++i) {
+    const auto horizon = agents_[i].controller->prediction_horizon();
+    broadcast_ticks = std::max(broadcast_ticks, horizon->steps * ticks_per_plan_step_[i] + 1);
+  }
+  std::vector<std::optional<CommittedPlan>> proposals(n);
+  std::vector<std::vector<int>> heard(n);
+  std::vector<std::string> refusals(n);
 
   const int threads =
       settings_.threads > 0 ? settings_.threads : tbb::this_task_arena::max_concurrency();
@@ -171,6 +282,15 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
     const bool last = tick == tick_count_;
 
     // 1. Deliver the previous broadcasts to every agent whose controller is due.
+    const bool anyone_due = !last && std::any_of(ticks_per_decision_.begin(),
+                                                 ticks_per_decision_.end(),
+                                                 [&](int every) { return tick % every == 0; });
+    if (safety_on && anyone_due) {
+      for (int j = 0; j < n; ++j) {
+        mailboxes[j] = post(*agents_[j].dynamics,
+                            committed_broadcast(committed_[j], tick, broadcast_ticks, base, modes[j]));
+      }
+    }
     due.clear();
     for (int i = 0; i < n && !last; ++i) {
       if (tick % ticks_per_decision_[i] != 0) continue;
@@ -184,6 +304,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       input.seed = derive_seed(settings_.seed, static_cast<std::uint64_t>(i),
                                static_cast<std::uint64_t>(input.step));
       input.neighbours.clear();
+      heard[i].clear();
       const auto horizon = agent.controller->prediction_horizon();
       if (!horizon) continue;
       const Eigen::Vector3d here = agent.dynamics->position_m(agent.state);
@@ -191,6 +312,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         if (j == i) continue;
         const Eigen::Vector3d there = agents_[j].dynamics->position_m(agents_[j].state);
         if (!network_->delivers(j, i, there, here)) continue;
+        heard[i].push_back(j);
         const Mailbox& box = mailboxes[j];
         // A finer prediction is sampled at the receiver's dt (a guidance law predicting
         // every 0.1 s for an MPC neighbour planning every 0.5 s); a coarser or
@@ -224,6 +346,32 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         decisions[i] = agents_[i].controller->decide(inputs[i]);
       });
     });
+    // 2b. The safety scheme: roll every proposal out to rest, then adopt those that keep
+    // the separation and the floor (safety.hpp); each check reads only this tick's
+    // plans, so the agents are checked in parallel.
+    if (safety_on) {
+      arena.execute([&] {
+        tbb::parallel_for(std::size_t{0}, due.size(), [&](std::size_t slot) {
+          const int i = due[slot];
+          proposals[i].reset();
+          refusals[i].clear();
+          if (!decisions[i].proposal) return;
+          try {
+            proposals[i] = CommittedPlan::build(*agents_[i].dynamics, agents_[i].state, tick,
+                                                *decisions[i].proposal, ticks_per_plan_step_[i],
+                                                base);
+          } catch (const InputError& error) {
+            refusals[i] = error.what();
+          }
+        });
+        tbb::parallel_for(std::size_t{0}, due.size(), [&](std::size_t slot) {
+          const int i = due[slot];
+          if (!proposals[i]) return;
+          refusals[i] = refusal(i, tick, *proposals[i], committed_, proposals, heard[i], agents_,
+                                settings_.safety, base);
+        });
+      });
+    }
     // A decision step, for timing, is a tick at which some controller ran an optimiser;
     // ticks of guidance laws alone (microseconds) would only dilute the figure.
     const bool solved =
@@ -237,8 +385,27 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
     // 3. Publish (Jacobi: only after everyone decided) and record the decisions.
     for (const int i : due) {
       ControlDecision& decision = decisions[i];
-      held[i] = decision.control;
-      mailboxes[i] = post(*agents_[i].dynamics, std::move(decision.broadcast));
+      bool refused = false;
+      if (safety_on) {
+        modes[i] = decision.broadcast.mode;
+        if (proposals[i] && refusals[i].empty()) {
+          committed_[i] = std::move(*proposals[i]);
+        } else {
+          // Kept: the committed plan flies on, and the controller warm-starts from it.
+          const auto horizon = agents_[i].controller->prediction_horizon();
+          agents_[i].controller->proposal_refused(
+              agents_[i].state,
+              committed_[i].plan_from(tick, horizon->steps, ticks_per_plan_step_[i]), time_s);
+          if (decision.proposal) {
+            refused = true;
+            decision.events.push_back("safety_fallback: " + refusals[i]);
+          }
+        }
+        proposals[i].reset();
+      } else {
+        held[i] = decision.control;
+        mailboxes[i] = post(*agents_[i].dynamics, std::move(decision.broadcast));
+      }
       DecisionRecord entry;
       entry.step = inputs[i].step;
       entry.time_s = time_s;
@@ -246,14 +413,22 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       entry.controller = agents_[i].controller->name();
       entry.solve = std::move(decision.solve);
       entry.fell_back = decision.fell_back;
+      entry.refused = refused;
       entry.events = std::move(decision.events);
       record.decisions.push_back(std::move(entry));
     }
 
-    // 4. Record this tick, then advance every agent one base period.
+    // 4. Record this tick, then advance every agent one base period: with the safety
+    // scheme on, by its committed plan (the stop applied to the actual state once the
+    // plan is at rest).
     record.times_s.push_back(time_s);
     for (int i = 0; i < n; ++i) {
       Agent& agent = agents_[i];
+      if (safety_on) {
+        auto control = committed_[i].control_at(tick);
+        if (!control) control = agent.dynamics->stopping_control(agent.state, base);
+        held[i] = std::move(*control);
+      }
       record.states[i].push_back(agent.state);
       record.controls[i].push_back(held[i]);
       record.positions_m[i].push_back(agent.dynamics->position_m(agent.state));

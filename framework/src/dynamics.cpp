@@ -13,4 +13,11 @@ void Dynamics::step_dual(const VectorX<Dual2>&, const VectorX<Dual2>&, double,
   throw Error("these dynamics offer no derivatives (differentiable() is false)");
 }
 
+std::optional<Eigen::VectorXd> Dynamics::stopping_control(const Eigen::Ref<const Eigen::VectorXd>&,
+                                                          double) const {
+  return std::nullopt;
+}
+
+bool Dynamics::at_rest(const Eigen::Ref<const Eigen::VectorXd>&) const { return false; }
+
 }  // namespace skein

@@ -48,6 +48,7 @@ ControlDecision MpcController::decide(const ControlInput& input) {
   Eigen::VectorXd plan;
   if (decision.solve->usable()) {
     plan = decision.solve->best;
+    decision.proposal = plan;
     previous_population_ = std::move(decision.solve->final_population);
   } else {
     decision.fell_back = true;
@@ -61,6 +62,12 @@ ControlDecision MpcController::decide(const ControlInput& input) {
   decision.broadcast = broadcast_of(input.state, plan, input.time_s);
   previous_broadcast_ = decision.broadcast;
   return decision;
+}
+
+void MpcController::proposal_refused(const Eigen::VectorXd& state, const Eigen::VectorXd& kept_plan,
+                                     double time_s) {
+  previous_plan_ = kept_plan;
+  previous_broadcast_ = broadcast_of(state, kept_plan, time_s);
 }
 
 }  // namespace skein

@@ -46,6 +46,18 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
          "all-to-all, range"},
         {"network.range_m", "hearing range of a range network", "real", "required for range",
          "> 0"},
+        {"safety", "how plans stay apart: none, verified, or a map of scheme and distances",
+         "string or map", defaults.safety.scheme, "none, verified"},
+        {"safety.scheme", "none: solvers' answers fly as they are; verified: only plans checked "
+                          "tick by tick to keep separation_m and floor_m fly",
+         "string", defaults.safety.scheme, "none, verified"},
+        {"safety.separation_m", "least distance between any two agents at any tick", "real",
+         "the problem's", "> 0"},
+        {"safety.floor_m", "lowest position (up) any agent may reach at any tick", "real",
+         "the problem's, else none", "finite"},
+        {"safety.margin_m", "extra distance the solvers' constraints ask for, so that plans "
+                            "made at the same time pass against each other",
+         "real", "separation_m", ">= 0"},
         {"costs", "term: W, or term: {weight: W, enabled: false}; dotted or nested names", "map",
          "the plugin's weights", "weights in [0, 1e12]"},
         {"problem", "the plugin's keys, listed below", "map", "", ""},
@@ -276,6 +288,28 @@ Scenario read_scenario(ScenarioNode root) {
     } else {
       (*network)["type"].fail("unknown network type " + quote_input(s.network.type) +
                               "; valid types: all-to-all, range");
+    }
+  }
+
+  if (const auto safety = root.find("safety")) {
+    s.safety.node = *safety;
+    const auto scheme_of = [](const ScenarioNode& node) {
+      const std::string scheme = node.as_string();
+      if (scheme != "none" && scheme != "verified") {
+        node.fail("unknown safety scheme " + quote_input(scheme) + "; valid schemes: none, verified");
+      }
+      return scheme;
+    };
+    if (safety->is_scalar()) {
+      s.safety.scheme = scheme_of(*safety);
+    } else {
+      expect_keys(*safety, common_scenario_keys(), "safety.");
+      s.safety.scheme = scheme_of((*safety)["scheme"]);
+      if (safety->has("separation_m")) s.safety.separation_m = safety->positive_double("separation_m");
+      if (safety->has("floor_m")) s.safety.floor_m = (*safety)["floor_m"].as_double();
+      if (safety->has("margin_m")) {
+        s.safety.margin_m = safety->nonnegative_double("margin_m");
+      }
     }
   }
 

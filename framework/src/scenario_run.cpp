@@ -4,6 +4,7 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/mpc_controller.hpp"
+#include "skein/framework/separation_constraint.hpp"
 
 namespace skein {
 
@@ -84,6 +85,44 @@ void check_constraint_support(const Scenario& scenario, const SolverRegistry& so
   scenario.root.fail(message);
 }
 
+// The scenario's `safety:` over the problem's defaults, with errors at the key.
+SafetySettings resolve_safety(const Scenario& scenario, const SafetyDefaults& defaults) {
+  SafetySettings out;
+  const SafetySetting& setting = scenario.safety;
+  if (setting.scheme == "none") return out;
+  const ScenarioNode& node = *setting.node;
+  out.scheme = SafetyScheme::verified;
+  const auto separation = setting.separation_m ? setting.separation_m : defaults.separation_m;
+  if (!separation) {
+    node.fail("safety.separation_m is required: problem '" + scenario.plugin +
+              "' declares no separation distance of its own");
+  }
+  out.separation_m = *separation;
+  out.floor_m = setting.floor_m ? setting.floor_m : defaults.floor_m;
+  out.margin_m = setting.margin_m.value_or(out.separation_m);
+  try {
+    out.validate();
+  } catch (const InputError& error) {
+    node.fail(error.what());
+  }
+  return out;
+}
+
+// The scheme checks plans after the solve; these constraints steer the solvers toward
+// plans that pass: separation_m + margin_m from the neighbours' committed plans,
+// closest approach within each step. Without the problem's position components the
+// check alone keeps the guarantee.
+void add_safety_constraints(const SafetySettings& safety, const SafetyDefaults& defaults,
+                            std::vector<AgentSetup>& agents) {
+  if (!safety.on() || !defaults.position) return;
+  const auto separation = std::make_shared<SeparationConstraint>(
+      "safety.separation", *defaults.position,
+      SeparationConstraint::Settings{.distance_m = safety.separation_m + safety.margin_m});
+  for (AgentSetup& agent : agents) {
+    if (agent.cost) agent.constraints.push_back(separation);
+  }
+}
+
 }  // namespace
 
 ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
@@ -106,6 +145,9 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   std::vector<AgentSetup> setups = instance_->agents();
   if (setups.empty()) scenario.problem->fail("the problem defines no agents");
   apply_cost_settings(scenario.costs, *plugin, setups);
+  const SafetyDefaults safety_defaults = instance_->safety_defaults();
+  const SafetySettings safety = resolve_safety(scenario, safety_defaults);
+  add_safety_constraints(safety, safety_defaults, setups);
   check_constraint_support(scenario, solvers, setups);
   std::vector<Agent> agents;
   for (AgentSetup& setup : setups) {
@@ -141,11 +183,16 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   settings.duration_s = scenario.duration_s;
   settings.seed = scenario.seed;
   settings.threads = threads;
+  settings.safety = safety;
   auto network = make_network(scenario.network);
   outcome_.network = network->describe();
+  outcome_.safety = safety.describe();
   try {
     loop_ = std::make_unique<DmpcLoop>(std::move(agents), std::move(network), settings);
   } catch (const InputError& error) {
+    if (safety.on() && std::string_view(error.what()).starts_with("safety")) {
+      scenario.safety.node->fail(error.what());
+    }
     scenario.root.fail(error.what());
   }
 

@@ -28,4 +28,10 @@ Eigen::Vector3d DoubleIntegrator::position_m(const Eigen::Ref<const Eigen::Vecto
   return {state[0], state[1], 0.0};
 }
 
+std::optional<Eigen::VectorXd> DoubleIntegrator::stopping_control(
+    const Eigen::Ref<const Eigen::VectorXd>& state, double dt_s) const {
+  return Eigen::VectorXd(
+      (-state.tail<2>() / dt_s).cwiseMax(-max_acceleration_mps2_).cwiseMin(max_acceleration_mps2_));
+}
+
 }  // namespace skein::rendezvous

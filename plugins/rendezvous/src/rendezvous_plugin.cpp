@@ -172,6 +172,12 @@ class RendezvousInstance final : public ProblemInstance {
     return out;
   }
 
+  // No separation of its own: the robots only avoid each other by penalty; a scenario
+  // with safety: verified names safety.separation_m.
+  SafetyDefaults safety_defaults() const override {
+    return {std::nullopt, std::nullopt, PositionSelector{0, 1}};
+  }
+
   std::vector<Metric> metrics(const RunRecord& record) const override {
     const int n = record.agent_count();
     const int ticks = record.tick_count();

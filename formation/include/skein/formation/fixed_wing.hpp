@@ -57,6 +57,14 @@ class FixedWing final : public DifferentiableDynamics<FixedWing> {
   Eigen::VectorXd control_lower() const override;
   Eigen::VectorXd control_upper() const override;
   Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
+  // The stop: full deceleration to rest, wings level (no turn, the flight-path angle
+  // brought to 0 at its rate limit). Only without a stall speed (min_speed_mps = 0,
+  // Table 1); with one the vehicle cannot stop and this is nullopt.
+  std::optional<Eigen::VectorXd> stopping_control(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                                  double dt_s) const override;
+  bool at_rest(const Eigen::Ref<const Eigen::VectorXd>& state) const override {
+    return state[speed] == 0.0;
+  }
 
   const VehicleLimits& limits() const { return limits_; }
 

@@ -28,6 +28,10 @@ struct ControlDecision {
   std::optional<SolveResult> solve;  // present when an optimiser ran
   bool fell_back = false;            // true when the optimiser failed and the plan is the
                                      // shifted previous one
+  // The plan this decision proposes (prediction_horizon().steps controls of its dt,
+  // flat), when the optimiser gave a usable answer; the safety scheme (safety.hpp)
+  // adopts or refuses it.
+  std::optional<Eigen::VectorXd> proposal;
   // What changed for the agent at this decision ("orbit_reached", a phase change), in
   // the run directory's events.csv.
   std::vector<std::string> events;
@@ -44,6 +48,15 @@ class Controller {
   // What the neighbours see before this controller's first decision.
   virtual Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const = 0;
   virtual ControlDecision decide(const ControlInput& input) = 0;
+
+  // Whether decide() proposes plans the safety scheme can verify (an MPC controller);
+  // `safety: verified` refuses agents whose controllers do not.
+  virtual bool proposes_plans() const { return false; }
+  // The safety scheme refused this decision's proposal: the agent goes on flying the
+  // plan it had committed to, `kept_plan` as decide() would have proposed it (from
+  // `state` at `time_s`). A controller warm-starts its next decision from it.
+  virtual void proposal_refused(const Eigen::VectorXd& /*state*/,
+                                const Eigen::VectorXd& /*kept_plan*/, double /*time_s*/) {}
 };
 
 }  // namespace skein

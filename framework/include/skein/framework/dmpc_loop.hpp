@@ -16,8 +16,10 @@
 #include <vector>
 
 #include "skein/framework/agent.hpp"
+#include "skein/framework/committed_plan.hpp"
 #include "skein/framework/network.hpp"
 #include "skein/framework/run_record.hpp"
+#include "skein/framework/safety.hpp"
 
 namespace skein {
 
@@ -30,6 +32,7 @@ struct LoopSettings {
   double duration_s = 10.0;    // simulated time
   std::uint64_t seed = 0;      // scenario seed
   int threads = 0;             // agents solved in parallel; 0 = all hardware threads
+  SafetySettings safety;       // none: the solvers' answers fly as they are
 };
 
 // Told about progress as the loop runs (progress displays, live plots).
@@ -42,7 +45,10 @@ class LoopObserver {
 class DmpcLoop {
  public:
   // Throws InputError if a controller period is not a multiple of the base period or
-  // longer than the run, the run has more than max_tick_count ticks or would need more
+  // longer than the run, the safety scheme is on and some agent cannot take part (no
+  // plans to verify, no stop) or the start is not safe already (two agents whose stops
+  // from their start states come within separation_m, or one that stops below the
+  // floor), the run has more than max_tick_count ticks or would need more
   // memory than the machine has (checked before anything is allocated), or settings
   // are invalid.
   DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network, LoopSettings settings);
@@ -55,11 +61,15 @@ class DmpcLoop {
   const std::vector<Agent>& agents() const { return agents_; }
 
  private:
+  void start_safety();
+
   std::vector<Agent> agents_;
   std::unique_ptr<Network> network_;
   LoopSettings settings_;
   int tick_count_ = 0;                   // ticks after t = 0
   std::vector<int> ticks_per_decision_;  // per agent
+  std::vector<int> ticks_per_plan_step_;  // per agent: its horizon's dt in base periods
+  std::vector<CommittedPlan> committed_;  // per agent, with the safety scheme on
   bool has_run_ = false;
 };
 

@@ -1,5 +1,6 @@
 #pragma once
 // Dynamics: the discrete-time model of one agent, x' = f(x, u, dt).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,16 @@ class Dynamics {
                          VectorX<Dual>& next) const;
   virtual void step_dual(const VectorX<Dual2>& state, const VectorX<Dual2>& control, double dt_s,
                          VectorX<Dual2>& next) const;
+
+  // The safety scheme's stop (safety.hpp): the control that brings the agent to rest
+  // as fast as its limits allow over one step of dt_s from `state`, and whether a state
+  // is at rest (stepping it with that control leaves its position where it is). Every
+  // committed plan ends in this stop, so that a plan that is never replaced still has
+  // a verified future. nullopt: the agent cannot stop (a fixed wing with a stall
+  // speed), and `safety: verified` refuses it.
+  virtual std::optional<Eigen::VectorXd> stopping_control(
+      const Eigen::Ref<const Eigen::VectorXd>& state, double dt_s) const;
+  virtual bool at_rest(const Eigen::Ref<const Eigen::VectorXd>& state) const;
 
   // The control a controller falls back to when it has no plan at all: zero, clamped
   // into the bounds.

@@ -33,6 +33,9 @@ class MpcController final : public Controller {
   std::optional<Horizon> prediction_horizon() const override { return horizon_; }
   Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override;
   ControlDecision decide(const ControlInput& input) override;
+  bool proposes_plans() const override { return true; }
+  void proposal_refused(const Eigen::VectorXd& state, const Eigen::VectorXd& kept_plan,
+                        double time_s) override;
 
   const Solver& solver() const { return *solver_; }
 

@@ -17,6 +17,7 @@
 #include "skein/framework/plan_constraint.hpp"
 #include "skein/framework/published_figures.hpp"
 #include "skein/framework/run_record.hpp"
+#include "skein/framework/safety.hpp"
 #include "skein/framework/scenario_keys.hpp"
 #include "skein/framework/scenario_node.hpp"
 
@@ -74,6 +75,9 @@ class ProblemInstance {
   virtual std::vector<Metric> metrics(const RunRecord& record) const = 0;
   // Optional per-tick metrics; none by default.
   virtual MetricTable step_metrics(const RunRecord&) const { return {}; }
+  // The separation, floor and position the safety scheme uses unless the scenario's
+  // `safety:` keys say otherwise (safety.hpp); none by default.
+  virtual SafetyDefaults safety_defaults() const { return {}; }
 };
 
 class ProblemPlugin {

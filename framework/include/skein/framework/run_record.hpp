@@ -27,6 +27,9 @@ struct DecisionRecord {
   std::string controller;
   std::optional<SolveResult> solve;  // present when an optimiser ran
   bool fell_back = false;            // the optimiser failed; the shifted previous plan ran
+  // The safety scheme refused the proposal (safety.hpp): the committed plan flew on, and
+  // `events` has a "safety_fallback: ..." entry saying why.
+  bool refused = false;
   std::vector<std::string> events;   // the controller's, at this decision
 };
 

@@ -40,6 +40,16 @@ struct NetworkSetting {
   double range_m = 0.0;
 };
 
+// `safety:` as written: a scheme name, or a map of the scheme and its distances; unset
+// distances come from the problem (ProblemInstance::safety_defaults).
+struct SafetySetting {
+  std::string scheme = "none";  // none | verified
+  std::optional<double> separation_m;
+  std::optional<double> floor_m;
+  std::optional<double> margin_m;
+  std::optional<ScenarioNode> node;  // for errors
+};
+
 // A run-time plugin the scenario needs (plugin_export.hpp), resolved against the
 // scenario file's directory; its node names the entry in errors.
 struct ScenarioPlugin {
@@ -62,6 +72,7 @@ struct Scenario {
   std::string solver = "de";
   OptionMap solver_options;
   NetworkSetting network;
+  SafetySetting safety;
   std::vector<CostSetting> costs;
   std::optional<ScenarioNode> problem;
 

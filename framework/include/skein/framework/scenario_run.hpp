@@ -25,6 +25,7 @@ struct RunOutcome {
   double duration_s = 0.0;
   Horizon horizon;
   std::string network;
+  std::string safety;  // "none", or "verified: separation 5 m, floor 20 m, margin 5 m"
   RunRecord record;
   std::vector<Metric> metrics;  // the plugin's
   MetricTable step_metrics;     // the plugin's per-tick metrics (metrics.csv), maybe empty

@@ -18,6 +18,14 @@ class DoubleIntegrator final : public DifferentiableDynamics<DoubleIntegrator> {
   Eigen::VectorXd control_lower() const override;
   Eigen::VectorXd control_upper() const override;
   Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
+  // The stop: each axis decelerates at up to max_acceleration_mps2 toward zero velocity.
+  std::optional<Eigen::VectorXd> stopping_control(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                                  double dt_s) const override;
+  // At rest to 1e-12 m/s: the last braking step leaves a rounding residue, which moves
+  // the vehicle by less than 1e-12 m in all.
+  bool at_rest(const Eigen::Ref<const Eigen::VectorXd>& state) const override {
+    return state.tail<2>().cwiseAbs().maxCoeff() <= 1e-12;
+  }
 
   double max_acceleration_mps2() const { return max_acceleration_mps2_; }
   double max_speed_mps() const { return max_speed_mps_; }
