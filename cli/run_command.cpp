@@ -100,6 +100,10 @@ int run(const RunArguments& a) {
               << "\n";
   }
   std::cout << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
+  if (outcome.faults != "no faults") {
+    std::cout << "faults      " << outcome.faults << "; " << record.messages_lost << " of "
+              << record.messages_lost + record.messages_delivered << " broadcasts not heard\n";
+  }
   if (outcome.safety != "none") {
     std::cout << "safety      " << outcome.safety << "; " << refused
               << " proposals refused (the committed plan flew on)\n";

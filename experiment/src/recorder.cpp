@@ -308,6 +308,8 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   summary["command"] = command_line;
   summary["network"] = outcome.network;
   summary["safety"] = outcome.safety;
+  summary["faults"] = outcome.faults;
+  summary["messages"] = {{"delivered", record.messages_delivered}, {"lost", record.messages_lost}};
   summary["agents"] = record.agent_count();
   summary["base_period_s"] = outcome.base_period_s;
   summary["duration_s"] = outcome.duration_s;

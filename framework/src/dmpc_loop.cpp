@@ -15,23 +15,20 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
+#include "message_board.hpp"
 
 namespace skein {
 
 namespace {
 
-// A published broadcast, with the sender's positions precomputed once.
-struct Mailbox {
-  Prediction prediction;
-  Eigen::Matrix3Xd positions_m;
-};
-
+// A broadcast as published, with the sender's positions precomputed once.
 Mailbox post(const Dynamics& dynamics, Prediction prediction) {
   Mailbox box;
   box.positions_m.resize(3, prediction.count());
   for (int q = 0; q < prediction.count(); ++q) {
     box.positions_m.col(q) = dynamics.position_m(prediction.states.col(q));
   }
+  box.mode = prediction.mode;
   box.prediction = std::move(prediction);
   return box;
 }
@@ -107,50 +104,63 @@ std::string at_time(int tick, double base_period_s) {
   return "t = " + number_text(tick * base_period_s) + " s";
 }
 
-// A committed plan as neighbours hear it: its states every base period from `tick`,
-// covering `count` ticks (the rest state repeated past its rest tick).
-Prediction committed_broadcast(const CommittedPlan& plan, int tick, int count, double base_period_s,
-                               int mode) {
-  Prediction out;
-  out.start_time_s = tick * base_period_s;
-  out.dt_s = base_period_s;
-  out.mode = mode;
-  const Eigen::VectorXd first = plan.state_at(tick);
-  out.states.resize(first.size(), count);
-  for (int q = 0; q < count; ++q) out.states.col(q) = plan.state_at(tick + q);
-  return out;
-}
-
-// Why `proposal` may not be adopted, or empty when it may: the floor, and separation
-// from the committed plans of the agents `heard` and from the proposals of those of
-// them with lower ids (safety.hpp).
-std::string refusal(int i, int tick, const CommittedPlan& proposal,
-                    const std::vector<CommittedPlan>& committed,
-                    const std::vector<std::optional<CommittedPlan>>& proposals,
-                    const std::vector<int>& heard, const std::vector<Agent>& agents,
-                    const SafetySettings& safety, double base_period_s) {
-  if (safety.floor_m) {
-    if (const auto low = first_floor_breach(proposal, tick, *safety.floor_m)) {
-      return "would descend to " + number_text(low->distance_m) + " m, below the floor of " +
-             number_text(*safety.floor_m) + " m, at " + at_time(low->tick, base_period_s);
+// What `receiver` sees of `sender`'s broadcast `box` at `tick`: N + 1 states every dt of
+// its horizon from now. A committed plan reaches its rest however old it is; a plain
+// prediction heard rounds ago is extended by holding its last control (the sender's
+// extrapolated course) until it covers the window.
+NeighbourPrediction heard_window(const Mailbox& box, const Agent& sender, const Agent& receiver,
+                                 const Horizon& horizon, int tick, double base_period_s) {
+  NeighbourPrediction heard;
+  heard.agent_id = sender.id;
+  heard.mode = box.mode;
+  heard.age_s = (tick - 1 - box.published_after_tick) * base_period_s;
+  const int count = horizon.steps + 1;
+  if (box.plan) {
+    const int stride = static_cast<int>(std::lround(horizon.dt_s / base_period_s));
+    heard.states.resize(box.plan->state_at(tick).size(), count);
+    heard.positions_m.resize(3, count);
+    for (int q = 0; q < count; ++q) {
+      heard.states.col(q) = box.plan->state_at(tick + q * stride);
+      heard.positions_m.col(q) = box.plan->position_at(tick + q * stride);
+    }
+    return heard;
+  }
+  const double time_s = tick * base_period_s;
+  // A finer prediction is sampled at the receiver's dt (a guidance law predicting every
+  // 0.1 s for an MPC neighbour planning every 0.5 s); a coarser or incommensurate one
+  // cannot be, without inventing states.
+  const double ratio = horizon.dt_s / box.prediction.dt_s;
+  const long stride = std::lround(ratio);
+  if (stride < 1 || std::abs(ratio - static_cast<double>(stride)) > 1e-9) {
+    throw InputError("agent '" + sender.name + "' predicts every " +
+                     number_text(box.prediction.dt_s) + " s but agent '" + receiver.name +
+                     "' needs predictions every " + number_text(horizon.dt_s) +
+                     " s, which is not a whole multiple of it");
+  }
+  const double offset = (time_s - box.prediction.start_time_s) / box.prediction.dt_s;
+  const int first = static_cast<int>(std::lround(offset));
+  const int needed = first + (count - 1) * static_cast<int>(stride) + 1;
+  if (needed <= box.prediction.count()) {
+    heard.states = box.prediction.window(time_s, count, static_cast<int>(stride));
+    heard.positions_m =
+        box.positions_m(Eigen::all, Eigen::seqN(first, count, static_cast<int>(stride)));
+    return heard;
+  }
+  Prediction extended = box.prediction;
+  while (extended.count() < needed) {
+    if (extended.controls.steps() >= 1) {
+      extended = extend_held(*sender.dynamics, extended);
+    } else {  // no controls to hold: the last state stands
+      extended.states.conservativeResize(Eigen::NoChange, extended.count() + 1);
+      extended.states.col(extended.count() - 1) = extended.states.col(extended.count() - 2);
     }
   }
-  const auto too_close = [&](const Conflict& c, int j, const char* whose) {
-    return "would come within " + number_text(c.distance_m) + " m of " + agents[j].name + "'s " +
-           whose + " at " + at_time(c.tick, base_period_s) + " (separation " +
-           number_text(safety.separation_m) + " m)";
-  };
-  for (const int j : heard) {
-    if (const auto c = first_conflict(proposal, committed[j], tick, safety.separation_m)) {
-      return too_close(*c, j, "committed plan");
-    }
-    if (j < i && proposals[j]) {
-      if (const auto c = first_conflict(proposal, *proposals[j], tick, safety.separation_m)) {
-        return too_close(*c, j, "proposal");
-      }
-    }
+  heard.states = extended.window(time_s, count, static_cast<int>(stride));
+  heard.positions_m.resize(3, count);
+  for (int q = 0; q < count; ++q) {
+    heard.positions_m.col(q) = sender.dynamics->position_m(heard.states.col(q));
   }
-  return {};
+  return heard;
 }
 
 }  // namespace
@@ -241,33 +251,65 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   const auto wall_start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(agents_.size());
   const double base = settings_.base_period_s;
+  const FaultModel* faults = settings_.faults.get();
+  const bool safety_on = settings_.safety.on();
 
   RunRecord record;
   record.states.resize(n);
   record.controls.resize(n);
   record.positions_m.resize(n);
-  std::vector<Mailbox> mailboxes;
+  MessageBoard board(n, faults);
   std::vector<Eigen::VectorXd> held(n);
   std::vector<int> modes(n, 0);  // each agent's last broadcast mode
   for (const Agent& agent : agents_) {
     record.agents.push_back({agent.id, agent.name, agent.role, agent.dynamics->state_names(),
                              agent.dynamics->control_names()});
-    mailboxes.push_back(
+    auto box = std::make_shared<Mailbox>(
         post(*agent.dynamics, agent.controller->initial_broadcast(agent.state, 0.0)));
-    modes[agent.id] = mailboxes.back().prediction.mode;
+    modes[agent.id] = box->mode;
+    if (safety_on) box->plan = std::make_shared<const CommittedPlan>(committed_[agent.id]);
+    board.publish(agent.id, std::move(box));
     held[agent.id] = agent.dynamics->neutral_control();
   }
-  // With the safety scheme on, what an agent broadcasts is its committed plan, and the
-  // ticks a broadcast must cover are the longest horizon's.
-  const bool safety_on = settings_.safety.on();
-  int broadcast_ticks = 1;
-  for (int i = 0; safety_on && i < n; ++i) {
-    const auto horizon = agents_[i].controller->prediction_horizon();
-    broadcast_ticks = std::max(broadcast_ticks, horizon->steps * ticks_per_plan_step_[i] + 1);
-  }
   std::vector<std::optional<CommittedPlan>> proposals(n);
-  std::vector<std::vector<int>> heard(n);
   std::vector<std::string> refusals(n);
+  std::vector<char> dropped(n, 0);
+  // Why agent i's proposal may not be adopted at `tick`, or empty when it may
+  // (safety.hpp): current word from every other agent, whose committed plan it must
+  // keep clear of, and whose proposal too if its id is lower; and the floor.
+  const SafetySettings& safety = settings_.safety;
+  const auto refusal = [&](int i, int tick, const CommittedPlan& proposal) -> std::string {
+    if (safety.floor_m) {
+      if (const auto low = first_floor_breach(proposal, tick, *safety.floor_m)) {
+        return "would descend to " + number_text(low->distance_m) + " m, below the floor of " +
+               number_text(*safety.floor_m) + " m, at " + at_time(low->tick, base);
+      }
+    }
+    const auto too_close = [&](const Conflict& c, int j, const char* whose) {
+      return "would come within " + number_text(c.distance_m) + " m of " + agents_[j].name +
+             "'s " + whose + " at " + at_time(c.tick, base) + " (separation " +
+             number_text(safety.separation_m) + " m)";
+    };
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      if (!board.current(i, j, tick, ticks_per_decision_[i])) {
+        return "has no current word from " + agents_[j].name +
+               " (out of range, lost, late or silent), so cannot check against its plan";
+      }
+      if (const auto c = first_conflict(proposal, committed_[j], tick, safety.separation_m)) {
+        return too_close(*c, j, "committed plan");
+      }
+      if (j < i && proposals[j]) {
+        if (!board.proposal_arrives(j, i, tick)) {
+          return "missed " + agents_[j].name + "'s proposal of this round";
+        }
+        if (const auto c = first_conflict(proposal, *proposals[j], tick, safety.separation_m)) {
+          return too_close(*c, j, "proposal");
+        }
+      }
+    }
+    return {};
+  };
 
   const int threads =
       settings_.threads > 0 ? settings_.threads : tbb::this_task_arena::max_concurrency();
@@ -281,19 +323,38 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
     const double time_s = tick * base;
     const bool last = tick == tick_count_;
 
-    // 1. Deliver the previous broadcasts to every agent whose controller is due.
+    // 0. Dropouts: from its time on an agent decides and sends nothing; it flies its
+    // committed plan (with the safety scheme) or holds its last control.
+    for (int i = 0; faults && i < n; ++i) {
+      if (!dropped[i] && faults->dropped(i, time_s)) {
+        dropped[i] = 1;
+        DecisionRecord entry;
+        entry.time_s = time_s;
+        entry.agent_id = i;
+        entry.controller = agents_[i].controller->name();
+        entry.events.push_back(faults->leader() == i ? "leader_lost" : "dropout");
+        record.decisions.push_back(std::move(entry));
+      }
+    }
+
+    // 1. Deliver the previous broadcasts to every agent whose controller is due. With
+    // the safety scheme on, every agent broadcasts its committed plan once a round.
     const bool anyone_due = !last && std::any_of(ticks_per_decision_.begin(),
                                                  ticks_per_decision_.end(),
                                                  [&](int every) { return tick % every == 0; });
-    if (safety_on && anyone_due) {
+    if (safety_on && anyone_due && tick > 0) {
       for (int j = 0; j < n; ++j) {
-        mailboxes[j] = post(*agents_[j].dynamics,
-                            committed_broadcast(committed_[j], tick, broadcast_ticks, base, modes[j]));
+        if (dropped[j]) continue;
+        auto box = std::make_shared<Mailbox>();
+        box->published_after_tick = tick - 1;
+        box->mode = modes[j];
+        box->plan = std::make_shared<const CommittedPlan>(committed_[j]);
+        board.publish(j, std::move(box));
       }
     }
     due.clear();
     for (int i = 0; i < n && !last; ++i) {
-      if (tick % ticks_per_decision_[i] != 0) continue;
+      if (tick % ticks_per_decision_[i] != 0 || dropped[i]) continue;
       due.push_back(i);
       const Agent& agent = agents_[i];
       ControlInput& input = inputs[i];
@@ -303,38 +364,19 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       input.state = agent.state;
       input.seed = derive_seed(settings_.seed, static_cast<std::uint64_t>(i),
                                static_cast<std::uint64_t>(input.step));
+      input.solver_fails = faults && faults->solver_fails(i, input.step);
       input.neighbours.clear();
-      heard[i].clear();
       const auto horizon = agent.controller->prediction_horizon();
       if (!horizon) continue;
       const Eigen::Vector3d here = agent.dynamics->position_m(agent.state);
       for (int j = 0; j < n; ++j) {
         if (j == i) continue;
         const Eigen::Vector3d there = agents_[j].dynamics->position_m(agents_[j].state);
-        if (!network_->delivers(j, i, there, here)) continue;
-        heard[i].push_back(j);
-        const Mailbox& box = mailboxes[j];
-        // A finer prediction is sampled at the receiver's dt (a guidance law predicting
-        // every 0.1 s for an MPC neighbour planning every 0.5 s); a coarser or
-        // incommensurate one cannot be, without inventing states.
-        const double ratio = horizon->dt_s / box.prediction.dt_s;
-        const long stride = std::lround(ratio);
-        if (stride < 1 || std::abs(ratio - static_cast<double>(stride)) > 1e-9) {
-          throw InputError("agent '" + agents_[j].name + "' predicts every " +
-                           number_text(box.prediction.dt_s) + " s but agent '" + agent.name +
-                           "' needs predictions every " + number_text(horizon->dt_s) +
-                           " s, which is not a whole multiple of it");
-        }
-        const double offset = (time_s - box.prediction.start_time_s) / box.prediction.dt_s;
-        const int first = static_cast<int>(std::lround(offset));
-        const int count = horizon->steps + 1;
-        NeighbourPrediction heard;
-        heard.agent_id = j;
-        heard.mode = box.prediction.mode;
-        heard.states = box.prediction.window(time_s, count, static_cast<int>(stride));
-        heard.positions_m =
-            box.positions_m(Eigen::all, Eigen::seqN(first, count, static_cast<int>(stride)));
-        input.neighbours.push_back(std::move(heard));
+        const bool carried = network_->delivers(j, i, there, here);
+        const Mailbox* box = board.hear(i, j, tick, ticks_per_decision_[i], carried);
+        if (!box) continue;
+        input.neighbours.push_back(
+            heard_window(*box, agents_[j], agent, *horizon, tick, base));
       }
     }
 
@@ -346,16 +388,28 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         decisions[i] = agents_[i].controller->decide(inputs[i]);
       });
     });
+
     // 2b. The safety scheme: roll every proposal out to rest, then adopt those that keep
     // the separation and the floor (safety.hpp); each check reads only this tick's
     // plans, so the agents are checked in parallel.
     if (safety_on) {
+      const int delay = faults ? faults->delay_steps() : 0;
       arena.execute([&] {
         tbb::parallel_for(std::size_t{0}, due.size(), [&](std::size_t slot) {
           const int i = due[slot];
           proposals[i].reset();
           refusals[i].clear();
           if (!decisions[i].proposal) return;
+          // With late messages no word is ever current while others adopt, so one
+          // agent at a time adopts, in turn, with the delay between turns.
+          if (delay > 0) {
+            const int round = inputs[i].step;
+            if (round % (delay + 1) != 0 || (round / (delay + 1)) % n != i) {
+              refusals[i] = "waits for its turn to adopt (messages arrive " +
+                            std::to_string(delay) + " rounds late)";
+              return;
+            }
+          }
           try {
             proposals[i] = CommittedPlan::build(*agents_[i].dynamics, agents_[i].state, tick,
                                                 *decisions[i].proposal, ticks_per_plan_step_[i],
@@ -367,8 +421,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         tbb::parallel_for(std::size_t{0}, due.size(), [&](std::size_t slot) {
           const int i = due[slot];
           if (!proposals[i]) return;
-          refusals[i] = refusal(i, tick, *proposals[i], committed_, proposals, heard[i], agents_,
-                                settings_.safety, base);
+          refusals[i] = refusal(i, tick, *proposals[i]);
         });
       });
     }
@@ -404,7 +457,9 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         proposals[i].reset();
       } else {
         held[i] = decision.control;
-        mailboxes[i] = post(*agents_[i].dynamics, std::move(decision.broadcast));
+        auto box = std::make_shared<Mailbox>(post(*agents_[i].dynamics, std::move(decision.broadcast)));
+        box->published_after_tick = tick;
+        board.publish(i, std::move(box));
       }
       DecisionRecord entry;
       entry.step = inputs[i].step;
@@ -414,6 +469,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       entry.solve = std::move(decision.solve);
       entry.fell_back = decision.fell_back;
       entry.refused = refused;
+      entry.injected_failure = inputs[i].solver_fails;
       entry.events = std::move(decision.events);
       record.decisions.push_back(std::move(entry));
     }
@@ -447,6 +503,8 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
     }
     if (observer) observer->on_tick(tick, tick_count_, time_s);
   }
+  record.messages_delivered = board.delivered();
+  record.messages_lost = board.lost();
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return record;

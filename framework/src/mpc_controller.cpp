@@ -43,7 +43,14 @@ ControlDecision MpcController::decide(const ControlInput& input) {
   }
 
   ControlDecision decision;
-  decision.solve = solver_->solve(problem, warm, input.seed);
+  if (input.solver_fails) {
+    SolveResult injected;
+    injected.status = SolveStatus::failed;
+    injected.message = "failure injected by the fault model (faults.solver_failure_probability)";
+    decision.solve = std::move(injected);
+  } else {
+    decision.solve = solver_->solve(problem, warm, input.seed);
+  }
   if (observer_) observer_(problem, warm, input.seed, input.step, *decision.solve);
   Eigen::VectorXd plan;
   if (decision.solve->usable()) {

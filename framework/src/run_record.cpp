@@ -42,7 +42,8 @@ std::string SolveFailures::describe() const {
 SolveFailures solve_failures(const RunRecord& record) {
   SolveFailures out;
   for (const DecisionRecord& decision : record.decisions) {
-    if (!decision.solve) continue;
+    // A failure the fault model injected says nothing about the solver.
+    if (!decision.solve || decision.injected_failure) continue;
     ++out.solves;
     if (decision.solve->usable()) continue;
     ++out.failed;

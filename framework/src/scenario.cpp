@@ -18,7 +18,7 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
     // The defaults a Scenario starts from, written once in scenario.hpp.
     const Scenario defaults(ScenarioNode::parse_text("{}", "(defaults)"));
     const std::string period = format_option_value(defaults.base_period_s);
-    return std::vector<ScenarioKey>{
+    std::vector<ScenarioKey> out{
         {"name", "names the run; the default run directory is runs/<name>", "string",
          "the file's name", ""},
         {"description", "free text for people", "string", "\"\"", ""},
@@ -62,6 +62,9 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
          "the plugin's weights", "weights in [0, 1e12]"},
         {"problem", "the plugin's keys, listed below", "map", "", ""},
     };
+    const std::vector<ScenarioKey> faults = fault_keys();
+    out.insert(out.end() - 1, faults.begin(), faults.end());  // before "problem"
+    return out;
   }();
   return keys;
 }
@@ -314,6 +317,10 @@ Scenario read_scenario(ScenarioNode root) {
   }
 
   if (const auto costs = root.find("costs")) read_cost_settings(*costs, "", s.costs);
+  if (const auto faults = root.find("faults")) {
+    check_scale(*faults);
+    s.faults = read_faults(*faults);
+  }
 
   s.problem = root.find("problem");
   if (s.problem) check_scale(*s.problem);

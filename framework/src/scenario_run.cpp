@@ -184,6 +184,19 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   settings.seed = scenario.seed;
   settings.threads = threads;
   settings.safety = safety;
+  {
+    std::vector<std::string> names;
+    std::vector<std::string> roles;
+    for (const Agent& agent : agents) {
+      names.push_back(agent.name);
+      roles.push_back(agent.role);
+    }
+    auto faults = std::make_shared<const FaultModel>(scenario.faults, scenario.seed, names, roles);
+    if (faults->any()) {
+      settings.faults = std::move(faults);
+      outcome_.faults = describe(scenario.faults);
+    }
+  }
   auto network = make_network(scenario.network);
   outcome_.network = network->describe();
   outcome_.safety = safety.describe();

@@ -20,6 +20,9 @@ struct ControlInput {
   Eigen::VectorXd state;                        // x(k)
   std::vector<NeighbourPrediction> neighbours;  // aligned with prediction_horizon()
   std::uint64_t seed = 0;                       // derive_seed(scenario seed, agent, k)
+  // The fault model injects a solver failure at this step (fault_model.hpp): the
+  // controller treats its solve as failed without running it.
+  bool solver_fails = false;
 };
 
 struct ControlDecision {

@@ -17,6 +17,9 @@ struct NeighbourPrediction {
   Eigen::MatrixXd states;        // n_j x (N + 1)
   Eigen::Matrix3Xd positions_m;  // 3 x (N + 1), world frame, from the neighbour's dynamics
   int mode = 0;                  // the sender's Prediction::mode
+  // How old the broadcast is: 0 when it is the sender's newest, more when messages
+  // were lost or late and the receiver uses the last it heard (extrapolated).
+  double age_s = 0.0;
 };
 
 // Everything a term may look at. Views only: building one allocates nothing.

@@ -17,6 +17,7 @@
 
 #include "skein/framework/agent.hpp"
 #include "skein/framework/committed_plan.hpp"
+#include "skein/framework/fault_model.hpp"
 #include "skein/framework/network.hpp"
 #include "skein/framework/run_record.hpp"
 #include "skein/framework/safety.hpp"
@@ -33,6 +34,7 @@ struct LoopSettings {
   std::uint64_t seed = 0;      // scenario seed
   int threads = 0;             // agents solved in parallel; 0 = all hardware threads
   SafetySettings safety;       // none: the solvers' answers fly as they are
+  std::shared_ptr<const FaultModel> faults;  // null: no faults
 };
 
 // Told about progress as the loop runs (progress displays, live plots).

@@ -30,6 +30,8 @@ struct DecisionRecord {
   // The safety scheme refused the proposal (safety.hpp): the committed plan flew on, and
   // `events` has a "safety_fallback: ..." entry saying why.
   bool refused = false;
+  // The fault model failed this solve on purpose; not counted against the solver.
+  bool injected_failure = false;
   std::vector<std::string> events;   // the controller's, at this decision
 };
 
@@ -45,6 +47,9 @@ struct RunRecord {
   std::vector<double> step_times_s;
   std::vector<double> step_wall_times_s;
   double wall_time_s = 0.0;
+  // Broadcasts heard and lost (out of range or by the fault model), over the run.
+  long long messages_delivered = 0;
+  long long messages_lost = 0;
 
   int agent_count() const { return static_cast<int>(agents.size()); }
   int tick_count() const { return static_cast<int>(times_s.size()); }

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "skein/framework/fault_model.hpp"
 #include "skein/framework/horizon.hpp"
 #include "skein/framework/network.hpp"
 #include "skein/framework/options.hpp"
@@ -73,6 +74,7 @@ struct Scenario {
   OptionMap solver_options;
   NetworkSetting network;
   SafetySetting safety;
+  FaultSettings faults;  // faults: (fault_model.hpp); none by default
   std::vector<CostSetting> costs;
   std::optional<ScenarioNode> problem;
 

@@ -26,6 +26,7 @@ struct RunOutcome {
   Horizon horizon;
   std::string network;
   std::string safety;  // "none", or "verified: separation 5 m, floor 20 m, margin 5 m"
+  std::string faults = "no faults";  // fault_model.hpp's describe()
   RunRecord record;
   std::vector<Metric> metrics;  // the plugin's
   MetricTable step_metrics;     // the plugin's per-tick metrics (metrics.csv), maybe empty

@@ -1,0 +1,64 @@
+#pragma once
+// MessageBoard: what each agent has heard from each other agent, under the network and
+// the fault model (fault_model.hpp). Internal to the DMPC loop.
+//
+// Every broadcast is published once, after the decisions of a tick, and kept by the
+// board for as long as some receiver may still hear it. A receiver at a decision tick
+// hears the newest broadcast that has arrived (published before the tick, plus the
+// fault model's delay in the receiver's decision periods), unless the network does not
+// carry it (out of range) or the fault model loses it; then it keeps what it heard
+// last, which grows older.
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "skein/framework/committed_plan.hpp"
+#include "skein/framework/fault_model.hpp"
+#include "skein/framework/prediction.hpp"
+
+namespace skein {
+
+struct Mailbox {
+  int published_after_tick = -1;  // -1: before the run
+  int mode = 0;                   // the sender's Prediction::mode
+  // Without the safety scheme: the sender's prediction and its positions.
+  Prediction prediction;
+  Eigen::Matrix3Xd positions_m;
+  // With it: the sender's committed plan, which reaches its rest however old it is.
+  std::shared_ptr<const CommittedPlan> plan;
+};
+
+class MessageBoard {
+ public:
+  MessageBoard(int agent_count, const FaultModel* faults);
+
+  void publish(int sender, std::shared_ptr<const Mailbox> box);
+  // What `receiver`, deciding at `tick` every `period_ticks`, knows of `sender` after
+  // this tick's delivery (null if it never heard it); `carried` is the network's word
+  // on whether the pair can hear each other now.
+  const Mailbox* hear(int receiver, int sender, int tick, int period_ticks, bool carried);
+  // Whether what `receiver` knows of `sender` is the newest broadcast it could know at
+  // `tick`: the safety scheme adopts a plan only on current word from everyone.
+  bool current(int receiver, int sender, int tick, int period_ticks) const;
+  // Whether the proposal `sender` makes at `tick` reaches `receiver` (the scheme's
+  // second message of a round; the fault model may lose it like any other).
+  bool proposal_arrives(int sender, int receiver, int tick) const;
+
+  long long delivered() const { return delivered_; }
+  long long lost() const { return lost_; }
+
+ private:
+  const Mailbox* newest_arrived(int sender, int tick, int period_ticks) const;
+
+  const FaultModel* faults_;
+  int delay_steps_ = 0;
+  std::vector<std::deque<std::shared_ptr<const Mailbox>>> sent_;        // [sender], oldest first
+  std::vector<std::vector<std::shared_ptr<const Mailbox>>> known_;      // [receiver][sender]
+  long long delivered_ = 0;
+  long long lost_ = 0;
+};
+
+}  // namespace skein
