@@ -26,6 +26,7 @@ DeSolver::DeSolver(DeOptions options, Start start) : options_(std::move(options)
 SolverCapabilities DeSolver::capabilities() const {
   SolverCapabilities capabilities;
   capabilities.stochastic = true;
+  capabilities.handles_constraints = true;  // feasibility first (feasibility_rule.hpp)
   capabilities.uses_previous_best = start_ == Start::warm;
   return capabilities;
 }
@@ -38,22 +39,23 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
   const auto& upper = problem.upper_bounds();
   const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver '" + name() + "'");
   Random random(seed);
+  FitnessEvaluator evaluate(problem);
 
   // eq. 3-11: the shifted previous best takes the place of the first random individual
   // (drawn all the same, so the random stream is the one `de` sees).
   InitialPopulation initial = random_population(
-      problem, size, random,
+      problem, evaluate, size, random,
       start_ == Start::warm ? warm_start.previous_best : std::optional<Eigen::VectorXd>());
   Eigen::MatrixXd population = std::move(initial.members);  // individuals are columns
-  Eigen::VectorXd costs = std::move(initial.costs);
+  PopulationFitness fitness = std::move(initial.fitness);
   Eigen::Index best = initial.best;
   long long evaluations = initial.evaluations;
 
-  ConvergenceTracker tracker(options_.stopping, size);
-  tracker.record(costs[best], evaluations);
+  ConvergenceTracker tracker(options_.stopping, size, evaluate.tolerance());
+  tracker.record(fitness[best], evaluations);
 
   Eigen::MatrixXd next = population;
-  Eigen::VectorXd next_costs = costs;
+  PopulationFitness next_fitness = fitness;
   Eigen::VectorXd trial(dim);
   std::optional<SolveStatus> stop;
   while (!(stop = tracker.stop_reason())) {
@@ -73,24 +75,24 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
                                : population(d, i);
       }
       repair(policy, trial, population.col(i), lower, upper, random);
-      const double cost = problem.evaluate(trial);
+      const Fitness candidate = evaluate(trial);
       ++evaluations;
-      if (cost <= costs[i]) {
+      if (evaluate.no_worse(candidate, fitness[i])) {
         next.col(i) = trial;
-        next_costs[i] = cost;
+        next_fitness.set(i, candidate);
       } else {
         next.col(i) = population.col(i);
-        next_costs[i] = costs[i];
+        next_fitness.set(i, fitness[i]);
       }
     }
     population.swap(next);
-    costs.swap(next_costs);
-    costs.minCoeff(&best);
-    tracker.record(costs[best], evaluations);
+    fitness.swap(next_fitness);
+    best = best_member(fitness, evaluate);
+    tracker.record(fitness[best], evaluations);
   }
 
   Eigen::VectorXd answer = population.col(best);  // before the population moves
-  return tracker.result(*stop, std::move(answer), costs[best], std::move(population));
+  return tracker.result(*stop, std::move(answer), fitness.costs[best], std::move(population));
 }
 
 }  // namespace skein::solvers

@@ -33,6 +33,7 @@ GaSolver::GaSolver(GaOptions options) : options_(std::move(options)) { options_.
 SolverCapabilities GaSolver::capabilities() const {
   SolverCapabilities capabilities;
   capabilities.stochastic = true;
+  capabilities.handles_constraints = true;  // feasibility first (feasibility_rule.hpp)
   return capabilities;
 }
 
@@ -42,22 +43,24 @@ SolveResult GaSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
   const auto& lower = problem.lower_bounds();
   const auto& upper = problem.upper_bounds();
   Random random(seed);
+  FitnessEvaluator evaluate(problem);
 
-  InitialPopulation initial = random_population(problem, size, random);
+  InitialPopulation initial = random_population(problem, evaluate, size, random);
   Eigen::MatrixXd population = std::move(initial.members);  // individuals are columns
-  Eigen::VectorXd cost = std::move(initial.costs);
+  PopulationFitness fitness = std::move(initial.fitness);
   long long evaluations = initial.evaluations;
   std::vector<int> order(size);
   const auto rank = [&] {
     std::iota(order.begin(), order.end(), 0);
     // Stable: ties keep index order, so the run does not depend on the sort's internals.
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cost[a] < cost[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return evaluate.better(fitness[a], fitness[b]); });
   };
   const auto tournament = [&] {
     int winner = static_cast<int>(random.index(size));
     for (int t = 1; t < options_.tournament_size; ++t) {
       const int challenger = static_cast<int>(random.index(size));
-      if (cost[challenger] < cost[winner]) winner = challenger;
+      if (evaluate.better(fitness[challenger], fitness[winner])) winner = challenger;
     }
     return winner;
   };
@@ -72,16 +75,17 @@ SolveResult GaSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
   // The best ever seen: without elites a generation's best can be worse than an
   // earlier one.
   Eigen::VectorXd best = population.col(order[0]);
-  double best_cost = cost[order[0]];
-  ConvergenceTracker tracker(options_.stopping, size - options_.elites);
-  tracker.record(best_cost, evaluations);
+  Fitness best_fitness = fitness[order[0]];
+  ConvergenceTracker tracker(options_.stopping, size - options_.elites, evaluate.tolerance());
+  tracker.record(best_fitness, evaluations);
   Eigen::MatrixXd next(dim, size);
-  Eigen::VectorXd next_cost(size);
+  PopulationFitness next_fitness;
+  next_fitness.resize(size);
   std::optional<SolveStatus> stop;
   while (!(stop = tracker.stop_reason())) {
     for (int e = 0; e < options_.elites; ++e) {
       next.col(e) = population.col(order[e]);
-      next_cost[e] = cost[order[e]];
+      next_fitness.set(e, fitness[order[e]]);
     }
     for (int slot = options_.elites; slot < size; slot += 2) {
       const int p1 = tournament();
@@ -97,21 +101,21 @@ SolveResult GaSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
       }
       for (int child = slot; child < slot + (pair ? 2 : 1); ++child) {
         mutate(next.col(child));
-        next_cost[child] = problem.evaluate(next.col(child));
+        next_fitness.set(child, evaluate(next.col(child)));
         ++evaluations;
       }
     }
     population.swap(next);
-    cost.swap(next_cost);
+    fitness.swap(next_fitness);
     rank();
-    if (cost[order[0]] < best_cost) {
-      best_cost = cost[order[0]];
+    if (evaluate.better(fitness[order[0]], best_fitness)) {
+      best_fitness = fitness[order[0]];
       best = population.col(order[0]);
     }
-    tracker.record(best_cost, evaluations);
+    tracker.record(best_fitness, evaluations);
   }
 
-  return tracker.result(*stop, std::move(best), best_cost, std::move(population));
+  return tracker.result(*stop, std::move(best), best_fitness.cost, std::move(population));
 }
 
 }  // namespace skein::solvers

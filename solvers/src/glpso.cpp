@@ -46,6 +46,7 @@ GlpsoSolver::GlpsoSolver(GlpsoOptions options) : options_(std::move(options)) {
 SolverCapabilities GlpsoSolver::capabilities() const {
   SolverCapabilities capabilities;
   capabilities.stochastic = true;
+  capabilities.handles_constraints = true;  // feasibility first (feasibility_rule.hpp)
   return capabilities;
 }
 
@@ -64,26 +65,27 @@ SolveResult GlpsoSolver::do_solve(const LocalProblem& problem, const WarmStart&,
   const int tournament =
       std::clamp(static_cast<int>(std::lround(options_.tournament_fraction * size)), 2, size);
   Random random(seed);
+  FitnessEvaluator evaluate(problem);
 
-  InitialPopulation initial = random_population(problem, size, random);
+  InitialPopulation initial = random_population(problem, evaluate, size, random);
   Eigen::MatrixXd positions = std::move(initial.members);  // particles are columns
   Eigen::MatrixXd velocities = Eigen::MatrixXd::Zero(dim, size);
-  Eigen::VectorXd pbest_costs = std::move(initial.costs);
+  PopulationFitness pbest_fitness = std::move(initial.fitness);
   long long evaluations = initial.evaluations;
   Eigen::MatrixXd pbest = positions;
   Eigen::Index best = initial.best;
   Eigen::VectorXd gbest = pbest.col(best);
-  double gbest_cost = pbest_costs[best];
+  Fitness gbest_fitness = pbest_fitness[best];
 
   Eigen::MatrixXd exemplars = pbest;
-  Eigen::VectorXd exemplar_costs = pbest_costs;
+  PopulationFitness exemplar_fitness = pbest_fitness;
   std::vector<int> stagnation(static_cast<std::size_t>(size), 0);
   // Kept across tournaments: a partial shuffle of any permutation draws distinct entrants.
   std::vector<int> entrants(static_cast<std::size_t>(size));
   std::iota(entrants.begin(), entrants.end(), 0);
 
-  ConvergenceTracker tracker(options_.stopping, 2LL * size);
-  tracker.record(gbest_cost, evaluations);
+  ConvergenceTracker tracker(options_.stopping, 2LL * size, evaluate.tolerance());
+  tracker.record(gbest_fitness, evaluations);
 
   Eigen::VectorXd offspring(dim);
   Eigen::VectorXd previous(dim);
@@ -92,7 +94,7 @@ SolveResult GlpsoSolver::do_solve(const LocalProblem& problem, const WarmStart&,
     for (int i = 0; i < size; ++i) {
       for (Eigen::Index d = 0; d < dim; ++d) {
         const auto k = static_cast<Eigen::Index>(random.index(size));
-        if (pbest_costs[i] < pbest_costs[k]) {
+        if (evaluate.better(pbest_fitness[i], pbest_fitness[k])) {
           const double r = random.uniform();
           offspring[d] = r * pbest(d, i) + (1.0 - r) * gbest[d];
         } else {
@@ -100,12 +102,12 @@ SolveResult GlpsoSolver::do_solve(const LocalProblem& problem, const WarmStart&,
         }
         if (random.uniform() < pm) offspring[d] = random.uniform(lower[d], upper[d]);
       }
-      const double offspring_cost = problem.evaluate(offspring);
+      const Fitness offspring_fitness = evaluate(offspring);
       ++evaluations;
       auto& stalled = stagnation[static_cast<std::size_t>(i)];
-      if (offspring_cost < exemplar_costs[i]) {
+      if (evaluate.better(offspring_fitness, exemplar_fitness[i])) {
         exemplars.col(i) = offspring;
-        exemplar_costs[i] = offspring_cost;
+        exemplar_fitness.set(i, offspring_fitness);
         stalled = 0;
       } else if (++stalled > options_.stagnation_generations) {
         // A stuck exemplar would pin the particle to one basin; a good pbest moves it on.
@@ -114,10 +116,12 @@ SolveResult GlpsoSolver::do_solve(const LocalProblem& problem, const WarmStart&,
           const auto pick = static_cast<std::size_t>(t) + random.index(size - t);
           std::swap(entrants[static_cast<std::size_t>(t)], entrants[pick]);
           const int entrant = entrants[static_cast<std::size_t>(t)];
-          if (winner < 0 || pbest_costs[entrant] < pbest_costs[winner]) winner = entrant;
+          if (winner < 0 || evaluate.better(pbest_fitness[entrant], pbest_fitness[winner])) {
+            winner = entrant;
+          }
         }
         exemplars.col(i) = pbest.col(winner);
-        exemplar_costs[i] = pbest_costs[winner];
+        exemplar_fitness.set(i, pbest_fitness[winner]);
         stalled = 0;
       }
 
@@ -132,22 +136,22 @@ SolveResult GlpsoSolver::do_solve(const LocalProblem& problem, const WarmStart&,
         positions(d, i) = x;
       }
       repair(policy, positions.col(i), previous, lower, upper, random);
-      const double cost = problem.evaluate(positions.col(i));
+      const Fitness moved = evaluate(positions.col(i));
       ++evaluations;
-      if (cost < pbest_costs[i]) {
+      if (evaluate.better(moved, pbest_fitness[i])) {
         pbest.col(i) = positions.col(i);
-        pbest_costs[i] = cost;
+        pbest_fitness.set(i, moved);
         // Shared at once, so particles later in this generation already breed from it.
-        if (cost < gbest_cost) {
+        if (evaluate.better(moved, gbest_fitness)) {
           gbest = positions.col(i);
-          gbest_cost = cost;
+          gbest_fitness = moved;
         }
       }
     }
-    tracker.record(gbest_cost, evaluations);
+    tracker.record(gbest_fitness, evaluations);
   }
 
-  return tracker.result(*stop, std::move(gbest), gbest_cost, std::move(pbest));
+  return tracker.result(*stop, std::move(gbest), gbest_fitness.cost, std::move(pbest));
 }
 
 }  // namespace skein::solvers

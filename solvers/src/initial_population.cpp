@@ -17,20 +17,21 @@ void check_population(std::string_view owner, int population, int least, bool ze
   }
 }
 
-InitialPopulation random_population(const LocalProblem& problem, int size, Random& random,
+InitialPopulation random_population(const LocalProblem& problem, FitnessEvaluator& evaluate,
+                                    int size, Random& random,
                                     const std::optional<Eigen::VectorXd>& seeded) {
   const auto& lower = problem.lower_bounds();
   const auto& upper = problem.upper_bounds();
   InitialPopulation population;
   population.members.resize(problem.dimension(), size);
-  population.costs.resize(size);
+  population.fitness.resize(size);
   for (int i = 0; i < size; ++i) {
     sample_uniform(population.members.col(i), lower, upper, random);
     if (i == 0 && seeded) population.members.col(0) = clipped_into_box(*seeded, lower, upper);
-    population.costs[i] = problem.evaluate(population.members.col(i));
+    population.fitness.set(i, evaluate(population.members.col(i)));
     ++population.evaluations;
   }
-  population.costs.minCoeff(&population.best);
+  population.best = best_member(population.fitness, evaluate);
   return population;
 }
 

@@ -28,6 +28,7 @@ PsoSolver::PsoSolver(PsoOptions options) : options_(std::move(options)) { option
 SolverCapabilities PsoSolver::capabilities() const {
   SolverCapabilities capabilities;
   capabilities.stochastic = true;
+  capabilities.handles_constraints = true;  // feasibility first (feasibility_rule.hpp)
   return capabilities;
 }
 
@@ -39,20 +40,20 @@ SolveResult PsoSolver::do_solve(const LocalProblem& problem, const WarmStart&, s
   const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver 'pso'");
   const Eigen::VectorXd max_velocity = options_.max_velocity_fraction * (upper - lower);
   Random random(seed);
+  FitnessEvaluator evaluate(problem);
 
-  InitialPopulation initial = random_population(problem, size, random);
+  InitialPopulation initial = random_population(problem, evaluate, size, random);
   Eigen::MatrixXd position = std::move(initial.members);  // particles are columns
   Eigen::MatrixXd velocity = Eigen::MatrixXd::Zero(dim, size);
-  Eigen::VectorXd cost = std::move(initial.costs);
   long long evaluations = initial.evaluations;
   Eigen::MatrixXd personal_best = position;
-  Eigen::VectorXd personal_cost = cost;
+  PopulationFitness personal = std::move(initial.fitness);
   Eigen::Index global = initial.best;
   Eigen::VectorXd global_best = personal_best.col(global);
-  double global_cost = personal_cost[global];
+  Fitness global_fitness = personal[global];
 
-  ConvergenceTracker tracker(options_.stopping, size);
-  tracker.record(global_cost, evaluations);
+  ConvergenceTracker tracker(options_.stopping, size, evaluate.tolerance());
+  tracker.record(global_fitness, evaluations);
   Eigen::VectorXd previous(dim);
   std::optional<SolveStatus> stop;
   while (!(stop = tracker.stop_reason())) {
@@ -70,22 +71,23 @@ SolveResult PsoSolver::do_solve(const LocalProblem& problem, const WarmStart&, s
       for (int d = 0; d < dim; ++d) {
         if (position(d, i) <= lower[d] || position(d, i) >= upper[d]) velocity(d, i) = 0.0;
       }
-      cost[i] = problem.evaluate(position.col(i));
+      const Fitness current = evaluate(position.col(i));
       ++evaluations;
-      if (cost[i] < personal_cost[i]) {
-        personal_cost[i] = cost[i];
+      if (evaluate.better(current, personal[i])) {
+        personal.set(i, current);
         personal_best.col(i) = position.col(i);
       }
     }
-    personal_cost.minCoeff(&global);
-    if (personal_cost[global] < global_cost) {
-      global_cost = personal_cost[global];
+    global = best_member(personal, evaluate);
+    if (evaluate.better(personal[global], global_fitness)) {
+      global_fitness = personal[global];
       global_best = personal_best.col(global);
     }
-    tracker.record(global_cost, evaluations);
+    tracker.record(global_fitness, evaluations);
   }
 
-  return tracker.result(*stop, std::move(global_best), global_cost, std::move(personal_best));
+  return tracker.result(*stop, std::move(global_best), global_fitness.cost,
+                        std::move(personal_best));
 }
 
 }  // namespace skein::solvers

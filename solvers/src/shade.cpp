@@ -38,6 +38,7 @@ ShadeSolver::ShadeSolver(ShadeOptions options) : options_(std::move(options)) {
 SolverCapabilities ShadeSolver::capabilities() const {
   SolverCapabilities capabilities;
   capabilities.stochastic = true;
+  capabilities.handles_constraints = true;  // feasibility first (feasibility_rule.hpp)
   return capabilities;
 }
 
@@ -53,15 +54,16 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
   const double p_max = options_.p_best_fraction_max;
   const auto capacity = static_cast<int>(std::lround(options_.archive_rate * size));
   Random random(seed);
+  FitnessEvaluator evaluate(problem);
 
-  InitialPopulation initial = random_population(problem, size, random);
+  InitialPopulation initial = random_population(problem, evaluate, size, random);
   Eigen::MatrixXd population = std::move(initial.members);  // individuals are columns
-  Eigen::VectorXd costs = std::move(initial.costs);
+  PopulationFitness fitness = std::move(initial.fitness);
   Eigen::Index best = initial.best;
   long long evaluations = initial.evaluations;
 
-  ConvergenceTracker tracker(options_.stopping, size);
-  tracker.record(costs[best], evaluations);
+  ConvergenceTracker tracker(options_.stopping, size, evaluate.tolerance());
+  tracker.record(fitness[best], evaluations);
 
   Eigen::VectorXd memory_cr = Eigen::VectorXd::Constant(memory, 0.5);
   Eigen::VectorXd memory_f = Eigen::VectorXd::Constant(memory, 0.5);
@@ -75,22 +77,25 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
   Eigen::VectorXd success_gain(size);
 
   // NaN ranks last so the sort keeps a strict weak order whatever the objective returns.
-  const auto rank_key = [&costs](int i) {
-    return std::isnan(costs[i]) ? std::numeric_limits<double>::infinity() : costs[i];
+  const auto rank_key = [&fitness](int i) {
+    const double cost = fitness.costs[i];
+    return Fitness{std::isnan(cost) ? std::numeric_limits<double>::infinity() : cost,
+                   fitness.violations[i]};
   };
 
   Eigen::MatrixXd next = population;
-  Eigen::VectorXd next_costs = costs;
+  PopulationFitness next_fitness = fitness;
   Eigen::VectorXd trial(dim);
   std::optional<SolveStatus> stop;
   while (!(stop = tracker.stop_reason())) {
     // Index order breaks ties, so the ranking does not depend on the library's sort.
-    std::sort(order.begin(), order.end(), [&rank_key](int a, int b) {
-      const double ka = rank_key(a);
-      const double kb = rank_key(b);
-      return ka < kb || (ka == kb && a < b);
+    std::sort(order.begin(), order.end(), [&rank_key, &evaluate](int a, int b) {
+      const Fitness ka = rank_key(a);
+      const Fitness kb = rank_key(b);
+      return evaluate.better(ka, kb) || (!evaluate.better(kb, ka) && a < b);
     });
     int successes = 0;
+    int violation_gains = 0;  // successes whose gain is violation removed, not cost
     for (int i = 0; i < size; ++i) {
       const auto r = static_cast<Eigen::Index>(random.index(memory));
       const double cr = std::clamp(memory_cr[r] + 0.1 * random.normal(), 0.0, 1.0);
@@ -119,28 +124,34 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
                        : x;
       }
       repair(policy, trial, population.col(i), lower, upper, random);
-      const double cost = problem.evaluate(trial);
+      const Fitness candidate = evaluate(trial);
+      const Fitness target = fitness[i];
       ++evaluations;
-      if (cost <= costs[i]) {
+      if (evaluate.no_worse(candidate, target)) {
         next.col(i) = trial;
-        next_costs[i] = cost;
+        next_fitness.set(i, candidate);
         // A tie carries no evidence that (CR, F) helped, so only gains adapt the history.
-        if (cost < costs[i]) {
+        if (evaluate.better(candidate, target)) {
           success_cr[successes] = cr;
           success_f[successes] = f;
-          success_gain[successes] = costs[i] - cost;
+          if (is_feasible(target, evaluate.tolerance())) {
+            success_gain[successes] = target.cost - candidate.cost;
+          } else {
+            success_gain[successes] = target.violation - candidate.violation;
+            ++violation_gains;
+          }
           ++successes;
         }
       } else {
         next.col(i) = population.col(i);
-        next_costs[i] = costs[i];
+        next_fitness.set(i, target);
       }
     }
 
     // Archived after the generation, so every target drew r2 from the same archive.
     if (capacity > 0) {
       for (int i = 0; i < size; ++i) {
-        if (!(next_costs[i] < costs[i])) continue;
+        if (!evaluate.better(next_fitness[i], fitness[i])) continue;
         const int place =
             archived < capacity ? archived++ : static_cast<int>(random.index(capacity));
         archive.col(place) = population.col(i);
@@ -151,7 +162,11 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
       auto gains = success_gain.head(successes);
       const double total = gains.sum();
       // An infinite gain (a parent that cost inf) would turn every weight into NaN.
-      if (!(std::isfinite(total) && total > 0.0)) gains.setOnes();
+      // Nor can a cost be weighed against a violation.
+      if (!(std::isfinite(total) && total > 0.0) ||
+          (violation_gains > 0 && violation_gains < successes)) {
+        gains.setOnes();
+      }
       const auto crs = success_cr.head(successes);
       const auto fs = success_f.head(successes);
       memory_cr[slot] = gains.dot(crs) / gains.sum();
@@ -160,13 +175,13 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
     }
 
     population.swap(next);
-    costs.swap(next_costs);
-    costs.minCoeff(&best);
-    tracker.record(costs[best], evaluations);
+    fitness.swap(next_fitness);
+    best = best_member(fitness, evaluate);
+    tracker.record(fitness[best], evaluations);
   }
 
   Eigen::VectorXd answer = population.col(best);  // before the population moves
-  return tracker.result(*stop, std::move(answer), costs[best], std::move(population));
+  return tracker.result(*stop, std::move(answer), fitness.costs[best], std::move(population));
 }
 
 }  // namespace skein::solvers

@@ -1,7 +1,10 @@
 #include "skein/solvers/stopping_rule.hpp"
 
 #include <cmath>
+#include <string>
 #include <utility>
+
+#include "skein/framework/error.hpp"
 
 namespace skein::solvers {
 
@@ -20,27 +23,42 @@ void StoppingOptions::validate(const std::string& owner) const {
   }
 }
 
-void ConvergenceTracker::record(double best_cost, long long evaluations) {
-  if (!log_.empty() && best_cost < log_[static_cast<std::size_t>(iterations_to_best_)]) {
+void ConvergenceTracker::record(const Fitness& best, long long evaluations) {
+  if (!history_.empty() &&
+      better(best, history_[static_cast<std::size_t>(iterations_to_best_)], tolerance_)) {
     iterations_to_best_ = static_cast<int>(log_.size());
   }
-  log_.push_back(best_cost);
+  log_.push_back(best.cost);
+  history_.push_back(best);
   evaluations_ = evaluations;
 }
 
+bool ConvergenceTracker::stalled_between(const Fitness& before, const Fitness& now) const {
+  const bool was_feasible = is_feasible(before, tolerance_);
+  const bool is_now_feasible = is_feasible(now, tolerance_);
+  if (was_feasible && is_now_feasible) {
+    return before.cost - now.cost <= options_.stall_tolerance * std::abs(before.cost);
+  }
+  if (is_now_feasible) return false;  // the first feasible point is progress
+  if (was_feasible) return true;      // not reached: the best never gets worse
+  return before.violation - now.violation <= options_.stall_tolerance * before.violation;
+}
+
 std::optional<SolveStatus> ConvergenceTracker::stop_reason() const {
-  if (log_.empty()) return std::nullopt;
-  const double best = log_.back();
-  if (best <= options_.target_cost) return SolveStatus::converged;
+  if (history_.empty()) return std::nullopt;
+  const Fitness& best = history_.back();
+  if (is_feasible(best, tolerance_) && best.cost <= options_.target_cost) {
+    return SolveStatus::converged;
+  }
   if (options_.max_evaluations > 0 &&
       evaluations_ + evaluations_per_generation_ > options_.max_evaluations) {
     return SolveStatus::evaluation_limit;
   }
   const int g = generation();
   const int window = options_.stall_generations;
-  if (window > 0 && g >= window) {
-    const double before = log_[static_cast<std::size_t>(g - window)];
-    if (before - best <= options_.stall_tolerance * std::abs(before)) return SolveStatus::stalled;
+  if (window > 0 && g >= window &&
+      stalled_between(history_[static_cast<std::size_t>(g - window)], best)) {
+    return SolveStatus::stalled;
   }
   if (g >= options_.max_generations) return SolveStatus::iteration_limit;
   return std::nullopt;
@@ -57,6 +75,11 @@ SolveResult ConvergenceTracker::result(SolveStatus status, Eigen::VectorXd best,
   result.iterations_to_best = iterations_to_best_;
   result.evaluations = evaluations_;
   result.best_cost_log = log_;
+  if (!history_.empty() && !is_feasible(history_.back(), tolerance_)) {
+    result.message = "no feasible point among " + std::to_string(evaluations_) +
+                     " evaluations; least total violation " +
+                     number_text(history_.back().violation);
+  }
   return result;
 }
 

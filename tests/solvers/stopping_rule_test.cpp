@@ -71,5 +71,43 @@ TEST(StoppingRule, IterationsToBestIgnoresEqualValues) {
   EXPECT_EQ(tracker.iterations_to_best(), 1);
 }
 
+// With constraints the tracker follows the best under the feasibility rule: a drop in
+// the violation of an infeasible best is progress, the first feasible point too, and
+// a target is met only by a feasible best.
+TEST(StoppingRule, AnInfeasibleBestThatLosesViolationIsProgress) {
+  StoppingOptions options;
+  options.stall_generations = 2;
+  options.stall_tolerance = 1e-3;
+  options.target_cost = 1.0;
+  const double tolerance = 1e-6;
+  ConvergenceTracker tracker(options, 10, tolerance);
+  tracker.record(Fitness{0.5, 4.0}, 1);  // below the target, but infeasible
+  EXPECT_EQ(tracker.stop_reason(), std::nullopt);
+  tracker.record(Fitness{0.5, 2.0}, 2);
+  tracker.record(Fitness{0.5, 1.0}, 3);  // the cost never moved; the violation halved twice
+  EXPECT_EQ(tracker.stop_reason(), std::nullopt);
+  EXPECT_EQ(tracker.iterations_to_best(), 2);
+  tracker.record(Fitness{0.999, 1.0}, 4);   // a cost change alone is no progress here
+  tracker.record(Fitness{0.3, 0.9995}, 5);  // 0.05 % of 1 over the window: stalled
+  EXPECT_EQ(tracker.stop_reason(), SolveStatus::stalled);
+  EXPECT_EQ(tracker.iterations_to_best(), 4);
+  // The first feasible point is progress even at a higher cost, and meets the target.
+  tracker.record(Fitness{0.8, 0.0}, 6);
+  EXPECT_EQ(tracker.iterations_to_best(), 5);
+  EXPECT_EQ(tracker.stop_reason(), SolveStatus::converged);
+  const SolveResult result =
+      tracker.result(SolveStatus::converged, Eigen::VectorXd::Zero(1), 0.8, Eigen::MatrixXd());
+  EXPECT_EQ(result.best_cost_log, (std::vector<double>{0.5, 0.5, 0.5, 0.999, 0.3, 0.8}));
+  EXPECT_TRUE(result.message.empty()) << result.message;
+}
+
+TEST(StoppingRule, AnInfeasibleBestSaysSoInTheResult) {
+  ConvergenceTracker tracker(StoppingOptions{}, 10, 1e-6);
+  tracker.record(Fitness{2.0, 0.25}, 10);
+  const SolveResult result = tracker.result(SolveStatus::iteration_limit, Eigen::VectorXd::Zero(1),
+                                            2.0, Eigen::MatrixXd());
+  EXPECT_EQ(result.message, "no feasible point among 10 evaluations; least total violation 0.25");
+}
+
 }  // namespace
 }  // namespace skein::solvers

@@ -12,6 +12,8 @@
 // mutant v = x_r1 + F (x_r2 - x_r3); binomial crossover with rate CR (one component
 // always from v) gives the trial; components outside the box are repaired by the
 // bounds policy; the trial replaces x_i if it is no worse. Generations are synchronous.
+// With constraints c(z) <= 0, "no worse" and "best" follow the feasibility rule
+// (feasibility_rule.hpp); equality constraints are refused.
 #include <string>
 
 #include "skein/framework/options.hpp"

@@ -8,7 +8,9 @@
 // crossover_probability the pair is an arithmetic crossover (a p1 + (1 - a) p2 and
 // (1 - a) p1 + a p2, a uniform in [0, 1]; children of in-box parents stay in the box),
 // otherwise copies of the parents. Each gene of each child is then reset uniformly in
-// its bounds with probability mutation_probability.
+// its bounds with probability mutation_probability. With constraints c(z) <= 0,
+// "best" (elites, tournaments, the best ever seen) follows the feasibility rule
+// (feasibility_rule.hpp).
 #include "skein/framework/options.hpp"
 #include "skein/framework/solver.hpp"
 #include "skein/solvers/stopping_rule.hpp"

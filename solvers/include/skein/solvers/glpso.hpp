@@ -15,7 +15,9 @@
 // random tournament among the pbests. The particle then moves: v = w v + c r (e_i - x),
 // |v_d| clamped, x += v, components outside the box repaired by the bounds policy with
 // their velocity zeroed. Breeding o_i and moving x_i cost one evaluation each, so a
-// generation spends two evaluations per particle.
+// generation spends two evaluations per particle. With constraints c(z) <= 0, every
+// "better" (breeding, exemplars, tournaments, pbest, gbest) follows the feasibility
+// rule (feasibility_rule.hpp).
 #include <string>
 
 #include "skein/framework/options.hpp"

@@ -8,7 +8,9 @@
 // with r1, r2 uniform per component; |v_d| is clamped to max_velocity_fraction of the
 // box's width in d; x = x + v; components leaving the box are repaired by the bounds
 // policy and their velocity is zeroed (so a particle does not keep pushing at a wall).
-// gbest is updated after the whole swarm has moved (synchronous).
+// gbest is updated after the whole swarm has moved (synchronous). With constraints
+// c(z) <= 0, pbest and gbest are the best under the feasibility rule
+// (feasibility_rule.hpp).
 #include <string>
 
 #include "skein/framework/options.hpp"

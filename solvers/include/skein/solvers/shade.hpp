@@ -19,6 +19,12 @@
 // (CR_i, F_i, improvement); after the generation, history slot k (advancing
 // cyclically) takes the improvement-weighted mean of the logged CR and weighted Lehmer
 // mean of the logged F. Generations are synchronous.
+//
+// With constraints c(z) <= 0 every comparison follows the feasibility rule
+// (feasibility_rule.hpp): the ranking that picks x_pbest, "no worse", and "strictly
+// better" for the archive and the success log. An improvement between feasible points
+// is measured in cost, any other in total violation removed; a generation whose
+// successes mix the two units weights them equally.
 #include <string>
 
 #include "skein/framework/options.hpp"

@@ -10,6 +10,13 @@
 //   iteration_limit   max_generations generations done
 // Generation 0 is the initial population; "iterations to best" is the generation at
 // which the final best cost was first reached (Fig. 9b's "iterations").
+//
+// On a problem with constraints "best" means best under the feasibility rule
+// (feasibility_rule.hpp): while no feasible point is known the best is the least
+// infeasible one, and a drop of its total violation by more than stall_tolerance of
+// itself counts as improvement, as does the first feasible point; target_cost is met
+// only by a feasible best. The log holds the best's cost either way, so it can rise
+// once, where the first feasible point replaces a cheaper infeasible one.
 #include <limits>
 #include <optional>
 #include <string>
@@ -17,6 +24,7 @@
 
 #include "skein/framework/options.hpp"
 #include "skein/framework/solver.hpp"
+#include "skein/solvers/feasibility_rule.hpp"
 
 namespace skein::solvers {
 
@@ -42,12 +50,19 @@ struct StoppingOptions {
 
 class ConvergenceTracker {
  public:
-  // `evaluations_per_generation`: what one more generation costs, for the budget.
-  ConvergenceTracker(const StoppingOptions& options, long long evaluations_per_generation)
-      : options_(options), evaluations_per_generation_(evaluations_per_generation) {}
+  // `evaluations_per_generation`: what one more generation costs, for the budget;
+  // `constraint_tolerance`: the feasibility rule's (FitnessEvaluator::tolerance()).
+  ConvergenceTracker(const StoppingOptions& options, long long evaluations_per_generation,
+                     double constraint_tolerance = 0.0)
+      : options_(options),
+        evaluations_per_generation_(evaluations_per_generation),
+        tolerance_(constraint_tolerance) {}
 
-  // Record the best cost after the initial population, then after each generation.
-  void record(double best_cost, long long evaluations);
+  // Record the best after the initial population, then after each generation.
+  void record(const Fitness& best, long long evaluations);
+  void record(double best_cost, long long evaluations) {
+    record(Fitness{best_cost, 0.0}, evaluations);
+  }
   // The reason to stop now, if any.
   std::optional<SolveStatus> stop_reason() const;
 
@@ -56,14 +71,20 @@ class ConvergenceTracker {
   const std::vector<double>& log() const { return log_; }
 
   // The solve's result: the answer and final population the backend hands over, with
-  // status, iterations, iterations_to_best, evaluations and the log from the tracker.
+  // status, iterations, iterations_to_best, evaluations and the log from the tracker;
+  // when the best recorded is infeasible, a message saying no feasible point was found
+  // (Solver::solve then marks the answer `infeasible`, naming the worst constraint).
   SolveResult result(SolveStatus status, Eigen::VectorXd best, double cost,
                      Eigen::MatrixXd final_population) const;
 
  private:
+  bool stalled_between(const Fitness& before, const Fitness& now) const;
+
   StoppingOptions options_;
   long long evaluations_per_generation_;
-  std::vector<double> log_;
+  double tolerance_;
+  std::vector<double> log_;       // the best's cost per generation
+  std::vector<Fitness> history_;  // the best's fitness per generation
   int iterations_to_best_ = 0;
   long long evaluations_ = 0;
 };
