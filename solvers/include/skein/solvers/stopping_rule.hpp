@@ -15,8 +15,8 @@
 // (feasibility_rule.hpp): while no feasible point is known the best is the least
 // infeasible one, and a drop of its total violation by more than stall_tolerance of
 // itself counts as improvement, as does the first feasible point; target_cost is met
-// only by a feasible best. The log holds the best's cost either way, so it can rise
-// once, where the first feasible point replaces a cheaper infeasible one.
+// only by a feasible best. The log holds the best's cost either way: before the first
+// feasible point that is the least infeasible point's cost, which can rise.
 #include <limits>
 #include <optional>
 #include <string>
