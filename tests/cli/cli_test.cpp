@@ -100,7 +100,8 @@ TEST(Cli, SolversListsEveryBackendWithOptionsAndDefaults) {
   EXPECT_THAT(result.out, ::testing::ContainsRegex("population +int +30 +individuals"));
   EXPECT_THAT(result.out, ::testing::ContainsRegex("max_generations +int +300"));
   // What each backend takes, so that a constrained problem's solver can be chosen.
-  EXPECT_THAT(result.out, HasSubstr("no constraints; stochastic (seeded); starts afresh"));
+  EXPECT_THAT(result.out,
+              HasSubstr("takes inequality constraints; stochastic (seeded); starts afresh"));
   EXPECT_THAT(result.out,
               HasSubstr("needs exact gradients; takes inequality and equality constraints; "
                         "warm start: previous plan"));

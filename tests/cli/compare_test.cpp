@@ -182,11 +182,11 @@ TEST(CompareProblems, ASolverThatCannotTakeTheProblemIsRefusedBeforeAnythingRuns
   testing::TempDir dir;
   const auto out = dir / "problems";
   const auto result = run_skein("compare-problems " + kPaperSim2 +
-                                " --reference nlopt:slsqp --solvers ipopt,pso"
+                                " --reference nlopt:slsqp --solvers ipopt,nlopt:lbfgs"
                                 " --set problem.collision=constraint --out " +
                                 out.string());
   EXPECT_EQ(result.status, 2);
-  EXPECT_THAT(result.err, HasSubstr("solver 'pso' cannot take constraints"));
+  EXPECT_THAT(result.err, HasSubstr("solver 'nlopt:lbfgs' cannot take constraints"));
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_EQ(run_skein("compare-problems " + kPaperSim2 + " --solvers simplex --out " + out.string())
                 .status,

@@ -585,12 +585,12 @@ TEST(FormationPlugin, CrossingWingsStartsAsPaperSim2AndTakesBothCollisionForms) 
 
 TEST(FormationPlugin, ASolverThatCannotTakeConstraintsIsRefusedBeforeTheRun) {
   try {
-    run_sim2({"problem.collision=constraint", "solver={name: pre-dmpc-de}"});
+    run_sim2({"problem.collision=constraint", "solver={name: nlopt:lbfgs}"});
     FAIL() << "no error";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("paper-sim2.yaml"));
     EXPECT_THAT(error.what(), HasSubstr("key 'solver'"));
-    EXPECT_THAT(error.what(), HasSubstr("solver 'pre-dmpc-de' cannot take constraints"));
+    EXPECT_THAT(error.what(), HasSubstr("solver 'nlopt:lbfgs' cannot take constraints"));
     EXPECT_THAT(error.what(), HasSubstr("formation.separation"));
     EXPECT_THAT(error.what(), HasSubstr("nlopt:slsqp"));
     EXPECT_THAT(error.what(), HasSubstr("ipopt"));
