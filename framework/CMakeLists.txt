@@ -32,6 +32,7 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/position_selector.cpp
     src/reference.cpp
     src/separation_term.cpp
+    src/floor_constraint.cpp
     src/tracking_term.cpp
     src/terminal_term.cpp
     src/effort_term.cpp

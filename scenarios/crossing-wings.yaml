@@ -18,6 +18,7 @@ costs:                       # Table 5: alpha, beta, r, h
 problem:
   destination_m: [5000, 0]
   collision_radius_m: 5
+  leader_holds_altitude: false  # as paper-sim2, whose figures docs/results.md quotes
   collision: penalty
   vehicle_defaults: {expected_speed_mps: 80, max_speed_mps: 90}
   vehicles:

@@ -22,6 +22,7 @@ costs:                       # Table 8: alpha, beta, r, h
 problem:
   destination_m: [5000, 0]
   collision_radius_m: 5
+  leader_holds_altitude: false  # eq. 3-10: altitude free, as the paper computed it
   mission:
     assembly: line
     altitude_m: 100

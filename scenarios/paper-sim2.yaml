@@ -18,6 +18,7 @@ costs:                       # Table 5: alpha, beta, r, h
 problem:
   destination_m: [5000, 0]
   collision_radius_m: 5
+  leader_holds_altitude: false  # eq. 3-10: altitude free, as the paper computed it
   vehicle_defaults: {expected_speed_mps: 80, max_speed_mps: 90}
   vehicles:
     - {name: uav1, start_m: [0, 0, 60], heading_deg: 0, max_speed_mps: 80}

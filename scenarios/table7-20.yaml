@@ -18,6 +18,7 @@ costs:
 problem:
   destination_m: [10000, 0]     # far enough that no run reaches it (eq. 3-10 has no arrival behaviour)
   collision_radius_m: 5
+  leader_holds_altitude: false  # eq. 3-10: altitude free, as the paper computed it
   formation_threshold_m: 142.5        # 7.5 m per wing (30 m for 4 wings, Fig. 11)
   vehicle_defaults: {expected_speed_mps: 80, max_speed_mps: 90}
   random_start:

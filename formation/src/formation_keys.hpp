@@ -11,6 +11,7 @@
 
 #include "skein/formation/circle_guidance.hpp"
 #include "skein/formation/fixed_wing.hpp"
+#include "skein/formation/formation_constraints.hpp"
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/mission.hpp"
 #include "skein/formation/random_start.hpp"
@@ -234,6 +235,9 @@ struct FormationKeys {
   std::optional<std::array<double, 2>> destination_m;
   double collision_radius_m = 5.0;
   std::string collision = "penalty";
+  double min_altitude_m = kDefaultMinAltitudeM;
+  bool leader_holds_altitude = true;
+  std::optional<double> leader_altitude_m;
   double formation_threshold_m = 30.0;
   std::optional<FormationShapeKeys> formation;
   std::optional<AssemblyKeys> assembly;
@@ -253,6 +257,15 @@ struct FormationKeys {
       KeyRules::one_of({"penalty", "constraint"}).with_noun("collision handling"));
     v("formation_threshold_m", formation_threshold_m,
       "summed wing error counted as formed (Fig. 11)", KeyRules::positive());
+    v("min_altitude_m", min_altitude_m,
+      "h_min: least altitude above ground once airborne; with collision: constraint every "
+      "DMPC plan keeps h >= h_min (formation.floor); every run reports the lowest",
+      KeyRules::nonnegative());
+    v("leader_holds_altitude", leader_holds_altitude,
+      "the leader's cost holds leader_altitude_m (formation.altitude_hold; not in eq. 3-10, "
+      "whose altitude is free: false reproduces the paper)");
+    v("leader_altitude_m", leader_altitude_m, "h_ref, the altitude the leader holds",
+      KeyRules::positive().with_default("the leader's start altitude; a mission's altitude_m"));
     v.map("formation", formation, "the wings' slots",
           KeyRules::defaults_to("required unless assembly"));
     v.map("assembly", assembly,

@@ -19,6 +19,55 @@ namespace skein::formation {
 
 namespace {
 
+// The lowest altitude of any airborne vehicle over the run. A vehicle is airborne from
+// the first recorded tick at which it is at or above its floor h_min: at t = 0 for
+// vehicles that start in flight (make_config refuses a start below the floor), after
+// take-off and the climb through h_min in a mission. A vehicle that never reaches its
+// floor (still on the runway) never counts.
+struct LowestAirborne {
+  double altitude_m = std::numeric_limits<double>::quiet_NaN();
+  double time_s = std::numeric_limits<double>::quiet_NaN();
+  int agent = -1;
+  int ticks_below_floor = 0;  // ticks with an airborne vehicle below its floor
+};
+
+LowestAirborne lowest_airborne(const Config& config, const RunRecord& record) {
+  LowestAirborne out;
+  std::vector<bool> airborne(static_cast<std::size_t>(record.agent_count()), false);
+  for (int t = 0; t < record.tick_count(); ++t) {
+    bool below = false;
+    for (int a = 0; a < record.agent_count(); ++a) {
+      const auto i = static_cast<std::size_t>(a);
+      const double h = record.positions_m[i][static_cast<std::size_t>(t)].z();
+      const double floor = config.floor_m(i);
+      if (!airborne[i] && h >= floor) airborne[i] = true;
+      if (!airborne[i]) continue;
+      below = below || h < floor;
+      if (out.agent < 0 || h < out.altitude_m) {
+        out.altitude_m = h;
+        out.time_s = record.times_s[static_cast<std::size_t>(t)];
+        out.agent = a;
+      }
+    }
+    out.ticks_below_floor += below ? 1 : 0;
+  }
+  return out;
+}
+
+void add_lowest_airborne(const Config& config, const RunRecord& record, std::vector<Metric>& out) {
+  const LowestAirborne low = lowest_airborne(config, record);
+  out.push_back({"lowest_airborne_altitude_m", low.altitude_m,
+                 "least altitude of any vehicle once airborne, i.e. from its first tick at or "
+                 "above min_altitude_m (null: none airborne)"});
+  out.push_back({"lowest_airborne_time_s", low.time_s, "when it happened"});
+  out.push_back(
+      {"lowest_airborne_agent",
+       low.agent < 0 ? std::numeric_limits<double>::quiet_NaN() : static_cast<double>(low.agent),
+       "which vehicle: its index in the agents list (0: the leader)"});
+  out.push_back({"ticks_below_floor", static_cast<double>(low.ticks_below_floor),
+                 "recorded ticks with an airborne vehicle below min_altitude_m"});
+}
+
 class Metrics {
  public:
   explicit Metrics(const Config& config)
@@ -70,6 +119,7 @@ class Metrics {
         {"ticks_below_D", static_cast<double>(below_d),
          "recorded ticks with an " + pairs + " closer than D"},
     };
+    add_lowest_airborne(config_, record, out);
     // Eq. 3-10 has no arrival behaviour: past the destination the leader turns back to it
     // and may climb (altitude is free). Runs should end before this time.
     double arrival_s = std::numeric_limits<double>::quiet_NaN();
@@ -331,6 +381,7 @@ class Metrics {
       out.push_back({"lambda_interval_empty_ticks." + name, static_cast<double>(empty_ticks),
                      "ticks at which the adaptive lambda interval was empty (lower bound used)"});
     }
+    add_lowest_airborne(config_, record, out);
     return out;
   }
 

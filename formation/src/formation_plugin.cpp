@@ -1,5 +1,7 @@
 #include "skein/formation/formation_plugin.hpp"
 
+#include <algorithm>
+
 #include "formation_keys.hpp"
 #include "formation_metrics.hpp"
 #include "formation_setup.hpp"
@@ -40,7 +42,15 @@ class FormationPlugin final : public ProblemPlugin {
   std::vector<CostTermInfo> cost_terms() const override {
     Config sample;
     sample.destination_m = Eigen::Vector2d::Zero();
-    return describe_cost(*wing_cost(sample, Vehicle{}, Eigen::Vector3d::Zero()));
+    sample.leader_altitude_m = 0.0;
+    auto terms = describe_cost(*wing_cost(sample, Vehicle{}, Eigen::Vector3d::Zero()));
+    // The wings carry every term but the leader's altitude hold.
+    for (auto& term : describe_cost(*leader_cost(sample, Vehicle{}))) {
+      const bool listed = std::any_of(terms.begin(), terms.end(),
+                                      [&](const CostTermInfo& t) { return t.name == term.name; });
+      if (!listed) terms.push_back(std::move(term));
+    }
+    return terms;
   }
   std::unique_ptr<ProblemInstance> build(const ScenarioNode& problem,
                                          const PluginContext& context) const override {

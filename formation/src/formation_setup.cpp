@@ -196,6 +196,54 @@ std::vector<Eigen::Vector3d> wing_slots(const FormationShapeKeys& keys,
   return out;
 }
 
+// The key a conflict with `key` is reported at: `key` where the file writes it, else
+// `node` itself.
+ScenarioNode key_or_node(const ScenarioNode& node, const char* key) {
+  return node.has(key) ? node[key] : node;
+}
+
+// Every vehicle DMPC flies is airborne at or above the floor h_min: a start below it, or
+// a mission that hands over below it, would leave the floor out of reach of the first
+// plan.
+void check_altitudes(const FormationKeys& keys, const ScenarioNode& problem, const Config& c) {
+  const double floor = c.min_altitude_m;
+  const std::string fix =
+      "lower problem.min_altitude_m (" + number_text(floor) + " m) or fly higher";
+  if (c.mission) {
+    const MissionSettings& m = *c.mission;
+    const bool line = m.assembly == AssemblyMode::line;
+    const double handover_m = m.guidance.orbit.altitude_m - (line ? m.climb_tolerance_m : 0.0);
+    if (handover_m < floor) {
+      key_or_node(problem["mission"], "altitude_m")
+          .fail("the mission hands over to DMPC at " + number_text(handover_m) +
+                " m altitude, below the floor once airborne; " + fix);
+    }
+    return;
+  }
+  if (keys.random_start) {
+    const ScenarioNode node = problem["random_start"];
+    if (keys.random_start->leader_start_m[2] < floor) {
+      key_or_node(node, "leader_start_m")
+          .fail("the leader starts at h = " + number_text(keys.random_start->leader_start_m[2]) +
+                " m, below the floor once airborne; " + fix);
+    }
+    if (keys.random_start->h_m.min < floor) {
+      key_or_node(node, "h_m")
+          .fail("wings may start at h = " + number_text(keys.random_start->h_m.min) +
+                " m, below the floor once airborne; " + fix);
+    }
+    return;
+  }
+  const ScenarioNode listed = problem["vehicles"];
+  for (std::size_t i = 0; i < c.vehicles.size(); ++i) {
+    const Vehicle& v = c.vehicles[i];
+    if (v.start_m.z() < floor) {
+      listed.at(i)["start_m"].fail("vehicle '" + v.name + "' starts airborne at h = " +
+                                   number_text(v.start_m.z()) + " m, below the floor; " + fix);
+    }
+  }
+}
+
 }  // namespace
 
 Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
@@ -212,7 +260,8 @@ Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
   if (keys.assembly) {
     c.assembly = guidance_settings(keys.assembly->guidance, keys.assembly->orbit.orbit);
     c.assembly->orbit.altitude_m = keys.assembly->orbit.altitude_m;
-    for (const char* key : {"formation", "destination_m", "collision"}) {
+    for (const char* key : {"formation", "destination_m", "collision", "leader_holds_altitude",
+                            "leader_altitude_m"}) {
       if (problem.has(key)) {
         problem[key].fail(std::string("'") + key +
                           "' does not apply with 'assembly': every vehicle flies circle "
@@ -226,6 +275,7 @@ Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
   }
   c.collision_radius_m = keys.collision_radius_m;
   c.collision_as_constraint = keys.collision == "constraint";
+  c.min_altitude_m = keys.min_altitude_m;
   c.formation_threshold_m = keys.formation_threshold_m;
 
   Vehicle defaults;
@@ -250,6 +300,20 @@ Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
   }
 
   if (c.assembly) return c;
+  check_altitudes(keys, problem, c);
+  if (keys.leader_holds_altitude) {
+    // h_ref: where DMPC flight begins, at the leader's start or a mission's altitude.
+    c.leader_altitude_m = keys.leader_altitude_m.value_or(
+        c.mission ? c.mission->guidance.orbit.altitude_m : c.vehicles.front().start_m.z());
+    if (*c.leader_altitude_m < c.min_altitude_m) {
+      problem["leader_altitude_m"].fail(
+          "the leader would hold " + number_text(*c.leader_altitude_m) +
+          " m, below problem.min_altitude_m (" + number_text(c.min_altitude_m) + " m)");
+    }
+  } else if (keys.leader_altitude_m) {
+    problem["leader_altitude_m"].fail(
+        "applies only when the leader holds its altitude (leader_holds_altitude: true)");
+  }
   const ScenarioNode formation = problem["formation"];
   c.wing_slots_m = wing_slots(*keys.formation, formation, keys.vehicles.has_value(), c);
   if (c.mission) {
@@ -270,7 +334,10 @@ Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
   return c;
 }
 
-std::shared_ptr<Cost> leader_cost(const Config& c, const Vehicle& v) {
+namespace {
+
+// The terms every vehicle carries.
+std::shared_ptr<Cost> shared_cost(const Config& c, const Vehicle& v) {
   auto cost = std::make_shared<Cost>();
   cost->add(std::make_shared<EffortTerm>(), 10.0);                     // beta
   cost->add(std::make_shared<HeadingTerm>(c.destination_m), 50.0);     // r
@@ -282,12 +349,29 @@ std::shared_ptr<Cost> leader_cost(const Config& c, const Vehicle& v) {
   return cost;
 }
 
+}  // namespace
+
+// w_h = 1 per m^2. Evolutionary backends sample flight-path rates across their range,
+// which moves h by metres within a plan; a heavier weight lets that term drown the
+// heading term (r = 50 per rad^2) and the leader's heading wanders, swinging slots a
+// kilometre behind it. On table7-40 (pre-dmpc-de) w_h = 10, 1, 0.1 held the leader within
+// 60 +-1, +-2, +-5 m with heading spans of 0.50, 0.41, 0.17 rad (docs/formation.md).
+constexpr double kAltitudeHoldWeight = 1.0;
+
+std::shared_ptr<Cost> leader_cost(const Config& c, const Vehicle& v) {
+  auto cost = shared_cost(c, v);
+  if (c.leader_altitude_m) {
+    cost->add(std::make_shared<AltitudeHoldTerm>(*c.leader_altitude_m), kAltitudeHoldWeight);
+  }
+  return cost;
+}
+
 // Weights: Table 5 (alpha, beta, r, h = 100, 10, 50, 50), eta = 1e4 (a reading).
 std::shared_ptr<Cost> wing_cost(const Config& c, const Vehicle& v, const Eigen::Vector3d& slot_m) {
   auto cost = std::make_shared<Cost>();
   cost->add(std::make_shared<TerminalSlotTerm>(0, slot_m), 1.0);
   cost->add(std::make_shared<SlotTrackingTerm>(0, slot_m), 100.0);  // alpha
-  const auto shared = leader_cost(c, v);  // the terms every vehicle carries
+  const auto shared = shared_cost(c, v);
   for (const auto& entry : shared->entries()) cost->add(entry.term, entry.weight);
   return cost;
 }
@@ -319,6 +403,7 @@ std::vector<AgentSetup> make_agents(const Config& config,
     agent.cost = i == 0 ? leader_cost(config, v) : wing_cost(config, v, config.wing_slots_m[i - 1]);
     if (config.collision_as_constraint) {
       agent.constraints.push_back(separation_constraint(config.collision_radius_m));
+      agent.constraints.push_back(floor_constraint(config.floor_m(i)));
     }
     if (mission) {
       const MissionController::Vehicle flying{static_cast<int>(i), v.expected_speed_mps,

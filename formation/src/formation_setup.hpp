@@ -11,6 +11,7 @@
 
 #include "skein/formation/circle_guidance.hpp"
 #include "skein/formation/fixed_wing.hpp"
+#include "skein/formation/formation_constraints.hpp"
 #include "skein/formation/mission.hpp"
 #include "skein/framework/plugin.hpp"
 
@@ -36,9 +37,19 @@ struct Config {
   Eigen::Vector2d destination_m = Eigen::Vector2d::Zero();
   double collision_radius_m = 5.0;
   bool collision_as_constraint = false;
+  // h_min: the least altitude above ground once airborne (problem.min_altitude_m).
+  double min_altitude_m = kDefaultMinAltitudeM;
+  // h_ref of the leader's formation.altitude_hold; unset: altitude free, as in eq. 3-10.
+  std::optional<double> leader_altitude_m;
   double formation_threshold_m = 30.0;
   std::vector<Vehicle> vehicles;              // [0] is the leader
   std::vector<Eigen::Vector3d> wing_slots_m;  // offset of wing i at [i - 1]
+
+  // The altitude floor of vehicle `agent` (0 is the leader) in metres once it is
+  // airborne: the same h_min for every vehicle today. What a safety layer keeps every
+  // vehicle's committed plan above; with collision: constraint it is also each DMPC
+  // problem's formation.floor.
+  double floor_m(std::size_t /*agent*/) const { return min_altitude_m; }
 };
 
 // Throws InputError naming the file, line and key of any bad or conflicting entry;

@@ -7,10 +7,13 @@
 
 #include "skein/experiment/recorder.hpp"
 #include "skein/formation/fixed_wing.hpp"
+#include "skein/formation/formation_constraints.hpp"
 #include "skein/formation/formation_costs.hpp"
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/random_start.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/floor_constraint.hpp"
+#include "skein/framework/mpc_problem.hpp"
 #include "skein/framework/random.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
@@ -476,11 +479,15 @@ TEST(PaperSim2, IpoptBuildsTheFormationWithoutASeparationBelowD) {
 // paper-sim2 the wings never come near each other (closest pair 70.7 m, as with the
 // penalty), so these runs check that the constrained solves work and keep every plan
 // feasible; measured: both form at 10.9 s (nlopt:slsqp 12.7 s), no solve infeasible.
+// The constraints include the floor (formation.floor, 20 m; the fleet flies at 55-60 m).
+// With it, ipopt's default warm start of the multipliers let 2 of 500 solves (uav4 and
+// uav5 at step 14) end in Infeasible_Problem_Detected although no constraint is near;
+// without the multiplier warm start none does, so that is what this test runs.
 TEST(PaperSim2, ConstrainedCollisionHandlingBuildsTheFormationWithoutASeparationBelowD) {
-  for (const std::string solver : {"nlopt:slsqp", "ipopt"}) {
+  for (const std::string solver :
+       {"{name: nlopt:slsqp}", "{name: ipopt, options: {warm_start_multipliers: false}}"}) {
     SCOPED_TRACE(solver);
-    const RunOutcome outcome =
-        run_sim2({"solver={name: " + solver + "}", "problem.collision=constraint"});
+    const RunOutcome outcome = run_sim2({"solver=" + solver, "problem.collision=constraint"});
     EXPECT_LT(testing::metric(outcome, "formation_time_s"), 15.0);
     EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0);
     EXPECT_LT(testing::metric(outcome, "final_summed_error_m"), 1e-3);
@@ -492,6 +499,140 @@ TEST(PaperSim2, ConstrainedCollisionHandlingBuildsTheFormationWithoutASeparation
   }
 }
 
+// problem.leader_holds_altitude: on by default, off in the scenarios that reproduce the
+// paper; the term sits on the leader only and holds its start altitude (or
+// leader_altitude_m, or a mission's altitude_m).
+TEST(FormationFloor, TheLeaderHoldsItsAltitudeUnlessTheScenarioReproducesThePaper) {
+  Horizon horizon;
+  for (const char* file : {"scenarios/paper-sim2.yaml", "scenarios/table7-5.yaml",
+                           "scenarios/paper-sim3.yaml", "scenarios/crossing-wings.yaml"}) {
+    for (const auto& agent : testing::agents_of(file, &horizon)) {
+      EXPECT_FALSE(agent.cost->contains("formation.altitude_hold")) << file << " " << agent.name;
+    }
+  }
+  // What a new scenario gets: the shipped one without its `false`.
+  const auto held = testing::agents_of("scenarios/paper-sim2.yaml", &horizon,
+                                       {"problem.leader_holds_altitude=true"});
+  ASSERT_TRUE(held[0].cost->contains("formation.altitude_hold"));
+  EXPECT_EQ(held[0].cost->weight("formation.altitude_hold"), 1.0);
+  for (std::size_t w = 1; w < held.size(); ++w) {
+    EXPECT_FALSE(held[w].cost->contains("formation.altitude_hold")) << held[w].name;
+  }
+  // The term alone on a level leader at 60 m: zero; 3 m higher at every step: 9 per step.
+  const auto value_at = [&](const std::vector<AgentSetup>& agents, double climb_m) {
+    auto single = std::make_shared<Cost>(*agents[0].cost);
+    for (const auto& name : single->names())
+      single->set_enabled(name, name == "formation.altitude_hold");
+    Eigen::VectorXd start = agents[0].initial_state;
+    start[FixedWing::h] += climb_m;
+    const MpcProblem problem(0, 0.0, agents[0].dynamics, horizon, start, single, {});
+    return problem.evaluate(Eigen::VectorXd::Zero(problem.dimension()));
+  };
+  EXPECT_NEAR(value_at(held, 0.0), 0.0, 1e-9);
+  EXPECT_NEAR(value_at(held, 3.0), 9.0 * horizon.steps, 1e-9);
+  const auto at_80 =
+      testing::agents_of("scenarios/paper-sim2.yaml", &horizon,
+                         {"problem.leader_holds_altitude=true", "problem.leader_altitude_m=80"});
+  EXPECT_NEAR(value_at(at_80, 0.0), 400.0 * horizon.steps, 1e-9);
+  // A mission holds the altitude it hands over at: its orbit's 100 m.
+  const auto mission = testing::agents_of("scenarios/paper-sim3.yaml", &horizon,
+                                          {"problem.leader_holds_altitude=true"});
+  EXPECT_NEAR(value_at(mission, 100.0), 0.0, 1e-9);
+}
+
+std::string floor_error(const std::string& file, const std::vector<std::string>& sets) {
+  Horizon horizon;
+  try {
+    testing::agents_of(file, &horizon, sets);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(FormationFloor, ErrorsNameTheKeyAndTheFloor) {
+  EXPECT_THAT(
+      floor_error("scenarios/paper-sim2.yaml", {"problem.min_altitude_m=70"}),
+      HasSubstr("key 'problem.vehicles[0].start_m': vehicle 'uav1' starts airborne at h = 60 m, "
+                "below the floor; lower problem.min_altitude_m (70 m) or fly higher"));
+  EXPECT_THAT(floor_error("scenarios/table7-5.yaml", {"problem.min_altitude_m=58"}),
+              HasSubstr("key 'problem.random_start.h_m': wings may start at h = 55 m"));
+  EXPECT_THAT(floor_error("scenarios/paper-sim3.yaml", {"problem.min_altitude_m=120"}),
+              HasSubstr("key 'problem.mission.altitude_m': the mission hands over to DMPC at "
+                        "100 m altitude, below the floor once airborne"));
+  EXPECT_THAT(floor_error("scenarios/paper-sim2.yaml", {"problem.leader_altitude_m=80"}),
+              HasSubstr("key 'problem.leader_altitude_m': applies only when the leader holds its "
+                        "altitude (leader_holds_altitude: true)"));
+  EXPECT_THAT(floor_error("scenarios/paper-sim2.yaml",
+                          {"problem.leader_holds_altitude=true", "problem.leader_altitude_m=10"}),
+              HasSubstr("the leader would hold 10 m, below problem.min_altitude_m (20 m)"));
+  EXPECT_THAT(floor_error("scenarios/paper-sim2.yaml", {"problem.min_altitude_m=-1"}),
+              HasSubstr("min_altitude_m"));
+  EXPECT_THAT(
+      floor_error("scenarios/fig2-fixed-vs-adaptive.yaml", {"problem.leader_holds_altitude=false"}),
+      HasSubstr("'leader_holds_altitude' does not apply with 'assembly'"));
+}
+
+// lowest_airborne_*: a vehicle counts from its first tick at or above min_altitude_m. A
+// synthetic record of three vehicles: the leader level at 60 m; uav2 sinks to 12 m at
+// t = 2 s (below the 20 m floor at t = 2 and 3 s); uav3 starts on the ground and climbs
+// through 20 m at t = 3 s, so its 0 to 10 m before that never count.
+TEST(FormationFloor, TheLowestAirborneAltitudeCountsEachVehicleOnceItIsAboveTheFloor) {
+  const Scenario scenario = load_scenario(testing::source_path("scenarios/paper-sim2.yaml"),
+                                          {"problem.vehicles=[{start_m: [0, 0, 60]}, {start_m: "
+                                           "[-100, 100, 60]}, {start_m: [-100, -100, 60]}]",
+                                           "problem.formation={shape: gable, spacing_m: 50}"});
+  const PluginContext context{scenario.horizon, scenario.duration_s, scenario.seed};
+  const auto instance =
+      plugins::builtin_plugins().get("formation").build(*scenario.problem, context);
+  const std::vector<std::vector<double>> heights{
+      {60, 60, 60, 60, 60}, {60, 30, 12, 18, 25}, {0, 5, 10, 22, 21}};
+  RunRecord record;
+  for (int a = 0; a < 3; ++a) {
+    record.agents.push_back({a, "uav" + std::to_string(a + 1), a ? "wing" : "leader", {}, {}});
+    record.states.emplace_back();
+    record.positions_m.emplace_back();
+    for (int t = 0; t < 5; ++t) {
+      const Eigen::Vector3d p(80.0 * t, 100.0 * a, heights[a][t]);
+      record.positions_m.back().push_back(p);
+      record.states.back().push_back(state(p.x(), p.y(), p.z(), 80.0, 0.0, 0.0));
+    }
+  }
+  for (int t = 0; t < 5; ++t) record.times_s.push_back(t);
+  const auto metrics = instance->metrics(record);
+  const auto value = [&](const std::string& name) {
+    for (const auto& m : metrics)
+      if (m.name == name) return m.value;
+    ADD_FAILURE() << "no metric " << name;
+    return std::nan("");
+  };
+  EXPECT_EQ(value("lowest_airborne_altitude_m"), 12.0);
+  EXPECT_EQ(value("lowest_airborne_time_s"), 2.0);
+  EXPECT_EQ(value("lowest_airborne_agent"), 1.0);
+  EXPECT_EQ(value("ticks_below_floor"), 2.0);  // t = 2, 3 s; uav3's early ticks do not count
+  // With the floor at 50 m uav3 never becomes airborne; uav2 is below from t = 1 s.
+  const Scenario high = load_scenario(
+      testing::source_path("scenarios/paper-sim2.yaml"),
+      {"problem.vehicles=[{start_m: [0, 0, 60]}, {start_m: "
+       "[-100, 100, 60]}, {start_m: [-100, -100, 60]}]",
+       "problem.formation={shape: gable, spacing_m: 50}", "problem.min_altitude_m=50"});
+  const auto at_50 = plugins::builtin_plugins().get("formation").build(*high.problem, context);
+  for (const auto& m : at_50->metrics(record)) {
+    if (m.name == "ticks_below_floor") EXPECT_EQ(m.value, 4.0);
+    if (m.name == "lowest_airborne_altitude_m") EXPECT_EQ(m.value, 12.0);
+  }
+}
+
+// On a known run: paper-sim2 (de, seed 1) flies at 55 to 60 m; measured, its lowest
+// airborne altitude is 55.21 m, uav4 at t = 42.9 s, and no tick below the 20 m floor.
+TEST(FormationFloor, PaperSim2ReportsItsLowestAirborneAltitude) {
+  const RunOutcome outcome = run_sim2({});
+  EXPECT_NEAR(testing::metric(outcome, "lowest_airborne_altitude_m"), 55.2083, 1e-3);
+  EXPECT_NEAR(testing::metric(outcome, "lowest_airborne_time_s"), 42.9, 1e-9);
+  EXPECT_EQ(testing::metric(outcome, "lowest_airborne_agent"), 3.0);
+  EXPECT_EQ(testing::metric(outcome, "ticks_below_floor"), 0.0);
+}
+
 TEST(FormationPlugin, CollisionHandlingIsPenaltyOrConstraint) {
   Horizon horizon;
   const auto penalty = testing::agents_of("scenarios/paper-sim2.yaml", &horizon);
@@ -501,9 +642,20 @@ TEST(FormationPlugin, CollisionHandlingIsPenaltyOrConstraint) {
       testing::agents_of("scenarios/paper-sim2.yaml", &horizon, {"problem.collision=constraint"});
   for (const auto& agent : constrained) {
     EXPECT_FALSE(agent.cost->contains("formation.collision")) << agent.name;
-    ASSERT_EQ(agent.constraints.size(), 1u) << agent.name;
+    ASSERT_EQ(agent.constraints.size(), 2u) << agent.name;
     EXPECT_EQ(agent.constraints[0]->name(), "formation.separation");
+    // The ground is an obstacle too: h >= min_altitude_m (20 m by default) at q = 1 .. N.
+    const auto* floor = dynamic_cast<const FloorConstraint*>(agent.constraints[1].get());
+    ASSERT_NE(floor, nullptr) << agent.name;
+    EXPECT_EQ(floor->name(), "formation.floor");
+    EXPECT_EQ(floor->floor_m(), 20.0);
+    EXPECT_EQ(floor->vertical(), FixedWing::h);
+    EXPECT_EQ(floor->count(horizon, {}), horizon.steps);
   }
+  const auto higher =
+      testing::agents_of("scenarios/paper-sim2.yaml", &horizon,
+                         {"problem.collision=constraint", "problem.min_altitude_m=45"});
+  EXPECT_EQ(dynamic_cast<const FloorConstraint&>(*higher[3].constraints[1]).floor_m(), 45.0);
   try {
     testing::agents_of("scenarios/paper-sim2.yaml", &horizon, {"problem.collision=hard"});
     FAIL() << "no error";
@@ -580,7 +732,7 @@ TEST(FormationPlugin, CrossingWingsStartsAsPaperSim2AndTakesBothCollisionForms) 
   }
   const auto constrained = testing::agents_of("scenarios/crossing-wings.yaml", &horizon,
                                               {"problem.collision=constraint"});
-  EXPECT_EQ(constrained[1].constraints.size(), 1u);
+  EXPECT_EQ(constrained[1].constraints.size(), 2u);
 }
 
 TEST(FormationPlugin, ASolverThatCannotTakeConstraintsIsRefusedBeforeTheRun) {

@@ -3,6 +3,7 @@
 // values and a Hessian that matches central differences of that gradient. Terms are
 // checked one at a time (all others switched off) at several random plans.
 #include <set>
+#include <utility>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -87,9 +88,14 @@ void check_term(const MpcProblem& problem, const std::string& what, std::uint64_
 TEST(Derivatives, EveryPluginTermMatchesFiniteDifferences) {
   int checked = 0;
   std::set<std::string> terms_seen;
-  for (const std::string file : {"scenarios/paper-sim2.yaml", "scenarios/rendezvous-4.yaml"}) {
+  // paper-sim2 twice: as the paper computes it, and with the leader holding its altitude.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases{
+      {"scenarios/paper-sim2.yaml", {}},
+      {"scenarios/paper-sim2.yaml", {"problem.leader_holds_altitude=true"}},
+      {"scenarios/rendezvous-4.yaml", {}}};
+  for (const auto& [file, sets] : cases) {
     Horizon horizon;
-    auto agents = testing::agents_of(file, &horizon);
+    auto agents = testing::agents_of(file, &horizon, sets);
     for (int self = 0; self < static_cast<int>(agents.size()); ++self) {
       const auto neighbours = testing::neighbours_of(agents, self, horizon);
       // The agent's own previous broadcast, offset a little, for consistency terms.
@@ -147,14 +153,15 @@ TEST(Derivatives, TheCollisionTermsAreDifferentiatedWhereTheyAreActive) {
   check_term(problem, "rendezvous.collision near a neighbour", 4);
 }
 
-// The constraint Jacobian matches central differences of the constraint values, and
-// the multiplier-weighted constraint Hessian central differences of lambda^T J.
+// The constraint Jacobian (separation and floor) matches central differences of the
+// constraint values, and the multiplier-weighted constraint Hessian central differences
+// of lambda^T J.
 TEST(Derivatives, TheSeparationConstraintsMatchFiniteDifferences) {
   Horizon horizon;
   auto agents =
       testing::agents_of("scenarios/paper-sim2.yaml", &horizon, {"problem.collision=constraint"});
   for (int self = 0; self < static_cast<int>(agents.size()); ++self) {
-    ASSERT_EQ(agents[self].constraints.size(), 1u);
+    ASSERT_EQ(agents[self].constraints.size(), 2u);  // separation, then the floor
     auto neighbours = testing::neighbours_of(agents, self, horizon);
     // Bring one neighbour's prediction close, where the constraint matters.
     neighbours[0].positions_m.colwise() += agents[self].initial_state.head<3>() -
@@ -164,7 +171,7 @@ TEST(Derivatives, TheSeparationConstraintsMatchFiniteDifferences) {
                              agents[self].cost, neighbours, std::nullopt, agents[self].constraints);
     const int n = problem.dimension();
     const int m = problem.constraint_count();
-    ASSERT_EQ(m, horizon.steps * 4);
+    ASSERT_EQ(m, horizon.steps * 4 + horizon.steps);
     ASSERT_TRUE(problem.has_hessian());
     Random random(static_cast<std::uint64_t>(self) + 11);
     const Eigen::VectorXd z = plan_near_the_middle(problem, random);
@@ -206,6 +213,8 @@ TEST(Derivatives, TheSeparationConstraintsMatchFiniteDifferences) {
     EXPECT_THAT(problem.constraint_label(horizon.steps + 1),
                 HasSubstr("separation from agent " + std::to_string(neighbours[1].agent_id) +
                           " at k+2 of agent " + std::to_string(self)));
+    EXPECT_THAT(problem.constraint_label(horizon.steps * 4 + 2),
+                HasSubstr("floor at k+3 of agent " + std::to_string(self)));
   }
 }
 

@@ -14,6 +14,7 @@
 #include "skein/framework/differentiable_dynamics.hpp"
 #include "skein/framework/effort_term.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/floor_constraint.hpp"
 #include "skein/framework/formation_error.hpp"
 #include "skein/framework/mpc_problem.hpp"
 #include "skein/framework/random.hpp"
@@ -31,6 +32,7 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
+using ::testing::ThrowsMessage;
 
 // A planar point mass: state [x, y, vx, vy], control [ax, ay].
 class PointMass final : public DifferentiableDynamics<PointMass> {
@@ -155,6 +157,67 @@ TEST(SeparationConstraint, ForbidsTheClosestApproachWithinAnInterval) {
                                      {.distance_m = 0.5, .sampling = SeparationSampling::samples});
   sampled.values(p.context(), out);
   EXPECT_NEAR(out[0], 0.5 - std::hypot(20.0, 0.1), 1e-12);
+}
+
+TEST(FloorConstraint, KeepsTheVerticalComponentAboveTheFloorAtEveryPlannedStep) {
+  // The point mass's y read as the height: 5, 3, 1.5, -2 m at q = 0 .. 3.
+  Plan p;
+  p.horizon = Horizon{3, 0.5};
+  p.states = Eigen::MatrixXd::Zero(4, 4);
+  p.states.row(1) << 5.0, 3.0, 1.5, -2.0;
+  p.controls = Eigen::MatrixXd::Zero(2, 3);
+  const FloorConstraint floor("t.floor", {1}, {.floor_m = 2.0});
+  ASSERT_EQ(floor.count(p.horizon, p.neighbours), 3);
+  Eigen::VectorXd out(3);
+  floor.values(p.context(), out);
+  EXPECT_NEAR(out[0], 2.0 - 3.0, 1e-12);  // q = 0 (5 m) is not constrained
+  EXPECT_NEAR(out[1], 2.0 - 1.5, 1e-12);
+  EXPECT_NEAR(out[2], 2.0 + 2.0, 1e-12);
+  EXPECT_EQ(floor.label(0, p.horizon, p.neighbours), "floor at k+1");
+  EXPECT_EQ(floor.label(2, p.horizon, p.neighbours), "floor at k+3");
+  EXPECT_EQ(floor.floor_m(), 2.0);
+  EXPECT_EQ(floor.vertical(), 1);
+  EXPECT_EQ(floor.description(), "state 1 >= 2 m, q = 1..N");
+
+  // A range q = 2 .. N-1 sets one value, for k+2.
+  const FloorConstraint middle("t.floor", {1},
+                               {.floor_m = 2.0, .steps = {.first = 2, .end_offset = 1}});
+  ASSERT_EQ(middle.count(p.horizon, p.neighbours), 1);
+  Eigen::VectorXd one(1);
+  middle.values(p.context(), one);
+  EXPECT_NEAR(one[0], 0.5, 1e-12);
+  EXPECT_EQ(middle.label(0, p.horizon, p.neighbours), "floor at k+2");
+  EXPECT_EQ(middle.description(), "state 1 >= 2 m, q = 2..N-1");
+
+  // A negative floor (ground below the datum) is a floor like any other.
+  const FloorConstraint below("t.floor", {1}, {.floor_m = -3.0});
+  below.values(p.context(), out);
+  EXPECT_NEAR(out[2], -3.0 + 2.0, 1e-12);
+}
+
+TEST(FloorConstraint, RefusesWhatIsNotOneComponentAFiniteFloorAndAPositiveTolerance) {
+  EXPECT_THAT(
+      [] {
+        FloorConstraint("t.floor", {0, 1}, {});
+      },
+      ThrowsMessage<Error>(HasSubstr("t.floor: the floor reads one vertical state "
+                                     "component (got 2)")));
+  EXPECT_THAT(
+      [] {
+        FloorConstraint("t.floor", {1}, {.floor_m = std::numeric_limits<double>::quiet_NaN()});
+      },
+      ThrowsMessage<Error>(HasSubstr("the floor must be finite")));
+  EXPECT_THAT([] { FloorConstraint("t.floor", {1}, {.tolerance_m = 0.0}); },
+              ThrowsMessage<Error>(HasSubstr("the tolerance must be positive (got 0)")));
+  EXPECT_THAT([] { FloorConstraint("t.floor", {1}, {.steps = {.first = -1}}); },
+              ThrowsMessage<Error>(HasSubstr("the step range must not be negative")));
+  // The selector is checked against the dynamics on evaluation.
+  Plan p;
+  p.states = Eigen::MatrixXd::Zero(4, 2);
+  p.controls = Eigen::MatrixXd::Zero(2, 1);
+  const FloorConstraint beyond("t.floor", {4}, {});
+  Eigen::VectorXd out(1);
+  EXPECT_THROW(beyond.values(p.context(), out), Error);
 }
 
 TEST(TrackingTerm, FollowsAMovingReferenceWithAnOffset) {
@@ -349,6 +412,44 @@ TEST(ConstraintDerivatives, SeparationJacobianMatchesCentralDifferences) {
     EXPECT_LT((jacobian.col(i) - fd).cwiseAbs().maxCoeff(), 1e-5) << "column " << i;
   }
   EXPECT_EQ(problem.constraint_label(2), "separation from agent 4 at k+3 of agent 0 at t = 0 s");
+}
+
+TEST(ConstraintDerivatives, FloorJacobianMatchesCentralDifferences) {
+  // Rising through the floor at 0.2 m: some steps violate it, some keep it.
+  const auto dynamics = std::make_shared<PointMass>();
+  const Horizon horizon{4, 0.5};
+  auto cost = std::make_shared<Cost>();
+  cost->add(std::make_shared<EffortTerm>("t.effort"));
+  const MpcProblem problem(
+      0, 0.0, dynamics, horizon, Eigen::Vector4d(0.0, 0.0, 1.0, 0.4), cost, {}, std::nullopt,
+      {std::make_shared<FloorConstraint>("t.floor", PositionSelector{1},
+                                         FloorConstraint::Settings{.floor_m = 0.2})});
+  ASSERT_EQ(problem.inequality_constraint_count(), 4);
+  const int n = problem.dimension();
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    Random random(seed);
+    Eigen::VectorXd z(n);
+    for (int i = 0; i < n; ++i) z[i] = 2.0 * random.uniform() - 1.0;
+    Eigen::VectorXd values(4), up_values(4), down_values(4), plain(4);
+    Eigen::MatrixXd jacobian(4, n);
+    problem.evaluate_constraint_jacobian(z, values, jacobian);
+    problem.evaluate_constraints(z, plain);
+    EXPECT_LT((values - plain).cwiseAbs().maxCoeff(), 1e-12);
+    for (int i = 0; i < n; ++i) {
+      Eigen::VectorXd up = z, down = z;
+      up[i] += 1e-6;
+      down[i] -= 1e-6;
+      problem.evaluate_constraints(up, up_values);
+      problem.evaluate_constraints(down, down_values);
+      const Eigen::VectorXd fd = (up_values - down_values) / 2e-6;
+      EXPECT_LT((jacobian.col(i) - fd).cwiseAbs().maxCoeff(), 1e-5)
+          << "seed " << seed << " column " << i;
+    }
+    // y(k+1) = 0.4 dt + a_y dt^2 / 2: its row is a_y(k)'s alone, -dt^2 / 2.
+    EXPECT_NEAR(jacobian(0, 1), -0.125, 1e-12);
+    EXPECT_NEAR(jacobian(0, 0), 0.0, 1e-12);
+  }
+  EXPECT_EQ(problem.constraint_label(3), "floor at k+4 of agent 0 at t = 0 s");
 }
 
 // A plain term, written without derivatives.

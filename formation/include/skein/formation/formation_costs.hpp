@@ -12,8 +12,13 @@
 //   formation.collision      sum_{j != i} [len(p_i(k), p_j(k|k-1))
 //                            + sum_{m=1}^{N-2} len(p_i(k+m|k), p_j(k+m|k-1))]   (eta)
 //                            len(d) = 2D - d if d < 2D, else 0                  (eq. 3-9)
+//   formation.altitude_hold  sum_{q=1}^{N} (h_1(k+q|k) - h_ref)^2, leader only    (w_h)
 //
-// The leader carries no slot terms. Readings (SPEC, docs/formation.md): the terminal
+// The leader carries no slot terms. formation.altitude_hold is not in eq. 3-10, which
+// leaves altitude free: with nothing to hold it the leader drifts, its wings follow their
+// slots down with it, and table7-40 (pre-dmpc-de) sank from 60 m to -16 m in 80 s. It is
+// on by default (problem.leader_holds_altitude) and off in the scenarios that reproduce
+// the paper's figures (docs/formation.md). Readings (SPEC, docs/formation.md): the terminal
 // slot is built on the leader's prediction at k+N (its step-(k-1) prediction extended by
 // one held step), not on its state at k; the effort term sums the controls in their SI
 // units (m/s^2, rad/s) unscaled; a wing that does not hear the leader has slot terms 0.
@@ -129,6 +134,25 @@ class SpeedTerm final : public skein::TrackingTerm {
   std::string description() const override {
     return "squared deviation from the expected speed V_0, q = 0..N-1 (h)";
   }
+};
+
+// (h - h_ref)^2 over the plan: the tracking of a fixed one-component reference, the
+// altitude. q = 1 .. N charges every altitude the plan moves (h(k) is given).
+class AltitudeHoldTerm final : public skein::TrackingTerm {
+ public:
+  explicit AltitudeHoldTerm(double altitude_m)
+      : skein::TrackingTerm("formation.altitude_hold", {FixedWing::h},
+                            Reference::fixed(Eigen::VectorXd::Constant(1, altitude_m)),
+                            StepRange{.first = 1, .end_offset = 0}),
+        altitude_m_(altitude_m) {}
+  std::string description() const override {
+    return "leader: squared deviation from the held altitude h_ref, m, q = 1..N (not in "
+           "eq. 3-10)";
+  }
+  double altitude_m() const { return altitude_m_; }
+
+ private:
+  double altitude_m_;  // h_ref
 };
 
 class CollisionTerm final : public DifferentiableTerm<CollisionTerm> {
