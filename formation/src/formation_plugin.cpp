@@ -24,9 +24,9 @@ class FormationInstance final : public ProblemInstance {
   MetricTable step_metrics(const RunRecord& record) const override {
     return formation_step_metrics(config_, record);
   }
-  // D is the collision radius (the metrics' "ticks below D").
+  // D is the collision radius (the metrics' "ticks below D"); the floor min_altitude_m.
   SafetyDefaults safety_defaults() const override {
-    return {config_.collision_radius_m, std::nullopt, PositionSelector{0, 1, 2}};
+    return {config_.collision_radius_m, config_.min_altitude_m, PositionSelector{0, 1, 2}};
   }
 
  private:

@@ -4,6 +4,7 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/mpc_controller.hpp"
+#include "skein/framework/floor_constraint.hpp"
 #include "skein/framework/separation_constraint.hpp"
 
 namespace skein {
@@ -118,8 +119,17 @@ void add_safety_constraints(const SafetySettings& safety, const SafetyDefaults& 
   const auto separation = std::make_shared<SeparationConstraint>(
       "safety.separation", *defaults.position,
       SeparationConstraint::Settings{.distance_m = safety.separation_m + safety.margin_m});
+  // The floor on the position's up component, when the problem has one.
+  std::shared_ptr<FloorConstraint> floor;
+  if (safety.floor_m && defaults.position->size() == 3) {
+    floor = std::make_shared<FloorConstraint>(
+        "safety.floor", PositionSelector{(*defaults.position)[2]},
+        FloorConstraint::Settings{.floor_m = *safety.floor_m + safety.margin_m});
+  }
   for (AgentSetup& agent : agents) {
-    if (agent.cost) agent.constraints.push_back(separation);
+    if (!agent.cost) continue;
+    agent.constraints.push_back(separation);
+    if (floor) agent.constraints.push_back(floor);
   }
 }
 
