@@ -100,6 +100,7 @@ int run(const RunArguments& a) {
               << "\n";
   }
   std::cout << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
+  for (const auto& warning : outcome.warnings) std::cout << "warning     " << warning << "\n";
   if (outcome.faults != "no faults") {
     std::cout << "faults      " << outcome.faults << "; " << record.messages_lost << " of "
               << record.messages_lost + record.messages_delivered << " broadcasts not heard\n";

@@ -309,6 +309,7 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   summary["network"] = outcome.network;
   summary["safety"] = outcome.safety;
   summary["faults"] = outcome.faults;
+  summary["warnings"] = outcome.warnings;
   summary["messages"] = {{"delivered", record.messages_delivered}, {"lost", record.messages_lost}};
   summary["agents"] = record.agent_count();
   summary["base_period_s"] = outcome.base_period_s;

@@ -258,6 +258,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   record.states.resize(n);
   record.controls.resize(n);
   record.positions_m.resize(n);
+  record.heard_ever.assign(n, std::vector<char>(n, 0));
   MessageBoard board(n, faults);
   std::vector<Eigen::VectorXd> held(n);
   std::vector<int> modes(n, 0);  // each agent's last broadcast mode
@@ -375,6 +376,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         const bool carried = network_->delivers(j, i, there, here);
         const Mailbox* box = board.hear(i, j, tick, ticks_per_decision_[i], carried);
         if (!box) continue;
+        record.heard_ever[i][j] = 1;
         input.neighbours.push_back(
             heard_window(*box, agents_[j], agent, *horizon, tick, base));
       }

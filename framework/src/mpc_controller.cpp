@@ -71,6 +71,11 @@ ControlDecision MpcController::decide(const ControlInput& input) {
   return decision;
 }
 
+void MpcController::set_cost(std::shared_ptr<const Cost> cost) {
+  SKEIN_ASSERT(cost, "MpcController needs a cost");
+  cost_ = std::move(cost);
+}
+
 void MpcController::proposal_refused(const Eigen::VectorXd& state, const Eigen::VectorXd& kept_plan,
                                      double time_s) {
   previous_plan_ = kept_plan;

@@ -235,6 +235,7 @@ RunOutcome ScenarioRun::run(LoopObserver* observer) {
   outcome.record = loop_->run(observer);
   outcome.metrics = instance_->metrics(outcome.record);
   outcome.step_metrics = instance_->step_metrics(outcome.record);
+  outcome.warnings = instance_->warnings(outcome.record);
   return outcome;
 }
 

@@ -144,9 +144,10 @@ TEST(CliHardening, TheOutputDirectoryIsCheckedBeforeTheRun) {
   const std::string long_run = "run " + scenario("paper-sim2") + " --set duration_s=100000";
   const auto proc = skein(long_run + " --out /proc/skein-run", 20);
   expect_input_error(proc, "cannot be written");
-  const auto long_name = skein(long_run + " --out " + (dir / std::string(240, 'x')).string(), 20);
+  // A path is shown whole up to 200 characters (quote_path) and cut past that.
+  const auto long_name = skein(long_run + " --out " + (dir / std::string(250, 'x')).string(), 20);
   expect_input_error(long_name, "staging directory");
-  EXPECT_THAT(long_name.err, Not(HasSubstr(std::string(100, 'x'))))
+  EXPECT_THAT(long_name.err, Not(HasSubstr(std::string(220, 'x'))))
       << "a long name is cut in the message";
   testing::write_text(dir / "file", "");
   expect_input_error(skein(long_run + " --out " + (dir / "file").string(), 20),

@@ -38,6 +38,9 @@ class MpcController final : public Controller {
                         double time_s) override;
 
   const Solver& solver() const { return *solver_; }
+  // Replaces the cost from the next decision on (a wing taking over the lead); the
+  // warm start is kept.
+  void set_cost(std::shared_ptr<const Cost> cost);
 
   // Sees every local problem this controller solves, with the warm start and seed it
   // was solved from and the solver's answer, after the solve; for comparing other

@@ -78,6 +78,9 @@ class ProblemInstance {
   // The separation, floor and position the safety scheme uses unless the scenario's
   // `safety:` keys say otherwise (safety.hpp); none by default.
   virtual SafetyDefaults safety_defaults() const { return {}; }
+  // What went wrong in a run that its metrics would not say plainly (a wing that never
+  // heard its leader), one sentence each, for the run's summary; none by default.
+  virtual std::vector<std::string> warnings(const RunRecord&) const { return {}; }
 };
 
 class ProblemPlugin {

@@ -50,6 +50,9 @@ struct RunRecord {
   // Broadcasts heard and lost (out of range or by the fault model), over the run.
   long long messages_delivered = 0;
   long long messages_lost = 0;
+  // heard_ever[i][j]: agent i heard some broadcast of agent j during the run (a wing that
+  // never heard its leader had nothing to form on).
+  std::vector<std::vector<char>> heard_ever;
 
   int agent_count() const { return static_cast<int>(agents.size()); }
   int tick_count() const { return static_cast<int>(times_s.size()); }

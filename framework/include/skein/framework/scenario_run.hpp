@@ -27,6 +27,7 @@ struct RunOutcome {
   std::string network;
   std::string safety;  // "none", or "verified: separation 5 m, floor 20 m, margin 5 m"
   std::string faults = "no faults";  // fault_model.hpp's describe()
+  std::vector<std::string> warnings;  // ProblemInstance::warnings
   RunRecord record;
   std::vector<Metric> metrics;  // the plugin's
   MetricTable step_metrics;     // the plugin's per-tick metrics (metrics.csv), maybe empty
