@@ -113,7 +113,10 @@ NeighbourPrediction heard_window(const Mailbox& box, const Agent& sender, const 
   NeighbourPrediction heard;
   heard.agent_id = sender.id;
   heard.mode = box.mode;
-  heard.age_s = (tick - 1 - box.published_after_tick) * base_period_s;
+  // In whole rounds of the receiver: 0 for the newest broadcast it could have.
+  const int period_ticks = static_cast<int>(std::lround(horizon.dt_s / base_period_s));
+  heard.age_s = ((tick - 1 - box.published_after_tick) / period_ticks) * period_ticks *
+                base_period_s;
   const int count = horizon.steps + 1;
   if (box.plan) {
     const int stride = static_cast<int>(std::lround(horizon.dt_s / base_period_s));
@@ -146,13 +149,19 @@ NeighbourPrediction heard_window(const Mailbox& box, const Agent& sender, const 
         box.positions_m(Eigen::all, Eigen::seqN(first, count, static_cast<int>(stride)));
     return heard;
   }
+  // The states as the sender said them, then its last control held (or, without one,
+  // its last state standing) for the steps it did not cover.
   Prediction extended = box.prediction;
-  while (extended.count() < needed) {
+  const int said = extended.count();
+  extended.states.conservativeResize(Eigen::NoChange, needed);
+  Eigen::VectorXd next(extended.states.rows());
+  for (int q = said; q < needed; ++q) {
     if (extended.controls.steps() >= 1) {
-      extended = extend_held(*sender.dynamics, extended);
-    } else {  // no controls to hold: the last state stands
-      extended.states.conservativeResize(Eigen::NoChange, extended.count() + 1);
-      extended.states.col(extended.count() - 1) = extended.states.col(extended.count() - 2);
+      const Eigen::VectorXd held = extended.controls.values().col(extended.controls.steps() - 1);
+      sender.dynamics->step(extended.states.col(q - 1), held, extended.dt_s, next);
+      extended.states.col(q) = next;
+    } else {
+      extended.states.col(q) = extended.states.col(q - 1);
     }
   }
   heard.states = extended.window(time_s, count, static_cast<int>(stride));

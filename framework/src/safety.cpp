@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "skein/framework/closest_approach.hpp"
 #include "skein/framework/error.hpp"
 
 namespace skein {
@@ -43,10 +44,17 @@ std::optional<Conflict> first_conflict(const CommittedPlan& a, const CommittedPl
   const int first = std::max({from_tick, a.start_tick(), b.start_tick()});
   const int last = std::max({first, a.rest_tick(), b.rest_tick()});
   const double limit = distance_m + safety_slack_m;
-  const double limit_squared = limit * limit;
-  for (int tick = first; tick <= last; ++tick) {
-    const double squared = (a.position_at(tick) - b.position_at(tick)).squaredNorm();
-    if (squared < limit_squared) return Conflict{tick, std::sqrt(squared)};
+  // Each tick's position, and the straight path to the next: a fixed wing's step moves
+  // it along a straight segment, so two vehicles that cross between ticks are caught.
+  Eigen::Vector3d before = a.position_at(first) - b.position_at(first);
+  if (before.norm() < limit) return Conflict{first, before.norm()};
+  for (int tick = first + 1; tick <= last; ++tick) {
+    const Eigen::Vector3d offset = a.position_at(tick) - b.position_at(tick);
+    if (!certainly_apart(before, offset, limit)) {
+      const double closest = closest_approach_m(before, offset);
+      if (closest < limit) return Conflict{tick, closest};
+    }
+    before = offset;
   }
   return std::nullopt;
 }

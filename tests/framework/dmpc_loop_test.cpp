@@ -198,18 +198,22 @@ TEST(DmpcLoop, RangeLimitedNetworkFollowsThePositionsAtEveryStep) {
   for (std::size_t k = 0; k < heard.size(); ++k) {
     const double gap_m = std::abs(30.0 - 10.0 * 0.5 * static_cast<double>(k));
     const bool in_range = k >= 4 && k <= 8;  // gaps 10, 5, 0, 5, 10 m
-    ASSERT_EQ(heard[k].size(), in_range ? 1u : 0u) << "t = " << 0.5 * k << " s, gap " << gap_m;
-    if (in_range) {
+    // Before the first contact agent 0 knows nothing of agent 1; after it, out of range,
+    // it keeps the last broadcast it heard (step 7's, made at t = 4 s), growing older.
+    ASSERT_EQ(heard[k].size(), k >= 4 ? 1u : 0u) << "t = " << 0.5 * k << " s, gap " << gap_m;
+    if (k >= 4) {
       EXPECT_EQ(heard[k][0].agent_id, 1);
-      // It is agent 1's latest broadcast (step k - 1), not a stale one.
-      EXPECT_DOUBLE_EQ(heard[k][0].states(0, 0), 1000.0 + 10.0 * static_cast<double>(k - 1) + 1.0);
+      const std::size_t step = in_range ? k - 1 : 7;
+      EXPECT_DOUBLE_EQ(heard[k][0].states(0, 0),
+                       1000.0 + 10.0 * static_cast<double>(step) + static_cast<double>(k - step));
+      EXPECT_NEAR(heard[k][0].age_s, 0.5 * static_cast<double>(k - 1 - step), 1e-9);
     }
-    // The same, read from where the run recorded the two agents at that tick.
+    // In range exactly where the run recorded the two agents within 12 m.
     const auto tick = static_cast<std::size_t>(5 * k);
     const double recorded_gap_m =
         (record.positions_m[1][tick] - record.positions_m[0][tick]).norm();
     EXPECT_NEAR(recorded_gap_m, gap_m, 1e-9) << "t = " << 0.5 * k << " s";
-    EXPECT_EQ(heard[k].size(), recorded_gap_m <= 12.0 ? 1u : 0u) << "t = " << 0.5 * k << " s";
+    EXPECT_EQ(in_range, recorded_gap_m <= 12.0) << "t = " << 0.5 * k << " s";
     // Agent 2, 500 m north, is never heard; agent 1 hears agent 0 exactly when 0 hears 1.
     EXPECT_EQ(controllers[1]->heard[k].size(), heard[k].size()) << "t = " << 0.5 * k << " s";
     EXPECT_TRUE(controllers[2]->heard[k].empty()) << "t = " << 0.5 * k << " s";

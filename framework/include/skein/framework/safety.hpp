@@ -57,7 +57,9 @@ struct SafetyDefaults {
 // a model's last braking step (at most 1e-12 m) can never take it under the limit.
 inline constexpr double safety_slack_m = 1e-6;
 
-// Where two committed plans first come closer than `distance_m`, from `from_tick` on.
+// Where two committed plans first come closer than `distance_m`, from `from_tick` on:
+// at a tick, or on the straight path between two ticks (closest_approach.hpp), which is
+// how a fixed wing's step moves it; `tick` is the tick that ends that path.
 struct Conflict {
   int tick = 0;
   double distance_m = 0.0;  // separation, or altitude for a floor breach

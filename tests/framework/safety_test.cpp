@@ -1,0 +1,277 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "skein/framework/committed_plan.hpp"
+#include "skein/framework/dmpc_loop.hpp"
+#include "skein/framework/error.hpp"
+#include "skein/framework/safety.hpp"
+#include "skein/rendezvous/double_integrator.hpp"
+#include "../../framework/src/message_board.hpp"
+
+namespace skein {
+namespace {
+
+using ::testing::HasSubstr;
+using rendezvous::DoubleIntegrator;
+
+constexpr double kBase = 0.1;
+
+Eigen::VectorXd robot(double x, double y, double vx, double vy) {
+  return Eigen::Vector4d(x, y, vx, vy);
+}
+
+TEST(CommittedPlan, FliesThePlanThenStopsAndRests) {
+  const DoubleIntegrator dynamics(1.0, 10.0);
+  // Two steps of five ticks (1 s) accelerating east at 1 m/s^2, then the stop.
+  const Eigen::VectorXd plan = Eigen::Vector4d(1.0, 0.0, 1.0, 0.0);
+  const auto p = CommittedPlan::build(dynamics, robot(0, 0, 2, 0), 7, plan, 5, kBase);
+  EXPECT_EQ(p.start_tick(), 7);
+  // 3 m/s after the plan; braking at 1 m/s^2 takes 30 ticks.
+  EXPECT_EQ(p.rest_tick(), 7 + 10 + 30);
+  EXPECT_EQ(*p.control_at(7), Eigen::Vector2d(1.0, 0.0));
+  EXPECT_EQ(*p.control_at(16), Eigen::Vector2d(1.0, 0.0));
+  EXPECT_NEAR((*p.control_at(17))[0], -1.0, 1e-12);
+  EXPECT_FALSE(p.control_at(p.rest_tick()).has_value());
+  EXPECT_EQ(p.position_at(p.rest_tick() + 1000), p.position_at(p.rest_tick()));
+  // Flying control_at with the dynamics' own step gives the planned positions, bit for bit.
+  Eigen::VectorXd state = robot(0, 0, 2, 0);
+  Eigen::VectorXd next(4);
+  for (int tick = 7; tick < p.rest_tick(); ++tick) {
+    ASSERT_EQ(dynamics.position_m(state), p.position_at(tick)) << "tick " << tick;
+    dynamics.step(state, *p.control_at(tick), kBase, next);
+    state = next;
+  }
+  EXPECT_EQ(dynamics.position_m(state), p.position_at(p.rest_tick()));
+  EXPECT_TRUE(dynamics.at_rest(state));
+  // 2.5 m/s on average over the plan's 1 s, then 4.5 m to stop from 3 m/s: 7 m.
+  EXPECT_NEAR(p.position_at(p.rest_tick()).x(), 2.5 + 4.5, 1e-9);
+}
+
+TEST(CommittedPlan, GivesTheKeptPlanAsAControllerSeesIt) {
+  const DoubleIntegrator dynamics(1.0, 10.0);
+  const Eigen::VectorXd plan = Eigen::Vector4d(1.0, 0.5, -1.0, 0.25);
+  const auto p = CommittedPlan::build(dynamics, robot(0, 0, 0, 0), 0, plan, 5, kBase);
+  // One step later: the plan's second control, then the stop's first.
+  const Eigen::VectorXd kept = p.plan_from(5, 2, 5);
+  EXPECT_EQ(kept.head<2>(), Eigen::Vector2d(-1.0, 0.25));
+  EXPECT_EQ(kept.tail<2>(), *p.control_at(10));
+}
+
+// A model without a stop (the default): the scheme cannot verify its future.
+class Drifter final : public Dynamics {
+ public:
+  int state_dim() const override { return 1; }
+  int control_dim() const override { return 1; }
+  std::vector<std::string> state_names() const override { return {"x_m"}; }
+  std::vector<std::string> control_names() const override { return {"v_mps"}; }
+  Eigen::VectorXd control_lower() const override { return Eigen::VectorXd::Constant(1, -1.0); }
+  Eigen::VectorXd control_upper() const override { return Eigen::VectorXd::Constant(1, 1.0); }
+  void step(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
+            double dt_s, Eigen::Ref<Eigen::VectorXd> next) const override {
+    next[0] = x[0] + (1.0 + u[0]) * dt_s;
+  }
+  Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& x) const override {
+    return {x[0], 0.0, 0.0};
+  }
+};
+
+TEST(CommittedPlan, RefusesDynamicsThatCannotStop) {
+  try {
+    CommittedPlan::build(Drifter(), Eigen::VectorXd::Zero(1), 0, {}, 1, kBase);
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("cannot stop"));
+  }
+}
+
+TEST(SafetyCheck, CatchesACrossingBetweenTicks) {
+  const DoubleIntegrator dynamics(1.0, 100.0);
+  // Head on at 50 m/s each, 5 m apart along y, offset so that they pass within a tick:
+  // at every tick they are farther than 5 m apart, between two ticks they meet.
+  const auto a = CommittedPlan::build(dynamics, robot(-7.5, 0, 50, 0), 0, {}, 1, kBase);
+  const auto b = CommittedPlan::build(dynamics, robot(7.5, 0.5, -50, 0), 0, {}, 1, kBase);
+  const auto c = first_conflict(a, b, 0, 5.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_LT(c->distance_m, 1.0);
+  // Parallel, 6 m apart: never closer than 6 m.
+  const auto d = CommittedPlan::build(dynamics, robot(0, 6, 50, 0), 0, {}, 1, kBase);
+  const auto e = CommittedPlan::build(dynamics, robot(0, 0, 50, 0), 0, {}, 1, kBase);
+  EXPECT_FALSE(first_conflict(d, e, 0, 5.0).has_value());
+  EXPECT_TRUE(first_conflict(d, e, 0, 6.5).has_value());
+}
+
+TEST(SafetySettings, DescribesAndValidates) {
+  SafetySettings s;
+  EXPECT_EQ(s.describe(), "none");
+  s.scheme = SafetyScheme::verified;
+  s.separation_m = 5.0;
+  s.floor_m = 20.0;
+  s.margin_m = 5.0;
+  EXPECT_EQ(s.describe(), "verified: separation 5 m, floor 20 m, margin 5 m");
+  s.separation_m = 0.0;
+  EXPECT_THROW(s.validate(), InputError);
+}
+
+// Proposes, every step, full thrust straight at the nearest neighbour it hears: the
+// worst a solver could answer. The scheme must keep every pair apart anyway.
+class RammingController final : public Controller {
+ public:
+  RammingController(std::shared_ptr<const DoubleIntegrator> dynamics, double accel)
+      : dynamics_(std::move(dynamics)), accel_(accel) {}
+  std::string name() const override { return "ramming"; }
+  double period_s() const override { return 0.5; }
+  std::optional<Horizon> prediction_horizon() const override { return Horizon{4, 0.5}; }
+  Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override {
+    return rollout(*dynamics_, state, ControlSequence(2, 4), 0.5, time_s);
+  }
+  bool proposes_plans() const override { return true; }
+  ControlDecision decide(const ControlInput& input) override {
+    const Eigen::Vector2d here = input.state.head<2>();
+    Eigen::Vector2d toward = Eigen::Vector2d::UnitX();
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& n : input.neighbours) {
+      const Eigen::Vector2d offset = n.positions_m.col(0).head<2>() - here;
+      if (offset.norm() < nearest && offset.norm() > 0.0) {
+        nearest = offset.norm();
+        toward = offset.normalized();
+      }
+    }
+    ControlDecision decision;
+    Eigen::VectorXd plan(8);
+    for (int q = 0; q < 4; ++q) plan.segment<2>(2 * q) = accel_ * toward;
+    decision.proposal = plan;
+    decision.control = plan.head<2>();
+    decision.broadcast = initial_broadcast(input.state, input.time_s);
+    return decision;
+  }
+
+ private:
+  std::shared_ptr<const DoubleIntegrator> dynamics_;
+  double accel_;
+};
+
+std::vector<Agent> rammers(int count, std::uint64_t seed, double spacing_m) {
+  auto dynamics = std::make_shared<const DoubleIntegrator>(2.0, 15.0);
+  std::mt19937_64 draw(seed);
+  std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+  std::vector<Agent> agents;
+  for (int i = 0; i < count; ++i) {
+    Agent a;
+    a.id = i;
+    a.name = "robot" + std::to_string(i + 1);
+    a.role = "robot";
+    a.dynamics = dynamics;
+    // A ring, at rest, spacing_m between neighbours on it.
+    const double angle = 2.0 * 3.14159265358979 * i / count + jitter(draw);
+    const double radius = spacing_m * count / (2.0 * 3.14159265358979);
+    a.state = robot(radius * std::cos(angle), radius * std::sin(angle), 0, 0);
+    a.controller = std::make_unique<RammingController>(dynamics, 2.0);
+    agents.push_back(std::move(a));
+  }
+  return agents;
+}
+
+LoopSettings verified(double separation_m, double duration_s, std::uint64_t seed) {
+  LoopSettings s;
+  s.base_period_s = kBase;
+  s.duration_s = duration_s;
+  s.seed = seed;
+  s.threads = 2;
+  s.safety.scheme = SafetyScheme::verified;
+  s.safety.separation_m = separation_m;
+  return s;
+}
+
+TEST(SafetyScheme, KeepsRammingAgentsApartOverSeeds) {
+  // 20 seeds of 6 robots that each aim at its nearest neighbour at full thrust.
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    DmpcLoop loop(rammers(6, seed, 12.0), nullptr, verified(5.0, 20.0, seed));
+    const RunRecord record = loop.run();
+    EXPECT_GE(min_separation(record).min_distance_m, 5.0) << "seed " << seed;
+    EXPECT_EQ(ticks_closer_than(record, 5.0), 0) << "seed " << seed;
+    int refused = 0;
+    for (const auto& d : record.decisions) refused += d.refused ? 1 : 0;
+    EXPECT_GT(refused, 0) << "the rammers' plans must have been refused, seed " << seed;
+  }
+  // Without the scheme the same robots collide.
+  LoopSettings none = verified(5.0, 20.0, 1);
+  none.safety = {};
+  DmpcLoop loop(rammers(6, 1, 12.0), nullptr, none);
+  EXPECT_LT(min_separation(loop.run()).min_distance_m, 5.0);
+}
+
+TEST(SafetyScheme, KeepsApartUnderLossDelayAndDropout) {
+  FaultSettings lossy;
+  lossy.message_loss_probability = 0.3;
+  FaultSettings late;
+  late.delay_steps = 1;
+  FaultSettings dropout;
+  dropout.dropouts.push_back({"robot2", 3.0, ""});
+  for (const FaultSettings& f : {lossy, late, dropout}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      auto agents = rammers(6, seed, 12.0);
+      std::vector<std::string> names;
+      std::vector<std::string> roles;
+      for (const auto& a : agents) names.push_back(a.name), roles.push_back(a.role);
+      LoopSettings s = verified(5.0, 15.0, seed);
+      s.faults = std::make_shared<const FaultModel>(f, seed, names, roles);
+      DmpcLoop loop(std::move(agents), nullptr, s);
+      EXPECT_EQ(ticks_closer_than(loop.run(), 5.0), 0) << describe(f) << ", seed " << seed;
+    }
+  }
+}
+
+TEST(SafetyScheme, RefusesAStartThatIsNotSafeAlready) {
+  auto agents = rammers(2, 1, 12.0);
+  agents[0].state = robot(0, 0, 10, 0);  // 25 m to stop, into the other
+  agents[1].state = robot(20, 0, 0, 0);
+  try {
+    DmpcLoop loop(std::move(agents), nullptr, verified(5.0, 5.0, 1));
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("safety: verified cannot start: agents 'robot1' and "
+                                        "'robot2', each stopping from its start, come within"));
+  }
+}
+
+TEST(MessageBoard, KeepsTheLastBroadcastHeardWhenANewerOneIsLost) {
+  FaultSettings f;
+  f.message_loss_probability = 1.0;
+  const FaultModel all_lost(f, 1, {"a", "b"}, {"x", "x"});
+  MessageBoard board(2, &all_lost);
+  auto first = std::make_shared<Mailbox>();
+  first->published_after_tick = -1;
+  board.publish(0, first);
+  EXPECT_EQ(board.hear(1, 0, 0, 5, true), nullptr) << "lost before anything was heard";
+  MessageBoard clear(2, nullptr);
+  clear.publish(0, first);
+  EXPECT_EQ(clear.hear(1, 0, 0, 5, true), first.get());
+  EXPECT_TRUE(clear.current(1, 0, 0, 5));
+  auto second = std::make_shared<Mailbox>();
+  second->published_after_tick = 4;
+  clear.publish(0, second);
+  EXPECT_FALSE(clear.current(1, 0, 5, 5)) << "a newer broadcast has arrived but is not heard yet";
+  EXPECT_EQ(clear.hear(1, 0, 5, 5, false), first.get()) << "out of range: the old one stays";
+  EXPECT_EQ(clear.hear(1, 0, 5, 5, true), second.get());
+  EXPECT_TRUE(clear.current(1, 0, 5, 5));
+}
+
+TEST(MessageBoard, DeliversLateByTheDelay) {
+  FaultSettings f;
+  f.delay_steps = 2;
+  const FaultModel late(f, 1, {"a", "b"}, {"x", "x"});
+  MessageBoard board(2, &late);
+  for (int t : {-1, 4, 9, 14}) {
+    auto box = std::make_shared<Mailbox>();
+    box->published_after_tick = t;
+    board.publish(0, box);
+  }
+  // At tick 15, with two periods of five ticks of delay, the newest arrived is the one
+  // published after tick 4.
+  EXPECT_EQ(board.hear(1, 0, 15, 5, true)->published_after_tick, 4);
+}
+
+}  // namespace
+}  // namespace skein
