@@ -55,8 +55,8 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
          "the problem's", "> 0"},
         {"safety.floor_m", "lowest position (up) any agent may reach at any tick", "real",
          "the problem's, else none", "finite"},
-        {"safety.margin_m", "extra distance the solvers' constraints ask for, so that plans "
-                            "made at the same time pass against each other",
+        {"safety.margin_m", "extra separation the solvers' constraints ask for, so that "
+                            "plans made at the same time pass against each other",
          "real", "separation_m", ">= 0"},
         {"costs", "term: W, or term: {weight: W, enabled: false}; dotted or nested names", "map",
          "the plugin's weights", "weights in [0, 1e12]"},

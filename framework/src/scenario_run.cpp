@@ -119,12 +119,14 @@ void add_safety_constraints(const SafetySettings& safety, const SafetyDefaults& 
   const auto separation = std::make_shared<SeparationConstraint>(
       "safety.separation", *defaults.position,
       SeparationConstraint::Settings{.distance_m = safety.separation_m + safety.margin_m});
-  // The floor on the position's up component, when the problem has one.
+  // The floor on the position's up component, when the problem has one; without a
+  // margin, which would make a plan from just above the floor infeasible at its first
+  // step.
   std::shared_ptr<FloorConstraint> floor;
   if (safety.floor_m && defaults.position->size() == 3) {
     floor = std::make_shared<FloorConstraint>(
         "safety.floor", PositionSelector{(*defaults.position)[2]},
-        FloorConstraint::Settings{.floor_m = *safety.floor_m + safety.margin_m});
+        FloorConstraint::Settings{.floor_m = *safety.floor_m});
   }
   for (AgentSetup& agent : agents) {
     if (!agent.cost) continue;

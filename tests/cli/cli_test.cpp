@@ -34,6 +34,25 @@ TEST(Cli, RunWritesTheRunDirectoryAndPrintsASummary) {
   EXPECT_THAT(summary["command"].get<std::string>(), HasSubstr("--set duration_s=3"));
 }
 
+TEST(Cli, RunSummarySaysTheSafetySchemeAndTheFaults) {
+  testing::TempDir dir;
+  const auto out = dir / "run";
+  const auto run = run_skein("run " + testing::source_path("scenarios/crossing-wings.yaml") +
+                             " --solver nlopt:slsqp --set duration_s=6 --set safety=verified"
+                             " --set faults.message_loss_probability=0.2 --out " +
+                             out.string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("safety      verified: separation 5 m, floor 20 m, margin 5 m; "));
+  EXPECT_THAT(run.out, HasSubstr("faults      20 % message loss; "));
+  const auto summary = nlohmann::json::parse(testing::read_text(out / "summary.json"));
+  EXPECT_EQ(summary["safety"], "verified: separation 5 m, floor 20 m, margin 5 m");
+  EXPECT_EQ(summary["faults"], "20 % message loss");
+  EXPECT_GT(summary["messages"]["lost"].get<long long>(), 0);
+  EXPECT_GT(summary["decisions"]["refused_by_safety"].get<long long>(), 0)
+      << "with a fifth of the broadcasts lost some round lacks current word";
+  EXPECT_GE(summary["min_separation"]["distance_m"].get<double>(), 5.0);
+}
+
 TEST(Cli, SolverAndSeedFlagsOverrideTheScenario) {
   testing::TempDir dir;
   const auto run = run_skein("run " + kScenario +

@@ -112,6 +112,33 @@ TEST(Scenario, BadNetworkTypeListsTheValidOnes) {
             "all-to-all, range");
 }
 
+TEST(Scenario, ReadsTheSafetySchemeAsANameOrAMap) {
+  testing::TempDir dir;
+  const auto file = dir / "scenario.yaml";
+  testing::write_text(file, replace(kValid, "network:", "safety: verified\nnetwork:"));
+  EXPECT_EQ(load_scenario(file).safety.scheme, "verified");
+  EXPECT_FALSE(load_scenario(file).safety.separation_m.has_value());
+  testing::write_text(file, replace(kValid, "network:",
+                                    "safety: {scheme: verified, separation_m: 2, floor_m: -1, "
+                                    "margin_m: 0.5}\nnetwork:"));
+  const Scenario s = load_scenario(file);
+  EXPECT_EQ(s.safety.separation_m, 2.0);
+  EXPECT_EQ(s.safety.floor_m, -1.0);
+  EXPECT_EQ(s.safety.margin_m, 0.5);
+  EXPECT_EQ(load_scenario(file, {"safety=none"}).safety.scheme, "none");
+}
+
+TEST(Scenario, BadSafetySettingsNameTheLineAndTheValidOnes) {
+  EXPECT_EQ(load_error(replace(kValid, "network:", "safety: sometimes\nnetwork:")),
+            "scenario.yaml:11: key 'safety': unknown safety scheme 'sometimes'; valid schemes: "
+            "none, verified");
+  EXPECT_EQ(load_error(replace(kValid, "network:",
+                               "safety: {scheme: verified, separation_m: 0}\nnetwork:")),
+            "scenario.yaml:11: key 'safety.separation_m': must be > 0 (got 0)");
+  EXPECT_THAT(load_error(replace(kValid, "network:", "safety: {scheme: verified, gap: 1}\nnetwork:")),
+              HasSubstr("key 'safety.gap': unknown key"));
+}
+
 TEST(Scenario, NegativeCostWeightIsRejectedWithItsLine) {
   EXPECT_EQ(load_error(replace(kValid, "rendezvous.effort: 2", "rendezvous.effort: -2")),
             "scenario.yaml:13: key 'costs.rendezvous.effort': must be >= 0 (got -2)");
