@@ -6,6 +6,8 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/formation_costs.cpp
     src/random_start.cpp
     src/formation_setup.cpp
+    src/leader_takeover.cpp
+    src/takeover_report.cpp
     src/formation_metrics.cpp
     src/formation_plugin.cpp
     src/paper_figures.cpp

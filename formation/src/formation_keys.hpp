@@ -21,6 +21,11 @@ namespace skein::formation {
 
 inline constexpr double kDegree = std::numbers::pi / 180.0;
 
+// problem.leader_timeout_s: 4 DMPC rounds at the paper's 0.5 s, so that a few lost
+// messages in a row do not hand the lead on, while a fleet that lost its leader is on
+// its way again within 2 s (160 m at 80 m/s).
+inline constexpr double kDefaultLeaderTimeoutS = 2.0;
+
 // Keys a vehicle may set, under vehicle_defaults: or per vehicle. The angular limits'
 // defaults are VehicleLimits' radians in degrees, so that converting back gives them
 // exactly.
@@ -239,6 +244,7 @@ struct FormationKeys {
   bool leader_holds_altitude = true;
   std::optional<double> leader_altitude_m;
   double formation_threshold_m = 30.0;
+  double leader_timeout_s = kDefaultLeaderTimeoutS;
   std::optional<FormationShapeKeys> formation;
   std::optional<AssemblyKeys> assembly;
   std::optional<MissionKeys> mission;
@@ -261,6 +267,11 @@ struct FormationKeys {
       "h_min: least altitude above ground once airborne; with collision: constraint every "
       "DMPC plan keeps h >= h_min (formation.floor); every run reports the lowest",
       KeyRules::nonnegative());
+    v("leader_timeout_s", leader_timeout_s,
+      "a vehicle that heard no word of the leader, directly or relayed by others, for longer "
+      "than this takes part in a takeover: the lowest-id vehicle it still hears leads and the "
+      "slots move to it (docs/formation.md); at least one DMPC period",
+      KeyRules::positive());
     v("leader_holds_altitude", leader_holds_altitude,
       "the leader's cost holds leader_altitude_m (formation.altitude_hold; not in eq. 3-10, "
       "whose altitude is free: false reproduces the paper)");

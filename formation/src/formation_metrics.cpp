@@ -14,6 +14,7 @@
 #include "skein/framework/closest_pair.hpp"
 #include "skein/framework/formation_error.hpp"
 #include "skein/framework/settled_time.hpp"
+#include "takeover_report.hpp"
 
 namespace skein::formation {
 
@@ -120,6 +121,7 @@ class Metrics {
          "recorded ticks with an " + pairs + " closer than D"},
     };
     add_lowest_airborne(config_, record, out);
+    add_takeover_metrics(config_, record, out);
     // Eq. 3-10 has no arrival behaviour: past the destination the leader turns back to it
     // and may climb (altitude is free). Runs should end before this time.
     double arrival_s = std::numeric_limits<double>::quiet_NaN();

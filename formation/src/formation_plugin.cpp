@@ -6,6 +6,7 @@
 #include "formation_metrics.hpp"
 #include "formation_setup.hpp"
 #include "paper_figures.hpp"
+#include "takeover_report.hpp"
 
 namespace skein::formation {
 
@@ -23,6 +24,9 @@ class FormationInstance final : public ProblemInstance {
   }
   MetricTable step_metrics(const RunRecord& record) const override {
     return formation_step_metrics(config_, record);
+  }
+  std::vector<std::string> warnings(const RunRecord& record) const override {
+    return formation_warnings(config_, record);
   }
   // D is the collision radius (the metrics' "ticks below D"); the floor min_altitude_m.
   SafetyDefaults safety_defaults() const override {

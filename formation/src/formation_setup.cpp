@@ -1,8 +1,10 @@
 #include "formation_setup.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "formation_keys.hpp"
+#include "leader_takeover.hpp"
 #include "skein/formation/circle_controller.hpp"
 #include "skein/formation/formation_constraints.hpp"
 #include "skein/formation/formation_costs.hpp"
@@ -261,7 +263,7 @@ Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
     c.assembly = guidance_settings(keys.assembly->guidance, keys.assembly->orbit.orbit);
     c.assembly->orbit.altitude_m = keys.assembly->orbit.altitude_m;
     for (const char* key : {"formation", "destination_m", "collision", "leader_holds_altitude",
-                            "leader_altitude_m"}) {
+                            "leader_altitude_m", "leader_timeout_s"}) {
       if (problem.has(key)) {
         problem[key].fail(std::string("'") + key +
                           "' does not apply with 'assembly': every vehicle flies circle "
@@ -277,6 +279,24 @@ Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
   c.collision_as_constraint = keys.collision == "constraint";
   c.min_altitude_m = keys.min_altitude_m;
   c.formation_threshold_m = keys.formation_threshold_m;
+  // A relayed word of the leader is a DMPC period older per hop, so a timeout shorter
+  // than a period would call a leader lost that every wing but its neighbours still
+  // hears of; unset, the timeout is the default or one period, whichever is longer.
+  c.leader_timeout_s = std::max(keys.leader_timeout_s, context.horizon.dt_s);
+  if (problem.has("leader_timeout_s")) {
+    const ScenarioNode node = problem["leader_timeout_s"];
+    if (keys.mission) {
+      node.fail("applies only without a mission: a mission's vehicles do not take over the lead");
+    }
+    if (keys.leader_timeout_s < context.horizon.dt_s) {
+      node.fail(
+          "is " + number_text(keys.leader_timeout_s) +
+          " s, shorter than one DMPC period (horizon.dt_s = " + number_text(context.horizon.dt_s) +
+          " s): word of the leader relayed by another vehicle is a period old, so every "
+          "round would look like a lost leader; give at least " +
+          number_text(context.horizon.dt_s));
+    }
+  }
 
   Vehicle defaults;
   if (const auto node = problem.find("vehicle_defaults")) {
@@ -367,10 +387,11 @@ std::shared_ptr<Cost> leader_cost(const Config& c, const Vehicle& v) {
 }
 
 // Weights: Table 5 (alpha, beta, r, h = 100, 10, 50, 50), eta = 1e4 (a reading).
-std::shared_ptr<Cost> wing_cost(const Config& c, const Vehicle& v, const Eigen::Vector3d& slot_m) {
+std::shared_ptr<Cost> wing_cost(const Config& c, const Vehicle& v, const Eigen::Vector3d& slot_m,
+                                int leader_id) {
   auto cost = std::make_shared<Cost>();
-  cost->add(std::make_shared<TerminalSlotTerm>(0, slot_m), 1.0);
-  cost->add(std::make_shared<SlotTrackingTerm>(0, slot_m), 100.0);  // alpha
+  cost->add(std::make_shared<TerminalSlotTerm>(leader_id, slot_m), 1.0);
+  cost->add(std::make_shared<SlotTrackingTerm>(leader_id, slot_m), 100.0);  // alpha
   const auto shared = shared_cost(c, v);
   for (const auto& entry : shared->entries()) cost->add(entry.term, entry.weight);
   return cost;
@@ -379,6 +400,11 @@ std::shared_ptr<Cost> wing_cost(const Config& c, const Vehicle& v, const Eigen::
 std::vector<AgentSetup> make_agents(const Config& config,
                                     const std::shared_ptr<const MissionSettings>& mission) {
   std::vector<AgentSetup> out;
+  // Filled with each agent's cost as the scenario leaves it, when its controller is made.
+  std::shared_ptr<TakeoverCosts> takeover;
+  if (!config.assembly && !mission) {
+    takeover = std::make_shared<TakeoverCosts>(std::make_shared<const Config>(config));
+  }
   for (std::size_t i = 0; i < config.vehicles.size(); ++i) {
     const Vehicle& v = config.vehicles[i];
     Eigen::VectorXd state(6);
@@ -411,6 +437,17 @@ std::vector<AgentSetup> make_agents(const Config& config,
       agent.controller = [vehicle, mission, flying](std::unique_ptr<MpcController> mpc) {
         return std::unique_ptr<Controller>(
             std::make_unique<MissionController>(vehicle, mission, flying, std::move(mpc)));
+      };
+    }
+    if (takeover) {
+      // ScenarioRun applies the scenario's `costs:` to agent.cost before it makes the
+      // controllers; the swapped costs copy those settings from it.
+      const int self = static_cast<int>(i);
+      std::shared_ptr<const Cost> applied = agent.cost;
+      agent.controller = [takeover, self, applied](std::unique_ptr<MpcController> mpc) {
+        takeover->set_applied(self, applied);
+        return std::unique_ptr<Controller>(
+            std::make_unique<LeaderTakeover>(self, takeover, std::move(mpc)));
       };
     }
     out.push_back(std::move(agent));

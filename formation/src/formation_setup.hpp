@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "formation_keys.hpp"
 #include "skein/formation/circle_guidance.hpp"
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/formation/formation_constraints.hpp"
@@ -42,6 +43,9 @@ struct Config {
   // h_ref of the leader's formation.altitude_hold; unset: altitude free, as in eq. 3-10.
   std::optional<double> leader_altitude_m;
   double formation_threshold_m = 30.0;
+  // A vehicle that has heard no word of the leader, directly or relayed, for longer than
+  // this takes part in a takeover (leader_takeover.hpp; problem.leader_timeout_s).
+  double leader_timeout_s = kDefaultLeaderTimeoutS;
   std::vector<Vehicle> vehicles;              // [0] is the leader
   std::vector<Eigen::Vector3d> wing_slots_m;  // offset of wing i at [i - 1]
 
@@ -58,10 +62,13 @@ Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
                    const PluginContext& context);
 
 std::shared_ptr<Cost> leader_cost(const Config& config, const Vehicle& vehicle);
+// The slot terms find the slot around vehicle `leader_id`'s prediction (0: the original
+// leader; another after a takeover).
 std::shared_ptr<Cost> wing_cost(const Config& config, const Vehicle& vehicle,
-                                const Eigen::Vector3d& slot_m);
+                                const Eigen::Vector3d& slot_m, int leader_id = 0);
 
-// One AgentSetup per vehicle; a mission's controllers share `mission`.
+// One AgentSetup per vehicle; a mission's controllers share `mission`. Without a mission
+// or assembly, every vehicle's MPC controller flies inside a LeaderTakeover.
 std::vector<AgentSetup> make_agents(const Config& config,
                                     const std::shared_ptr<const MissionSettings>& mission);
 

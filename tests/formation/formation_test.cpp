@@ -764,5 +764,164 @@ TEST(PaperSim2, RunDirectoryHoldsTheFormationMetrics) {
   EXPECT_THAT(summary, HasSubstr("\"formation_time_s\""));
 }
 
+// --- Losing the leader (docs/formation.md) ---
+
+// The events a run recorded for `agent`, in order.
+std::vector<std::string> events_of(const RunRecord& record, int agent) {
+  std::vector<std::string> out;
+  for (const DecisionRecord& d : record.decisions) {
+    if (d.agent_id != agent) continue;
+    out.insert(out.end(), d.events.begin(), d.events.end());
+  }
+  return out;
+}
+
+// Every vehicle of a paper-sim2 fleet in its controller as the plugin builds it.
+std::vector<std::unique_ptr<Controller>> sim2_controllers(std::vector<AgentSetup>& agents,
+                                                          Horizon& horizon) {
+  agents = testing::agents_of("scenarios/paper-sim2.yaml", &horizon);
+  std::vector<std::unique_ptr<Controller>> out;
+  for (AgentSetup& agent : agents) {
+    auto mpc = std::make_unique<MpcController>(agent.dynamics, horizon, agent.cost,
+                                               solvers::builtin_solvers().make("de"));
+    EXPECT_TRUE(agent.controller) << agent.name << " flies inside a takeover controller";
+    out.push_back(agent.controller(std::move(mpc)));
+  }
+  return out;
+}
+
+// The rule, decision by decision, from uav4's seat (agent 3) at step 20 (t = 10 s, dt
+// 0.5 s): the heartbeat is the largest mode heard; uav1 is lost once it is more than
+// 4 rounds (2 s) old, and then the lowest-id wing heard within 2 s leads.
+TEST(LeaderTakeover, FollowsTheLowestIdWingStillHeardOnceTheLeadersHeartbeatIsOld) {
+  std::vector<AgentSetup> agents;
+  Horizon horizon;
+  auto controllers = sim2_controllers(agents, horizon);
+  ASSERT_EQ(controllers.size(), 5u);
+  EXPECT_EQ(controllers[3]->name(), "mpc");
+  EXPECT_TRUE(controllers[3]->proposes_plans());
+  EXPECT_EQ(controllers[0]->initial_broadcast(agents[0].initial_state, 0.0).mode, 1);
+  EXPECT_EQ(controllers[3]->initial_broadcast(agents[3].initial_state, 0.0).mode, 0);
+
+  const auto decide = [&](long long heartbeat, const std::vector<double>& ages_s) {
+    ControlInput input;
+    input.agent_id = 3;
+    input.step = 20;
+    input.time_s = 10.0;
+    input.state = agents[3].initial_state;
+    input.neighbours = testing::neighbours_of(agents, 3, horizon);
+    for (std::size_t k = 0; k < input.neighbours.size(); ++k) {
+      NeighbourPrediction& n = input.neighbours[k];
+      n.age_s = ages_s[k];
+      n.mode = n.agent_id == 0 ? static_cast<int>(heartbeat) : 0;
+    }
+    return controllers[3]->decide(input);
+  };
+  // Heard fresh (stamp = step + 1): no change, and the wing relays the heartbeat.
+  ControlDecision d = decide(21, {0.4, 0.4, 0.4, 0.4});
+  EXPECT_TRUE(d.events.empty());
+  EXPECT_EQ(d.broadcast.mode, 21);
+  // 4 rounds old is the timeout itself: not lost yet.
+  d = decide(17, {2.4, 0.4, 0.4, 0.4});
+  EXPECT_TRUE(d.events.empty()) << ::testing::PrintToString(d.events);
+  // 5 rounds: lost; uav2 (heard 0.4 s ago) leads.
+  d = decide(16, {2.9, 0.4, 0.4, 0.4});
+  EXPECT_THAT(d.events, ::testing::ElementsAre("leader_takeover: uav2 leads"));
+  // uav2 silent for 5 rounds too: uav3 leads, then uav2 is heard again and leads again.
+  d = decide(16, {2.9, 2.9, 0.4, 0.4});
+  EXPECT_THAT(d.events, ::testing::ElementsAre("leader_takeover: uav3 leads"));
+  d = decide(16, {2.9, 0.4, 0.4, 0.4});
+  EXPECT_THAT(d.events, ::testing::ElementsAre("leader_takeover: uav2 leads"));
+  // Every lower-id vehicle silent: uav4 leads itself; uav5 (higher) does not count.
+  d = decide(16, {2.9, 2.9, 2.9, 0.4});
+  EXPECT_THAT(d.events, ::testing::ElementsAre("leader_takeover: uav4 leads"));
+  // A fresh heartbeat, relayed or direct, gives the lead back to uav1; its own
+  // broadcast is then 3 rounds old, within the timeout: no unheard event.
+  d = decide(21, {1.9, 0.4, 0.4, 0.4});
+  EXPECT_THAT(d.events, ::testing::ElementsAre("leader_takeover: uav1 leads"));
+  // uav1 itself 5 rounds silent while others relay its heartbeat: no takeover; the wing
+  // flies on its last prediction and says so, once.
+  d = decide(21, {2.9, 0.4, 0.4, 0.4});
+  EXPECT_THAT(d.events, ::testing::ElementsAre("leader_unheard: uav1"));
+  d = decide(21, {3.4, 0.4, 0.4, 0.4});
+  EXPECT_TRUE(d.events.empty());
+  d = decide(21, {0.4, 0.4, 0.4, 0.4});
+  EXPECT_THAT(d.events, ::testing::ElementsAre("leader_heard: uav1"));
+  // uav5 never heard of uav1 (no broadcast of it, no heartbeat relayed): no takeover and
+  // no unheard event however old the rest is; it keeps uav1 as its leader, with no slot.
+  ControlInput input;
+  input.agent_id = 4;
+  input.step = 20;
+  input.time_s = 10.0;
+  input.state = agents[4].initial_state;
+  for (NeighbourPrediction& n : testing::neighbours_of(agents, 4, horizon)) {
+    n.age_s = 2.9;
+    if (n.agent_id != 0) input.neighbours.push_back(std::move(n));
+  }
+  d = controllers[4]->decide(input);
+  EXPECT_TRUE(d.events.empty()) << ::testing::PrintToString(d.events);
+  EXPECT_EQ(d.broadcast.mode, 0);
+}
+
+// paper-sim2 with the leader lost at 10 s: every vehicle names uav2 once, 2.5 s later
+// (2 s = 4 rounds after its last broadcast at 9.5 s; 2 s with safety: verified, whose
+// committed plans carry the word a round later), and the wings form around it with their
+// slots moved to it (s_w - s_uav2). Measured (de, seed 1): summed error around uav2 at
+// 50 s 1.55 m (none) and 2.21 m (verified), formed by 11.1 s and 12.1 s.
+TEST(LeaderTakeover, PaperSim2FormsAgainAroundUav2AfterTheLeaderIsLost) {
+  for (const std::string safety : {"none", "verified"}) {
+    SCOPED_TRACE("safety " + safety);
+    const RunOutcome outcome = run_sim2({"faults={leader_loss_s: 10}", "safety=" + safety});
+    EXPECT_EQ(testing::metric(outcome, "takeover_leader"), 1.0);
+    EXPECT_NEAR(testing::metric(outcome, "takeover_time_s"), safety == "none" ? 12.5 : 12.0, 1e-9);
+    EXPECT_LT(testing::metric(outcome, "final_summed_error_after_takeover_m"), 10.0);
+    EXPECT_LT(testing::metric(outcome, "final_max_wing_error_after_takeover_m"), 5.0);
+    EXPECT_LT(testing::metric(outcome, "formation_time_after_takeover_s"), 25.0);
+    EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0);
+    for (int a = 1; a < 5; ++a) {
+      const auto events = events_of(outcome.record, a);
+      EXPECT_EQ(std::count(events.begin(), events.end(), "leader_takeover: uav2 leads"), 1)
+          << outcome.record.agents[a].name;
+    }
+    EXPECT_TRUE(outcome.warnings.empty()) << ::testing::PrintToString(outcome.warnings);
+  }
+}
+
+// Without faults nothing changes hands and nothing is warned of.
+TEST(LeaderTakeover, AFaultFreeRunHasNoTakeoverAndNoWarning) {
+  const RunOutcome outcome = run_sim2({"duration_s=15"});
+  for (int a = 0; a < 5; ++a) EXPECT_TRUE(events_of(outcome.record, a).empty());
+  EXPECT_TRUE(outcome.warnings.empty());
+  for (const Metric& m : outcome.metrics) EXPECT_NE(m.name, "takeover_leader");
+}
+
+// The silent failure: with a 120 m range uav4 and uav5 never hear uav1 (141 m
+// and more from their neighbours, 283 m from it at the start) and fly for the
+// destination at V_0; measured (de, seed 1) they end 116.1 m and 146.8 m from their
+// slots, and the summary says so. uav2 and uav3 close in on uav1 and hear it.
+TEST(LeaderTakeover, WarnsOfWingsThatNeverHeardTheLeader) {
+  const RunOutcome outcome = run_sim2({"network={type: range, range_m: 120}"});
+  ASSERT_EQ(outcome.warnings.size(), 2u) << ::testing::PrintToString(outcome.warnings);
+  EXPECT_THAT(outcome.warnings[0],
+              HasSubstr("wing 'uav4' never heard the leader 'uav1' (no broadcast of it reached "
+                        "uav4: out of range, or lost): it had no slot to fly to, flew for the "
+                        "destination at its expected speed, and ended 116."));
+  EXPECT_THAT(outcome.warnings[1], HasSubstr("wing 'uav5' never heard the leader 'uav1'"));
+  EXPECT_FALSE(outcome.record.heard_ever[3][0]);
+  EXPECT_TRUE(outcome.record.heard_ever[1][0]);
+}
+
+TEST(LeaderTakeover, ATimeoutShorterThanADmpcPeriodIsRefused) {
+  try {
+    run_sim2({"problem.leader_timeout_s=0.2"});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("paper-sim2.yaml"));
+    EXPECT_THAT(error.what(), HasSubstr("leader_timeout_s"));
+    EXPECT_THAT(error.what(), HasSubstr("is 0.2 s, shorter than one DMPC period (horizon.dt_s = "
+                                        "0.5 s)"));
+  }
+}
+
 }  // namespace
 }  // namespace skein::formation
