@@ -9,6 +9,7 @@ namespace skein {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::run_skein;
 
 const std::string kScenario = testing::source_path("scenarios/rendezvous-4.yaml");
@@ -51,6 +52,26 @@ TEST(Cli, RunSummarySaysTheSafetySchemeAndTheFaults) {
   EXPECT_GT(summary["decisions"]["refused_by_safety"].get<long long>(), 0)
       << "with a fifth of the broadcasts lost some round lacks current word";
   EXPECT_GE(summary["min_separation"]["distance_m"].get<double>(), 5.0);
+}
+
+TEST(Cli, AWingThatNeverHeardItsLeaderIsWarnedOf) {
+  testing::TempDir dir;
+  const std::string paper_sim2 = testing::source_path("scenarios/paper-sim2.yaml");
+  const auto out = dir / "range";
+  const auto run = run_skein("run " + paper_sim2 + " --solver nlopt:slsqp --set duration_s=10" +
+                             " --set 'network={type: range, range_m: 120}' --out " + out.string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("warning     wing 'uav4' never heard the leader 'uav1'"));
+  EXPECT_THAT(run.out, HasSubstr("warning     wing 'uav5' never heard the leader 'uav1'"));
+  const auto summary = nlohmann::json::parse(testing::read_text(out / "summary.json"));
+  // In 10 s none of the wings comes within 120 m of the leader.
+  ASSERT_EQ(summary["warnings"].size(), 4u);
+  EXPECT_THAT(summary["warnings"][0].get<std::string>(),
+              HasSubstr("it had no slot to fly to, flew for the destination"));
+  const auto all = run_skein("run " + paper_sim2 + " --solver nlopt:slsqp --set duration_s=10 --out " +
+                             (dir / "all").string());
+  ASSERT_EQ(all.status, 0) << all.err;
+  EXPECT_THAT(all.out, Not(HasSubstr("warning")));
 }
 
 TEST(Cli, SolverAndSeedFlagsOverrideTheScenario) {
