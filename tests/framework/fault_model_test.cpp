@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -17,15 +19,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <class Action>
-std::string error_of(Action action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "no error";
-}
+using testing::error_of;
 
 const std::vector<std::string> kNames{"uav1", "uav2", "uav3", "uav4"};
 const std::vector<std::string> kRoles{"leader", "wing", "wing", "wing"};

@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,15 +64,7 @@ struct ProblemKeys {
   }
 };
 
-template <class Action>
-std::string error_of(Action action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "no error";
-}
+using testing::error_of;
 
 ProblemKeys read(const std::string& text) {
   return read_keys<ProblemKeys>(ScenarioNode::parse_text(text, "p.yaml")["problem"]);

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "skein/framework/constrained_function_problem.hpp"
+#include "skein/framework/error.hpp"
 #include "skein/framework/differentiable_function_problem.hpp"
 #include "skein/framework/function_problem.hpp"
 #include "skein/framework/run_record.hpp"
@@ -24,6 +25,17 @@
 #include "skein/plugins/builtin_plugins.hpp"
 
 namespace skein::testing {
+
+// The InputError message that `action` throws ("no error" if none).
+template <class Action>
+std::string error_of(Action action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "no error";
+}
 
 inline FunctionProblem sphere(int dim, double bound = 5.0) {
   return FunctionProblem(
