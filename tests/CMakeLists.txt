@@ -54,6 +54,15 @@ skein_test(skein_cli_tests
   docs_test.cpp)
 add_dependencies(skein_cli_tests skein)
 
+# Properties of the safety scheme over many seeds (tests/safety/safety_property_test.cpp):
+# every hard scenario, four solvers, each fault, solvers written to collide. Minutes,
+# not seconds: select them with `ctest -L safety`.
+add_executable(skein_safety_tests safety/safety_property_test.cpp)
+target_link_libraries(skein_safety_tests PRIVATE skein_framework skein_experiment skein_solvers
+                      skein_rendezvous skein_formation skein_plugins skein_test_support)
+gtest_discover_tests(skein_safety_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "safety."
+                     PROPERTIES LABELS safety TIMEOUT 600)
+
 # find_package(skein CONFIG) from a separate project against an installed tree.
 add_test(NAME install.find_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
