@@ -618,8 +618,12 @@ TEST(FormationFloor, TheLowestAirborneAltitudeCountsEachVehicleOnceItIsAboveTheF
        "problem.formation={shape: gable, spacing_m: 50}", "problem.min_altitude_m=50"});
   const auto at_50 = plugins::builtin_plugins().get("formation").build(*high.problem, context);
   for (const auto& m : at_50->metrics(record)) {
-    if (m.name == "ticks_below_floor") EXPECT_EQ(m.value, 4.0);
-    if (m.name == "lowest_airborne_altitude_m") EXPECT_EQ(m.value, 12.0);
+    if (m.name == "ticks_below_floor") {
+      EXPECT_EQ(m.value, 4.0);
+    }
+    if (m.name == "lowest_airborne_altitude_m") {
+      EXPECT_EQ(m.value, 12.0);
+    }
   }
 }
 

@@ -1,6 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <mutex>
 
 #include "skein/framework/dmpc_loop.hpp"
@@ -71,7 +73,7 @@ std::vector<Agent> marker_agents(int count, double period_s, std::vector<MarkerC
 
 TEST(DmpcLoop, EveryAgentHearsTheOthersPreviousPredictionsJacobiStyle) {
   std::vector<MarkerController*> controllers;
-  DmpcLoop loop(marker_agents(3, 0.5, controllers), nullptr, {0.1, 2.0, 1, 1});
+  DmpcLoop loop(marker_agents(3, 0.5, controllers), nullptr, testing::loop_settings(0.1, 2.0, 1, 1));
   loop.run();
   const auto& heard = controllers[0]->heard;
   ASSERT_EQ(heard.size(), 4u);  // t = 0, 0.5, 1.0, 1.5
@@ -100,7 +102,7 @@ TEST(DmpcLoop, AFinerPredictionIsSampledAtTheReceiversStep) {
   agents.push_back({0, "planner", "test", dynamics, Eigen::Vector4d::Zero(), std::move(planner)});
   agents.push_back(
       {1, "guidance", "test", dynamics, Eigen::Vector4d(10, 0, 0, 0), std::move(guidance)});
-  DmpcLoop loop(std::move(agents), nullptr, {0.1, 1.0, 1, 1});
+  DmpcLoop loop(std::move(agents), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
   loop.run();
   ASSERT_EQ(receiver->heard.size(), 2u);  // t = 0, 0.5
   // At t = 0.5 the guidance's latest broadcast is its step 4's, made at 0.4 s: columns
@@ -121,7 +123,7 @@ TEST(DmpcLoop, APredictionThatCannotBeSampledIsBadInput) {
                     std::make_unique<MarkerController>(0, 0.5, 3)});
   agents.push_back({1, "coarse", "test", dynamics, Eigen::Vector4d(10, 0, 0, 0),
                     std::make_unique<MarkerController>(1, 0.2, 10)});
-  DmpcLoop loop(std::move(agents), nullptr, {0.1, 1.0, 1, 1});
+  DmpcLoop loop(std::move(agents), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
   try {
     loop.run();
     FAIL() << "no error";
@@ -134,7 +136,7 @@ TEST(DmpcLoop, APredictionThatCannotBeSampledIsBadInput) {
 
 TEST(DmpcLoop, ControlsAreHeldBetweenDecisions) {
   std::vector<MarkerController*> controllers;
-  DmpcLoop loop(marker_agents(1, 0.5, controllers), nullptr, {0.1, 2.0, 1, 1});
+  DmpcLoop loop(marker_agents(1, 0.5, controllers), nullptr, testing::loop_settings(0.1, 2.0, 1, 1));
   const RunRecord record = loop.run();
   ASSERT_EQ(record.tick_count(), 21);  // t = 0 .. 2.0 s
   for (int tick = 0; tick < 20; ++tick) {
@@ -150,7 +152,7 @@ TEST(DmpcLoop, ControlsAreHeldBetweenDecisions) {
 
 TEST(DmpcLoop, SeedsComeFromScenarioAgentAndStep) {
   std::vector<MarkerController*> controllers;
-  DmpcLoop loop(marker_agents(2, 0.5, controllers), nullptr, {0.1, 1.0, 99, 1});
+  DmpcLoop loop(marker_agents(2, 0.5, controllers), nullptr, testing::loop_settings(0.1, 1.0, 99, 1));
   loop.run();
   ASSERT_EQ(controllers[0]->seeds.size(), 2u);  // steps 0 and 1 (t = 0, 0.5 s)
   ASSERT_EQ(controllers[1]->seeds.size(), 2u);
@@ -169,7 +171,7 @@ TEST(DmpcLoop, RangeLimitedNetworkFiltersWhatArrives) {
   std::vector<MarkerController*> controllers;
   // Agents start 10 m apart on a line: with 15 m range agent 0 hears only agent 1.
   DmpcLoop loop(marker_agents(3, 0.5, controllers), std::make_unique<RangeLimitedNetwork>(15.0),
-                {0.1, 0.5, 1, 1});
+                testing::loop_settings(0.1, 0.5, 1, 1));
   loop.run();
   ASSERT_EQ(controllers[0]->heard[0].size(), 1u);
   EXPECT_EQ(controllers[0]->heard[0][0].agent_id, 1);
@@ -191,7 +193,7 @@ TEST(DmpcLoop, RangeLimitedNetworkFollowsThePositionsAtEveryStep) {
     agents.push_back(
         {i, "a" + std::to_string(i), "test", dynamics, starts[i], std::move(controller)});
   }
-  DmpcLoop loop(std::move(agents), std::make_unique<RangeLimitedNetwork>(12.0), {0.1, 5.5, 1, 1});
+  DmpcLoop loop(std::move(agents), std::make_unique<RangeLimitedNetwork>(12.0), testing::loop_settings(0.1, 5.5, 1, 1));
   const RunRecord record = loop.run();
   const auto& heard = controllers[0]->heard;
   ASSERT_EQ(heard.size(), 11u);  // t = 0, 0.5, ..., 5.0
@@ -223,7 +225,7 @@ TEST(DmpcLoop, RangeLimitedNetworkFollowsThePositionsAtEveryStep) {
 TEST(DmpcLoop, RejectsAPeriodThatIsNotAMultipleOfTheBasePeriod) {
   std::vector<MarkerController*> controllers;
   try {
-    DmpcLoop loop(marker_agents(1, 0.25, controllers), nullptr, {0.1, 1.0, 1, 1});
+    DmpcLoop loop(marker_agents(1, 0.25, controllers), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
     FAIL() << "expected an InputError";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("controller period of agent 'a0'"));
@@ -271,7 +273,7 @@ TEST(DmpcLoop, AFailedSolveFallsBackToTheShiftedPreviousPlanAndTheRunGoesOn) {
                     std::make_unique<MpcController>(dynamics, Horizon{3, 0.5}, cost,
                                                     std::make_unique<FlakySolver>(std::vector<bool>{
                                                         true, false, true, true}))});
-  DmpcLoop loop(std::move(agents), nullptr, {0.1, 2.0, 1, 1});
+  DmpcLoop loop(std::move(agents), nullptr, testing::loop_settings(0.1, 2.0, 1, 1));
   const RunRecord record = loop.run();
   ASSERT_EQ(record.decisions.size(), 4u);
   // Step 0 fails with no plan yet: neutral control.
@@ -332,7 +334,7 @@ TEST(DmpcLoop, AnAnswerOutsideTheConstraintsIsRecordedAsInfeasibleAndNotApplied)
                         dynamics, Horizon{3, 0.5}, cost, std::make_unique<OverconfidentSolver>(),
                         std::vector<std::shared_ptr<const PlanConstraint>>{
                             std::make_shared<FirstControlAtMost>()})});
-  DmpcLoop loop(std::move(agents), nullptr, {0.1, 1.0, 1, 1});
+  DmpcLoop loop(std::move(agents), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
   const RunRecord record = loop.run();
   ASSERT_EQ(record.decisions.size(), 2u);
   for (const auto& d : record.decisions) {

@@ -177,14 +177,14 @@ std::vector<Agent> hold_agents(int count, double period_s, int steps) {
 
 TEST(Hardening, LoopRefusesMoreTicksThanItCanCount) {
   try {
-    DmpcLoop loop(hold_agents(1, 0.1, 1), nullptr, {0.1, 1e12, 1, 1});
+    DmpcLoop loop(hold_agents(1, 0.1, 1), nullptr, testing::loop_settings(0.1, 1e12, 1, 1));
     FAIL() << "expected an InputError";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("1e+13 ticks"));
     EXPECT_THAT(error.what(), HasSubstr("at most 100000000 ticks"));
   }
   // Just past int: the old code wrapped to -1 ticks and ran nothing.
-  EXPECT_THROW(DmpcLoop(hold_agents(1, 0.1, 1), nullptr, {1.0, 2147483648.0, 1, 1}), InputError);
+  EXPECT_THROW(DmpcLoop(hold_agents(1, 0.1, 1), nullptr, testing::loop_settings(1.0, 2147483648.0, 1, 1)), InputError);
 }
 
 TEST(Hardening, StepsPerPeriodRefusesRatiosPastInt) {
@@ -197,16 +197,16 @@ TEST(Hardening, LoopRefusesARunLargerThanTheMachineBeforeAllocating) {
   // 1000 agents hearing each other over a 1000-step horizon: the inboxes alone are
   // about 70 GiB.
   try {
-    DmpcLoop loop(hold_agents(1000, 0.5, 1000), nullptr, {0.1, 1.0, 1, 1});
+    DmpcLoop loop(hold_agents(1000, 0.5, 1000), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
     FAIL() << "expected an InputError";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("in memory"));
     EXPECT_THAT(error.what(), HasSubstr("1000 agents"));
   }
   // A long run of a few agents: the record of 1e8 ticks.
-  EXPECT_THROW(DmpcLoop(hold_agents(100, 0.1, 3), nullptr, {0.1, 1e7, 1, 1}), InputError);
+  EXPECT_THROW(DmpcLoop(hold_agents(100, 0.1, 3), nullptr, testing::loop_settings(0.1, 1e7, 1, 1)), InputError);
   // Small runs pass.
-  EXPECT_NO_THROW(DmpcLoop(hold_agents(10, 0.5, 10), nullptr, {0.1, 10.0, 1, 1}));
+  EXPECT_NO_THROW(DmpcLoop(hold_agents(10, 0.5, 10), nullptr, testing::loop_settings(0.1, 10.0, 1, 1)));
 }
 
 // A state that overflows stops the run with an Error (the tool's exit 1), instead of
@@ -234,7 +234,7 @@ TEST(Hardening, LoopStopsWhenAStateStopsBeingFinite) {
   agents.push_back({0, "boom", "test", std::make_shared<ExplodingDynamics>(),
                     Eigen::VectorXd::Constant(1, 1.0), nullptr});
   agents[0].controller = std::make_unique<HoldController>(0.1, 1, /*control_dim=*/1);
-  DmpcLoop loop(std::move(agents), nullptr, {0.1, 1.0, 1, 1});
+  DmpcLoop loop(std::move(agents), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
   try {
     loop.run();
     FAIL() << "expected an Error";

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "skein/framework/constrained_function_problem.hpp"
+#include "skein/framework/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/differentiable_function_problem.hpp"
 #include "skein/framework/function_problem.hpp"
@@ -25,6 +26,17 @@
 #include "skein/plugins/builtin_plugins.hpp"
 
 namespace skein::testing {
+
+// Loop settings from the four numbers most tests vary; the rest keep their defaults.
+inline LoopSettings loop_settings(double base_period_s, double duration_s, std::uint64_t seed,
+                                  int threads) {
+  LoopSettings settings;
+  settings.base_period_s = base_period_s;
+  settings.duration_s = duration_s;
+  settings.seed = seed;
+  settings.threads = threads;
+  return settings;
+}
 
 // The InputError message that `action` throws ("no error" if none).
 template <class Action>
