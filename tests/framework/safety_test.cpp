@@ -223,6 +223,57 @@ TEST(SafetyScheme, KeepsApartUnderLossDelayAndDropout) {
   }
 }
 
+// Proposes to dash 20 m toward its neighbour and stop: alone, each plan stops 10 m
+// short of where the other rests; both at once would meet. Only the check of a
+// same-round proposal (the lower id's) keeps them apart.
+class DashController final : public Controller {
+ public:
+  explicit DashController(std::shared_ptr<const DoubleIntegrator> dynamics)
+      : dynamics_(std::move(dynamics)) {}
+  std::string name() const override { return "dash"; }
+  double period_s() const override { return 0.5; }
+  std::optional<Horizon> prediction_horizon() const override { return Horizon{4, 0.5}; }
+  Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override {
+    return rollout(*dynamics_, state, ControlSequence(2, 4), 0.5, time_s);
+  }
+  bool proposes_plans() const override { return true; }
+  ControlDecision decide(const ControlInput& input) override {
+    const double toward = input.neighbours.at(0).positions_m(0, 0) > input.state[0] ? 1.0 : -1.0;
+    ControlDecision decision;
+    Eigen::VectorXd plan = Eigen::VectorXd::Zero(8);
+    if (input.step == 0) plan[0] = 20.0 * toward;  // 10 m/s after 0.5 s, coast, then stop
+    decision.proposal = plan;
+    decision.control = plan.head<2>();
+    decision.broadcast = initial_broadcast(input.state, input.time_s);
+    return decision;
+  }
+
+ private:
+  std::shared_ptr<const DoubleIntegrator> dynamics_;
+};
+
+TEST(SafetyScheme, TwoPlansSafeAloneButNotTogetherAreNotBothAdopted) {
+  auto dynamics = std::make_shared<const DoubleIntegrator>(20.0, 50.0);
+  std::vector<Agent> agents;
+  for (int i = 0; i < 2; ++i) {
+    Agent a;
+    a.id = i;
+    a.name = "robot" + std::to_string(i + 1);
+    a.dynamics = dynamics;
+    a.state = robot(30.0 * i, 0, 0, 0);
+    a.controller = std::make_unique<DashController>(dynamics);
+    agents.push_back(std::move(a));
+  }
+  DmpcLoop loop(std::move(agents), nullptr, verified(5.0, 5.0, 1));
+  const RunRecord record = loop.run();
+  EXPECT_GE(min_separation(record).min_distance_m, 5.0);
+  // robot1 (the lower id) dashes; robot2's dash is refused against robot1's proposal.
+  ASSERT_GE(record.decisions.size(), 2u);
+  EXPECT_FALSE(record.decisions[0].refused);
+  EXPECT_TRUE(record.decisions[1].refused);
+  EXPECT_THAT(record.decisions[1].events.at(0), HasSubstr("of robot1's proposal"));
+}
+
 TEST(SafetyScheme, RefusesAStartThatIsNotSafeAlready) {
   auto agents = rammers(2, 1, 12.0);
   agents[0].state = robot(0, 0, 10, 0);  // 25 m to stop, into the other
