@@ -30,7 +30,8 @@ skein_test(skein_framework_tests
   framework/hardening_test.cpp
   framework/terms_test.cpp
   framework/fault_model_test.cpp
-  framework/safety_test.cpp)
+  framework/safety_test.cpp
+  framework/neighbour_culling_test.cpp)
 skein_test(skein_solver_tests
   solvers/de_test.cpp
   solvers/stopping_rule_test.cpp

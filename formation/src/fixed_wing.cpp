@@ -65,4 +65,11 @@ std::optional<Eigen::VectorXd> FixedWing::stopping_control(
   return Eigen::Vector3d(-brake, 0.0, level);
 }
 
+std::optional<double> FixedWing::travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                                int steps, double dt_s) const {
+  if (steps <= 0) return 0.0;
+  const double first_mps = std::abs(state[speed]);
+  return dt_s * (first_mps + (steps - 1) * limits_.max_speed_mps);
+}
+
 }  // namespace skein::formation

@@ -24,14 +24,14 @@ void copy_settings(const Cost& from, Cost& to) {
 // Decision rounds of `dt_s` since the broadcast a vehicle uses was its sender's newest.
 // The loop ages a broadcast from the base tick after it was sent, so the newest one of a
 // sender deciding every dt_s is up to dt_s - base_period_s old: whole rounds count.
-long long rounds_silent(const NeighbourPrediction& heard, double dt_s) {
+long long rounds_silent(const NeighbourWord& heard, double dt_s) {
   return static_cast<long long>(std::floor(heard.age_s / dt_s + 1e-9));
 }
 
 }  // namespace
 
 LeadView view_lead(int self, int step, double dt_s, double timeout_s,
-                   std::span<const NeighbourPrediction> heard) {
+                   std::span<const NeighbourWord> heard) {
   LeadView view;
   if (self == 0) {
     // The leader decides, so it is alive: its broadcast of this step is heard fresh at
@@ -93,11 +93,19 @@ Prediction LeaderTakeover::initial_broadcast(const Eigen::VectorXd& state, doubl
   return out;
 }
 
+NeighbourInterest LeaderTakeover::neighbour_interest(const ControlInput& input) const {
+  NeighbourInterest interest = mpc_->neighbour_interest(input);
+  const LeadView view = view_lead(self_, input.step, mpc_->period_s(),
+                                  costs_->config().leader_timeout_s, input.heard);
+  if (view.leader != self_) interest.merge(NeighbourInterest::only({view.leader}));
+  return interest;
+}
+
 ControlDecision LeaderTakeover::decide(const ControlInput& input) {
   const Config& config = costs_->config();
   const double timeout_s = config.leader_timeout_s;
   const double dt_s = mpc_->period_s();
-  const LeadView view = view_lead(self_, input.step, dt_s, timeout_s, input.neighbours);
+  const LeadView view = view_lead(self_, input.step, dt_s, timeout_s, input.heard);
   const auto name = [&](int agent) {
     return config.vehicles[static_cast<std::size_t>(agent)].name;
   };
@@ -112,11 +120,11 @@ ControlDecision LeaderTakeover::decide(const ControlInput& input) {
   }
   if (leader_ != self_) {
     const auto heard =
-        std::find_if(input.neighbours.begin(), input.neighbours.end(),
-                     [&](const NeighbourPrediction& n) { return n.agent_id == leader_; });
+        std::find_if(input.heard.begin(), input.heard.end(),
+                     [&](const NeighbourWord& n) { return n.agent_id == leader_; });
     // Only a leader heard before can fall silent; one never heard gets the summary's
     // warning instead.
-    const bool silent = heard != input.neighbours.end() &&
+    const bool silent = heard != input.heard.end() &&
                         static_cast<double>(rounds_silent(*heard, dt_s)) * dt_s > timeout_s;
     if (silent != unheard_) {
       unheard_ = silent;

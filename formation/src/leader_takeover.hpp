@@ -58,7 +58,7 @@ struct LeadView {
 
 // `self` decides at controller step `step` (period dt_s) having heard `heard`.
 LeadView view_lead(int self, int step, double dt_s, double timeout_s,
-                   std::span<const NeighbourPrediction> heard);
+                   std::span<const NeighbourWord> heard);
 
 // The costs a vehicle may fly: its own (with the scenario's `costs:` applied), the lead,
 // or a wing's slot around another leader. Leader costs take their weights from agent
@@ -89,6 +89,9 @@ class LeaderTakeover final : public Controller {
   double period_s() const override { return mpc_->period_s(); }
   std::optional<Horizon> prediction_horizon() const override { return mpc_->prediction_horizon(); }
   Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override;
+  // The MPC cost's, with the leader it will follow this round: a takeover decided in
+  // decide() needs the new leader's prediction delivered.
+  NeighbourInterest neighbour_interest(const ControlInput& input) const override;
   ControlDecision decide(const ControlInput& input) override;
   bool proposes_plans() const override { return mpc_->proposes_plans(); }
   void proposal_refused(const Eigen::VectorXd& state, const Eigen::VectorXd& kept_plan,

@@ -30,6 +30,7 @@ Mailbox post(const Dynamics& dynamics, Prediction prediction) {
   }
   box.mode = prediction.mode;
   box.prediction = std::move(prediction);
+  bound_positions(box);
   return box;
 }
 
@@ -104,6 +105,60 @@ std::string at_time(int tick, double base_period_s) {
   return "t = " + number_text(tick * base_period_s) + " s";
 }
 
+// Which columns of a plain prediction make the window of N + 1 states every dt of
+// `horizon` from `tick`: first, stride, and the count the prediction must reach.
+struct WindowLayout {
+  int first = 0;
+  int stride = 1;
+  int needed = 0;
+};
+WindowLayout window_layout(const Mailbox& box, const Agent& sender, const Agent& receiver,
+                           const Horizon& horizon, int tick, double base_period_s) {
+  // A finer prediction is sampled at the receiver's dt (a guidance law predicting every
+  // 0.1 s for an MPC neighbour planning every 0.5 s); a coarser or incommensurate one
+  // cannot be, without inventing states.
+  const double ratio = horizon.dt_s / box.prediction.dt_s;
+  const long stride = std::lround(ratio);
+  if (stride < 1 || std::abs(ratio - static_cast<double>(stride)) > 1e-9) {
+    throw InputError("agent '" + sender.name + "' predicts every " +
+                     number_text(box.prediction.dt_s) + " s but agent '" + receiver.name +
+                     "' needs predictions every " + number_text(horizon.dt_s) +
+                     " s, which is not a whole multiple of it");
+  }
+  const double offset =
+      (tick * base_period_s - box.prediction.start_time_s) / box.prediction.dt_s;
+  WindowLayout layout;
+  layout.first = static_cast<int>(std::lround(offset));
+  layout.stride = static_cast<int>(stride);
+  layout.needed = layout.first + horizon.steps * layout.stride + 1;
+  return layout;
+}
+
+// A broadcast's age at `tick` in whole rounds of a receiver deciding every
+// `period_ticks`: 0 for the newest broadcast it could have.
+double age_of(const Mailbox& box, int tick, int period_ticks, double base_period_s) {
+  return ((tick - 1 - box.published_after_tick) / period_ticks) * period_ticks * base_period_s;
+}
+
+// Whether no plan of `receiver` can come within the interest's reach of the window it
+// would hear from `box` (neighbour_interest.hpp): the window's positions are columns of
+// the box's, all inside its bounding sphere, and the receiver's own stay within
+// `travel_m` of where it is now. Only for a plain prediction that covers the window; a
+// stale one extended by the loop, or a committed plan, is always delivered.
+bool out_of_reach(const Mailbox& box, const WindowLayout& layout,
+                  const Eigen::Vector3d& here_m, double travel_m,
+                  const NeighbourInterest& interest) {
+  if (box.plan || layout.needed > box.prediction.count() || layout.first < 0) return false;
+  double squared_m2 = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    if (interest.axes[a]) squared_m2 += (box.bound_center_m[a] - here_m[a]) * (box.bound_center_m[a] - here_m[a]);
+  }
+  // Rounding in the rollouts moves positions by ulps; a micrometre is far above that.
+  constexpr double culling_slack_m = 1e-6;
+  const double clearance_m = std::sqrt(squared_m2) - box.bound_radius_m - travel_m;
+  return clearance_m >= interest.reach_m + culling_slack_m;
+}
+
 // What `receiver` sees of `sender`'s broadcast `box` at `tick`: N + 1 states every dt of
 // its horizon from now. A committed plan reaches its rest however old it is; a plain
 // prediction heard rounds ago is extended by holding its last control (the sender's
@@ -113,10 +168,8 @@ NeighbourPrediction heard_window(const Mailbox& box, const Agent& sender, const 
   NeighbourPrediction heard;
   heard.agent_id = sender.id;
   heard.mode = box.mode;
-  // In whole rounds of the receiver: 0 for the newest broadcast it could have.
   const int period_ticks = static_cast<int>(std::lround(horizon.dt_s / base_period_s));
-  heard.age_s = ((tick - 1 - box.published_after_tick) / period_ticks) * period_ticks *
-                base_period_s;
+  heard.age_s = age_of(box, tick, period_ticks, base_period_s);
   const int count = horizon.steps + 1;
   if (box.plan) {
     const int stride = static_cast<int>(std::lround(horizon.dt_s / base_period_s));
@@ -129,20 +182,10 @@ NeighbourPrediction heard_window(const Mailbox& box, const Agent& sender, const 
     return heard;
   }
   const double time_s = tick * base_period_s;
-  // A finer prediction is sampled at the receiver's dt (a guidance law predicting every
-  // 0.1 s for an MPC neighbour planning every 0.5 s); a coarser or incommensurate one
-  // cannot be, without inventing states.
-  const double ratio = horizon.dt_s / box.prediction.dt_s;
-  const long stride = std::lround(ratio);
-  if (stride < 1 || std::abs(ratio - static_cast<double>(stride)) > 1e-9) {
-    throw InputError("agent '" + sender.name + "' predicts every " +
-                     number_text(box.prediction.dt_s) + " s but agent '" + receiver.name +
-                     "' needs predictions every " + number_text(horizon.dt_s) +
-                     " s, which is not a whole multiple of it");
-  }
-  const double offset = (time_s - box.prediction.start_time_s) / box.prediction.dt_s;
-  const int first = static_cast<int>(std::lround(offset));
-  const int needed = first + (count - 1) * static_cast<int>(stride) + 1;
+  const WindowLayout layout = window_layout(box, sender, receiver, horizon, tick, base_period_s);
+  const int first = layout.first;
+  const int stride = layout.stride;
+  const int needed = layout.needed;
   if (needed <= box.prediction.count()) {
     heard.states = box.prediction.window(time_s, count, static_cast<int>(stride));
     heard.positions_m =
@@ -327,6 +370,8 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   std::vector<int> due;
   std::vector<ControlInput> inputs(n);
   std::vector<ControlDecision> decisions(n);
+  std::vector<Eigen::Vector3d> positions_now(n);
+  std::vector<std::pair<int, const Mailbox*>> heard_boxes;  // one receiver's, reused
   Eigen::VectorXd next;
 
   for (int tick = 0; tick <= tick_count_; ++tick) {
@@ -363,6 +408,9 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       }
     }
     due.clear();
+    if (anyone_due) {
+      for (int j = 0; j < n; ++j) positions_now[j] = agents_[j].dynamics->position_m(agents_[j].state);
+    }
     for (int i = 0; i < n && !last; ++i) {
       if (tick % ticks_per_decision_[i] != 0 || dropped[i]) continue;
       due.push_back(i);
@@ -376,19 +424,47 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
                                static_cast<std::uint64_t>(input.step));
       input.solver_fails = faults && faults->solver_fails(i, input.step);
       input.neighbours.clear();
+      input.heard.clear();
       const auto horizon = agent.controller->prediction_horizon();
       if (!horizon) continue;
       const Eigen::Vector3d here = agent.dynamics->position_m(agent.state);
+      heard_boxes.clear();
       for (int j = 0; j < n; ++j) {
         if (j == i) continue;
-        const Eigen::Vector3d there = agents_[j].dynamics->position_m(agents_[j].state);
+        const Eigen::Vector3d there = positions_now[j];
         const bool carried = network_->delivers(j, i, there, here);
         const Mailbox* box = board.hear(i, j, tick, ticks_per_decision_[i], carried);
         if (!box) continue;
         record.heard_ever[i][j] = 1;
-        input.neighbours.push_back(
-            heard_window(*box, agents_[j], agent, *horizon, tick, base));
+        input.heard.push_back({j, box->mode, age_of(*box, tick, ticks_per_decision_[i], base)});
+        heard_boxes.emplace_back(j, box);
       }
+      // Neighbour culling (neighbour_interest.hpp): the predictions no plan of this agent
+      // can feel are left out; the costs are exactly what they would be with them.
+      const NeighbourInterest interest = settings_.neighbour_culling
+                                             ? agent.controller->neighbour_interest(input)
+                                             : NeighbourInterest::everyone();
+      std::optional<double> travel_m;
+      if (!interest.everyone_matters() && interest.reach_m > 0.0) {
+        travel_m = agent.dynamics->travel_bound_m(agent.state, horizon->steps, horizon->dt_s);
+      }
+      const bool cull = !interest.everyone_matters() && (interest.reach_m == 0.0 || travel_m);
+      for (const auto& [j, box] : heard_boxes) {
+        if (cull && !interest.reads_always(j)) {
+          if (interest.reach_m == 0.0) {
+            ++record.predictions_culled;
+            continue;
+          }
+          const WindowLayout layout =
+              box->plan ? WindowLayout{} : window_layout(*box, agents_[j], agent, *horizon, tick, base);
+          if (out_of_reach(*box, layout, here, *travel_m, interest)) {
+            ++record.predictions_culled;
+            continue;
+          }
+        }
+        input.neighbours.push_back(heard_window(*box, agents_[j], agent, *horizon, tick, base));
+      }
+      record.predictions_delivered += static_cast<long long>(input.neighbours.size());
     }
 
     // 2. Decide together, in parallel; each controller touches only its own state.

@@ -20,4 +20,9 @@ std::optional<Eigen::VectorXd> Dynamics::stopping_control(const Eigen::Ref<const
 
 bool Dynamics::at_rest(const Eigen::Ref<const Eigen::VectorXd>&) const { return false; }
 
+std::optional<double> Dynamics::travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>&, int,
+                                               double) const {
+  return std::nullopt;
+}
+
 }  // namespace skein

@@ -2,6 +2,14 @@
 
 namespace skein {
 
+void bound_positions(Mailbox& box) {
+  if (box.positions_m.cols() == 0) return;
+  const Eigen::Vector3d low = box.positions_m.rowwise().minCoeff();
+  const Eigen::Vector3d high = box.positions_m.rowwise().maxCoeff();
+  box.bound_center_m = 0.5 * (low + high);
+  box.bound_radius_m = (box.positions_m.colwise() - box.bound_center_m).colwise().norm().maxCoeff();
+}
+
 MessageBoard::MessageBoard(int agent_count, const FaultModel* faults)
     : faults_(faults),
       delay_steps_(faults ? faults->delay_steps() : 0),

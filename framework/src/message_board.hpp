@@ -27,9 +27,17 @@ struct Mailbox {
   // Without the safety scheme: the sender's prediction and its positions.
   Prediction prediction;
   Eigen::Matrix3Xd positions_m;
+  // A sphere holding every column of positions_m, for neighbour culling: a receiver
+  // farther from it than its interest's reach needs none of them.
+  Eigen::Vector3d bound_center_m = Eigen::Vector3d::Zero();
+  double bound_radius_m = 0.0;
   // With it: the sender's committed plan, which reaches its rest however old it is.
   std::shared_ptr<const CommittedPlan> plan;
 };
+
+// Sets the box's bounding sphere from its positions_m (the centre of their bounding box,
+// and the largest distance from it).
+void bound_positions(Mailbox& box);
 
 class MessageBoard {
  public:

@@ -28,6 +28,17 @@ Prediction MpcController::initial_broadcast(const Eigen::VectorXd& state, double
   return broadcast_of(state, hold, time_s);
 }
 
+NeighbourInterest MpcController::neighbour_interest(const ControlInput& /*input*/) const {
+  // Starts at "nobody" and widens: a cost of own-state terms alone reads no neighbour.
+  NeighbourInterest interest = NeighbourInterest::nobody();
+  for (const auto& entry : cost_->entries()) {
+    // A term switched off or weighted 0 adds 0 whatever it reads.
+    if (entry.enabled && entry.weight != 0.0) interest.merge(entry.term->neighbour_interest());
+  }
+  for (const auto& family : constraints_) interest.merge(family->neighbour_interest());
+  return interest;
+}
+
 ControlDecision MpcController::decide(const ControlInput& input) {
   std::optional<Eigen::MatrixXd> own_previous;
   if (previous_broadcast_)

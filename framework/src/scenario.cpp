@@ -46,6 +46,10 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
          "all-to-all, range"},
         {"network.range_m", "hearing range of a range network", "real", "required for range",
          "> 0"},
+        {"network.culling",
+         "hand each agent only the neighbour predictions that can change its cost; exact, "
+         "so the run is the same either way, only faster",
+         "boolean", defaults.network.culling ? "true" : "false", "true, false"},
         {"safety", "how plans stay apart: none, verified, or a map of scheme and distances",
          "string or map", defaults.safety.scheme, "none, verified"},
         {"safety.scheme", "none: solvers' answers fly as they are; verified: only plans checked "
@@ -282,7 +286,10 @@ Scenario read_scenario(ScenarioNode root) {
 
   if (const auto network = root.find("network")) {
     expect_keys(*network, common_scenario_keys(), "network.");
-    s.network.type = (*network)["type"].as_string();
+    if (network->has("type") || !network->has("culling")) {
+      s.network.type = (*network)["type"].as_string();
+    }
+    if (network->has("culling")) s.network.culling = (*network)["culling"].as_bool();
     if (s.network.type == "range") {
       s.network.range_m = network->positive_double("range_m");
     } else if (s.network.type == "all-to-all") {

@@ -196,6 +196,7 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   settings.seed = scenario.seed;
   settings.threads = threads;
   settings.safety = safety;
+  settings.neighbour_culling = scenario.network.culling;
   {
     std::vector<std::string> names;
     std::vector<std::string> roles;

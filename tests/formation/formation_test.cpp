@@ -819,6 +819,7 @@ TEST(LeaderTakeover, FollowsTheLowestIdWingStillHeardOnceTheLeadersHeartbeatIsOl
       n.age_s = ages_s[k];
       n.mode = n.agent_id == 0 ? static_cast<int>(heartbeat) : 0;
     }
+    input.heard = testing::words_of(input.neighbours);
     return controllers[3]->decide(input);
   };
   // Heard fresh (stamp = step + 1): no change, and the wing relays the heartbeat.
@@ -862,6 +863,7 @@ TEST(LeaderTakeover, FollowsTheLowestIdWingStillHeardOnceTheLeadersHeartbeatIsOl
     n.age_s = 2.9;
     if (n.agent_id != 0) input.neighbours.push_back(std::move(n));
   }
+  input.heard = testing::words_of(input.neighbours);
   d = controllers[4]->decide(input);
   EXPECT_TRUE(d.events.empty()) << ::testing::PrintToString(d.events);
   EXPECT_EQ(d.broadcast.mode, 0);

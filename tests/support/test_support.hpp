@@ -38,6 +38,14 @@ inline LoopSettings loop_settings(double base_period_s, double duration_s, std::
   return settings;
 }
 
+// What the loop tells a controller it heard (ControlInput::heard) when it hands it these
+// predictions.
+inline std::vector<NeighbourWord> words_of(const std::vector<NeighbourPrediction>& neighbours) {
+  std::vector<NeighbourWord> words;
+  for (const auto& n : neighbours) words.push_back({n.agent_id, n.mode, n.age_s});
+  return words;
+}
+
 // The InputError message that `action` throws ("no error" if none).
 template <class Action>
 std::string error_of(Action action) {

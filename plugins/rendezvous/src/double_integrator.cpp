@@ -1,5 +1,7 @@
 #include "skein/rendezvous/double_integrator.hpp"
 
+#include <cmath>
+
 #include "skein/framework/error.hpp"
 
 namespace skein::rendezvous {
@@ -32,6 +34,14 @@ std::optional<Eigen::VectorXd> DoubleIntegrator::stopping_control(
     const Eigen::Ref<const Eigen::VectorXd>& state, double dt_s) const {
   return Eigen::VectorXd(
       (-state.tail<2>() / dt_s).cwiseMax(-max_acceleration_mps2_).cwiseMin(max_acceleration_mps2_));
+}
+
+std::optional<double> DoubleIntegrator::travel_bound_m(
+    const Eigen::Ref<const Eigen::VectorXd>& state, int steps, double dt_s) const {
+  if (steps <= 0) return 0.0;
+  const double first_mps = state.tail<2>().norm();
+  const double accel_mps2 = std::sqrt(2.0) * max_acceleration_mps2_;
+  return dt_s * (first_mps + (steps - 1) * max_speed_mps_) + steps * 0.5 * accel_mps2 * dt_s * dt_s;
 }
 
 }  // namespace skein::rendezvous

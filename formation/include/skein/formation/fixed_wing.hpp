@@ -66,6 +66,10 @@ class FixedWing final : public DifferentiableDynamics<FixedWing> {
     return state[speed] == 0.0;
   }
 
+  // Each step moves the position by V dt along the flight path, with the speed of the
+  // step's start: V(k) first, then at most V_max (the clamp), whatever the controls.
+  std::optional<double> travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>& state, int steps,
+                                       double dt_s) const override;
   const VehicleLimits& limits() const { return limits_; }
 
   // One step on any scalar (DifferentiableDynamics makes step() and step_dual() of it).

@@ -44,6 +44,11 @@ class SlotTerm : public CostTerm {
  public:
   SlotTerm(int leader_id, Eigen::Vector3d offset_m) : leader_id_(leader_id), offset_m_(offset_m) {}
 
+  // Slots are built on the leader's prediction, wherever the leader is.
+  NeighbourInterest neighbour_interest() const override {
+    return NeighbourInterest::only({leader_id_});
+  }
+
  protected:
   // The leader's prediction as this vehicle heard it, or null if it did not.
   const NeighbourPrediction* leader(std::span<const NeighbourPrediction> neighbours) const;
@@ -104,6 +109,7 @@ class HeadingTerm final : public DifferentiableTerm<HeadingTerm> {
   std::string description() const override {
     return "squared heading error to the destination bearing, rad, q = 0..N-1 (r)";
   }
+  NeighbourInterest neighbour_interest() const override { return NeighbourInterest::nobody(); }
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
     using T = typename Context::Scalar;
@@ -161,6 +167,10 @@ class CollisionTerm final : public DifferentiableTerm<CollisionTerm> {
   std::string name() const override { return "formation.collision"; }
   std::string description() const override {
     return "sum of 2D - d inside 2D of the others' k-1 predictions (eq. 3-8, 3-9; eta)";
+  }
+  // len(d) is exactly 0 from 2D on, in all three axes.
+  NeighbourInterest neighbour_interest() const override {
+    return NeighbourInterest::within(2.0 * collision_radius_m_);
   }
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {

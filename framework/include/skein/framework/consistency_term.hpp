@@ -20,6 +20,8 @@ class ConsistencyTerm : public DifferentiableTerm<ConsistencyTerm> {
   ConsistencyTerm(std::string name, PositionSelector selector, StepRange steps = {});
 
   std::string name() const override { return name_; }
+  // Reads the agent's own plan only.
+  NeighbourInterest neighbour_interest() const override { return NeighbourInterest::nobody(); }
   std::string description() const override;
 
   template <class Context>

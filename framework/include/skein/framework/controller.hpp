@@ -18,7 +18,11 @@ struct ControlInput {
   int step = 0;                                 // this controller's step index k
   double time_s = 0.0;                          // time of step k
   Eigen::VectorXd state;                        // x(k)
-  std::vector<NeighbourPrediction> neighbours;  // aligned with prediction_horizon()
+  // Every neighbour heard this round, in id order (who, its mode word, how old)...
+  std::vector<NeighbourWord> heard;
+  // ...and the predictions of those that can matter (neighbour_interest()), in id order,
+  // aligned with prediction_horizon().
+  std::vector<NeighbourPrediction> neighbours;
   std::uint64_t seed = 0;                       // derive_seed(scenario seed, agent, k)
   // The fault model injects a solver failure at this step (fault_model.hpp): the
   // controller treats its solve as failed without running it.
@@ -50,6 +54,12 @@ class Controller {
   virtual std::optional<Horizon> prediction_horizon() const = 0;
   // What the neighbours see before this controller's first decision.
   virtual Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const = 0;
+  // Which neighbours' predictions decide() will read this round (neighbour_interest.hpp):
+  // asked with `input.heard` filled and `input.neighbours` still empty, and the loop
+  // then delivers only those predictions. By default every neighbour heard.
+  virtual NeighbourInterest neighbour_interest(const ControlInput& /*input*/) const {
+    return NeighbourInterest::everyone();
+  }
   virtual ControlDecision decide(const ControlInput& input) = 0;
 
   // Whether decide() proposes plans the safety scheme can verify (an MPC controller);

@@ -7,8 +7,17 @@
 
 #include "skein/framework/dynamics.hpp"
 #include "skein/framework/horizon.hpp"
+#include "skein/framework/neighbour_interest.hpp"
 
 namespace skein {
+
+// That an agent heard a neighbour this round, without the prediction: every neighbour
+// heard gives one (ControlInput::heard), also those the loop culls from `neighbours`.
+struct NeighbourWord {
+  int agent_id = -1;
+  int mode = 0;        // the sender's Prediction::mode
+  double age_s = 0.0;  // as NeighbourPrediction::age_s
+};
 
 // What an agent heard from one neighbour, aligned with its own horizon: column q is
 // the neighbour's predicted state at k + q as broadcast at step k-1 (x_j(k+q|k-1)).
@@ -66,6 +75,10 @@ class CostTerm {
   // Exact derivatives: the value on dual numbers. Terms written once as a template on
   // the context get all three from DifferentiableTerm (differentiable_term.hpp); the
   // default declines, and gradient backends refuse a cost holding such a term.
+  // Which neighbours the term can feel (neighbour_interest.hpp); by default every one.
+  // A term that declares less must be exactly unchanged by the neighbours it leaves
+  // out: the loop then does not deliver them.
+  virtual NeighbourInterest neighbour_interest() const { return NeighbourInterest::everyone(); }
   virtual bool differentiable() const { return false; }
   virtual Dual value_dual(const DualCostContext<Dual>& context) const;
   virtual Dual2 value_dual(const DualCostContext<Dual2>& context) const;

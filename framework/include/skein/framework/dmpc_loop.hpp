@@ -35,6 +35,9 @@ struct LoopSettings {
   int threads = 0;             // agents solved in parallel; 0 = all hardware threads
   SafetySettings safety;       // none: the solvers' answers fly as they are
   std::shared_ptr<const FaultModel> faults;  // null: no faults
+  // Hand each agent only the neighbour predictions its controller can feel
+  // (neighbour_interest.hpp). Exact: the costs, and so the run, are the same either way.
+  bool neighbour_culling = true;
 };
 
 // Told about progress as the loop runs (progress displays, live plots).

@@ -53,6 +53,14 @@ class Dynamics {
       const Eigen::Ref<const Eigen::VectorXd>& state, double dt_s) const;
   virtual bool at_rest(const Eigen::Ref<const Eigen::VectorXd>& state) const;
 
+  // An upper bound on how far position_m moves from position_m(state) within `steps`
+  // steps of dt_s, whatever the controls: the reach of the agent's own plans, which
+  // neighbour culling (neighbour_interest.hpp) needs to know which neighbours no plan can
+  // come near. nullopt (the default): no bound is known, and the agent is handed every
+  // neighbour it hears.
+  virtual std::optional<double> travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                               int steps, double dt_s) const;
+
   // The control a controller falls back to when it has no plan at all: zero, clamped
   // into the bounds.
   Eigen::VectorXd neutral_control() const;

@@ -17,6 +17,8 @@ class EffortTerm : public DifferentiableTerm<EffortTerm> {
   explicit EffortTerm(std::string name, Eigen::VectorXd weights = {});
 
   std::string name() const override { return name_; }
+  // Reads the agent's own plan only.
+  NeighbourInterest neighbour_interest() const override { return NeighbourInterest::nobody(); }
   std::string description() const override;
 
   template <class Context>

@@ -32,6 +32,9 @@ class MpcController final : public Controller {
   double period_s() const override { return horizon_.dt_s; }
   std::optional<Horizon> prediction_horizon() const override { return horizon_; }
   Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override;
+  // What the cost's enabled terms of non-zero weight and the constraint families can
+  // feel, merged.
+  NeighbourInterest neighbour_interest(const ControlInput& input) const override;
   ControlDecision decide(const ControlInput& input) override;
   bool proposes_plans() const override { return true; }
   void proposal_refused(const Eigen::VectorXd& state, const Eigen::VectorXd& kept_plan,

@@ -35,6 +35,10 @@ class PlanConstraint {
   // Exact derivatives, as for cost terms: families written once as a template get all
   // three from DifferentiableConstraint (differentiable_constraint.hpp). `out` has
   // count() entries on entry.
+  // Which neighbours the family reads (neighbour_interest.hpp); by default every one.
+  // Constraints of neighbours left out are gone from the vector, not just satisfied, so
+  // a family declares less only if its count() and values() would not change.
+  virtual NeighbourInterest neighbour_interest() const { return NeighbourInterest::everyone(); }
   virtual bool differentiable() const { return false; }
   virtual void values_dual(const DualCostContext<Dual>& context, VectorX<Dual>& out) const;
   virtual void values_dual(const DualCostContext<Dual2>& context, VectorX<Dual2>& out) const;

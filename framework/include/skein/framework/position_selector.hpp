@@ -89,6 +89,12 @@ PointOf<typename States::Scalar, D> select(const PositionSelector& selector, con
   return point;
 }
 
+// The world axes a selector compares with the neighbours' positions: rows 0 .. size()-1
+// of positions_m (x, y for a planar selector), for the reach of its neighbour interest.
+inline std::array<bool, 3> selected_axes(const PositionSelector& selector) {
+  return {selector.size() > 0, selector.size() > 1, selector.size() > 2};
+}
+
 // Rows 0 .. size()-1 of column q of a neighbour's positions_m (3 x (N + 1)).
 template <int D = Eigen::Dynamic>
 PointOf<double, D> neighbour_point(const PositionSelector& selector,

@@ -50,6 +50,10 @@ struct RunRecord {
   // Broadcasts heard and lost (out of range or by the fault model), over the run.
   long long messages_delivered = 0;
   long long messages_lost = 0;
+  // Neighbour predictions handed to controllers, and those neighbour culling left out
+  // as unable to change a cost (dmpc_loop.hpp), over the run.
+  long long predictions_delivered = 0;
+  long long predictions_culled = 0;
   // heard_ever[i][j]: agent i heard some broadcast of agent j during the run (a wing that
   // never heard its leader had nothing to form on).
   std::vector<std::vector<char>> heard_ever;

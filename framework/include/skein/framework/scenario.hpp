@@ -39,6 +39,8 @@ struct CostSetting {
 struct NetworkSetting {
   std::string type = "all-to-all";  // all-to-all | range
   double range_m = 0.0;
+  // Neighbour culling (LoopSettings::neighbour_culling): exact, so off only to check it.
+  bool culling = true;
 };
 
 // `safety:` as written: a scheme name, or a map of the scheme and its distances; unset

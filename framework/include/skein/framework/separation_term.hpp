@@ -104,6 +104,11 @@ class SeparationTerm : public DifferentiableTerm<SeparationTerm> {
   std::string name() const override { return name_; }
   std::string description() const override;
   const Settings& settings() const { return settings_; }
+  // Beyond the activation distance every interval adds exactly 0 (it is not even
+  // visited), measured on the selected world axes.
+  NeighbourInterest neighbour_interest() const override {
+    return NeighbourInterest::within(settings_.activation_distance_m, selected_axes(selector_));
+  }
 
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {

@@ -23,6 +23,8 @@ class TerminalTerm : public DifferentiableTerm<TerminalTerm> {
                Eigen::VectorXd weights = {});
 
   std::string name() const override { return name_; }
+  // Reads the agent's own plan only.
+  NeighbourInterest neighbour_interest() const override { return NeighbourInterest::nobody(); }
   std::string description() const override;
 
   template <class Context>

@@ -22,6 +22,8 @@ class TrackingTerm : public DifferentiableTerm<TrackingTerm> {
                StepRange steps = {});
 
   std::string name() const override { return name_; }
+  // Reads the agent's own plan only.
+  NeighbourInterest neighbour_interest() const override { return NeighbourInterest::nobody(); }
   std::string description() const override;
 
   template <class Context>

@@ -27,6 +27,10 @@ class DoubleIntegrator final : public DifferentiableDynamics<DoubleIntegrator> {
     return state.tail<2>().cwiseAbs().maxCoeff() <= 1e-12;
   }
 
+  // |v| dt + |a| dt^2 / 2 a step, with |v| at most max_speed_mps after the first step
+  // (the cap) and |a| at most the box's diagonal.
+  std::optional<double> travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>& state, int steps,
+                                       double dt_s) const override;
   double max_acceleration_mps2() const { return max_acceleration_mps2_; }
   double max_speed_mps() const { return max_speed_mps_; }
 
