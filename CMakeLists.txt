@@ -103,6 +103,9 @@ if(SKEIN_SANITIZE)
 endif()
 if(SKEIN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
+  # pagmo2 (Debian's libpagmo-dev) is optional: only the side-by-side DE benchmark
+  # needs it, and a build without it skips that one program.
+  find_package(pagmo CONFIG QUIET)
   add_subdirectory(bench)
 endif()
 

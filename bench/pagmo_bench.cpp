@@ -1,0 +1,372 @@
+// skein's `de` against pagmo2's `de` on the same problems with the same budget.
+// Run: build/bin/skein_pagmo_bench [--seeds S] [--repeats R] [--problem NAME]
+//
+// Both sides run DE/rand/1/bin (pagmo variant 7) with F = 0.6, CR = 0.6, 30 individuals
+// and exactly 300 generations: skein with stopping.stall_generations = 0, pagmo with
+// ftol = xtol = 0 (its stops test `< tol`, never true at 0). Out-of-box components are
+// redrawn uniformly in the box on both sides (skein bounds "resample" is what pagmo's
+// de does). Both call the very same objective through one counting wrapper, so the
+// evaluation count and the cost of an evaluation are equal by construction and the
+// time difference is the algorithms' own work. pagmo's algorithm is called directly
+// in this thread (no island, no batch evaluator; pagmo 2.18's de has none), as is
+// skein's solver.
+//
+// The two differ in what this harness cannot equalise: pagmo may draw r1, r2, r3 equal
+// to the target i (skein never does), and the random streams differ, so costs are
+// compared as distributions over seeds, not per seed.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/de.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/types.hpp>
+
+#include "skein/framework/function_problem.hpp"
+#include "skein/framework/mpc_problem.hpp"
+#include "skein/framework/scenario.hpp"
+#include "skein/framework/scenario_run.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
+#include "skein/solvers/de.hpp"
+
+namespace {
+
+using namespace skein;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kPopulation = 30;
+constexpr int kGenerations = 300;
+constexpr double kDifferentialWeight = 0.6;  // F
+constexpr double kCrossoverRate = 0.6;       // CR
+constexpr unsigned kPagmoRandOneBin = 7;     // pagmo::de variant 7: DE/rand/1/bin
+constexpr long long kBudget = kPopulation + static_cast<long long>(kPopulation) * kGenerations;
+
+// Forwards to a problem and counts the evaluations: both libraries solve this object,
+// so each side's count is read from the same place.
+class CountedProblem final : public LocalProblem {
+ public:
+  explicit CountedProblem(std::shared_ptr<const LocalProblem> inner) : inner_(std::move(inner)) {}
+  int dimension() const override { return inner_->dimension(); }
+  const Eigen::VectorXd& lower_bounds() const override { return inner_->lower_bounds(); }
+  const Eigen::VectorXd& upper_bounds() const override { return inner_->upper_bounds(); }
+  double evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) const override {
+    ++evaluations_;
+    return inner_->evaluate(decision);
+  }
+  std::string label() const override { return inner_->label(); }
+  long long evaluations() const { return evaluations_; }
+
+ private:
+  std::shared_ptr<const LocalProblem> inner_;
+  mutable long long evaluations_ = 0;  // single-threaded by design of this program
+};
+
+// A skein::LocalProblem as a pagmo user-defined problem: fitness = evaluate, bounds =
+// the box. pagmo copies a UDP into its problem, so it holds a pointer; a UDP must be
+// default-constructible.
+struct PagmoLocalProblem {
+  const CountedProblem* problem = nullptr;
+
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const {
+    const Eigen::Map<const Eigen::VectorXd> decision(x.data(), static_cast<Eigen::Index>(x.size()));
+    return {problem->evaluate(decision)};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    const auto& lower = problem->lower_bounds();
+    const auto& upper = problem->upper_bounds();
+    return {{lower.data(), lower.data() + lower.size()},
+            {upper.data(), upper.data() + upper.size()}};
+  }
+  std::string get_name() const { return problem->label(); }
+};
+
+struct BenchProblem {
+  std::string name;
+  std::string origin;  // where it comes from, for the table's notes
+  std::shared_ptr<const LocalProblem> problem;
+};
+
+std::shared_ptr<const LocalProblem> box_function(const std::string& label, int dim,
+                                                 FunctionProblem::Objective objective) {
+  return std::make_shared<FunctionProblem>(label, Eigen::VectorXd::Constant(dim, -5.0),
+                                           Eigen::VectorXd::Constant(dim, 5.0),
+                                           std::move(objective));
+}
+
+// One wing's local problem from a run of `scenario_file`: the first problem `agent`
+// solves at or after `time_s`, exactly as the run built it (its state, the
+// neighbours' step-(k-1) predictions, the scenario's cost). The run is cut short just
+// after, on one thread.
+std::shared_ptr<const LocalProblem> captured_problem(const std::string& scenario_file, int agent,
+                                                     double time_s) {
+  const std::string path = std::string(SKEIN_SOURCE_DIR) + "/scenarios/" + scenario_file;
+  std::ostringstream duration;
+  duration << "duration_s=" << time_s + 1.0;
+  const Scenario scenario = load_scenario(path, {duration.str()});
+  std::optional<MpcProblem> captured;
+  const auto observers = [&](int agent_id) -> MpcController::ProblemObserver {
+    if (agent_id != agent) return {};
+    return
+        [&](const MpcProblem& problem, const WarmStart&, std::uint64_t, int, const SolveResult&) {
+          if (!captured && problem.time_s() >= time_s - 1e-9) captured.emplace(problem);
+        };
+  };
+  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 1, observers);
+  run.run();
+  if (!captured) {
+    throw std::runtime_error(scenario_file + ": agent " + std::to_string(agent) +
+                             " solved no problem at or after t = " + std::to_string(time_s) + " s");
+  }
+  if (captured->constraint_count() != 0) {
+    throw std::runtime_error(scenario_file +
+                             ": the captured problem has constraints, which "
+                             "pagmo's de cannot take");
+  }
+  return std::make_shared<MpcProblem>(*captured);
+}
+
+std::vector<BenchProblem> all_problems() {
+  std::vector<BenchProblem> problems;
+  problems.push_back({"sphere-15", "sum x_i^2, box [-5, 5]^15",
+                      box_function("sphere-15", 15, [](const Eigen::Ref<const Eigen::VectorXd>& x) {
+                        return x.squaredNorm();
+                      })});
+  problems.push_back(
+      {"rosenbrock-15", "sum 100 (x_{i+1} - x_i^2)^2 + (1 - x_i)^2, box [-5, 5]^15",
+       box_function("rosenbrock-15", 15, [](const Eigen::Ref<const Eigen::VectorXd>& x) {
+         double sum = 0.0;
+         for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
+           const double a = x[i + 1] - x[i] * x[i];
+           const double b = 1.0 - x[i];
+           sum += 100.0 * a * a + b * b;
+         }
+         return sum;
+       })});
+  problems.push_back({"paper-sim2 wing", "paper-sim2.yaml, uav2 (agent 1) at t = 5 s, 4 neighbours",
+                      captured_problem("paper-sim2.yaml", 1, 5.0)});
+  problems.push_back({"table7-40 wing", "table7-40.yaml, agent 20 at t = 2 s, 39 neighbours",
+                      captured_problem("table7-40.yaml", 20, 2.0)});
+  return problems;
+}
+
+struct Solve {
+  double time_s = 0.0;
+  long long evaluations = 0;  // counted by the wrapper
+  double cost = 0.0;
+};
+
+Solve solve_skein(const CountedProblem& problem, std::uint64_t seed) {
+  solvers::DeOptions options;
+  options.population = kPopulation;
+  options.differential_weight = kDifferentialWeight;
+  options.crossover_rate = kCrossoverRate;
+  options.bounds = "resample";  // pagmo's de redraws out-of-box components in the box
+  options.stopping.max_generations = kGenerations;
+  options.stopping.stall_generations = 0;
+  solvers::DeSolver de(options);
+  const long long before = problem.evaluations();
+  const auto start = Clock::now();
+  const SolveResult result = de.solve(problem, {}, seed);
+  const double time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  const long long counted = problem.evaluations() - before;
+  if (counted != result.evaluations || result.iterations != kGenerations) {
+    throw std::runtime_error("skein de on " + problem.label() + ": " + std::to_string(counted) +
+                             " evaluations counted, " + std::to_string(result.evaluations) +
+                             " reported, " + std::to_string(result.iterations) + " generations");
+  }
+  return {time_s, counted, result.cost};
+}
+
+Solve solve_pagmo(const pagmo::problem& udp_problem, const CountedProblem& problem,
+                  std::uint64_t seed) {
+  const auto pagmo_seed = static_cast<unsigned>(seed);
+  const pagmo::algorithm algorithm{pagmo::de(kGenerations, kDifferentialWeight, kCrossoverRate,
+                                             kPagmoRandOneBin, 0.0, 0.0, pagmo_seed)};
+  const long long before = problem.evaluations();
+  const auto start = Clock::now();
+  pagmo::population population{udp_problem, kPopulation, pagmo_seed};
+  population = algorithm.evolve(population);
+  const double time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  const long long counted = problem.evaluations() - before;
+  const auto reported = static_cast<long long>(population.get_problem().get_fevals());
+  if (counted != reported) {
+    throw std::runtime_error("pagmo de on " + problem.label() + ": " + std::to_string(counted) +
+                             " evaluations counted, " + std::to_string(reported) + " reported");
+  }
+  return {time_s, counted, population.champion_f()[0]};
+}
+
+// Median time of one evaluation at points drawn in the box, ns.
+double evaluation_ns(const LocalProblem& problem) {
+  std::mt19937_64 engine(7);
+  const int dim = problem.dimension();
+  Eigen::MatrixXd points(dim, 64);
+  for (Eigen::Index j = 0; j < points.cols(); ++j) {
+    for (int d = 0; d < dim; ++d) {
+      std::uniform_real_distribution<double> draw(problem.lower_bounds()[d],
+                                                  problem.upper_bounds()[d]);
+      points(d, j) = draw(engine);
+    }
+  }
+  constexpr int kBlock = 4096;
+  std::vector<double> per_block;
+  double sink = 0.0;
+  for (int block = 0; block < 15; ++block) {
+    const auto start = Clock::now();
+    for (int k = 0; k < kBlock; ++k) sink += problem.evaluate(points.col(k % points.cols()));
+    per_block.push_back(std::chrono::duration<double, std::nano>(Clock::now() - start).count() /
+                        kBlock);
+  }
+  // Using the sum keeps the evaluations from being optimised away.
+  if (!std::isfinite(sink)) throw std::runtime_error(problem.label() + ": non-finite cost");
+  std::nth_element(per_block.begin(), per_block.begin() + per_block.size() / 2, per_block.end());
+  return per_block[per_block.size() / 2];
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+double mean(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
+}
+
+struct Side {
+  std::vector<double> times_s;  // every timed solve
+  std::vector<double> costs;    // one per seed
+  long long evaluations = -1;   // per solve; -1 until the first, then checked equal
+};
+
+void add(Side& side, const Solve& solve, bool first_of_seed, const std::string& what) {
+  side.times_s.push_back(solve.time_s);
+  if (side.evaluations < 0) side.evaluations = solve.evaluations;
+  if (solve.evaluations != side.evaluations) {
+    throw std::runtime_error(what + ": evaluation count changed between solves");
+  }
+  if (first_of_seed) {
+    side.costs.push_back(solve.cost);
+  } else if (solve.cost != side.costs.back()) {
+    throw std::runtime_error(what + ": the same seed gave a different cost");
+  }
+}
+
+std::string fixed(double value, int digits) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << value;
+  return out.str();
+}
+std::string general(double value) {
+  std::ostringstream out;
+  out << std::setprecision(3) << value;
+  return out.str();
+}
+
+int process_threads() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("Threads:", 0) == 0) return std::stoi(line.substr(8));
+  }
+  return -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"skein de against pagmo2 de (rand/1/bin, F 0.6, CR 0.6, 30 x 300, no early stop)"};
+  int seeds = 10;
+  int repeats = 3;
+  std::string only;
+  app.add_option("--seeds", seeds, "seeds 1..S; costs are over seeds")->check(CLI::Range(1, 1000));
+  app.add_option("--repeats", repeats, "timed solves per seed and library")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--problem", only, "run only the problems whose name contains this");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    std::vector<BenchProblem> problems = all_problems();
+    std::erase_if(problems,
+                  [&](const BenchProblem& p) { return p.name.find(only) == std::string::npos; });
+    if (problems.empty()) throw std::runtime_error("no problem name contains '" + only + "'");
+
+    std::cout << "# skein de vs pagmo2 de: DE/rand/1/bin, F " << kDifferentialWeight << ", CR "
+              << kCrossoverRate << ", " << kPopulation << " x " << kGenerations
+              << " (no early stop), bounds resampled; " << seeds << " seeds x " << repeats
+              << " repeats per library, interleaved; one thread\n\n"
+              << "| problem | dim | eval (ns) | evaluations skein / pagmo | skein solve (ms) | "
+                 "pagmo solve (ms) | pagmo / skein | skein overhead / trial (ns) | pagmo "
+                 "overhead / trial (ns) | skein cost mean / median | pagmo cost mean / median |\n"
+              << "|---|---|---|---|---|---|---|---|---|---|---|\n"
+              << std::flush;
+    for (const auto& entry : problems) {
+      CountedProblem problem(entry.problem);
+      const pagmo::problem udp_problem{PagmoLocalProblem{&problem}};
+      const double eval_ns = evaluation_ns(problem);
+      Side skein_side, pagmo_side;
+      for (int seed = 1; seed <= seeds; ++seed) {
+        for (int r = 0; r < repeats; ++r) {
+          // Alternate which library goes first, so drift in the machine's speed hits both.
+          const bool skein_first = (seed + r) % 2 == 0;
+          for (int turn = 0; turn < 2; ++turn) {
+            if ((turn == 0) == skein_first) {
+              add(skein_side, solve_skein(problem, seed), r == 0, "skein on " + entry.name);
+            } else {
+              add(pagmo_side, solve_pagmo(udp_problem, problem, seed), r == 0,
+                  "pagmo on " + entry.name);
+            }
+          }
+        }
+      }
+      const double skein_ms = 1e3 * median(skein_side.times_s);
+      const double pagmo_ms = 1e3 * median(pagmo_side.times_s);
+      const auto overhead_ns = [&](double ms, long long evaluations) {
+        return 1e6 * ms / static_cast<double>(evaluations) - eval_ns;
+      };
+      std::cout << "| " << entry.name << " | " << problem.dimension() << " | " << fixed(eval_ns, 0)
+                << " | " << skein_side.evaluations << " / " << pagmo_side.evaluations << " | "
+                << fixed(skein_ms, 2) << " | " << fixed(pagmo_ms, 2) << " | "
+                << fixed(pagmo_ms / skein_ms, 2) << " | "
+                << fixed(overhead_ns(skein_ms, skein_side.evaluations), 0) << " | "
+                << fixed(overhead_ns(pagmo_ms, pagmo_side.evaluations), 0) << " | "
+                << general(mean(skein_side.costs)) << " / " << general(median(skein_side.costs))
+                << " | " << general(mean(pagmo_side.costs)) << " / "
+                << general(median(pagmo_side.costs)) << " |\n"
+                << std::flush;
+      if (skein_side.evaluations != kBudget || pagmo_side.evaluations != kBudget) {
+        throw std::runtime_error(entry.name + ": a library did not spend exactly " +
+                                 std::to_string(kBudget) + " evaluations");
+      }
+    }
+    std::cout << "\nProblems:\n";
+    for (const auto& entry : problems)
+      std::cout << "- " << entry.name << ": " << entry.origin << "\n";
+    std::cout << "\nSolve times are medians over every timed solve; costs are over the " << seeds
+              << " seeds (each seed's cost is reproduced by its repeats). Overhead per trial = "
+                 "solve time / evaluations - one evaluation's median time. Threads in this "
+                 "process at the end: "
+              << process_threads() << ".\n";
+  } catch (const std::exception& error) {
+    std::cerr << "skein_pagmo_bench: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
