@@ -30,6 +30,8 @@
 #include <utility>
 #include <vector>
 
+#include <time.h>
+
 #include <CLI/CLI.hpp>
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/de.hpp>
@@ -50,6 +52,28 @@ namespace {
 using namespace skein;
 using Clock = std::chrono::steady_clock;
 
+// This thread's CPU time, s: on a machine shared with other work it leaves out the time
+// the thread waited for a core, which wall time counts.
+double thread_cpu_s() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+
+// Wall and thread-CPU time since construction.
+class Stopwatch {
+ public:
+  Stopwatch() : wall_start_(Clock::now()), cpu_start_s_(thread_cpu_s()) {}
+  double wall_s() const {
+    return std::chrono::duration<double>(Clock::now() - wall_start_).count();
+  }
+  double cpu_s() const { return thread_cpu_s() - cpu_start_s_; }
+
+ private:
+  Clock::time_point wall_start_;
+  double cpu_start_s_;
+};
+
 constexpr int kPopulation = 30;
 constexpr int kGenerations = 300;
 constexpr double kDifferentialWeight = 0.6;  // F
@@ -67,14 +91,18 @@ class CountedProblem final : public LocalProblem {
   const Eigen::VectorXd& upper_bounds() const override { return inner_->upper_bounds(); }
   double evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) const override {
     ++evaluations_;
+    if (recorded_ != nullptr) recorded_->emplace_back(decision);
     return inner_->evaluate(decision);
   }
   std::string label() const override { return inner_->label(); }
   long long evaluations() const { return evaluations_; }
+  // While set, every evaluated point is appended to `points` (off while timing).
+  void record_points(std::vector<Eigen::VectorXd>* points) const { recorded_ = points; }
 
  private:
   std::shared_ptr<const LocalProblem> inner_;
   mutable long long evaluations_ = 0;  // single-threaded by design of this program
+  mutable std::vector<Eigen::VectorXd>* recorded_ = nullptr;
 };
 
 // A skein::LocalProblem as a pagmo user-defined problem: fitness = evaluate, bounds =
@@ -166,7 +194,8 @@ std::vector<BenchProblem> all_problems() {
 }
 
 struct Solve {
-  double time_s = 0.0;
+  double wall_s = 0.0;
+  double cpu_s = 0.0;
   long long evaluations = 0;  // counted by the wrapper
   double cost = 0.0;
 };
@@ -181,16 +210,16 @@ Solve solve_skein(const CountedProblem& problem, std::uint64_t seed) {
   options.stopping.stall_generations = 0;
   solvers::DeSolver de(options);
   const long long before = problem.evaluations();
-  const auto start = Clock::now();
+  const Stopwatch watch;
   const SolveResult result = de.solve(problem, {}, seed);
-  const double time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  const double wall_s = watch.wall_s(), cpu_s = watch.cpu_s();
   const long long counted = problem.evaluations() - before;
   if (counted != result.evaluations || result.iterations != kGenerations) {
     throw std::runtime_error("skein de on " + problem.label() + ": " + std::to_string(counted) +
                              " evaluations counted, " + std::to_string(result.evaluations) +
                              " reported, " + std::to_string(result.iterations) + " generations");
   }
-  return {time_s, counted, result.cost};
+  return {wall_s, cpu_s, counted, result.cost};
 }
 
 Solve solve_pagmo(const pagmo::problem& udp_problem, const CountedProblem& problem,
@@ -199,44 +228,38 @@ Solve solve_pagmo(const pagmo::problem& udp_problem, const CountedProblem& probl
   const pagmo::algorithm algorithm{pagmo::de(kGenerations, kDifferentialWeight, kCrossoverRate,
                                              kPagmoRandOneBin, 0.0, 0.0, pagmo_seed)};
   const long long before = problem.evaluations();
-  const auto start = Clock::now();
+  const Stopwatch watch;
   pagmo::population population{udp_problem, kPopulation, pagmo_seed};
   population = algorithm.evolve(population);
-  const double time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  const double wall_s = watch.wall_s(), cpu_s = watch.cpu_s();
   const long long counted = problem.evaluations() - before;
   const auto reported = static_cast<long long>(population.get_problem().get_fevals());
   if (counted != reported) {
     throw std::runtime_error("pagmo de on " + problem.label() + ": " + std::to_string(counted) +
                              " evaluations counted, " + std::to_string(reported) + " reported");
   }
-  return {time_s, counted, population.champion_f()[0]};
+  return {wall_s, cpu_s, counted, population.champion_f()[0]};
 }
 
-// Median time of one evaluation at points drawn in the box, ns.
-double evaluation_ns(const LocalProblem& problem) {
-  std::mt19937_64 engine(7);
-  const int dim = problem.dimension();
-  Eigen::MatrixXd points(dim, 64);
-  for (Eigen::Index j = 0; j < points.cols(); ++j) {
-    for (int d = 0; d < dim; ++d) {
-      std::uniform_real_distribution<double> draw(problem.lower_bounds()[d],
-                                                  problem.upper_bounds()[d]);
-      points(d, j) = draw(engine);
-    }
-  }
-  constexpr int kBlock = 4096;
-  std::vector<double> per_block;
+// One evaluation's median thread-CPU time, ns, over the points a skein solve with
+// `seed` evaluates (the mix of points a solve really meets: an MPC cost is cheaper or
+// dearer where the plan comes close to a neighbour or turns).
+double evaluation_ns(const CountedProblem& problem, std::uint64_t seed) {
+  std::vector<Eigen::VectorXd> points;
+  problem.record_points(&points);
+  solve_skein(problem, seed);
+  problem.record_points(nullptr);
+  std::vector<double> per_pass;
   double sink = 0.0;
-  for (int block = 0; block < 15; ++block) {
-    const auto start = Clock::now();
-    for (int k = 0; k < kBlock; ++k) sink += problem.evaluate(points.col(k % points.cols()));
-    per_block.push_back(std::chrono::duration<double, std::nano>(Clock::now() - start).count() /
-                        kBlock);
+  for (int pass = 0; pass < 5; ++pass) {
+    const Stopwatch watch;
+    for (const auto& point : points) sink += problem.evaluate(point);
+    per_pass.push_back(1e9 * watch.cpu_s() / static_cast<double>(points.size()));
   }
   // Using the sum keeps the evaluations from being optimised away.
   if (!std::isfinite(sink)) throw std::runtime_error(problem.label() + ": non-finite cost");
-  std::nth_element(per_block.begin(), per_block.begin() + per_block.size() / 2, per_block.end());
-  return per_block[per_block.size() / 2];
+  std::sort(per_pass.begin(), per_pass.end());
+  return per_pass[per_pass.size() / 2];
 }
 
 double median(std::vector<double> values) {
@@ -251,13 +274,15 @@ double mean(const std::vector<double>& values) {
 }
 
 struct Side {
-  std::vector<double> times_s;  // every timed solve
-  std::vector<double> costs;    // one per seed
-  long long evaluations = -1;   // per solve; -1 until the first, then checked equal
+  std::vector<double> wall_s;  // every timed solve
+  std::vector<double> cpu_s;
+  std::vector<double> costs;   // one per seed
+  long long evaluations = -1;  // per solve; -1 until the first, then checked equal
 };
 
 void add(Side& side, const Solve& solve, bool first_of_seed, const std::string& what) {
-  side.times_s.push_back(solve.time_s);
+  side.wall_s.push_back(solve.wall_s);
+  side.cpu_s.push_back(solve.cpu_s);
   if (side.evaluations < 0) side.evaluations = solve.evaluations;
   if (solve.evaluations != side.evaluations) {
     throw std::runtime_error(what + ": evaluation count changed between solves");
@@ -312,15 +337,16 @@ int main(int argc, char** argv) {
               << kCrossoverRate << ", " << kPopulation << " x " << kGenerations
               << " (no early stop), bounds resampled; " << seeds << " seeds x " << repeats
               << " repeats per library, interleaved; one thread\n\n"
-              << "| problem | dim | eval (ns) | evaluations skein / pagmo | skein solve (ms) | "
-                 "pagmo solve (ms) | pagmo / skein | skein overhead / trial (ns) | pagmo "
-                 "overhead / trial (ns) | skein cost mean / median | pagmo cost mean / median |\n"
-              << "|---|---|---|---|---|---|---|---|---|---|---|\n"
+              << "| problem | evaluations skein / pagmo | one evaluation (ns) | skein solve, ms "
+                 "CPU / wall | pagmo solve, ms CPU / wall | pagmo / skein, CPU / wall | "
+                 "overhead per trial (ns) skein / pagmo | skein cost mean / median | pagmo cost "
+                 "mean / median |\n"
+              << "|---|---|---|---|---|---|---|---|---|\n"
               << std::flush;
     for (const auto& entry : problems) {
       CountedProblem problem(entry.problem);
       const pagmo::problem udp_problem{PagmoLocalProblem{&problem}};
-      const double eval_ns = evaluation_ns(problem);
+      const double eval_ns = evaluation_ns(problem, 1);
       Side skein_side, pagmo_side;
       for (int seed = 1; seed <= seeds; ++seed) {
         for (int r = 0; r < repeats; ++r) {
@@ -336,17 +362,21 @@ int main(int argc, char** argv) {
           }
         }
       }
-      const double skein_ms = 1e3 * median(skein_side.times_s);
-      const double pagmo_ms = 1e3 * median(pagmo_side.times_s);
-      const auto overhead_ns = [&](double ms, long long evaluations) {
-        return 1e6 * ms / static_cast<double>(evaluations) - eval_ns;
+      const double skein_cpu_ms = 1e3 * median(skein_side.cpu_s);
+      const double pagmo_cpu_ms = 1e3 * median(pagmo_side.cpu_s);
+      const double skein_wall_ms = 1e3 * median(skein_side.wall_s);
+      const double pagmo_wall_ms = 1e3 * median(pagmo_side.wall_s);
+      const auto overhead_ns = [&](double cpu_ms, long long evaluations) {
+        return 1e6 * cpu_ms / static_cast<double>(evaluations) - eval_ns;
       };
-      std::cout << "| " << entry.name << " | " << problem.dimension() << " | " << fixed(eval_ns, 0)
-                << " | " << skein_side.evaluations << " / " << pagmo_side.evaluations << " | "
-                << fixed(skein_ms, 2) << " | " << fixed(pagmo_ms, 2) << " | "
-                << fixed(pagmo_ms / skein_ms, 2) << " | "
-                << fixed(overhead_ns(skein_ms, skein_side.evaluations), 0) << " | "
-                << fixed(overhead_ns(pagmo_ms, pagmo_side.evaluations), 0) << " | "
+      std::cout << "| " << entry.name << " | " << skein_side.evaluations << " / "
+                << pagmo_side.evaluations << " | " << fixed(eval_ns, 0) << " | "
+                << fixed(skein_cpu_ms, 2) << " / " << fixed(skein_wall_ms, 2) << " | "
+                << fixed(pagmo_cpu_ms, 2) << " / " << fixed(pagmo_wall_ms, 2) << " | "
+                << fixed(pagmo_cpu_ms / skein_cpu_ms, 2) << " / "
+                << fixed(pagmo_wall_ms / skein_wall_ms, 2) << " | "
+                << fixed(overhead_ns(skein_cpu_ms, skein_side.evaluations), 0) << " / "
+                << fixed(overhead_ns(pagmo_cpu_ms, pagmo_side.evaluations), 0) << " | "
                 << general(mean(skein_side.costs)) << " / " << general(median(skein_side.costs))
                 << " | " << general(mean(pagmo_side.costs)) << " / "
                 << general(median(pagmo_side.costs)) << " |\n"
@@ -358,11 +388,16 @@ int main(int argc, char** argv) {
     }
     std::cout << "\nProblems:\n";
     for (const auto& entry : problems)
-      std::cout << "- " << entry.name << ": " << entry.origin << "\n";
-    std::cout << "\nSolve times are medians over every timed solve; costs are over the " << seeds
-              << " seeds (each seed's cost is reproduced by its repeats). Overhead per trial = "
-                 "solve time / evaluations - one evaluation's median time. Threads in this "
-                 "process at the end: "
+      std::cout << "- " << entry.name << " (" << entry.problem->dimension()
+                << " variables): " << entry.origin << "\n";
+    std::cout << "\nSolve times are medians over every timed solve (" << seeds * repeats
+              << " per library and problem), as this thread's CPU time and as wall time; costs "
+                 "are over the "
+              << seeds
+              << " seeds (each seed's cost is reproduced by its repeats). One evaluation: the "
+                 "median CPU time over the points a skein solve evaluates. Overhead per trial = "
+                 "CPU solve time / evaluations - one evaluation. Threads in this process at the "
+                 "end: "
               << process_threads() << ".\n";
   } catch (const std::exception& error) {
     std::cerr << "skein_pagmo_bench: " << error.what() << "\n";
