@@ -1,5 +1,6 @@
 #include "skein/formation/formation_geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -8,7 +9,7 @@
 namespace skein::formation {
 
 std::vector<std::string> shape_names() {
-  return {"gable", "wedge", "diamond", "line_abreast", "column", "circle"};
+  return {"gable", "wedge", "diamond", "line_abreast", "column", "circle", "block"};
 }
 
 Shape parse_shape(const std::string& name) {
@@ -18,12 +19,17 @@ Shape parse_shape(const std::string& name) {
   if (name == "line_abreast") return Shape::line_abreast;
   if (name == "column") return Shape::column;
   if (name == "circle") return Shape::circle;
+  if (name == "block") return Shape::block;
   throw InputError("unknown formation shape " + quote_input(name) +
                    "; valid shapes: " + join(shape_names()));
 }
 
 std::vector<Eigen::Vector3d> make_slots(Shape shape, int wings, double s) {
   std::vector<Eigen::Vector3d> slots;
+  slots.reserve(static_cast<std::size_t>(std::max(wings, 0)));
+  // block: the row width, and how many slots the last row holds.
+  const int width = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(wings)))));
+  const int last_row_slots = wings - width * ((std::max(wings, 1) - 1) / width);
   for (int k = 1; k <= wings; ++k) {
     const double rank = std::ceil(k / 2.0);
     const double side = k % 2 == 1 ? 1.0 : -1.0;  // left (north while heading east) first
@@ -57,6 +63,14 @@ std::vector<Eigen::Vector3d> make_slots(Shape shape, int wings, double s) {
         }
         const int index = k - first;
         slots.emplace_back(-s * row, s * (row / 2.0 - index), 0.0);
+        break;
+      }
+      case Shape::block: {
+        const int row = (k - 1) / width;  // 0: the row right behind the leader
+        const int index = (k - 1) % width;
+        const bool last = row == (wings - 1) / width;
+        const int in_row = last ? last_row_slots : width;
+        slots.emplace_back(-s * (row + 1), s * ((in_row - 1) / 2.0 - index), 0.0);
         break;
       }
       case Shape::circle: {

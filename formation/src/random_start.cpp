@@ -1,22 +1,77 @@
 #include "skein/formation/random_start.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
+#include "skein/framework/uniform_grid.hpp"
 
 namespace skein::formation {
+
+namespace {
+
+// Draws allowed per vehicle placed (and never fewer than the 10 000 in all that a
+// 1000-vehicle box was allowed before): random sequential placement slows down sharply
+// near its jamming limit, and a box that needs more is too small to fly in anyway.
+constexpr long long kDrawsPerVehicle = 100;
+constexpr long long kLeastDraws = 10000;
+
+// The clearance test: is p at least min_separation_m from every point taken so far? A
+// uniform grid with cells of min_separation_m holds the taken points, so a test visits
+// the few in the 27 cells around p; points outside them are farther than the separation.
+// Coordinates too large for the grid's 64-bit cell indices, or not finite, fall back to
+// the scan of every point (the same answer).
+class Clearance {
+ public:
+  Clearance(double min_separation_m, const RandomStartBox& box, const std::vector<Eigen::Vector3d>& fixed)
+      : separation_m_(min_separation_m), grid_(min_separation_m) {
+    double largest = std::max({box.x_m.cwiseAbs().maxCoeff(), box.y_m.cwiseAbs().maxCoeff(),
+                               box.h_m.cwiseAbs().maxCoeff()});
+    for (const auto& p : fixed) largest = std::max(largest, p.cwiseAbs().maxCoeff());
+    use_grid_ = std::isfinite(largest) && largest / min_separation_m < 1e15;
+    for (const auto& p : fixed) add(p);
+  }
+
+  bool clear(const Eigen::Vector3d& p) const {
+    bool clear = true;
+    if (!use_grid_) {
+      for (const auto& other : taken_) clear = clear && (p - other).norm() >= separation_m_;
+      return clear;
+    }
+    grid_.for_each_near(p, [&](int id) {
+      clear = clear && (p - taken_[static_cast<std::size_t>(id)]).norm() >= separation_m_;
+    });
+    return clear;
+  }
+
+  void add(const Eigen::Vector3d& p) {
+    if (use_grid_) grid_.insert(static_cast<int>(taken_.size()), p);
+    taken_.push_back(p);
+  }
+
+ private:
+  double separation_m_;
+  UniformGrid grid_;
+  bool use_grid_ = false;
+  std::vector<Eigen::Vector3d> taken_;
+};
+
+}  // namespace
 
 std::vector<StartPose> random_starts(int count, const RandomStartBox& box,
                                      const std::vector<Eigen::Vector3d>& fixed,
                                      std::uint64_t seed) {
   Random random(mix_seed(seed ^ 0x5354415254ULL));  // a stream of its own ("START")
-  std::vector<Eigen::Vector3d> taken = fixed;
+  Clearance clearance(box.min_separation_m, box, fixed);
   std::vector<StartPose> poses;
-  int draws = 0;
+  poses.reserve(static_cast<std::size_t>(std::max(count, 0)));
+  const long long cap = std::max(kLeastDraws, kDrawsPerVehicle * count);
+  long long draws = 0;
   while (static_cast<int>(poses.size()) < count) {
-    if (++draws > 10000) {
+    if (++draws > cap) {
       throw InputError("cannot place " + std::to_string(count) + " vehicles " +
                        number_text(box.min_separation_m) +
                        " m apart in the random_start box; enlarge it or lower min_separation_m");
@@ -25,34 +80,54 @@ std::vector<StartPose> random_starts(int count, const RandomStartBox& box,
                             random.uniform(box.y_m[0], box.y_m[1]),
                             random.uniform(box.h_m[0], box.h_m[1]));
     const double heading = random.uniform(box.heading_rad[0], box.heading_rad[1]);
-    bool clear = true;
-    for (const auto& other : taken) clear = clear && (p - other).norm() >= box.min_separation_m;
-    if (!clear) continue;
-    taken.push_back(p);
+    if (!clearance.clear(p)) continue;
+    clearance.add(p);
     poses.push_back({p, heading});
   }
   return poses;
 }
 
-std::vector<int> assign_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
-                              const std::vector<Eigen::Vector3d>& slots_m) {
+namespace {
+
+void check_finite_costs(const std::vector<Eigen::Vector3d>& wing_offsets_m,
+                        const std::vector<Eigen::Vector3d>& slots_m) {
+  // Both methods end only when a finite cost is found: with an infinite (overflowing) or
+  // NaN cost they would search forever. With finite coordinates every squared distance
+  // is at most 3 (max|w| + max|s|)^2; only near overflow is each pair checked.
+  bool finite = true;
+  double wings = 0.0;
+  double slots = 0.0;
+  for (const auto& w : wing_offsets_m) {
+    finite = finite && w.allFinite();
+    if (finite) wings = std::max(wings, w.cwiseAbs().maxCoeff());
+  }
+  for (const auto& s : slots_m) {
+    finite = finite && s.allFinite();
+    if (finite) slots = std::max(slots, s.cwiseAbs().maxCoeff());
+  }
+  if (finite && (wings + slots) * (wings + slots) * 3.0 > std::numeric_limits<double>::max()) {
+    for (const auto& w : wing_offsets_m) {
+      for (const auto& s : slots_m) finite = finite && std::isfinite((w - s).squaredNorm());
+    }
+  }
+  if (!finite) {
+    throw InputError(
+        "cannot assign slots: the squared distance from a wing's start to a "
+        "slot is not finite; starts and formation spacing must be within "
+        "skein's physical scale");
+  }
+}
+
+}  // namespace
+
+std::vector<int> hungarian_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
+                                 const std::vector<Eigen::Vector3d>& slots_m) {
   SKEIN_ASSERT(wing_offsets_m.size() == slots_m.size(), "one slot per wing");
+  check_finite_costs(wing_offsets_m, slots_m);
   const int n = static_cast<int>(slots_m.size());
   const auto cost = [&](int wing, int slot) {
     return (wing_offsets_m[wing] - slots_m[slot]).squaredNorm();
   };
-  // The augmenting paths below end only when a finite reduced cost is found: with an
-  // infinite (overflowing) or NaN cost they would search forever.
-  for (int wing = 0; wing < n; ++wing) {
-    for (int slot = 0; slot < n; ++slot) {
-      if (!std::isfinite(cost(wing, slot))) {
-        throw InputError(
-            "cannot assign slots: the squared distance from a wing's start to a "
-            "slot is not finite; starts and formation spacing must be within "
-            "skein's physical scale");
-      }
-    }
-  }
   // Shortest augmenting paths with potentials (Kuhn-Munkres), 1-based with a dummy 0.
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> u(n + 1, 0.0), v(n + 1, 0.0);
@@ -98,6 +173,111 @@ std::vector<int> assign_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m
   std::vector<int> slot_of(n, -1);
   for (int s = 1; s <= n; ++s) slot_of[wing_in_slot[s] - 1] = s - 1;
   return slot_of;
+}
+
+std::vector<int> auction_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
+                               const std::vector<Eigen::Vector3d>& slots_m) {
+  SKEIN_ASSERT(wing_offsets_m.size() == slots_m.size(), "one slot per wing");
+  check_finite_costs(wing_offsets_m, slots_m);
+  const int n = static_cast<int>(slots_m.size());
+  if (n == 0) return {};
+  const auto cost = [&](int wing, int slot) {
+    return (wing_offsets_m[static_cast<std::size_t>(wing)] - slots_m[static_cast<std::size_t>(slot)])
+        .squaredNorm();
+  };
+  double largest = 0.0;
+  for (int w = 0; w < n; ++w) {
+    for (int s = 0; s < n; s += std::max(1, n / 64)) largest = std::max(largest, cost(w, s));
+  }
+  largest = std::max(largest, 1.0);
+  // Prices only rise, so a wing's value c + p of every slot only rises: its kCandidates
+  // cheapest slots and the next value (`floor`) stay a valid shortlist while the
+  // shortlist's two best are still at or below that floor. Else the row is scanned again.
+  constexpr int kCandidates = 16;
+  const int listed = std::min(kCandidates, n);
+  std::vector<int> shortlist(static_cast<std::size_t>(n) * listed);
+  std::vector<double> floor_of(static_cast<std::size_t>(n), -1.0);  // < 0: no shortlist yet
+  std::vector<double> price(static_cast<std::size_t>(n), 0.0);
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::vector<double> value(static_cast<std::size_t>(n));
+  const auto rescan = [&](int w) {
+    for (int s = 0; s < n; ++s) value[static_cast<std::size_t>(s)] = cost(w, s) + price[static_cast<std::size_t>(s)];
+    for (int s = 0; s < n; ++s) order[static_cast<std::size_t>(s)] = s;
+    const auto by_value = [&](int a, int b) {
+      const double va = value[static_cast<std::size_t>(a)];
+      const double vb = value[static_cast<std::size_t>(b)];
+      return va < vb || (va == vb && a < b);
+    };
+    if (listed < n) {
+      std::nth_element(order.begin(), order.begin() + listed, order.end(), by_value);
+      floor_of[static_cast<std::size_t>(w)] = value[static_cast<std::size_t>(order[static_cast<std::size_t>(listed)])];
+    } else {
+      floor_of[static_cast<std::size_t>(w)] = std::numeric_limits<double>::infinity();
+    }
+    std::copy(order.begin(), order.begin() + listed, shortlist.begin() + static_cast<std::ptrdiff_t>(w) * listed);
+  };
+  std::vector<int> slot_of(static_cast<std::size_t>(n), -1);
+  std::vector<int> wing_in(static_cast<std::size_t>(n), -1);
+  // epsilon-scaling: each phase ends with every wing within epsilon of its best slot
+  // (epsilon-complementary slackness), so the last phase's total is within n epsilon of
+  // the least; large epsilons first settle the prices cheaply.
+  const double final_epsilon = largest * 1e-7;
+  for (double epsilon = largest / 4.0;; epsilon = std::max(epsilon / 5.0, final_epsilon)) {
+    std::fill(slot_of.begin(), slot_of.end(), -1);
+    std::fill(wing_in.begin(), wing_in.end(), -1);
+    std::deque<int> unassigned;
+    for (int w = 0; w < n; ++w) unassigned.push_back(w);
+    while (!unassigned.empty()) {
+      const int w = unassigned.front();
+      unassigned.pop_front();
+      int best = -1;
+      double best_value = std::numeric_limits<double>::infinity();
+      double second_value = std::numeric_limits<double>::infinity();
+      for (int attempt = 0; attempt < 2 && best < 0; ++attempt) {
+        if (floor_of[static_cast<std::size_t>(w)] < 0.0 || attempt == 1) rescan(w);
+        best_value = second_value = std::numeric_limits<double>::infinity();
+        for (int k = 0; k < listed; ++k) {
+          const int s = shortlist[static_cast<std::size_t>(w) * listed + k];
+          const double v = cost(w, s) + price[static_cast<std::size_t>(s)];
+          if (v < best_value || (v == best_value && s < best)) {
+            second_value = best_value;
+            best_value = v;
+            best = s;
+          } else if (v < second_value) {
+            second_value = v;
+          }
+        }
+        if (listed < n) {
+          const double floor = floor_of[static_cast<std::size_t>(w)];
+          if (second_value > floor) {
+            if (attempt == 0) {
+              best = -1;  // the shortlist went stale: scan the row
+              continue;
+            }
+            second_value = floor;  // after a rescan the floor is the true third-or-later
+          }
+        }
+      }
+      // With one slot the bid is just epsilon.
+      const double raise = (std::isfinite(second_value) ? second_value - best_value : 0.0) + epsilon;
+      price[static_cast<std::size_t>(best)] += raise;
+      const int evicted = wing_in[static_cast<std::size_t>(best)];
+      if (evicted >= 0) {
+        slot_of[static_cast<std::size_t>(evicted)] = -1;
+        unassigned.push_back(evicted);
+      }
+      wing_in[static_cast<std::size_t>(best)] = w;
+      slot_of[static_cast<std::size_t>(w)] = best;
+    }
+    if (epsilon <= final_epsilon) break;
+  }
+  return slot_of;
+}
+
+std::vector<int> assign_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
+                              const std::vector<Eigen::Vector3d>& slots_m) {
+  return wing_offsets_m.size() <= kExactAssignmentLimit ? hungarian_slots(wing_offsets_m, slots_m)
+                                                        : auction_slots(wing_offsets_m, slots_m);
 }
 
 }  // namespace skein::formation

@@ -15,15 +15,17 @@ SeparationSummary min_separation(const RunRecord& record) {
 }
 
 int ticks_closer_than(const RunRecord& record, double distance_m) {
+  // A uniform grid per tick (closest_pair.hpp): O(n) per tick, not all pairs.
+  const auto agents = static_cast<std::size_t>(record.agent_count());
+  std::vector<Eigen::Vector3d> points(agents);
+  std::vector<int> ids(agents);
+  for (std::size_t a = 0; a < agents; ++a) ids[a] = static_cast<int>(a);
   int ticks = 0;
   for (int t = 0; t < record.tick_count(); ++t) {
-    bool close = false;
-    for (int a = 0; a < record.agent_count() && !close; ++a) {
-      for (int b = a + 1; b < record.agent_count() && !close; ++b) {
-        close = (record.positions_m[a][t] - record.positions_m[b][t]).norm() < distance_m;
-      }
+    for (std::size_t a = 0; a < agents; ++a) {
+      points[a] = record.positions_m[a][static_cast<std::size_t>(t)];
     }
-    ticks += close ? 1 : 0;
+    ticks += any_pair_closer_than(points, ids, distance_m) ? 1 : 0;
   }
   return ticks;
 }

@@ -145,7 +145,7 @@ TEST(FormationGeometry, EveryShapeGivesDistinctSlotsSpacedApart) {
     FAIL();
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(),
-                HasSubstr("valid shapes: gable, wedge, diamond, line_abreast, column, circle"));
+                HasSubstr("valid shapes: gable, wedge, diamond, line_abreast, column, circle, block"));
   }
 }
 

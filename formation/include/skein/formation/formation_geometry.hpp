@@ -17,7 +17,12 @@ namespace skein::formation {
 //   line_abreast  side by side with the leader: (0, +-s r)
 //   column        in file behind the leader: (-s k, 0)
 //   circle        wings evenly on a circle of radius s around the leader, from behind
-enum class Shape { gable, wedge, diamond, line_abreast, column, circle };
+//                 (neighbours closer than s beyond 6 wings: a shape for small fleets)
+//   block         a filled lattice for large fleets: rows of w = ceil(sqrt(wings)) slots
+//                 s apart, centred behind the leader, row r at x = -s r (the last row
+//                 centred on what is left); 999 wings at 50 m fill 1.6 km x 1.6 km, where
+//                 a gable would be 25 km deep
+enum class Shape { gable, wedge, diamond, line_abreast, column, circle, block };
 
 // "gable" (also "v"), "wedge", ...; InputError lists the valid names otherwise.
 Shape parse_shape(const std::string& name);

@@ -1,5 +1,6 @@
 #pragma once
 // Random, seeded, collision-free initial positions for the scaling scenarios (Table 7).
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -22,15 +23,32 @@ struct StartPose {
 
 // `count` poses drawn uniformly from the box, each at least min_separation_m from every
 // earlier one and from `fixed` (e.g. the leader). The same seed gives the same poses.
-// Throws InputError if 10 000 draws cannot place them (the box is too small).
+// Throws InputError if max(10 000, 100 count) draws cannot place them (the box is too
+// small). A uniform grid of min_separation_m cells makes each draw's clearance test
+// O(1), so 10 000 starts take milliseconds, not the all-pairs O(n^2).
 std::vector<StartPose> random_starts(int count, const RandomStartBox& box,
                                      const std::vector<Eigen::Vector3d>& fixed, std::uint64_t seed);
 
-// Slot assignment for random starts: the one-to-one assignment of wings to slots that
+// Slot assignment for random starts: a one-to-one assignment of wings to slots that
 // minimises the sum of squared distances from each wing's offset (from the leader) to
-// its slot (Hungarian method, O(n^3)). Squares keep any one wing from being left far
-// from its slot. Returns the slot index of each wing.
+// its slot. Squares keep any one wing from being left far from its slot. Returns the
+// slot index of each wing. Up to kExactAssignmentLimit wings it is the exact least sum
+// (hungarian_slots); beyond, the Hungarian method's O(n^3) (1e12 steps at 10 000 wings)
+// gives way to auction_slots.
+inline constexpr std::size_t kExactAssignmentLimit = 1000;
 std::vector<int> assign_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
                               const std::vector<Eigen::Vector3d>& slots_m);
+
+// The exact least sum: shortest augmenting paths with potentials (Kuhn-Munkres), O(n^3).
+std::vector<int> hungarian_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
+                                 const std::vector<Eigen::Vector3d>& slots_m);
+
+// Bertsekas' auction with epsilon-scaling (Gauss-Seidel bids): a sum within
+// n * epsilon_final = n * 1e-7 * (the largest squared distance) of the least, in
+// about O(n^2) per price phase with each wing's 16 cheapest slots kept as a shortlist
+// (prices only rise, so a shortlist is exact while its best two stay below the next
+// value seen). Deterministic.
+std::vector<int> auction_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
+                               const std::vector<Eigen::Vector3d>& slots_m);
 
 }  // namespace skein::formation

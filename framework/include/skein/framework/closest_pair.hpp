@@ -8,8 +8,15 @@
 // `counted` leaves agents out while they do not take part (on a runway, not yet
 // launched); empty counts everyone. min_separation (run_record.hpp) is the unfiltered
 // summary.
+//
+// Each tick's pair comes from a uniform grid (uniform_grid.hpp) whose cells are as wide
+// as an upper bound on the closest distance, so a tick costs O(n) for spread-out
+// vehicles instead of the all-pairs O(n^2), with the same result: the same distance and,
+// on ties, the first pair in (a, b) order. Non-finite positions are in no pair.
 #include <functional>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "skein/framework/run_record.hpp"
 
@@ -23,6 +30,16 @@ struct ClosestPair {
   int agent_a = -1;   // agent_a < agent_b; -1 when none
   int agent_b = -1;
 };
+
+// The closest pair among points[ids] (ids index `points`; agent_a < agent_b are such
+// indices). `hint`, a pair of ids likely to be close (the last tick's closest), only
+// makes the search faster.
+ClosestPair closest_pair_of(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& ids,
+                            const ClosestPair& hint = ClosestPair{0.0});
+
+// Whether two of points[ids] are closer than distance_m (strictly).
+bool any_pair_closer_than(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& ids,
+                          double distance_m);
 
 // One entry per recorded tick.
 std::vector<ClosestPair> closest_pair_per_tick(const RunRecord& record,
