@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <utility>
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
@@ -193,28 +194,24 @@ std::vector<int> auction_slots(const std::vector<Eigen::Vector3d>& wing_offsets_
   // Prices only rise, so a wing's value c + p of every slot only rises: its kCandidates
   // cheapest slots and the next value (`floor`) stay a valid shortlist while the
   // shortlist's two best are still at or below that floor. Else the row is scanned again.
-  constexpr int kCandidates = 16;
+  // 128: at 3000 wings 16 took 5x and 64 1.4x the time (stale shortlists, more scans).
+  constexpr int kCandidates = 128;
   const int listed = std::min(kCandidates, n);
   std::vector<int> shortlist(static_cast<std::size_t>(n) * listed);
   std::vector<double> floor_of(static_cast<std::size_t>(n), -1.0);  // < 0: no shortlist yet
   std::vector<double> price(static_cast<std::size_t>(n), 0.0);
-  std::vector<int> order(static_cast<std::size_t>(n));
-  std::vector<double> value(static_cast<std::size_t>(n));
+  std::vector<std::pair<double, int>> ranked(static_cast<std::size_t>(n));  // (value, slot)
   const auto rescan = [&](int w) {
-    for (int s = 0; s < n; ++s) value[static_cast<std::size_t>(s)] = cost(w, s) + price[static_cast<std::size_t>(s)];
-    for (int s = 0; s < n; ++s) order[static_cast<std::size_t>(s)] = s;
-    const auto by_value = [&](int a, int b) {
-      const double va = value[static_cast<std::size_t>(a)];
-      const double vb = value[static_cast<std::size_t>(b)];
-      return va < vb || (va == vb && a < b);
-    };
+    for (int s = 0; s < n; ++s) ranked[static_cast<std::size_t>(s)] = {cost(w, s) + price[static_cast<std::size_t>(s)], s};
     if (listed < n) {
-      std::nth_element(order.begin(), order.begin() + listed, order.end(), by_value);
-      floor_of[static_cast<std::size_t>(w)] = value[static_cast<std::size_t>(order[static_cast<std::size_t>(listed)])];
+      std::nth_element(ranked.begin(), ranked.begin() + listed, ranked.end());
+      floor_of[static_cast<std::size_t>(w)] = ranked[static_cast<std::size_t>(listed)].first;
     } else {
       floor_of[static_cast<std::size_t>(w)] = std::numeric_limits<double>::infinity();
     }
-    std::copy(order.begin(), order.begin() + listed, shortlist.begin() + static_cast<std::ptrdiff_t>(w) * listed);
+    for (int k = 0; k < listed; ++k) {
+      shortlist[static_cast<std::size_t>(w) * listed + k] = ranked[static_cast<std::size_t>(k)].second;
+    }
   };
   std::vector<int> slot_of(static_cast<std::size_t>(n), -1);
   std::vector<int> wing_in(static_cast<std::size_t>(n), -1);

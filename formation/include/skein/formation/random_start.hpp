@@ -45,7 +45,7 @@ std::vector<int> hungarian_slots(const std::vector<Eigen::Vector3d>& wing_offset
 
 // Bertsekas' auction with epsilon-scaling (Gauss-Seidel bids): a sum within
 // n * epsilon_final = n * 1e-7 * (the largest squared distance) of the least, in
-// about O(n^2) per price phase with each wing's 16 cheapest slots kept as a shortlist
+// about O(n^2) per price phase with each wing's 128 cheapest slots kept as a shortlist
 // (prices only rise, so a shortlist is exact while its best two stay below the next
 // value seen). Deterministic.
 std::vector<int> auction_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
