@@ -1,6 +1,16 @@
-// Micro-benchmarks of the hot paths: one local-problem evaluation, one DE solve at
-// the paper's budget, and a short closed-loop run.
+// Micro-benchmarks of the hot paths: one local-problem evaluation, one solve per
+// backend on a rendezvous local problem, the evolutionary backends' own per-trial
+// overhead on trivially cheap functions, and a short closed-loop run.
+//
+//   build/bin/skein_bench --benchmark_filter=Overhead --benchmark_repetitions=5
+//
+// `ns_per_trial` is the solve's time divided by its objective evaluations (the initial
+// population included); on the constant function it is all algorithm overhead.
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
 
 #include "skein/framework/function_problem.hpp"
 #include "skein/framework/mpc_problem.hpp"
@@ -10,6 +20,10 @@
 #include "skein/rendezvous/rendezvous_costs.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/de.hpp"
+#include "skein/solvers/ga.hpp"
+#include "skein/solvers/glpso.hpp"
+#include "skein/solvers/pso.hpp"
+#include "skein/solvers/shade.hpp"
 
 namespace {
 
@@ -60,17 +74,93 @@ void BM_DeSolveRendezvousPaperBudget(benchmark::State& state) {
 }
 BENCHMARK(BM_DeSolveRendezvousPaperBudget)->Unit(benchmark::kMillisecond);
 
-void BM_DeSphere15(benchmark::State& state) {
-  const FunctionProblem sphere(
-      "sphere-15", Eigen::VectorXd::Constant(15, -5.0), Eigen::VectorXd::Constant(15, 5.0),
-      [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); });
-  solvers::DeOptions options;
-  options.stopping.stall_generations = 0;
-  solvers::DeSolver de(options);
-  std::uint64_t seed = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(de.solve(sphere, {}, ++seed).cost);
+// Time per objective evaluation, as a counter in nanoseconds: the rate counter's
+// inverse is seconds per unit, so counting units of 1e-9 trials gives ns per trial.
+void count_trials(benchmark::State& state, long long evaluations) {
+  state.counters["ns_per_trial"] =
+      benchmark::Counter(static_cast<double>(evaluations) * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["evaluations"] =
+      benchmark::Counter(static_cast<double>(evaluations), benchmark::Counter::kAvgIterations);
 }
-BENCHMARK(BM_DeSphere15)->Unit(benchmark::kMillisecond);
+
+// The paper's budget for every evolutionary backend: 30 individuals, 300 generations,
+// no early stop, so every solve does the same number of evaluations.
+skein::OptionMap paper_budget() {
+  return {{"population", "30"}, {"max_generations", "300"}, {"stall_generations", "0"}};
+}
+
+const std::vector<std::string>& evolutionary_backends() {
+  static const std::vector<std::string> names = {"de",  "pre-dmpc-de", "shade",
+                                                 "pso", "ga",          "glpso"};
+  return names;
+}
+
+// 15-D test functions of negligible cost: a sphere (about 5 ns) and the constant 0,
+// where the solve's time is the algorithm's alone.
+FunctionProblem cheap_problem(bool constant) {
+  FunctionProblem::Objective objective;
+  if (constant) {
+    objective = [](const Eigen::Ref<const Eigen::VectorXd>&) { return 0.0; };
+  } else {
+    objective = [](const Eigen::Ref<const Eigen::VectorXd>& x) { return x.squaredNorm(); };
+  }
+  return FunctionProblem(constant ? "zero-15" : "sphere-15", Eigen::VectorXd::Constant(15, -5.0),
+                         Eigen::VectorXd::Constant(15, 5.0), std::move(objective));
+}
+
+void BM_Overhead(benchmark::State& state, const std::string& backend, bool constant) {
+  const FunctionProblem problem = cheap_problem(constant);
+  const auto solver = solvers::builtin_solvers().make(backend, paper_budget());
+  WarmStart warm;  // pre-dmpc-de seeds one individual with it; the others ignore it
+  warm.previous_best = Eigen::VectorXd::Constant(problem.dimension(), 1.0);
+  std::uint64_t seed = 0;
+  long long evaluations = 0;
+  for (auto _ : state) {
+    const SolveResult result = solver->solve(problem, warm, ++seed);
+    evaluations += result.evaluations;
+    benchmark::DoNotOptimize(result.cost);
+  }
+  count_trials(state, evaluations);
+}
+
+// One solve per backend on the rendezvous local problem: the evolutionary ones at the
+// paper's budget, the gradient ones with their defaults.
+void BM_SolveRendezvous(benchmark::State& state, const std::string& backend) {
+  const MpcProblem problem = rendezvous_problem();
+  const auto& registry = solvers::builtin_solvers();
+  const auto& evolutionary_names = evolutionary_backends();
+  const bool evolutionary = std::find(evolutionary_names.begin(), evolutionary_names.end(),
+                                      backend) != evolutionary_names.end();
+  const auto solver = registry.make(backend, evolutionary ? paper_budget() : OptionMap{});
+  WarmStart warm;
+  warm.previous_best = Eigen::VectorXd::Constant(problem.dimension(), 0.3);
+  std::uint64_t seed = 0;
+  long long evaluations = 0;
+  for (auto _ : state) {
+    const SolveResult result = solver->solve(problem, warm, ++seed);
+    evaluations += result.evaluations;
+    benchmark::DoNotOptimize(result.cost);
+  }
+  count_trials(state, evaluations);
+}
+
+void register_solver_benchmarks() {
+  for (const std::string& backend : evolutionary_backends()) {
+    benchmark::RegisterBenchmark(("BM_Overhead/sphere15/" + backend).c_str(), BM_Overhead, backend,
+                                 false)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("BM_Overhead/zero15/" + backend).c_str(), BM_Overhead, backend,
+                                 true)
+        ->Unit(benchmark::kMillisecond);
+  }
+  for (const SolverInfo& info : solvers::builtin_solvers().list()) {
+    if (!info.available) continue;
+    benchmark::RegisterBenchmark(("BM_SolveRendezvous/" + info.name).c_str(), BM_SolveRendezvous,
+                                 info.name)
+        ->Unit(benchmark::kMillisecond);
+  }
+}
 
 // rendezvous-4 for 5 simulated seconds (10 decision steps of 4 agents), threads = arg.
 void BM_RendezvousClosedLoop(benchmark::State& state) {
@@ -86,4 +176,11 @@ BENCHMARK(BM_RendezvousClosedLoop)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  register_solver_benchmarks();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

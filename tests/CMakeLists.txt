@@ -38,7 +38,8 @@ skein_test(skein_solver_tests
   solvers/conformance_test.cpp
   solvers/nlopt_test.cpp
   solvers/ipopt_test.cpp
-  solvers/constrained_test.cpp)
+  solvers/constrained_test.cpp
+  solvers/golden_test.cpp)
 skein_test(skein_rendezvous_tests
   rendezvous/rendezvous_test.cpp)
 skein_test(skein_formation_tests

@@ -3,8 +3,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "skein/framework/error.hpp"
-
 namespace skein {
 
 std::uint64_t mix_seed(std::uint64_t value) {
@@ -16,18 +14,6 @@ std::uint64_t mix_seed(std::uint64_t value) {
 
 std::uint64_t derive_seed(std::uint64_t scenario_seed, std::uint64_t agent_id, std::uint64_t step) {
   return mix_seed(mix_seed(mix_seed(scenario_seed) ^ agent_id) ^ step);
-}
-
-std::uint64_t Random::index(std::uint64_t count) {
-  SKEIN_ASSERT(count > 0, "Random::index needs a positive count");
-  // Rejection on the low product keeps the result unbiased.
-  __extension__ using Wide = unsigned __int128;  // GCC/Clang extension; 64x64 -> 128 bits
-  const Wide limit = count;
-  while (true) {
-    const Wide product = static_cast<Wide>(engine_()) * limit;
-    const auto low = static_cast<std::uint64_t>(product);
-    if (low >= (-count) % count) return static_cast<std::uint64_t>(product >> 64);
-  }
 }
 
 double Random::normal() {

@@ -1,7 +1,5 @@
 #include "skein/solvers/bounds_policy.hpp"
 
-#include <algorithm>
-
 #include "skein/framework/error.hpp"
 #include "skein/framework/options.hpp"
 
@@ -17,32 +15,6 @@ BoundsPolicy parse_bounds_policy(const std::string& text, const std::string& own
 
 void validate_bounds_policy(const std::string& text, const std::string& owner) {
   static_cast<void>(parse_bounds_policy(text, owner));
-}
-
-void repair(BoundsPolicy policy, Eigen::Ref<Eigen::VectorXd> trial,
-            const Eigen::Ref<const Eigen::VectorXd>& parent, const Eigen::VectorXd& lower,
-            const Eigen::VectorXd& upper, Random& random) {
-  for (Eigen::Index i = 0; i < trial.size(); ++i) {
-    const double lo = lower[i];
-    const double hi = upper[i];
-    double& v = trial[i];
-    if (v >= lo && v <= hi) continue;
-    switch (policy) {
-      case BoundsPolicy::clip:
-        v = std::clamp(v, lo, hi);
-        break;
-      case BoundsPolicy::reflect:
-        v = v < lo ? lo + (lo - v) : hi - (v - hi);
-        v = std::clamp(v, lo, hi);  // a reflection can overshoot the far bound
-        break;
-      case BoundsPolicy::midpoint:
-        v = v < lo ? 0.5 * (lo + parent[i]) : 0.5 * (hi + parent[i]);
-        break;
-      case BoundsPolicy::resample:
-        v = random.uniform(lo, hi);
-        break;
-    }
-  }
 }
 
 void sample_uniform(Eigen::Ref<Eigen::VectorXd> point, const Eigen::VectorXd& lower,

@@ -1,5 +1,7 @@
 #include "skein/solvers/de.hpp"
 
+#include <vector>
+
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
 #include "skein/solvers/initial_population.hpp"
@@ -46,7 +48,6 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
   InitialPopulation initial = random_population(
       problem, evaluate, size, random,
       start_ == Start::warm ? warm_start.previous_best : std::optional<Eigen::VectorXd>());
-  Eigen::MatrixXd population = std::move(initial.members);  // individuals are columns
   PopulationFitness fitness = std::move(initial.fitness);
   Eigen::Index best = initial.best;
   long long evaluations = initial.evaluations;
@@ -54,9 +55,31 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
   ConvergenceTracker tracker(options_.stopping, size, evaluate.tolerance());
   tracker.record(fitness[best], evaluations);
 
-  Eigen::MatrixXd next = population;
-  PopulationFitness next_fitness = fitness;
-  Eigen::VectorXd trial(dim);
+  // Two columns per target: the member of this generation and a spare the trial is
+  // built in. A trial that wins becomes the member of the next generation by a pointer
+  // swap, a target that survives stays where it is, so no column is ever copied. The
+  // generation stays synchronous: every mutant reads `member`, which only changes
+  // between generations.
+  Eigen::MatrixXd storage(dim, 2 * static_cast<Eigen::Index>(size));
+  storage.leftCols(size) = initial.members;
+  std::vector<double*> member(static_cast<std::size_t>(size));
+  std::vector<double*> spare(static_cast<std::size_t>(size));
+  std::vector<double*> next(static_cast<std::size_t>(size));
+  for (int i = 0; i < size; ++i) {
+    member[static_cast<std::size_t>(i)] = storage.col(i).data();
+    spare[static_cast<std::size_t>(i)] = storage.col(size + i).data();
+  }
+  const double* lo = lower.data();
+  const double* hi = upper.data();
+  const double weight = options_.differential_weight;
+  const double rate = options_.crossover_rate;
+  // The random-free policies are applied per component as the trial is built; resample
+  // draws, so it runs after the crossover's draws, as its own pass.
+  const bool fused_repair = policy != BoundsPolicy::resample;
+  const auto column = [](const std::vector<double*>& columns, int k) {
+    return columns[static_cast<std::size_t>(k)];
+  };
+
   std::optional<SolveStatus> stop;
   while (!(stop = tracker.stop_reason())) {
     for (int i = 0; i < size; ++i) {
@@ -68,29 +91,41 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
       do r3 = static_cast<int>(random.index(size));
       while (r3 == i || r3 == r1 || r3 == r2);
       const auto forced = static_cast<Eigen::Index>(random.index(dim));
+      const double* target = column(member, i);
+      const double* x1 = column(member, r1);
+      const double* x2 = column(member, r2);
+      const double* x3 = column(member, r3);
+      double* trial = column(spare, i);
       for (Eigen::Index d = 0; d < dim; ++d) {
-        const bool from_mutant = d == forced || random.uniform() < options_.crossover_rate;
-        trial[d] = from_mutant ? population(d, r1) + options_.differential_weight *
-                                                         (population(d, r2) - population(d, r3))
-                               : population(d, i);
+        // The mutant is computed whether or not it is taken, so the choice is a select,
+        // not a branch the crossover's coin flips would mispredict.
+        const double mutant = x1[d] + weight * (x2[d] - x3[d]);
+        const bool from_mutant = d == forced || random.uniform() < rate;
+        double v = from_mutant ? mutant : target[d];
+        if (fused_repair) v = within_bounds(policy, v, target[d], lo[d], hi[d], random);
+        trial[d] = v;
       }
-      repair(policy, trial, population.col(i), lower, upper, random);
-      const Fitness candidate = evaluate(trial);
+      if (!fused_repair) repair(policy, trial, target, lo, hi, dim, random);
+      const Fitness candidate = evaluate(Eigen::Map<const Eigen::VectorXd>(trial, dim));
       ++evaluations;
+      // Only target i reads fitness[i] in a generation, so it is updated in place.
       if (evaluate.no_worse(candidate, fitness[i])) {
-        next.col(i) = trial;
-        next_fitness.set(i, candidate);
+        next[static_cast<std::size_t>(i)] = trial;
+        spare[static_cast<std::size_t>(i)] = column(member, i);
+        fitness.set(i, candidate);
       } else {
-        next.col(i) = population.col(i);
-        next_fitness.set(i, fitness[i]);
+        next[static_cast<std::size_t>(i)] = column(member, i);
       }
     }
-    population.swap(next);
-    fitness.swap(next_fitness);
+    member.swap(next);
     best = best_member(fitness, evaluate);
     tracker.record(fitness[best], evaluations);
   }
 
+  Eigen::MatrixXd population(dim, size);
+  for (int i = 0; i < size; ++i) {
+    population.col(i) = Eigen::Map<const Eigen::VectorXd>(column(member, i), dim);
+  }
   Eigen::VectorXd answer = population.col(best);  // before the population moves
   return tracker.result(*stop, std::move(answer), fitness.costs[best], std::move(population));
 }

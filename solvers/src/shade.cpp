@@ -88,12 +88,21 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
   Eigen::VectorXd trial(dim);
   std::optional<SolveStatus> stop;
   while (!(stop = tracker.stop_reason())) {
-    // Index order breaks ties, so the ranking does not depend on the library's sort.
-    std::sort(order.begin(), order.end(), [&rank_key, &evaluate](int a, int b) {
+    // Index order breaks ties, so the ranking is a total order and any sort gives the
+    // same one. An insertion sort from the last generation's ranking, which few
+    // successes disturb, does it in close to one comparison per member and allocates
+    // nothing.
+    const auto ranks_before = [&rank_key, &evaluate](int a, int b) {
       const Fitness ka = rank_key(a);
       const Fitness kb = rank_key(b);
       return evaluate.better(ka, kb) || (!evaluate.better(kb, ka) && a < b);
-    });
+    };
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      const int moving = order[k];
+      std::size_t j = k;
+      for (; j > 0 && ranks_before(moving, order[j - 1]); --j) order[j] = order[j - 1];
+      order[j] = moving;
+    }
     int successes = 0;
     int violation_gains = 0;  // successes whose gain is violation removed, not cost
     for (int i = 0; i < size; ++i) {
@@ -118,10 +127,12 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
       const auto forced = static_cast<Eigen::Index>(random.index(dim));
       for (Eigen::Index d = 0; d < dim; ++d) {
         const double x = population(d, i);
+        // Computed whether or not it is taken: the choice is then a select, not a branch
+        // on the crossover's coin flip.
+        const double mutant =
+            x + f * (population(d, pbest) - x) + f * (population(d, r1) - x_r2[d]);
         const bool from_mutant = d == forced || random.uniform() < cr;
-        trial[d] = from_mutant
-                       ? x + f * (population(d, pbest) - x) + f * (population(d, r1) - x_r2[d])
-                       : x;
+        trial[d] = from_mutant ? mutant : x;
       }
       repair(policy, trial, population.col(i), lower, upper, random);
       const Fitness candidate = evaluate(trial);

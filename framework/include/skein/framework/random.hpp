@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <random>
 
+#include "skein/framework/error.hpp"
+
 namespace skein {
 
 // splitmix64 finaliser: a bijective 64-bit mix with good avalanche.
@@ -24,7 +26,24 @@ class Random {
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   double uniform(double low, double high) { return low + (high - low) * uniform(); }
   // Uniform integer in [0, count), count > 0 (Lemire's unbiased multiply-shift).
-  std::uint64_t index(std::uint64_t count);
+  // Inline: the evolutionary solvers draw several per trial.
+  std::uint64_t index(std::uint64_t count) {
+    SKEIN_ASSERT(count > 0, "Random::index needs a positive count");
+    __extension__ using Wide = unsigned __int128;  // GCC/Clang extension; 64x64 -> 128 bits
+    Wide product = static_cast<Wide>(engine_()) * count;
+    auto low = static_cast<std::uint64_t>(product);
+    // Rejection on the low product keeps the result unbiased. The threshold
+    // 2^64 mod count is below count, so a low product at or above count is accepted
+    // without the division that computes it (the same draws are accepted either way).
+    if (low < count) {
+      const std::uint64_t threshold = (0 - count) % count;
+      while (low < threshold) {
+        product = static_cast<Wide>(engine_()) * count;
+        low = static_cast<std::uint64_t>(product);
+      }
+    }
+    return static_cast<std::uint64_t>(product >> 64);
+  }
   // Standard normal (Box-Muller; one value per call, portable).
   double normal();
 
