@@ -16,6 +16,34 @@ std::uint64_t derive_seed(std::uint64_t scenario_seed, std::uint64_t agent_id, s
   return mix_seed(mix_seed(mix_seed(scenario_seed) ^ agent_id) ^ step);
 }
 
+Mt19937_64::Mt19937_64(std::uint64_t seed) {
+  state_[0] = seed;
+  for (std::size_t i = 1; i < state_size; ++i) {
+    const std::uint64_t previous = state_[i - 1];
+    state_[i] = 6364136223846793005ULL * (previous ^ (previous >> 62)) + i;
+  }
+}
+
+void Mt19937_64::refill() {
+  constexpr std::size_t n = state_size;
+  constexpr std::size_t m = 156;
+  constexpr std::uint64_t upper = ~std::uint64_t{0} << 31;
+  constexpr std::uint64_t lower = ~upper;
+  constexpr std::uint64_t twist = 0xb5026f5aa96619e9ULL;
+  // The twist constant enters when the word's low bit is set: a mask, not a branch.
+  const auto mixed = [](std::uint64_t high, std::uint64_t low) {
+    const std::uint64_t y = (high & upper) | (low & lower);
+    return (y >> 1) ^ ((0 - (y & 1)) & twist);
+  };
+  for (std::size_t k = 0; k < n - m; ++k)
+    state_[k] = state_[k + m] ^ mixed(state_[k], state_[k + 1]);
+  for (std::size_t k = n - m; k < n - 1; ++k) {
+    state_[k] = state_[k + m - n] ^ mixed(state_[k], state_[k + 1]);
+  }
+  state_[n - 1] = state_[m - 1] ^ mixed(state_[n - 1], state_[0]);
+  next_ = 0;
+}
+
 double Random::normal() {
   double u1 = uniform();
   while (u1 <= 0.0) u1 = uniform();

@@ -4,6 +4,7 @@
 
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
+#include "skein/solvers/crossover_select.hpp"
 #include "skein/solvers/initial_population.hpp"
 
 namespace skein::solvers {
@@ -97,11 +98,9 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
       const double* x3 = column(member, r3);
       double* trial = column(spare, i);
       for (Eigen::Index d = 0; d < dim; ++d) {
-        // The mutant is computed whether or not it is taken, so the choice is a select,
-        // not a branch the crossover's coin flips would mispredict.
         const double mutant = x1[d] + weight * (x2[d] - x3[d]);
         const bool from_mutant = d == forced || random.uniform() < rate;
-        double v = from_mutant ? mutant : target[d];
+        double v = crossover_select(from_mutant, mutant, target[d]);
         if (fused_repair) v = within_bounds(policy, v, target[d], lo[d], hi[d], random);
         trial[d] = v;
       }

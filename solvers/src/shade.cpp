@@ -9,6 +9,7 @@
 
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
+#include "skein/solvers/crossover_select.hpp"
 #include "skein/solvers/initial_population.hpp"
 
 namespace skein::solvers {
@@ -127,12 +128,10 @@ SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
       const auto forced = static_cast<Eigen::Index>(random.index(dim));
       for (Eigen::Index d = 0; d < dim; ++d) {
         const double x = population(d, i);
-        // Computed whether or not it is taken: the choice is then a select, not a branch
-        // on the crossover's coin flip.
         const double mutant =
             x + f * (population(d, pbest) - x) + f * (population(d, r1) - x_r2[d]);
         const bool from_mutant = d == forced || random.uniform() < cr;
-        trial[d] = from_mutant ? mutant : x;
+        trial[d] = crossover_select(from_mutant, mutant, x);
       }
       repair(policy, trial, population.col(i), lower, upper, random);
       const Fitness candidate = evaluate(trial);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <random>
 #include <set>
 
 #include "skein/framework/random.hpp"
@@ -34,6 +35,17 @@ TEST(Random, StreamIsPinnedAcrossBuilds) {
   EXPECT_NEAR(normals.normal(), 0.11488167137263662, 1e-15);
   EXPECT_NEAR(normals.normal(), 0.7872828532631091, 1e-15);
   EXPECT_NEAR(normals.normal(), -0.10448151338878346, 1e-15);
+}
+
+// skein's engine is the standard's mt19937_64, output for output: across many refills
+// (312 outputs each) and seeds, including 0 and all ones.
+TEST(Random, EngineMatchesTheStandardMt19937_64) {
+  for (const std::uint64_t seed :
+       {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{5489}, mix_seed(7), ~std::uint64_t{0}}) {
+    Mt19937_64 ours(seed);
+    std::mt19937_64 standard(seed);
+    for (int i = 0; i < 20 * 312 + 5; ++i) ASSERT_EQ(ours(), standard()) << seed << " " << i;
+  }
 }
 
 TEST(Random, DerivedSeedsArePinnedAndTellTheAgentFromTheStep) {
