@@ -103,9 +103,9 @@ RunOutcome run_scenario(const std::string& file, std::vector<std::string> sets, 
   return ScenarioRun(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2).run();
 }
 
-void expect_culling_exact(const std::string& file, const std::vector<std::string>& sets,
-                          bool expect_culled = true) {
-  const RunOutcome on = run_scenario(file, sets, true);
+RunOutcome expect_culling_exact(const std::string& file, const std::vector<std::string>& sets,
+                                bool expect_culled = true) {
+  RunOutcome on = run_scenario(file, sets, true);
   const RunOutcome off = run_scenario(file, sets, false);
   EXPECT_TRUE(testing::same_run(on.record, off.record)) << file;
   EXPECT_EQ(off.record.predictions_culled, 0) << file;
@@ -115,6 +115,7 @@ void expect_culling_exact(const std::string& file, const std::vector<std::string
   EXPECT_EQ(on.record.predictions_culled + on.record.predictions_delivered,
             off.record.predictions_delivered)
       << file;
+  return on;
 }
 
 // Table 7's wings start at least 30 m apart and the collision term reaches 2D = 10 m, so
@@ -127,9 +128,14 @@ TEST(NeighbourCulling, Table7RunsAreTheSameToTheBitWithAndWithout) {
 // Lost and late messages: stale predictions the loop extends, and a leader lost so that
 // the wings take over the lead, whose prediction they must then be handed.
 TEST(NeighbourCulling, IsExactUnderLossDelayAndALeaderTakeover) {
-  expect_culling_exact("scenarios/table7-10.yaml",
-                       {"duration_s=8", "faults={message_loss_probability: 0.3, delay_steps: 1, "
-                                        "leader_loss_s: 2}"});
+  const RunOutcome outcome = expect_culling_exact(
+      "scenarios/table7-10.yaml",
+      {"duration_s=8", "faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 2}"});
+  int takeovers = 0;
+  for (const DecisionRecord& decision : outcome.record.decisions) {
+    for (const std::string& event : decision.events) takeovers += event.starts_with("leader_takeover");
+  }
+  EXPECT_GT(takeovers, 0);  // the wings did take over the lead
 }
 
 // A planar separation term on double integrators (the rendezvous plugin), and a range
