@@ -46,6 +46,7 @@
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/de.hpp"
+#include "captured_problem.hpp"
 
 namespace {
 
@@ -137,36 +138,27 @@ std::shared_ptr<const LocalProblem> box_function(const std::string& label, int d
                                            std::move(objective));
 }
 
-// One wing's local problem from a run of `scenario_file`: the first problem `agent`
-// solves at or after `time_s`, exactly as the run built it (its state, the
-// neighbours' step-(k-1) predictions, the scenario's cost). The run is cut short just
-// after, on one thread.
-std::shared_ptr<const LocalProblem> captured_problem(const std::string& scenario_file, int agent,
-                                                     double time_s) {
-  const std::string path = std::string(SKEIN_SOURCE_DIR) + "/scenarios/" + scenario_file;
-  std::ostringstream duration;
-  duration << "duration_s=" << time_s + 1.0;
-  const Scenario scenario = load_scenario(path, {duration.str()});
-  std::optional<MpcProblem> captured;
-  const auto observers = [&](int agent_id) -> MpcController::ProblemObserver {
-    if (agent_id != agent) return {};
-    return
-        [&](const MpcProblem& problem, const WarmStart&, std::uint64_t, int, const SolveResult&) {
-          if (!captured && problem.time_s() >= time_s - 1e-9) captured.emplace(problem);
-        };
-  };
-  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 1, observers);
-  run.run();
-  if (!captured) {
-    throw std::runtime_error(scenario_file + ": agent " + std::to_string(agent) +
-                             " solved no problem at or after t = " + std::to_string(time_s) + " s");
-  }
-  if (captured->constraint_count() != 0) {
+// A wing's problem as its run built it (captured_problem.hpp); pagmo's de takes no
+// constraints, so a problem with some is refused.
+std::shared_ptr<const MpcProblem> wing_problem(const std::string& scenario_file, int agent,
+                                              double time_s) {
+  auto problem = std::make_shared<const MpcProblem>(
+      bench::captured_problem(std::string(SKEIN_SOURCE_DIR) + "/scenarios/" + scenario_file, agent,
+                              time_s));
+  if (problem->constraint_count() != 0) {
     throw std::runtime_error(scenario_file +
                              ": the captured problem has constraints, which "
                              "pagmo's de cannot take");
   }
-  return std::make_shared<MpcProblem>(*captured);
+  return problem;
+}
+
+// "table7-40.yaml, agent 20 at t = 2 s, 3 neighbour predictions"
+std::string wing_label(const std::string& scenario_file, const MpcProblem& problem) {
+  std::ostringstream text;
+  text << scenario_file << ", agent " << problem.agent_id() << " at t = " << problem.time_s()
+       << " s, " << problem.neighbours().size() << " neighbour predictions (after culling)";
+  return text.str();
 }
 
 std::vector<BenchProblem> all_problems() {
@@ -186,10 +178,10 @@ std::vector<BenchProblem> all_problems() {
          }
          return sum;
        })});
-  problems.push_back({"paper-sim2 wing", "paper-sim2.yaml, uav2 (agent 1) at t = 5 s, 4 neighbours",
-                      captured_problem("paper-sim2.yaml", 1, 5.0)});
-  problems.push_back({"table7-40 wing", "table7-40.yaml, agent 20 at t = 2 s, 39 neighbours",
-                      captured_problem("table7-40.yaml", 20, 2.0)});
+  const auto sim2 = wing_problem("paper-sim2.yaml", 1, 5.0);
+  problems.push_back({"paper-sim2 wing", wing_label("paper-sim2.yaml", *sim2), sim2});
+  const auto table7 = wing_problem("table7-40.yaml", 20, 2.0);
+  problems.push_back({"table7-40 wing", wing_label("table7-40.yaml", *table7), table7});
   return problems;
 }
 

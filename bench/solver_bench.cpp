@@ -24,6 +24,7 @@
 #include "skein/solvers/glpso.hpp"
 #include "skein/solvers/pso.hpp"
 #include "skein/solvers/shade.hpp"
+#include "captured_problem.hpp"
 
 namespace {
 
@@ -60,6 +61,20 @@ void BM_RendezvousLocalProblemEvaluate(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(problem.evaluate(plan));
 }
 BENCHMARK(BM_RendezvousLocalProblemEvaluate);
+
+// One formation wing's local problem as a run built it: paper-sim2's uav2 at t = 5 s (4
+// neighbours) and a table7-40 wing at t = 2 s (the neighbours culling leaves).
+void BM_FormationLocalProblemEvaluate(benchmark::State& state, const std::string& scenario,
+                                      int agent, double time_s) {
+  const MpcProblem problem = bench::captured_problem(
+      std::string(SKEIN_SOURCE_DIR) + "/scenarios/" + scenario, agent, time_s);
+  const Eigen::VectorXd plan = 0.5 * (problem.lower_bounds() + problem.upper_bounds()) +
+                               0.1 * (problem.upper_bounds() - problem.lower_bounds());
+  for (auto _ : state) benchmark::DoNotOptimize(problem.evaluate(plan));
+  state.counters["neighbours"] = static_cast<double>(problem.neighbours().size());
+}
+BENCHMARK_CAPTURE(BM_FormationLocalProblemEvaluate, paper_sim2_wing, "paper-sim2.yaml", 1, 5.0);
+BENCHMARK_CAPTURE(BM_FormationLocalProblemEvaluate, table7_40_wing, "table7-40.yaml", 20, 2.0);
 
 // The paper's DE budget (30 individuals, 300 generations, no early stop) on one local
 // problem: the unit of work behind Table 7.
