@@ -25,6 +25,7 @@ skein_test(skein_framework_tests
   framework/scenario_keys_test.cpp
   framework/network_test.cpp
   framework/dmpc_loop_test.cpp
+  framework/track_test.cpp
   framework/recorder_test.cpp
   framework/derivatives_test.cpp
   framework/hardening_test.cpp

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "skein/framework/error.hpp"
@@ -60,6 +61,12 @@ ComparisonRow summarise(const std::string& solver, std::uint64_t seed, const Run
 }
 
 // The mean of logs of different lengths, each holding its last value past its end.
+// One agent's solve number curve_step as its observer saw it, for the convergence curve.
+struct CurveLog {
+  int solves = 0;  // solves seen so far
+  std::vector<double> log;
+};
+
 std::vector<double> mean_curve(const std::vector<std::vector<double>>& logs) {
   std::size_t length = 0;
   for (const auto& log : logs) length = std::max(length, log.size());
@@ -163,7 +170,18 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
         std::vector<std::string> overrides{solver_override(solver), "seed=" + std::to_string(seed)};
         overrides.insert(overrides.end(), spec.overrides.begin(), spec.overrides.end());
         const Scenario scenario = load_scenario(spec.scenario_file, overrides);
-        ScenarioRun run(scenario, plugins, solvers, spec.threads);
+        // The record drops each solve's log (recorded_solve); each agent's solve number
+        // curve_step is caught whole as it is solved. One slot per agent, made before the
+        // run: the agents' observers run in parallel and each writes only its own.
+        std::map<int, CurveLog> curve_logs;
+        const auto catch_curve_log = [&](int agent_id) -> MpcController::ProblemObserver {
+          CurveLog* slot = &curve_logs[agent_id];
+          return [slot, step = spec.curve_step](const MpcProblem&, const WarmStart&,
+                                                std::uint64_t, int, const SolveResult& answer) {
+            if (slot->solves++ == step) slot->log = answer.best_cost_log;
+          };
+        };
+        ScenarioRun run(scenario, plugins, solvers, spec.threads, catch_curve_log);
         const std::string label = "compare: " + solver + " seed " + std::to_string(seed) + " (" +
                                   std::to_string(++done) + "/" + std::to_string(total) + ")";
         const auto observer = spec.observe_run ? spec.observe_run(label) : nullptr;
@@ -179,11 +197,13 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
         // Each agent's solve number curve_step (from 0): its controller step under DMPC
         // alone, and still a DMPC step when a mission runs guidance in between.
         std::vector<int> solves(static_cast<std::size_t>(outcome.record.agent_count()), 0);
+        // Taken in the record's (time, agent) order, as the curve's mean sums them.
         for (const auto& d : outcome.record.decisions) {
           if (!d.solve) continue;
-          if (solves[static_cast<std::size_t>(d.agent_id)]++ == spec.curve_step &&
-              !d.solve->best_cost_log.empty()) {
-            logs.push_back(d.solve->best_cost_log);
+          if (solves[static_cast<std::size_t>(d.agent_id)]++ != spec.curve_step) continue;
+          const auto caught = curve_logs.find(d.agent_id);
+          if (caught != curve_logs.end() && !caught->second.log.empty()) {
+            logs.push_back(std::move(caught->second.log));
           }
         }
       }

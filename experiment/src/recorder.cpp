@@ -47,7 +47,7 @@ void finish(std::ofstream& out, const fs::path& file) {
 
 // Per-agent matrix series (states or controls) as one CSV: one row per agent and tick.
 void write_series(const fs::path& file, const RunRecord& record,
-                  const std::vector<std::vector<Eigen::VectorXd>>& series, bool states) {
+                  const std::vector<Track>& series, bool states) {
   auto out = open_for_writing(file);
   // Agents may have different dynamics: the header is the union, first agent's order.
   std::vector<std::string> columns;
@@ -64,7 +64,7 @@ void write_series(const fs::path& file, const RunRecord& record,
   for (int t = 0; t < record.tick_count(); ++t) {
     for (const auto& agent : record.agents) {
       const auto& names = states ? agent.state_names : agent.control_names;
-      const Eigen::VectorXd& values = series[agent.id][t];
+      const Track::View values = series[agent.id][t];
       out << number(record.times_s[t]) << ',' << agent.id << ',' << field(agent.name);
       for (const auto& column : columns) {
         out << ',';
@@ -352,7 +352,7 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   for (const auto& agent : record.agents) {
     nlohmann::json state = nlohmann::json::object();
     if (record.tick_count() > 0) {
-      const Eigen::VectorXd& x = record.states[agent.id].back();
+      const Track::View x = record.states[agent.id].back();
       for (std::size_t c = 0; c < agent.state_names.size(); ++c) {
         state[agent.state_names[c]] = x[static_cast<Eigen::Index>(c)];
       }

@@ -39,7 +39,7 @@ LowestAirborne lowest_airborne(const Config& config, const RunRecord& record) {
     bool below = false;
     for (int a = 0; a < record.agent_count(); ++a) {
       const auto i = static_cast<std::size_t>(a);
-      const double h = record.positions_m[i][static_cast<std::size_t>(t)].z();
+      const double h = record.positions_m[i][t].z();
       const double floor = config.floor_m(i);
       if (!airborne[i] && h >= floor) airborne[i] = true;
       if (!airborne[i]) continue;
@@ -133,7 +133,7 @@ class Metrics {
     out.push_back({"leader_arrival_time_s", arrival_s,
                    "first time the leader is within 100 m of the destination (null: never)"});
     if (ticks > 0) {
-      const Eigen::VectorXd& leader = record.states[0].back();
+      const Track::View leader = record.states[0].back();
       const Eigen::Vector2d to_go = config_.destination_m - leader.head<2>();
       out.push_back({"leader_distance_to_destination_m", to_go.norm(), "at the end"});
       out.push_back(

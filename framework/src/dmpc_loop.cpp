@@ -77,15 +77,16 @@ void check_memory(const std::vector<Agent>& agents, const std::vector<int>& tick
     const Agent& agent = agents[i];
     const double state = static_cast<double>(agent.dynamics->state_dim());
     const double control = static_cast<double>(agent.dynamics->control_dim());
-    constexpr double vector_overhead_bytes = 32.0;  // each Eigen::VectorXd is an allocation
-    per_tick += 8.0 * (state + control + 3.0) + 2.0 * vector_overhead_bytes;
+    per_tick += 8.0 * (state + control + 3.0);  // one column of each track (track.hpp)
     const auto horizon = agent.controller->prediction_horizon();
     const double steps = horizon ? static_cast<double>(horizon->steps) : 0.0;
     longest_horizon = std::max(longest_horizon, horizon ? horizon->steps : 0);
     inbox += (n - 1.0) * (steps + 1.0) * 8.0 * (state + 3.0);
     const double decision_count =
         static_cast<double>(tick_count) / static_cast<double>(ticks_per_decision[i]) + 1.0;
-    decisions += decision_count * (256.0 + 16.0 * steps * control);
+    // The entry and its answer (recorded_solve drops the log and population).
+    decisions +=
+        decision_count * (static_cast<double>(sizeof(DecisionRecord)) + 8.0 * steps * control);
   }
   const double needed = static_cast<double>(tick_count + 1) * per_tick + inbox + decisions;
   constexpr double usable_share = 0.75;
@@ -264,9 +265,22 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   const bool safety_on = settings_.safety.on();
 
   RunRecord record;
+  // Each series is one block sized for the whole run (tick_count_ + 1 ticks).
   record.states.resize(n);
   record.controls.resize(n);
   record.positions_m.resize(n);
+  for (int i = 0; i < n; ++i) {
+    record.states[i].reserve(tick_count_ + 1);
+    record.controls[i].reserve(tick_count_ + 1);
+    record.positions_m[i].reserve(tick_count_ + 1);
+  }
+  // At most one decision per agent and controller period, and one dropout each: grown by
+  // doubling, the list could hold twice that, and thrice while it moves.
+  std::size_t most_decisions = static_cast<std::size_t>(n);
+  for (int i = 0; i < n; ++i) {
+    most_decisions += static_cast<std::size_t>(tick_count_ / ticks_per_decision_[i] + 1);
+  }
+  record.decisions.reserve(most_decisions);
   record.heard_ever.assign(n, std::vector<char>(n, 0));
   MessageBoard board(n, faults);
   std::vector<Eigen::VectorXd> held(n);
@@ -477,7 +491,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       entry.time_s = time_s;
       entry.agent_id = i;
       entry.controller = agents_[i].controller->name();
-      entry.solve = std::move(decision.solve);
+      entry.solve = recorded_solve(std::move(decision.solve));
       entry.fell_back = decision.fell_back;
       entry.refused = refused;
       entry.injected_failure = inputs[i].solver_fails;

@@ -28,6 +28,15 @@ int ticks_closer_than(const RunRecord& record, double distance_m) {
   return ticks;
 }
 
+std::optional<SolveResult> recorded_solve(std::optional<SolveResult> solve) {
+  if (solve) {
+    // Swapped with empty ones, not cleared: clear() would keep the capacity.
+    std::vector<double>().swap(solve->best_cost_log);
+    Eigen::MatrixXd().swap(solve->final_population);
+  }
+  return solve;
+}
+
 bool SolveFailures::too_many() const {
   return solves > 0 &&
          static_cast<double>(failed) > max_failed_solve_share * static_cast<double>(solves);

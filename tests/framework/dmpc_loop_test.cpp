@@ -134,6 +134,29 @@ TEST(DmpcLoop, APredictionThatCannotBeSampledIsBadInput) {
   }
 }
 
+// The record of N agents over T ticks is the raw doubles (states, controls, positions)
+// and one entry per decision, not N * T small vectors or lists grown by doubling.
+TEST(DmpcLoop, TheRecordHoldsLittleMoreThanItsRawDoubles) {
+  constexpr int agents = 20;
+  std::vector<MarkerController*> controllers;
+  DmpcLoop loop(marker_agents(agents, 0.5, controllers), nullptr,
+                testing::loop_settings(0.1, 30.0, 1, 1));
+  const RunRecord record = loop.run();
+  ASSERT_EQ(record.tick_count(), 301);
+  std::size_t held = 0;
+  for (int i = 0; i < agents; ++i) {
+    ASSERT_EQ(record.states[i].size(), 301);
+    held += record.states[i].heap_bytes() + record.controls[i].heap_bytes() +
+            record.positions_m[i].heap_bytes();
+  }
+  const std::size_t raw = std::size_t{agents} * 301 * (4 + 2 + 3) * sizeof(double);
+  EXPECT_GE(held, raw);
+  EXPECT_LE(static_cast<double>(held), 1.01 * static_cast<double>(raw));
+  // Every 0.5 s from t = 0 to 30 s: 61 decisions per agent, room for a dropout each.
+  EXPECT_EQ(record.decisions.size(), std::size_t{agents} * 61);
+  EXPECT_LE(record.decisions.capacity(), record.decisions.size() + agents);
+}
+
 TEST(DmpcLoop, ControlsAreHeldBetweenDecisions) {
   std::vector<MarkerController*> controllers;
   DmpcLoop loop(marker_agents(1, 0.5, controllers), nullptr, testing::loop_settings(0.1, 2.0, 1, 1));

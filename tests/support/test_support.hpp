@@ -316,7 +316,7 @@ inline ::testing::AssertionResult same_run(const RunRecord& a, const RunRecord& 
   // The first tick at which agent i's series differ, or -1.
   const auto first_difference = [&](const auto& xs, const auto& ys) -> long {
     if (xs.size() != ys.size()) return 0;
-    for (std::size_t t = 0; t < xs.size(); ++t) {
+    for (int t = 0; t < static_cast<int>(xs.size()); ++t) {
       if (!same(xs[t], ys[t])) return static_cast<long>(t);
     }
     return -1;

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "skein/framework/solver.hpp"
+#include "skein/framework/track.hpp"
 
 namespace skein {
 
@@ -25,7 +26,9 @@ struct DecisionRecord {
   double time_s = 0.0;
   int agent_id = -1;
   std::string controller;
-  std::optional<SolveResult> solve;  // present when an optimiser ran
+  // Present when an optimiser ran: its answer and statistics, without the per-iteration
+  // log and the final population (see recorded_solve).
+  std::optional<SolveResult> solve;
   bool fell_back = false;            // the optimiser failed; the shifted previous plan ran
   // The safety scheme refused the proposal (safety.hpp): the committed plan flew on, and
   // `events` has a "safety_fallback: ..." entry saying why.
@@ -35,12 +38,20 @@ struct DecisionRecord {
   std::vector<std::string> events;   // the controller's, at this decision
 };
 
+// What a DecisionRecord keeps of a solve: everything but `best_cost_log` and
+// `final_population`, which nothing reads from a record (the run files, metrics and
+// reports use the statistics) and which would be most of it: a few hundred doubles per
+// solve for the log and population-size times more for the population, 120 solves per
+// agent in a minute. A reader that needs them sees each solve whole through
+// MpcController::observe_problems.
+std::optional<SolveResult> recorded_solve(std::optional<SolveResult> solve);
+
 struct RunRecord {
   std::vector<AgentRecordInfo> agents;
   std::vector<double> times_s;                            // one per recorded tick
-  std::vector<std::vector<Eigen::VectorXd>> states;       // [agent][tick]
-  std::vector<std::vector<Eigen::VectorXd>> controls;     // [agent][tick]: applied from that tick
-  std::vector<std::vector<Eigen::Vector3d>> positions_m;  // [agent][tick]
+  std::vector<Track> states;               // [agent][tick]
+  std::vector<Track> controls;             // [agent][tick]: applied from that tick
+  std::vector<PositionTrack> positions_m;  // [agent][tick]
   std::vector<DecisionRecord> decisions;                  // in (time, agent) order
   // Wall time of each tick at which some controller ran an optimiser: the whole
   // system's decision step, agents solved in parallel.
