@@ -274,11 +274,13 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
     record.controls[i].reserve(tick_count_ + 1);
     record.positions_m[i].reserve(tick_count_ + 1);
   }
-  // At most one decision per agent and controller period, and one dropout each: grown by
-  // doubling, the list could hold twice that, and thrice while it moves.
+  // At most one decision per agent at each of its controller's ticks before the last,
+  // and one dropout each: grown by doubling, the list could hold twice that, and thrice
+  // while it moves.
   std::size_t most_decisions = static_cast<std::size_t>(n);
   for (int i = 0; i < n; ++i) {
-    most_decisions += static_cast<std::size_t>(tick_count_ / ticks_per_decision_[i] + 1);
+    const int period = ticks_per_decision_[i];
+    most_decisions += static_cast<std::size_t>((tick_count_ + period - 1) / period);
   }
   record.decisions.reserve(most_decisions);
   record.heard_ever.assign(n, std::vector<char>(n, 0));

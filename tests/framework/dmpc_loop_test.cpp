@@ -152,8 +152,9 @@ TEST(DmpcLoop, TheRecordHoldsLittleMoreThanItsRawDoubles) {
   const std::size_t raw = std::size_t{agents} * 301 * (4 + 2 + 3) * sizeof(double);
   EXPECT_GE(held, raw);
   EXPECT_LE(static_cast<double>(held), 1.01 * static_cast<double>(raw));
-  // Every 0.5 s from t = 0 to 30 s: 61 decisions per agent, room for a dropout each.
-  EXPECT_EQ(record.decisions.size(), std::size_t{agents} * 61);
+  // Every 0.5 s from t = 0 to 29.5 s (the last tick only records): 60 decisions per
+  // agent; the list was reserved for those and a dropout each.
+  EXPECT_EQ(record.decisions.size(), std::size_t{agents} * 60);
   EXPECT_LE(record.decisions.capacity(), record.decisions.size() + agents);
 }
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "skein/framework/error.hpp"
 #include "skein/framework/run_record.hpp"
 #include "skein/framework/track.hpp"
@@ -30,7 +32,8 @@ TEST(Track, TakesItsSizeFromTheFirstVectorAndKeepsEveryTick) {
 
 TEST(Track, ViewsReadAndWriteTheStoredColumn) {
   Track track{Eigen::Vector2d(1, 2), Eigen::Vector2d(3, 4)};
-  const Track::View view = track[1];
+  const Track& readonly = track;
+  const Track::View view = readonly[1];
   EXPECT_EQ(view.size(), 2);
   EXPECT_DOUBLE_EQ((view - track[0]).norm(), std::sqrt(8.0));
   EXPECT_EQ(view.head<1>()[0], 3.0);
