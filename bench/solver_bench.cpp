@@ -124,19 +124,25 @@ FunctionProblem cheap_problem(bool constant) {
                          Eigen::VectorXd::Constant(15, 5.0), std::move(objective));
 }
 
+// Solves `problem` once per iteration, a new seed each, and reports the time per trial.
+void time_solves(benchmark::State& state, Solver& solver, const LocalProblem& problem,
+                 const WarmStart& warm) {
+  std::uint64_t seed = 0;
+  long long evaluations = 0;
+  for (auto _ : state) {
+    const SolveResult result = solver.solve(problem, warm, ++seed);
+    evaluations += result.evaluations;
+    benchmark::DoNotOptimize(result.cost);
+  }
+  count_trials(state, evaluations);
+}
+
 void BM_Overhead(benchmark::State& state, const std::string& backend, bool constant) {
   const FunctionProblem problem = cheap_problem(constant);
   const auto solver = solvers::builtin_solvers().make(backend, paper_budget());
   WarmStart warm;  // pre-dmpc-de seeds one individual with it; the others ignore it
   warm.previous_best = Eigen::VectorXd::Constant(problem.dimension(), 1.0);
-  std::uint64_t seed = 0;
-  long long evaluations = 0;
-  for (auto _ : state) {
-    const SolveResult result = solver->solve(problem, warm, ++seed);
-    evaluations += result.evaluations;
-    benchmark::DoNotOptimize(result.cost);
-  }
-  count_trials(state, evaluations);
+  time_solves(state, *solver, problem, warm);
 }
 
 // One solve per backend on the rendezvous local problem: the evolutionary ones at the
@@ -150,14 +156,7 @@ void BM_SolveRendezvous(benchmark::State& state, const std::string& backend) {
   const auto solver = registry.make(backend, evolutionary ? paper_budget() : OptionMap{});
   WarmStart warm;
   warm.previous_best = Eigen::VectorXd::Constant(problem.dimension(), 0.3);
-  std::uint64_t seed = 0;
-  long long evaluations = 0;
-  for (auto _ : state) {
-    const SolveResult result = solver->solve(problem, warm, ++seed);
-    evaluations += result.evaluations;
-    benchmark::DoNotOptimize(result.cost);
-  }
-  count_trials(state, evaluations);
+  time_solves(state, *solver, problem, warm);
 }
 
 void register_solver_benchmarks() {

@@ -64,11 +64,11 @@ std::string gibibytes(double bytes) {
 }
 
 // A lower bound on what the run holds in memory at its end: the record of every tick,
-// every agent's inbox of neighbour predictions (all-to-all at worst) and one record per
-// decision. Heap overheads and solver work space come on top, so the bound is compared
+// every agent's inbox (all-to-all at worst; without culling the predictions in it too)
+// and one record per decision. Heap overheads and solver work space come on top, so the bound is compared
 // with a share of the machine's memory, not all of it.
 void check_memory(const std::vector<Agent>& agents, const std::vector<int>& ticks_per_decision,
-                  long long tick_count) {
+                  long long tick_count, bool culling) {
   const double n = static_cast<double>(agents.size());
   double per_tick = 0.0;
   double inbox = 0.0;
@@ -82,7 +82,22 @@ void check_memory(const std::vector<Agent>& agents, const std::vector<int>& tick
     const auto horizon = agent.controller->prediction_horizon();
     const double steps = horizon ? static_cast<double>(horizon->steps) : 0.0;
     longest_horizon = std::max(longest_horizon, horizon ? horizon->steps : 0);
-    inbox += (n - 1.0) * (steps + 1.0) * 8.0 * (state + 3.0);
+    // Every pair keeps what it last heard (a pointer), a word and a flag. The
+    // predictions themselves reach every neighbour unless culling can leave some out
+    // (the controller reads less than everyone and the dynamics bound their travel);
+    // how many it leaves out is not known before the run, so then none is charged.
+    inbox += (n - 1.0) * (static_cast<double>(sizeof(NeighbourWord)) + 16.0 + 1.0);
+    bool culled = false;
+    if (culling && horizon) {
+      ControlInput before_any;
+      before_any.agent_id = agent.id;
+      before_any.state = agent.state;
+      const NeighbourInterest interest = agent.controller->neighbour_interest(before_any);
+      culled = !interest.everyone_matters() &&
+               (interest.reach_m == 0.0 ||
+                agent.dynamics->travel_bound_m(agent.state, horizon->steps, horizon->dt_s));
+    }
+    if (!culled) inbox += (n - 1.0) * (steps + 1.0) * 8.0 * (state + 3.0);
     const double decision_count =
         static_cast<double>(tick_count) / static_cast<double>(ticks_per_decision[i]) + 1.0;
     // The entry and its answer (recorded_solve drops the log and population).
@@ -247,7 +262,7 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
     ticks_per_decision_.push_back(whole_ratio(agent.controller->period_s(), settings_.base_period_s,
                                               "controller period of agent '" + agent.name + "'"));
   }
-  check_memory(agents_, ticks_per_decision_, tick_count_);
+  check_memory(agents_, ticks_per_decision_, tick_count_, settings_.neighbour_culling);
   if (settings_.safety.on()) start_safety();
 }
 

@@ -107,7 +107,7 @@ RunRecord random_record(int agents, int ticks, std::uint64_t seed) {
   RunRecord r;
   for (int a = 0; a < agents; ++a) r.agents.push_back({a, "a" + std::to_string(a), "", {}, {}});
   r.positions_m.resize(agents);
-  for (auto& track : r.positions_m) track.emplace_back(u(rng), u(rng), 60.0 + u(rng) / 30.0);
+  for (auto& track : r.positions_m) track.push_back(Eigen::Vector3d(u(rng), u(rng), 60.0 + u(rng) / 30.0));
   r.times_s.push_back(0.0);
   for (int t = 1; t < ticks; ++t) {
     r.times_s.push_back(0.1 * t);
