@@ -12,7 +12,7 @@ endif()
 
 option(SKEIN_WITH_NLOPT "Build the NLopt gradient backends" ON)
 option(SKEIN_WITH_IPOPT "Build the Ipopt backend" ON)
-option(SKEIN_WITH_MPI "Build the MPI transport (Boost.MPI over Open MPI)" OFF)
+option(SKEIN_WITH_MPI "Build the MPI transport (Boost.MPI over Open MPI)" ON)
 option(SKEIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SKEIN_BUILD_EXAMPLES "Build the documented examples (run by ctest)" ON)
 option(SKEIN_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
@@ -39,14 +39,18 @@ find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Boost.DLL, header-only, for run-time plugins
 
-# The gradient backends and MPI transport arrive with their own issues; the options
-# exist now so that scripts, CI and users can set them, and so that a compiled-out
-# backend can answer "not compiled in" by name.
-foreach(backend MPI)
-  if(SKEIN_WITH_${backend})
-    message(STATUS "skein: SKEIN_WITH_${backend}=ON (no ${backend} backend exists yet; nothing to build)")
+# The MPI transport (mpi/): Boost.MPI over Open MPI. Off, `skein run` under mpirun says
+# that this build cannot share a run between ranks.
+if(SKEIN_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  find_package(Boost 1.74 COMPONENTS mpi)
+  if(NOT MPI_CXX_FOUND OR NOT Boost_MPI_FOUND)
+    message(FATAL_ERROR "SKEIN_WITH_MPI is ON but Open MPI or Boost.MPI was not found: run "
+                        "scripts/setup (it installs libopenmpi-dev, openmpi-bin and "
+                        "libboost-mpi-dev) or configure with -DSKEIN_WITH_MPI=OFF")
   endif()
-endforeach()
+  find_program(SKEIN_MPIEXEC NAMES mpiexec mpirun HINTS ${MPIEXEC_EXECUTABLE})
+endif()
 
 # Warnings are part of the build, not an afterthought.
 add_library(skein_warnings INTERFACE)
@@ -79,6 +83,9 @@ if(SKEIN_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(framework)
+if(SKEIN_WITH_MPI)
+  add_subdirectory(mpi)
+endif()
 add_subdirectory(experiment)
 add_subdirectory(solvers)
 add_subdirectory(formation)

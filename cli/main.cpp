@@ -1,11 +1,17 @@
 // skein: distributed model predictive control of multi-agent systems.
 #include <exception>
+#include <memory>
+#include <string>
 #include <iostream>
 #include <vector>
 
 #include "commands.hpp"
+#include "processes.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/version.hpp"
+#ifdef SKEIN_WITH_MPI
+#include "skein/mpi/mpi_transport.hpp"
+#endif
 
 int main(int argc, char** argv) {
   using namespace skein::cli;
@@ -34,16 +40,51 @@ int main(int argc, char** argv) {
     return exit_bad_input;
   }
 
+  // Started by mpirun as one of several ranks: MPI starts here, and `skein run` shares
+  // its run between the ranks. A rank that fails ends the job (the others would wait for
+  // it forever), after saying why.
+  const int world_size = launcher_world_size();
+#ifdef SKEIN_WITH_MPI
+  std::unique_ptr<skein::mpi::MpiSession> session;
+  if (world_size > 1) {
+    session = std::make_unique<skein::mpi::MpiSession>();
+    processes() = {session->transport(), session->rank(), session->size()};
+  }
+  const auto fail = [&](int code) {
+    if (session) {
+      std::cerr.flush();
+      session->abort(code);
+    }
+    return code;
+  };
+#else
+  if (world_size > 1) {
+    std::cerr << "skein: error: mpirun started " << world_size
+              << " ranks, but this skein was built without MPI (SKEIN_WITH_MPI=OFF), so each "
+                 "rank would run the whole scenario alone; rebuild with -DSKEIN_WITH_MPI=ON "
+                 "(scripts/setup installs Open MPI and Boost.MPI) or run without mpirun\n";
+    return exit_bad_input;
+  }
+  const auto fail = [](int code) { return code; };
+#endif
+  const std::string rank_tag =
+      processes().shared() ? " (rank " + std::to_string(processes().rank) + " of " +
+                                 std::to_string(processes().size) + ")"
+                           : "";
+
   try {
     for (auto& [command, action] : commands) {
-      if (command->parsed()) return action();
+      if (!command->parsed()) continue;
+      if (command->get_name() != "run") require_one_process(command->get_name());
+      return action();
     }
   } catch (const skein::InputError& error) {
-    std::cerr << "skein: error: " << error.what() << "\n";
-    return exit_bad_input;
+    // One write per message, so that the ranks' messages do not interleave.
+    std::cerr << "skein" + rank_tag + ": error: " + error.what() + "\n" << std::flush;
+    return fail(exit_bad_input);
   } catch (const std::exception& error) {
-    std::cerr << "skein: failed: " << error.what() << "\n";
-    return exit_failure;
+    std::cerr << "skein" + rank_tag + ": failed: " + error.what() + "\n" << std::flush;
+    return fail(exit_failure);
   }
   return exit_bad_input;
 }

@@ -11,6 +11,7 @@
 #include "command_line.hpp"
 #include "commands.hpp"
 #include "plotting.hpp"
+#include "processes.hpp"
 #include "progress.hpp"
 #include "registries.hpp"
 #include "skein/framework/error.hpp"
@@ -46,6 +47,18 @@ std::string seconds(double value) {
   return text.str();
 }
 
+std::string byte_text(long long bytes) {
+  std::ostringstream text;
+  if (bytes < 10'000) {
+    text << bytes << " B";
+  } else if (bytes < 10'000'000) {
+    text << std::fixed << std::setprecision(1) << static_cast<double>(bytes) / 1e3 << " kB";
+  } else {
+    text << std::fixed << std::setprecision(1) << static_cast<double>(bytes) / 1e6 << " MB";
+  }
+  return text.str();
+}
+
 int run(const RunArguments& a) {
   // --solver replaces the scenario's solver, options included (they belong to the
   // other backend); --set then applies in order, so it can add options for it.
@@ -57,17 +70,21 @@ int run(const RunArguments& a) {
   const Scenario scenario = load_scenario(a.scenario, overrides);
 
   const std::string out = a.out.empty() ? "runs/" + scenario.name : a.out;
-  check_run_directory_target(out);
+  // Shared between MPI ranks, rank 0 alone writes, plots and speaks; every rank runs.
+  const Processes& ranks = processes();
+  if (ranks.speaks()) check_run_directory_target(out);
   // Plotting is checked before the run, so that a missing matplotlib fails in a second.
   std::optional<PlotTool> plotter;
-  if (a.output.plot) plotter = find_plot_tool();
+  if (a.output.plot && ranks.speaks()) plotter = find_plot_tool();
   const Registries registries = command_registries(a.plugins, &scenario);
-  ScenarioRun run(scenario, registries.problems, registries.solvers, a.threads);
+  ScenarioRun run(scenario, registries.problems, registries.solvers, a.threads, {},
+                  ranks.transport);
   RunOutcome outcome;
   {
-    ProgressDisplay progress(scenario.name, a.output.show_progress());
+    ProgressDisplay progress(scenario.name, a.output.show_progress() && ranks.speaks());
     outcome = run.run(&progress);
   }
+  if (!ranks.speaks()) return exit_ok;
   const auto seed = a.seed.empty() ? std::nullopt : std::optional<std::uint64_t>(scenario.seed);
   write_run_directory(out, outcome,
                       run_command_line({a.scenario, a.plugins, a.solver, a.sets, seed, out}));
@@ -100,6 +117,16 @@ int run(const RunArguments& a) {
               << "\n";
   }
   std::cout << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
+  if (ranks.shared()) {
+    const auto steps = record.step_wall_times_s.size();
+    std::cout << "processes   " << outcome.transport << "; " << byte_text(record.bytes_exchanged)
+              << " exchanged";
+    if (steps > 0) {
+      std::cout << ", " << byte_text(record.bytes_exchanged / static_cast<long long>(steps))
+                << " per decision step";
+    }
+    std::cout << "\n";
+  }
   for (const auto& warning : outcome.warnings) std::cout << "warning     " << warning << "\n";
   if (outcome.faults != "no faults") {
     std::cout << "faults      " << outcome.faults << "; " << record.messages_lost << " of "

@@ -19,6 +19,7 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/network.cpp
     src/mpc_controller.cpp
     src/dmpc_loop.cpp
+    src/spatial_partition.cpp
     src/message_board.cpp
     src/scenario_node.cpp
     src/scenario_keys.cpp

@@ -32,7 +32,8 @@ skein_test(skein_framework_tests
   framework/terms_test.cpp
   framework/fault_model_test.cpp
   framework/safety_test.cpp
-  framework/neighbour_culling_test.cpp)
+  framework/neighbour_culling_test.cpp
+  framework/transport_test.cpp)
 skein_test(skein_solver_tests
   solvers/de_test.cpp
   solvers/stopping_rule_test.cpp
@@ -120,3 +121,27 @@ add_test(NAME install.plugin_unicycle
           "-DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_plugin.cmake)
 set_tests_properties(install.plugin_unicycle PROPERTIES TIMEOUT 300)
+
+# Runs shared between MPI ranks (tests/mpi): 2 and 3 ranks on this machine, each run
+# byte-identical to one process's, and the ways a shared run ends early. Select them
+# with `ctest -L mpi`.
+if(SKEIN_WITH_MPI)
+  set(skein_mpi_runs
+    "table7_10|scenarios/table7-10.yaml|--set|duration_s=15"
+    "faults|scenarios/table7-10.yaml|--solver|de|--set|duration_s=10|--set|faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 2, solver_failure_probability: 0.2}"
+    "safety|scenarios/crossing-wings.yaml|--set|safety=verified|--set|duration_s=20"
+    "mission|scenarios/paper-sim3.yaml"
+    "range_network|scenarios/rendezvous-4.yaml|--set|network={type: range, range_m: 6}")
+  foreach(run IN LISTS skein_mpi_runs)
+    string(REPLACE "|" ";" words "${run}")
+    list(POP_FRONT words name scenario)
+    add_test(NAME mpi.byte_identity.${name}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/byte_identity.sh $<TARGET_FILE:skein> ${SKEIN_MPIEXEC}
+              ${CMAKE_CURRENT_BINARY_DIR}/mpi/${name} ${PROJECT_SOURCE_DIR}/${scenario} ${words})
+    set_tests_properties(mpi.byte_identity.${name} PROPERTIES LABELS mpi TIMEOUT 600)
+  endforeach()
+  add_test(NAME mpi.failures
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/failures.sh $<TARGET_FILE:skein> ${SKEIN_MPIEXEC}
+            ${CMAKE_CURRENT_BINARY_DIR}/mpi/failures ${PROJECT_SOURCE_DIR})
+  set_tests_properties(mpi.failures PROPERTIES LABELS mpi TIMEOUT 300)
+endif()

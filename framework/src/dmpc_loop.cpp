@@ -6,6 +6,8 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include <unistd.h>
@@ -15,7 +17,9 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
+#include "skein/framework/spatial_partition.hpp"
 #include "message_board.hpp"
+#include "wire.hpp"
 
 namespace skein {
 
@@ -231,6 +235,277 @@ NeighbourPrediction heard_window(const Mailbox& box, const Agent& sender, const 
   return heard;
 }
 
+// What one receiver can feel this tick, for neighbour culling: known to the receiver's
+// process, and shared with the others when several share the run, so that a sender's
+// process can tell which of its predictions the receiver needs.
+struct ReceiverView {
+  NeighbourInterest interest = NeighbourInterest::everyone();
+  std::optional<double> travel_m;  // how far its plans can take it, where culling needs it
+  bool cull = false;               // whether some predictions may be left out
+  Eigen::Vector3d here_m = Eigen::Vector3d::Zero();
+
+  // Whether the receiver needs nothing of sender j's broadcast `box` this tick.
+  bool culls(const Mailbox& box, const Agent& sender, const Agent& receiver,
+             const Horizon& horizon, int tick, double base_period_s, int j) const {
+    if (!cull || interest.reads_always(j)) return false;
+    if (interest.reach_m == 0.0) return true;
+    const WindowLayout layout =
+        box.plan ? WindowLayout{} : window_layout(box, sender, receiver, horizon, tick, base_period_s);
+    return out_of_reach(box, layout, here_m, *travel_m, interest);
+  }
+};
+
+ReceiverView receiver_view(const Agent& agent, const Horizon& horizon, const ControlInput& input,
+                           const Eigen::Vector3d& here_m, bool culling) {
+  ReceiverView view;
+  view.here_m = here_m;
+  if (culling) view.interest = agent.controller->neighbour_interest(input);
+  const NeighbourInterest& interest = view.interest;
+  if (!interest.everyone_matters() && interest.reach_m > 0.0) {
+    view.travel_m = agent.dynamics->travel_bound_m(agent.state, horizon.steps, horizon.dt_s);
+  }
+  view.cull = !interest.everyone_matters() && (interest.reach_m == 0.0 || view.travel_m);
+  return view;
+}
+
+// The exchanges of a run shared by several processes (transport.hpp). Each is
+// collective: every process calls it at the same point of the same tick.
+
+// Every process learns what the others' due receivers can feel.
+void share_views(Transport& transport, const std::vector<int>& due_mine,
+                 const std::vector<Eigen::Vector3d>& positions_now,
+                 std::vector<ReceiverView>& views) {
+  wire::Writer out;
+  for (const int i : due_mine) {
+    const ReceiverView& view = views[static_cast<std::size_t>(i)];
+    out.put(i);
+    out.put(view.cull);
+    if (!view.cull) continue;
+    out.put(view.interest.reach_m);
+    out.put(view.interest.axes);
+    out.put(static_cast<std::uint64_t>(view.interest.always.size()));
+    for (const int id : view.interest.always) out.put(id);
+    out.put(view.travel_m.value_or(-1.0));
+  }
+  const auto all = transport.all_gather(out.bytes());
+  for (int p = 0; p < static_cast<int>(all.size()); ++p) {
+    if (p == transport.process()) continue;
+    wire::Reader in(all[static_cast<std::size_t>(p)]);
+    while (!in.done()) {
+      const auto i = in.get<int>();
+      ReceiverView view;
+      view.here_m = positions_now[static_cast<std::size_t>(i)];
+      view.cull = in.get<bool>();
+      if (view.cull) {
+        view.interest.reach_m = in.get<double>();
+        view.interest.axes = in.get<std::array<bool, 3>>();
+        view.interest.always.resize(in.get<std::uint64_t>());
+        for (int& id : view.interest.always) id = in.get<int>();
+        const auto travel_m = in.get<double>();
+        if (travel_m >= 0.0) view.travel_m = travel_m;
+      }
+      views[static_cast<std::size_t>(i)] = std::move(view);
+    }
+  }
+}
+
+// Whether every process holds this broadcast whole: the initial broadcasts (every
+// process computes them) and committed plans (every process keeps all of them).
+bool whole_everywhere(const Mailbox& box) { return box.plan || box.published_after_tick < 0; }
+
+// Sends each other process the predictions of this process's agents that its due
+// receivers heard and need (culling leaves out the rest), each once; fills `arrived`
+// with those sent here, by (sender, the tick it was published after).
+void send_needed_predictions(
+    Transport& transport, const std::vector<int>& due, const std::vector<int>& owner,
+    const std::vector<std::vector<std::pair<int, const Mailbox*>>>& heard_boxes,
+    const std::vector<ReceiverView>& views, const std::vector<Agent>& agents, int tick,
+    double base_period_s, std::map<std::pair<int, int>, std::shared_ptr<const Mailbox>>& arrived) {
+  const int me = transport.process();
+  std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
+  std::vector<std::set<std::pair<int, int>>> sent(out.size());
+  for (const int i : due) {
+    const int to = owner[static_cast<std::size_t>(i)];
+    if (to == me) continue;
+    const Agent& receiver = agents[static_cast<std::size_t>(i)];
+    const auto horizon = receiver.controller->prediction_horizon();
+    if (!horizon) continue;
+    for (const auto& [j, box] : heard_boxes[static_cast<std::size_t>(i)]) {
+      if (whole_everywhere(*box)) continue;
+      if (views[static_cast<std::size_t>(i)].culls(*box, agents[static_cast<std::size_t>(j)],
+                                                   receiver, *horizon, tick, base_period_s, j)) {
+        continue;
+      }
+      if (!sent[static_cast<std::size_t>(to)].insert({j, box->published_after_tick}).second) continue;
+      wire::Writer& w = out[static_cast<std::size_t>(to)];
+      const Prediction& prediction = box->prediction;
+      w.put(j);
+      w.put(box->published_after_tick);
+      w.put(prediction.start_time_s);
+      w.put(prediction.dt_s);
+      w.put(prediction.mode);
+      w.put_matrix(prediction.states);
+      w.put_matrix(prediction.controls.values());
+    }
+  }
+  std::vector<std::string> outgoing;
+  outgoing.reserve(out.size());
+  for (auto& w : out) outgoing.push_back(std::move(w.bytes()));
+  const auto incoming = transport.all_to_all(outgoing);
+  for (int p = 0; p < static_cast<int>(incoming.size()); ++p) {
+    if (p == me) continue;
+    wire::Reader in(incoming[static_cast<std::size_t>(p)]);
+    while (!in.done()) {
+      const auto j = in.get<int>();
+      const auto published_after_tick = in.get<int>();
+      Prediction prediction;
+      prediction.start_time_s = in.get<double>();
+      prediction.dt_s = in.get<double>();
+      prediction.mode = in.get<int>();
+      prediction.states = in.get_matrix<Eigen::MatrixXd>();
+      prediction.controls = ControlSequence(in.get_matrix<Eigen::MatrixXd>());
+      // The positions and bounding sphere are computed here as the sender computed
+      // them: the same code on the same bits.
+      auto box = std::make_shared<Mailbox>(
+          post(*agents[static_cast<std::size_t>(j)].dynamics, std::move(prediction)));
+      box->published_after_tick = published_after_tick;
+      arrived[{j, published_after_tick}] = std::move(box);
+    }
+  }
+}
+
+// Every process learns every decision of this tick: the control, the record and the
+// proposal of each, and (without the safety scheme) what culling reads of each new
+// broadcast; a broadcast decided elsewhere is kept here as that alone.
+void share_decisions(Transport& transport, const std::vector<int>& due_mine,
+                     std::vector<ControlDecision>& decisions,
+                     std::vector<std::shared_ptr<Mailbox>>& posted, int tick, bool safety_on) {
+  wire::Writer out;
+  for (const int i : due_mine) {
+    const ControlDecision& d = decisions[static_cast<std::size_t>(i)];
+    out.put(i);
+    out.put_matrix(d.control);
+    out.put(d.fell_back);
+    out.put_strings(d.events);
+    out.put(d.proposal.has_value());
+    if (d.proposal) out.put_matrix(*d.proposal);
+    out.put(d.solve.has_value());
+    if (d.solve) {
+      const SolveResult& solve = *d.solve;
+      out.put(solve.status);
+      out.put_matrix(solve.best);
+      out.put(solve.cost);
+      out.put(solve.iterations);
+      out.put(solve.iterations_to_best);
+      out.put(solve.evaluations);
+      out.put(solve.wall_time_s);
+      out.put(solve.constraint_violation);
+      out.put(solve.message);
+    }
+    if (safety_on) {
+      out.put(d.broadcast.mode);
+    } else {
+      const Mailbox& box = *posted[static_cast<std::size_t>(i)];
+      out.put(box.mode);
+      out.put(box.prediction.start_time_s);
+      out.put(box.prediction.dt_s);
+      out.put(box.prediction.count());
+      for (int a = 0; a < 3; ++a) out.put(box.bound_center_m[a]);
+      out.put(box.bound_radius_m);
+    }
+  }
+  const auto all = transport.all_gather(out.bytes());
+  for (int p = 0; p < static_cast<int>(all.size()); ++p) {
+    if (p == transport.process()) continue;
+    wire::Reader in(all[static_cast<std::size_t>(p)]);
+    while (!in.done()) {
+      const auto i = in.get<int>();
+      ControlDecision d;
+      d.control = in.get_matrix<Eigen::VectorXd>();
+      d.fell_back = in.get<bool>();
+      d.events = in.get_strings();
+      if (in.get<bool>()) d.proposal = in.get_matrix<Eigen::VectorXd>();
+      if (in.get<bool>()) {
+        SolveResult solve;
+        solve.status = in.get<SolveStatus>();
+        solve.best = in.get_matrix<Eigen::VectorXd>();
+        solve.cost = in.get<double>();
+        solve.iterations = in.get<int>();
+        solve.iterations_to_best = in.get<int>();
+        solve.evaluations = in.get<long long>();
+        solve.wall_time_s = in.get<double>();
+        solve.constraint_violation = in.get<double>();
+        solve.message = in.get_string();
+        d.solve = std::move(solve);
+      }
+      if (safety_on) {
+        d.broadcast.mode = in.get<int>();
+      } else {
+        auto box = std::make_shared<Mailbox>();
+        box->published_after_tick = tick;
+        box->mode = in.get<int>();
+        box->prediction.mode = box->mode;
+        box->prediction.start_time_s = in.get<double>();
+        box->prediction.dt_s = in.get<double>();
+        box->prediction.states.resize(0, in.get<int>());
+        for (int a = 0; a < 3; ++a) box->bound_center_m[a] = in.get<double>();
+        box->bound_radius_m = in.get<double>();
+        box->contents_elsewhere = true;
+        posted[static_cast<std::size_t>(i)] = std::move(box);
+      }
+      decisions[static_cast<std::size_t>(i)] = std::move(d);
+    }
+  }
+}
+
+// Every process learns why each of the others' proposals was refused (empty: adopted).
+void share_refusals(Transport& transport, const std::vector<int>& due_mine,
+                    std::vector<std::string>& refusals) {
+  wire::Writer out;
+  for (const int i : due_mine) {
+    out.put(i);
+    out.put(refusals[static_cast<std::size_t>(i)]);
+  }
+  const auto all = transport.all_gather(out.bytes());
+  for (int p = 0; p < static_cast<int>(all.size()); ++p) {
+    if (p == transport.process()) continue;
+    wire::Reader in(all[static_cast<std::size_t>(p)]);
+    while (!in.done()) {
+      const auto i = in.get<int>();
+      refusals[static_cast<std::size_t>(i)] = in.get_string();
+    }
+  }
+}
+
+// At the end, the tallies each process kept for its own receivers, summed, and the
+// bytes all of them sent.
+void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecord& record) {
+  wire::Writer out;
+  out.put(record.predictions_delivered);
+  out.put(record.predictions_culled);
+  out.put(transport.bytes_sent());
+  for (std::size_t i = 0; i < owner.size(); ++i) {
+    if (owner[i] != transport.process()) continue;
+    out.put(static_cast<int>(i));
+    out.put(std::string(record.heard_ever[i].begin(), record.heard_ever[i].end()));
+  }
+  const auto all = transport.all_gather(out.bytes());
+  record.predictions_delivered = 0;
+  record.predictions_culled = 0;
+  record.bytes_exchanged = 0;
+  for (const auto& bytes : all) {
+    wire::Reader in(bytes);
+    record.predictions_delivered += in.get<long long>();
+    record.predictions_culled += in.get<long long>();
+    record.bytes_exchanged += in.get<long long>();
+    while (!in.done()) {
+      const auto i = static_cast<std::size_t>(in.get<int>());
+      const std::string row = in.get_string();
+      record.heard_ever[i].assign(row.begin(), row.end());
+    }
+  }
+}
+
 }  // namespace
 
 DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
@@ -263,6 +538,11 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
                                               "controller period of agent '" + agent.name + "'"));
   }
   check_memory(agents_, ticks_per_decision_, tick_count_, settings_.neighbour_culling);
+  transport_ = settings_.transport ? settings_.transport : std::make_shared<InProcessTransport>();
+  std::vector<Eigen::Vector3d> start_positions_m;
+  start_positions_m.reserve(agents_.size());
+  for (const Agent& agent : agents_) start_positions_m.push_back(agent.dynamics->position_m(agent.state));
+  owner_ = spatial_partition(start_positions_m, transport_->process_count());
   if (settings_.safety.on()) start_safety();
 }
 
@@ -321,6 +601,10 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   const double base = settings_.base_period_s;
   const FaultModel* faults = settings_.faults.get();
   const bool safety_on = settings_.safety.on();
+  Transport& transport = *transport_;
+  const bool shared = transport.process_count() > 1;
+  const int here_process = transport.process();
+  const auto mine = [&](int agent) { return owner_[static_cast<std::size_t>(agent)] == here_process; };
 
   RunRecord record;
   // Each series is one block sized for the whole run (tick_count_ + 1 ticks).
@@ -348,6 +632,8 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   for (const Agent& agent : agents_) {
     record.agents.push_back({agent.id, agent.name, agent.role, agent.dynamics->state_names(),
                              agent.dynamics->control_names()});
+    // Every process computes every initial broadcast (from the start states it shares),
+    // so these are whole everywhere.
     auto box = std::make_shared<Mailbox>(
         post(*agent.dynamics, agent.controller->initial_broadcast(agent.state, 0.0)));
     modes[agent.id] = box->mode;
@@ -398,11 +684,19 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   const int threads =
       settings_.threads > 0 ? settings_.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
-  std::vector<int> due;
+  std::vector<int> due;      // every agent deciding this tick, in id order
+  std::vector<int> due_mine;  // those this process decides
   std::vector<ControlInput> inputs(n);
+  std::vector<ReceiverView> views(n);
   std::vector<ControlDecision> decisions(n);
+  std::vector<std::shared_ptr<Mailbox>> posted(n);  // this tick's broadcasts
   std::vector<Eigen::Vector3d> positions_now(n);
-  std::vector<std::pair<int, const Mailbox*>> heard_boxes;  // one receiver's, reused
+  // What each due agent heard, as (sender, box): for this process's agents every sender;
+  // for the others' only the senders this process owns (it may have to send those). In
+  // one process a receiver's list is used at once, so one list serves all.
+  std::vector<std::vector<std::pair<int, const Mailbox*>>> heard_boxes(shared ? n : 1);
+  // Predictions sent here this tick for this process's receivers, by (sender, tick).
+  std::map<std::pair<int, int>, std::shared_ptr<const Mailbox>> arrived;
   Eigen::VectorXd next;
 
   for (int tick = 0; tick <= tick_count_; ++tick) {
@@ -439,77 +733,112 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       }
     }
     due.clear();
+    due_mine.clear();
     if (anyone_due) {
       for (int j = 0; j < n; ++j) positions_now[j] = agents_[j].dynamics->position_m(agents_[j].state);
     }
+    // Hands receiver i (this process's) the predictions it heard and needs. Neighbour
+    // culling (neighbour_interest.hpp) leaves out those no plan of it can feel; the costs
+    // are exactly what they would be with them.
+    const auto deliver = [&](int i, const std::vector<std::pair<int, const Mailbox*>>& boxes) {
+      const Agent& agent = agents_[i];
+      const auto horizon = agent.controller->prediction_horizon();
+      ControlInput& input = inputs[i];
+      for (const auto& [j, heard] : boxes) {
+        if (views[i].culls(*heard, agents_[j], agent, *horizon, tick, base, j)) {
+          ++record.predictions_culled;
+          continue;
+        }
+        const Mailbox* box = heard;
+        if (box->contents_elsewhere) {
+          const auto found = arrived.find({j, box->published_after_tick});
+          SKEIN_ASSERT(found != arrived.end(), "a needed prediction was not sent");
+          box = found->second.get();
+        }
+        input.neighbours.push_back(heard_window(*box, agents_[j], agent, *horizon, tick, base));
+      }
+      record.predictions_delivered += static_cast<long long>(input.neighbours.size());
+    };
+    // Every process follows every pair through the network and the fault model (the
+    // board's bookkeeping is cheap and the same everywhere) and fills in the inputs of
+    // its own agents. In one process each is delivered at once; shared by several, after
+    // the processes have sent each other what their receivers need.
     for (int i = 0; i < n && !last; ++i) {
       if (tick % ticks_per_decision_[i] != 0 || dropped[i]) continue;
       due.push_back(i);
+      const bool own = mine(i);
       const Agent& agent = agents_[i];
       ControlInput& input = inputs[i];
       input.agent_id = i;
       input.step = tick / ticks_per_decision_[i];
       input.time_s = time_s;
-      input.state = agent.state;
-      input.seed = derive_seed(settings_.seed, static_cast<std::uint64_t>(i),
-                               static_cast<std::uint64_t>(input.step));
       input.solver_fails = faults && faults->solver_fails(i, input.step);
+      if (own) {
+        due_mine.push_back(i);
+        input.state = agent.state;
+        input.seed = derive_seed(settings_.seed, static_cast<std::uint64_t>(i),
+                                 static_cast<std::uint64_t>(input.step));
+      }
       input.neighbours.clear();
       input.heard.clear();
+      auto& boxes = heard_boxes[shared ? i : 0];
+      boxes.clear();
       const auto horizon = agent.controller->prediction_horizon();
       if (!horizon) continue;
-      const Eigen::Vector3d here = agent.dynamics->position_m(agent.state);
-      heard_boxes.clear();
+      const Eigen::Vector3d here = positions_now[i];
       for (int j = 0; j < n; ++j) {
         if (j == i) continue;
-        const Eigen::Vector3d there = positions_now[j];
-        const bool carried = network_->delivers(j, i, there, here);
+        const bool carried = network_->delivers(j, i, positions_now[j], here);
         const Mailbox* box = board.hear(i, j, tick, ticks_per_decision_[i], carried);
         if (!box) continue;
-        record.heard_ever[i][j] = 1;
-        input.heard.push_back({j, box->mode, age_of(*box, tick, ticks_per_decision_[i], base)});
-        heard_boxes.emplace_back(j, box);
-      }
-      // Neighbour culling (neighbour_interest.hpp): the predictions no plan of this agent
-      // can feel are left out; the costs are exactly what they would be with them.
-      const NeighbourInterest interest = settings_.neighbour_culling
-                                             ? agent.controller->neighbour_interest(input)
-                                             : NeighbourInterest::everyone();
-      std::optional<double> travel_m;
-      if (!interest.everyone_matters() && interest.reach_m > 0.0) {
-        travel_m = agent.dynamics->travel_bound_m(agent.state, horizon->steps, horizon->dt_s);
-      }
-      const bool cull = !interest.everyone_matters() && (interest.reach_m == 0.0 || travel_m);
-      for (const auto& [j, box] : heard_boxes) {
-        if (cull && !interest.reads_always(j)) {
-          if (interest.reach_m == 0.0) {
-            ++record.predictions_culled;
-            continue;
-          }
-          const WindowLayout layout =
-              box->plan ? WindowLayout{} : window_layout(*box, agents_[j], agent, *horizon, tick, base);
-          if (out_of_reach(*box, layout, here, *travel_m, interest)) {
-            ++record.predictions_culled;
-            continue;
-          }
+        if (own) {
+          record.heard_ever[i][j] = 1;
+          input.heard.push_back({j, box->mode, age_of(*box, tick, ticks_per_decision_[i], base)});
         }
-        input.neighbours.push_back(heard_window(*box, agents_[j], agent, *horizon, tick, base));
+        if (own || mine(j)) boxes.emplace_back(j, box);
       }
-      record.predictions_delivered += static_cast<long long>(input.neighbours.size());
+      if (own) {
+        views[i] = receiver_view(agent, *horizon, input, here, settings_.neighbour_culling);
+        if (!shared) deliver(i, boxes);
+      }
     }
+    if (shared && !due.empty()) {
+      // Each process learns what the others' receivers can feel, then sends them the
+      // predictions of its own agents they need and do not hold (transport.hpp).
+      share_views(transport, due_mine, positions_now, views);
+      send_needed_predictions(transport, due, owner_, heard_boxes, views, agents_, tick, base,
+                              arrived);
+      for (const int i : due_mine) {
+        if (agents_[i].controller->prediction_horizon()) deliver(i, heard_boxes[i]);
+      }
+    }
+    arrived.clear();
 
     // 2. Decide together, in parallel; each controller touches only its own state.
     const auto decide_start = std::chrono::steady_clock::now();
     arena.execute([&] {
-      tbb::parallel_for(std::size_t{0}, due.size(), [&](std::size_t slot) {
-        const int i = due[slot];
+      tbb::parallel_for(std::size_t{0}, due_mine.size(), [&](std::size_t slot) {
+        const int i = due_mine[slot];
         decisions[i] = agents_[i].controller->decide(inputs[i]);
+        decisions[i].solve = recorded_solve(std::move(decisions[i].solve));
+        if (!safety_on) {
+          posted[i] = std::make_shared<Mailbox>(
+              post(*agents_[i].dynamics, std::move(decisions[i].broadcast)));
+          posted[i]->published_after_tick = tick;
+        }
       });
     });
+    // Every process learns every decision: the control each agent flies, its record,
+    // its proposal, and what culling reads of its broadcast.
+    if (shared && !due.empty()) {
+      share_decisions(transport, due_mine, decisions, posted, tick, safety_on);
+    }
 
     // 2b. The safety scheme: roll every proposal out to rest, then adopt those that keep
     // the separation and the floor (safety.hpp); each check reads only this tick's
-    // plans, so the agents are checked in parallel.
+    // plans, so the agents are checked in parallel. Every process rolls out every
+    // proposal (they are the committed plans all of them check against) and checks its
+    // own agents'.
     if (safety_on) {
       const int delay = faults ? faults->delay_steps() : 0;
       arena.execute([&] {
@@ -536,12 +865,13 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
             refusals[i] = error.what();
           }
         });
-        tbb::parallel_for(std::size_t{0}, due.size(), [&](std::size_t slot) {
-          const int i = due[slot];
+        tbb::parallel_for(std::size_t{0}, due_mine.size(), [&](std::size_t slot) {
+          const int i = due_mine[slot];
           if (!proposals[i]) return;
           refusals[i] = refusal(i, tick, *proposals[i]);
         });
       });
+      if (shared && !due.empty()) share_refusals(transport, due_mine, refusals);
     }
     // A decision step, for timing, is a tick at which some controller ran an optimiser;
     // ticks of guidance laws alone (microseconds) would only dilute the figure.
@@ -563,10 +893,12 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
           committed_[i] = std::move(*proposals[i]);
         } else {
           // Kept: the committed plan flies on, and the controller warm-starts from it.
-          const auto horizon = agents_[i].controller->prediction_horizon();
-          agents_[i].controller->proposal_refused(
-              agents_[i].state,
-              committed_[i].plan_from(tick, horizon->steps, ticks_per_plan_step_[i]), time_s);
+          if (mine(i)) {
+            const auto horizon = agents_[i].controller->prediction_horizon();
+            agents_[i].controller->proposal_refused(
+                agents_[i].state,
+                committed_[i].plan_from(tick, horizon->steps, ticks_per_plan_step_[i]), time_s);
+          }
           if (decision.proposal) {
             refused = true;
             decision.events.push_back("safety_fallback: " + refusals[i]);
@@ -575,16 +907,14 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
         proposals[i].reset();
       } else {
         held[i] = decision.control;
-        auto box = std::make_shared<Mailbox>(post(*agents_[i].dynamics, std::move(decision.broadcast)));
-        box->published_after_tick = tick;
-        board.publish(i, std::move(box));
+        board.publish(i, std::move(posted[i]));
       }
       DecisionRecord entry;
       entry.step = inputs[i].step;
       entry.time_s = time_s;
       entry.agent_id = i;
       entry.controller = agents_[i].controller->name();
-      entry.solve = recorded_solve(std::move(decision.solve));
+      entry.solve = std::move(decision.solve);
       entry.fell_back = decision.fell_back;
       entry.refused = refused;
       entry.injected_failure = inputs[i].solver_fails;
@@ -594,7 +924,8 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
 
     // 4. Record this tick, then advance every agent one base period: with the safety
     // scheme on, by its committed plan (the stop applied to the actual state once the
-    // plan is at rest).
+    // plan is at rest). Every process advances every agent, from the controls all of
+    // them know, so all hold the same states.
     record.times_s.push_back(time_s);
     for (int i = 0; i < n; ++i) {
       Agent& agent = agents_[i];
@@ -623,6 +954,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   }
   record.messages_delivered = board.delivered();
   record.messages_lost = board.lost();
+  if (shared) share_tallies(transport, owner_, record);
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return record;

@@ -33,6 +33,11 @@ struct Mailbox {
   double bound_radius_m = 0.0;
   // With it: the sender's committed plan, which reaches its rest however old it is.
   std::shared_ptr<const CommittedPlan> plan;
+  // In a run shared by several processes (transport.hpp), a broadcast decided in another
+  // process is kept here as what culling reads (the prediction's times and column count,
+  // with no rows, and the bounding sphere); its states come from the sender's process
+  // when a receiver here needs them.
+  bool contents_elsewhere = false;
 };
 
 // Sets the box's bounding sphere from its positions_m (the centre of their bounding box,

@@ -139,7 +139,7 @@ void add_safety_constraints(const SafetySettings& safety, const SafetyDefaults& 
 
 ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
                          const SolverRegistry& solvers, int threads,
-                         const ObserverFactory& observers) {
+                         const ObserverFactory& observers, std::shared_ptr<Transport> transport) {
   const ProblemPlugin* plugin = nullptr;
   try {
     plugin = &plugins.get(scenario.plugin);
@@ -195,6 +195,8 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   settings.duration_s = scenario.duration_s;
   settings.seed = scenario.seed;
   settings.threads = threads;
+  outcome_.transport = transport ? transport->describe() : "in-process";
+  settings.transport = std::move(transport);
   settings.safety = safety;
   settings.neighbour_culling = scenario.network.culling;
   {

@@ -1,10 +1,11 @@
-# Configures and builds the tool with SKEIN_WITH_NLOPT=OFF and SKEIN_WITH_IPOPT=OFF,
-# then checks that the gradient backends stay listed, answer "not compiled in" and
-# that asking for one is bad input (exit 2) that writes nothing.
+# Configures and builds the tool with SKEIN_WITH_NLOPT=OFF, SKEIN_WITH_IPOPT=OFF and
+# SKEIN_WITH_MPI=OFF, then checks that the gradient backends stay listed, answer "not
+# compiled in" and that asking for one is bad input (exit 2) that writes nothing; and
+# that under mpirun (when there is one) it says it cannot share a run, and writes nothing.
 file(REMOVE_RECURSE ${WORK_DIR})
 include(${CMAKE_CURRENT_LIST_DIR}/step.cmake)
 step("configure" ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -DCMAKE_BUILD_TYPE=Release
-     -DSKEIN_WITH_NLOPT=OFF -DSKEIN_WITH_IPOPT=OFF -DSKEIN_BUILD_TESTS=OFF
+     -DSKEIN_WITH_NLOPT=OFF -DSKEIN_WITH_IPOPT=OFF -DSKEIN_WITH_MPI=OFF -DSKEIN_BUILD_TESTS=OFF
      -DSKEIN_BUILD_EXAMPLES=OFF -DSKEIN_BUILD_BENCHMARKS=OFF)
 step("build" ${CMAKE_COMMAND} --build ${WORK_DIR} --target skein -j2)
 step("list" ${WORK_DIR}/bin/skein solvers)
@@ -20,4 +21,16 @@ execute_process(COMMAND ${WORK_DIR}/bin/skein run ${SOURCE_DIR}/scenarios/rendez
 if(NOT status EQUAL 2 OR NOT err MATCHES "solver 'nlopt:lbfgs' is not compiled in" OR
    EXISTS ${WORK_DIR}/never)
   message(FATAL_ERROR "asking for a compiled-out backend gave status ${status}: ${err}")
+endif()
+
+find_program(mpiexec NAMES mpiexec mpirun)
+if(mpiexec)
+  execute_process(COMMAND ${mpiexec} --allow-run-as-root --oversubscribe -np 2
+                          ${WORK_DIR}/bin/skein run ${SOURCE_DIR}/scenarios/rendezvous-4.yaml
+                          --out ${WORK_DIR}/never_shared
+                  RESULT_VARIABLE status ERROR_VARIABLE err OUTPUT_VARIABLE out)
+  if(status EQUAL 0 OR NOT err MATCHES "this skein was built without MPI \\(SKEIN_WITH_MPI=OFF\\)" OR
+     EXISTS ${WORK_DIR}/never_shared)
+    message(FATAL_ERROR "a build without MPI under mpirun gave status ${status}: ${err}${out}")
+  endif()
 endif()

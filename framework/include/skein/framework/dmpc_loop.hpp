@@ -10,7 +10,9 @@
 //
 // Determinism: the stream of agent i at its controller step k is seeded with
 // derive_seed(seed, i, k), and agents share no mutable state, so a run is the same for
-// any thread count.
+// any thread count, and for any number of processes sharing it (transport.hpp): each
+// process steps every agent and keeps the same records, and only the owner of an agent
+// runs its controller.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "skein/framework/network.hpp"
 #include "skein/framework/run_record.hpp"
 #include "skein/framework/safety.hpp"
+#include "skein/framework/transport.hpp"
 
 namespace skein {
 
@@ -38,6 +41,10 @@ struct LoopSettings {
   // Hand each agent only the neighbour predictions its controller can feel
   // (neighbour_interest.hpp). Exact: the costs, and so the run, are the same either way.
   bool neighbour_culling = true;
+  // How the processes sharing the run exchange what their agents decide (transport.hpp);
+  // null: one process decides every agent. Each process owns the agents of one part of
+  // a spatial partition of the start positions (spatial_partition.hpp).
+  std::shared_ptr<Transport> transport;
 };
 
 // Told about progress as the loop runs (progress displays, live plots).
@@ -71,6 +78,8 @@ class DmpcLoop {
   std::vector<Agent> agents_;
   std::unique_ptr<Network> network_;
   LoopSettings settings_;
+  std::shared_ptr<Transport> transport_;
+  std::vector<int> owner_;  // per agent: the process that runs its controller
   int tick_count_ = 0;                   // ticks after t = 0
   std::vector<int> ticks_per_decision_;  // per agent
   std::vector<int> ticks_per_plan_step_;  // per agent: its horizon's dt in base periods

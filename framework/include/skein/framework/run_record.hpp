@@ -65,6 +65,9 @@ struct RunRecord {
   // as unable to change a cost (dmpc_loop.hpp), over the run.
   long long predictions_delivered = 0;
   long long predictions_culled = 0;
+  // Bytes the processes sharing the run sent each other (transport.hpp), over the run;
+  // 0 in one process.
+  long long bytes_exchanged = 0;
   // heard_ever[i][j]: agent i heard some broadcast of agent j during the run (a wing that
   // never heard its leader had nothing to form on).
   std::vector<std::vector<char>> heard_ever;

@@ -25,6 +25,7 @@ struct RunOutcome {
   double duration_s = 0.0;
   Horizon horizon;
   std::string network;
+  std::string transport;  // transport.hpp's describe(): "in-process", "mpi, 2 ranks"
   std::string safety;  // "none", or "verified: separation 5 m, floor 20 m, margin 5 m"
   std::string faults = "no faults";  // fault_model.hpp's describe()
   std::vector<std::string> warnings;  // ProblemInstance::warnings
@@ -40,9 +41,13 @@ class ScenarioRun {
   // `observers`, if given, makes a ProblemObserver for each agent's controller (by
   // agent id) to see the local problems the run solves.
   using ObserverFactory = std::function<MpcController::ProblemObserver(int agent_id)>;
+  // `transport`, if given, shares the run between the processes it joins
+  // (transport.hpp): each must build the same ScenarioRun; each decides its own agents,
+  // and all return the same outcome.
   ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
               const SolverRegistry& solvers, int threads = 0,
-              const ObserverFactory& observers = {});
+              const ObserverFactory& observers = {},
+              std::shared_ptr<Transport> transport = nullptr);
   RunOutcome run(LoopObserver* observer = nullptr);
 
   int agent_count() const { return static_cast<int>(loop_->agents().size()); }
