@@ -311,6 +311,9 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   summary["faults"] = outcome.faults;
   summary["warnings"] = outcome.warnings;
   summary["messages"] = {{"delivered", record.messages_delivered}, {"lost", record.messages_lost}};
+  // The processes that shared the run (guide.md: runs shared between processes), and
+  // the bytes they sent each other.
+  summary["transport"] = {{"processes", outcome.transport}, {"bytes_exchanged", record.bytes_exchanged}};
   summary["agents"] = record.agent_count();
   summary["base_period_s"] = outcome.base_period_s;
   summary["duration_s"] = outcome.duration_s;
