@@ -271,6 +271,18 @@ ReceiverView receiver_view(const Agent& agent, const Horizon& horizon, const Con
 // The exchanges of a run shared by several processes (transport.hpp). Each is
 // collective: every process calls it at the same point of the same tick.
 
+// All-gathers `out`, then hands every other process's message to `read`, which takes
+// one record from it at a time until the message ends.
+template <class Read>
+void gather_from_others(Transport& transport, wire::Writer& out, Read read) {
+  const auto all = transport.all_gather(out.bytes());
+  for (int p = 0; p < static_cast<int>(all.size()); ++p) {
+    if (p == transport.process()) continue;
+    wire::Reader in(all[static_cast<std::size_t>(p)]);
+    while (!in.done()) read(in);
+  }
+}
+
 // Every process learns what the others' due receivers can feel.
 void share_views(Transport& transport, const std::vector<int>& due_mine,
                  const std::vector<Eigen::Vector3d>& positions_now,
@@ -287,26 +299,21 @@ void share_views(Transport& transport, const std::vector<int>& due_mine,
     for (const int id : view.interest.always) out.put(id);
     out.put(view.travel_m.value_or(-1.0));
   }
-  const auto all = transport.all_gather(out.bytes());
-  for (int p = 0; p < static_cast<int>(all.size()); ++p) {
-    if (p == transport.process()) continue;
-    wire::Reader in(all[static_cast<std::size_t>(p)]);
-    while (!in.done()) {
-      const auto i = in.get<int>();
-      ReceiverView view;
-      view.here_m = positions_now[static_cast<std::size_t>(i)];
-      view.cull = in.get<bool>();
-      if (view.cull) {
-        view.interest.reach_m = in.get<double>();
-        view.interest.axes = in.get<std::array<bool, 3>>();
-        view.interest.always.resize(in.get<std::uint64_t>());
-        for (int& id : view.interest.always) id = in.get<int>();
-        const auto travel_m = in.get<double>();
-        if (travel_m >= 0.0) view.travel_m = travel_m;
-      }
-      views[static_cast<std::size_t>(i)] = std::move(view);
+  gather_from_others(transport, out, [&](wire::Reader& in) {
+    const auto i = in.get<int>();
+    ReceiverView view;
+    view.here_m = positions_now[static_cast<std::size_t>(i)];
+    view.cull = in.get<bool>();
+    if (view.cull) {
+      view.interest.reach_m = in.get<double>();
+      view.interest.axes = in.get<std::array<bool, 3>>();
+      view.interest.always.resize(in.get<std::uint64_t>());
+      for (int& id : view.interest.always) id = in.get<int>();
+      const auto travel_m = in.get<double>();
+      if (travel_m >= 0.0) view.travel_m = travel_m;
     }
-  }
+    views[static_cast<std::size_t>(i)] = std::move(view);
+  });
 }
 
 // Whether every process holds this broadcast whole: the initial broadcasts (every
@@ -374,8 +381,8 @@ void send_needed_predictions(
   }
 }
 
-// Every process learns every decision of this tick: the control, the record and the
-// proposal of each, and (without the safety scheme) what culling reads of each new
+// Every process learns every decision of this tick: the control and the record of
+// each, with the safety scheme its proposal, and without it what culling reads of each new
 // broadcast; a broadcast decided elsewhere is kept here as that alone.
 void share_decisions(Transport& transport, const std::vector<int>& due_mine,
                      std::vector<ControlDecision>& decisions,
@@ -387,8 +394,10 @@ void share_decisions(Transport& transport, const std::vector<int>& due_mine,
     out.put_matrix(d.control);
     out.put(d.fell_back);
     out.put_strings(d.events);
-    out.put(d.proposal.has_value());
-    if (d.proposal) out.put_matrix(*d.proposal);
+    if (safety_on) {  // only the safety scheme reads a proposal
+      out.put(d.proposal.has_value());
+      if (d.proposal) out.put_matrix(*d.proposal);
+    }
     out.put(d.solve.has_value());
     if (d.solve) {
       const SolveResult& solve = *d.solve;
@@ -414,48 +423,43 @@ void share_decisions(Transport& transport, const std::vector<int>& due_mine,
       out.put(box.bound_radius_m);
     }
   }
-  const auto all = transport.all_gather(out.bytes());
-  for (int p = 0; p < static_cast<int>(all.size()); ++p) {
-    if (p == transport.process()) continue;
-    wire::Reader in(all[static_cast<std::size_t>(p)]);
-    while (!in.done()) {
-      const auto i = in.get<int>();
-      ControlDecision d;
-      d.control = in.get_matrix<Eigen::VectorXd>();
-      d.fell_back = in.get<bool>();
-      d.events = in.get_strings();
-      if (in.get<bool>()) d.proposal = in.get_matrix<Eigen::VectorXd>();
-      if (in.get<bool>()) {
-        SolveResult solve;
-        solve.status = in.get<SolveStatus>();
-        solve.best = in.get_matrix<Eigen::VectorXd>();
-        solve.cost = in.get<double>();
-        solve.iterations = in.get<int>();
-        solve.iterations_to_best = in.get<int>();
-        solve.evaluations = in.get<long long>();
-        solve.wall_time_s = in.get<double>();
-        solve.constraint_violation = in.get<double>();
-        solve.message = in.get_string();
-        d.solve = std::move(solve);
-      }
-      if (safety_on) {
-        d.broadcast.mode = in.get<int>();
-      } else {
-        auto box = std::make_shared<Mailbox>();
-        box->published_after_tick = tick;
-        box->mode = in.get<int>();
-        box->prediction.mode = box->mode;
-        box->prediction.start_time_s = in.get<double>();
-        box->prediction.dt_s = in.get<double>();
-        box->prediction.states.resize(0, in.get<int>());
-        for (int a = 0; a < 3; ++a) box->bound_center_m[a] = in.get<double>();
-        box->bound_radius_m = in.get<double>();
-        box->contents_elsewhere = true;
-        posted[static_cast<std::size_t>(i)] = std::move(box);
-      }
-      decisions[static_cast<std::size_t>(i)] = std::move(d);
+  gather_from_others(transport, out, [&](wire::Reader& in) {
+    const auto i = in.get<int>();
+    ControlDecision d;
+    d.control = in.get_matrix<Eigen::VectorXd>();
+    d.fell_back = in.get<bool>();
+    d.events = in.get_strings();
+    if (safety_on && in.get<bool>()) d.proposal = in.get_matrix<Eigen::VectorXd>();
+    if (in.get<bool>()) {
+      SolveResult solve;
+      solve.status = in.get<SolveStatus>();
+      solve.best = in.get_matrix<Eigen::VectorXd>();
+      solve.cost = in.get<double>();
+      solve.iterations = in.get<int>();
+      solve.iterations_to_best = in.get<int>();
+      solve.evaluations = in.get<long long>();
+      solve.wall_time_s = in.get<double>();
+      solve.constraint_violation = in.get<double>();
+      solve.message = in.get_string();
+      d.solve = std::move(solve);
     }
-  }
+    if (safety_on) {
+      d.broadcast.mode = in.get<int>();
+    } else {
+      auto box = std::make_shared<Mailbox>();
+      box->published_after_tick = tick;
+      box->mode = in.get<int>();
+      box->prediction.mode = box->mode;
+      box->prediction.start_time_s = in.get<double>();
+      box->prediction.dt_s = in.get<double>();
+      box->prediction.states.resize(0, in.get<int>());
+      for (int a = 0; a < 3; ++a) box->bound_center_m[a] = in.get<double>();
+      box->bound_radius_m = in.get<double>();
+      box->contents_elsewhere = true;
+      posted[static_cast<std::size_t>(i)] = std::move(box);
+    }
+    decisions[static_cast<std::size_t>(i)] = std::move(d);
+  });
 }
 
 // Every process learns why each of the others' proposals was refused (empty: adopted).
@@ -466,15 +470,10 @@ void share_refusals(Transport& transport, const std::vector<int>& due_mine,
     out.put(i);
     out.put(refusals[static_cast<std::size_t>(i)]);
   }
-  const auto all = transport.all_gather(out.bytes());
-  for (int p = 0; p < static_cast<int>(all.size()); ++p) {
-    if (p == transport.process()) continue;
-    wire::Reader in(all[static_cast<std::size_t>(p)]);
-    while (!in.done()) {
-      const auto i = in.get<int>();
-      refusals[static_cast<std::size_t>(i)] = in.get_string();
-    }
-  }
+  gather_from_others(transport, out, [&](wire::Reader& in) {
+    const auto i = in.get<int>();
+    refusals[static_cast<std::size_t>(i)] = in.get_string();
+  });
 }
 
 // At the end, the tallies each process kept for its own receivers, summed, and the
@@ -829,7 +828,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       });
     });
     // Every process learns every decision: the control each agent flies, its record,
-    // its proposal, and what culling reads of its broadcast.
+    // and its proposal (with the safety scheme) or what culling reads of its broadcast.
     if (shared && !due.empty()) {
       share_decisions(transport, due_mine, decisions, posted, tick, safety_on);
     }
