@@ -46,9 +46,9 @@ int main(int argc, char** argv) {
   const int world_size = launcher_world_size();
 #ifdef SKEIN_WITH_MPI
   std::unique_ptr<skein::mpi::MpiSession> session;
-  if (world_size > 1) {
+  if (world_size != 1) {
     session = std::make_unique<skein::mpi::MpiSession>();
-    processes() = {session->transport(), session->rank(), session->size()};
+    if (session->size() > 1) processes() = {session->transport(), session->rank(), session->size()};
   }
   const auto fail = [&](int code) {
     if (session) {

@@ -19,7 +19,8 @@ int launcher_world_size() {
       if (size >= 1) return size;
     }
   }
-  return 1;
+  // A PMIx launcher names the rank but not always the size: MPI will tell.
+  return std::getenv("PMIX_RANK") ? 0 : 1;
 }
 
 void require_one_process(const std::string& command) {

@@ -21,9 +21,10 @@ struct Processes {
 // Set once by main before any command runs.
 Processes& processes();
 
-// The ranks an MPI launcher says this process belongs to (1 when none started it), from
-// the variables Open MPI and PMI (MPICH, Slurm) set; read without MPI, so that a build without it
-// can tell that it was started by mpirun.
+// The ranks an MPI launcher says this process belongs to: 1 when none started it, 0 when
+// one did without saying how many (PMIx). Read from the variables Open MPI, PMI (MPICH,
+// srun) and PMIx set, without MPI, so that a build without it can tell that it was started
+// by mpirun.
 int launcher_world_size();
 
 // Throws InputError naming `command` unless it runs in one process.

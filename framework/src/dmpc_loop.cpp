@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -297,7 +298,8 @@ void share_views(Transport& transport, const std::vector<int>& due_mine,
     out.put(view.interest.axes);
     out.put(static_cast<std::uint64_t>(view.interest.always.size()));
     for (const int id : view.interest.always) out.put(id);
-    out.put(view.travel_m.value_or(-1.0));
+    out.put(view.travel_m.has_value());
+    if (view.travel_m) out.put(*view.travel_m);
   }
   gather_from_others(transport, out, [&](wire::Reader& in) {
     const auto i = in.get<int>();
@@ -309,8 +311,7 @@ void share_views(Transport& transport, const std::vector<int>& due_mine,
       view.interest.axes = in.get<std::array<bool, 3>>();
       view.interest.always.resize(in.get<std::uint64_t>());
       for (int& id : view.interest.always) id = in.get<int>();
-      const auto travel_m = in.get<double>();
-      if (travel_m >= 0.0) view.travel_m = travel_m;
+      if (in.get<bool>()) view.travel_m = in.get<double>();
     }
     views[static_cast<std::size_t>(i)] = std::move(view);
   });
@@ -480,6 +481,20 @@ void share_refusals(Transport& transport, const std::vector<int>& due_mine,
 // bytes all of them sent.
 void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecord& record) {
   wire::Writer out;
+  // Every rank stepped every agent itself: the same build on the same kind of machine
+  // gives the same bits, and a rank whose arithmetic differs (another CPU or libm) is
+  // caught here rather than writing a run that is not the one-process run.
+  std::uint64_t states_hash = 1469598103934665603ULL;  // FNV-1a over the final states
+  for (const Track& track : record.states) {
+    const auto last = track.back();
+    for (Eigen::Index k = 0; k < last.size(); ++k) {
+      std::uint64_t bits = 0;
+      const double value = last[k];
+      std::memcpy(&bits, &value, sizeof bits);
+      states_hash = (states_hash ^ bits) * 1099511628211ULL;
+    }
+  }
+  out.put(states_hash);
   out.put(record.predictions_delivered);
   out.put(record.predictions_culled);
   out.put(transport.bytes_sent());
@@ -492,8 +507,15 @@ void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecor
   record.predictions_delivered = 0;
   record.predictions_culled = 0;
   record.bytes_exchanged = 0;
-  for (const auto& bytes : all) {
-    wire::Reader in(bytes);
+  for (std::size_t p = 0; p < all.size(); ++p) {
+    wire::Reader in(all[p]);
+    if (in.get<std::uint64_t>() != states_hash) {
+      throw Error("process " + std::to_string(p) + " of " + std::to_string(all.size()) +
+                  " ended the run in other states than process " +
+                  std::to_string(transport.process()) +
+                  ": every process steps every agent, so all must run the same build of "
+                  "skein on the same kind of processor, with the same libraries");
+    }
     record.predictions_delivered += in.get<long long>();
     record.predictions_culled += in.get<long long>();
     record.bytes_exchanged += in.get<long long>();

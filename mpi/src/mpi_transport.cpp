@@ -70,13 +70,17 @@ class MpiTransport final : public Transport {
                  "transport message over 2 GiB");
     return static_cast<int>(bytes);
   }
+  // MPI's displacements are int too, so the messages of all ranks together must fit.
+  static std::size_t total(const std::vector<int>& sizes) {
+    const long long sum = std::accumulate(sizes.begin(), sizes.end(), 0LL);
+    SKEIN_ASSERT(sum < std::numeric_limits<int>::max(), "transport exchange over 2 GiB");
+    return static_cast<std::size_t>(sum);
+  }
   static std::vector<int> offsets_of(const std::vector<int>& sizes) {
+    total(sizes);  // checks that every offset fits
     std::vector<int> offsets(sizes.size(), 0);
     for (std::size_t p = 1; p < sizes.size(); ++p) offsets[p] = offsets[p - 1] + sizes[p - 1];
     return offsets;
-  }
-  static std::size_t total(const std::vector<int>& sizes) {
-    return static_cast<std::size_t>(std::accumulate(sizes.begin(), sizes.end(), 0LL));
   }
   static std::vector<std::string> split(const std::string& all, const std::vector<int>& sizes,
                                         const std::vector<int>& offsets) {

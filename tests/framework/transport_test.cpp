@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "skein/framework/spatial_partition.hpp"
@@ -145,6 +146,40 @@ TEST(SharedRun, IsExactForAMissionAndARangeNetwork) {
   expect_shared_runs_exact("scenarios/paper-sim3.yaml", {"duration_s=45"});
   expect_shared_runs_exact("scenarios/rendezvous-4.yaml",
                            {"duration_s=6", "network={type: range, range_m: 6}"});
+}
+
+// Every rank steps every agent itself, so ranks whose arithmetic differs (another
+// processor or libm; here, another speed limit on rank 1) must fail the run, not
+// write one rank's view of it. Culling is off so that the ranks, disagreeing about
+// where the agents are, still agree about which predictions to send.
+TEST(SharedRun, RanksThatStepDifferentlyFailTheRun) {
+  const std::vector<std::string> sets = {"duration_s=4", "network.culling=false"};
+  std::vector<std::string> slower = sets;
+  slower.push_back("problem.max_speed_mps=1.0");
+  const std::vector<Scenario> scenarios = {
+      load_scenario(testing::source_path("scenarios/rendezvous-4.yaml"), sets),
+      load_scenario(testing::source_path("scenarios/rendezvous-4.yaml"), slower)};
+  const PluginRegistry plugins = plugins::builtin_plugins();
+  const SolverRegistry solvers = solvers::builtin_solvers();
+  testing::ThreadRanks group(2);
+  std::vector<std::string> errors(2);
+  std::vector<std::thread> workers;
+  for (int r = 0; r < 2; ++r) {
+    workers.emplace_back([&, r] {
+      try {
+        ScenarioRun(scenarios[static_cast<std::size_t>(r)], plugins, solvers, 1, {}, group.transport(r))
+            .run();
+      } catch (const Error& error) {
+        errors[static_cast<std::size_t>(r)] = error.what();
+      }
+    });
+  }
+  for (auto& worker : workers) worker.join();
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_NE(errors[static_cast<std::size_t>(r)].find("ended the run in other states"), std::string::npos)
+        << "rank " << r << ": " << errors[static_cast<std::size_t>(r)];
+    EXPECT_NE(errors[static_cast<std::size_t>(r)].find("the same build of skein"), std::string::npos);
+  }
 }
 
 }  // namespace
