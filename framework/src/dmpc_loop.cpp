@@ -68,60 +68,6 @@ std::string gibibytes(double bytes) {
   return text.str();
 }
 
-// A lower bound on what the run holds in memory at its end: the record of every tick,
-// every agent's inbox (all-to-all at worst; without culling the predictions in it too)
-// and one record per decision. Heap overheads and solver work space come on top, so the bound is compared
-// with a share of the machine's memory, not all of it.
-void check_memory(const std::vector<Agent>& agents, const std::vector<int>& ticks_per_decision,
-                  long long tick_count, bool culling) {
-  const double n = static_cast<double>(agents.size());
-  double per_tick = 0.0;
-  double inbox = 0.0;
-  double decisions = 0.0;
-  int longest_horizon = 0;
-  for (std::size_t i = 0; i < agents.size(); ++i) {
-    const Agent& agent = agents[i];
-    const double state = static_cast<double>(agent.dynamics->state_dim());
-    const double control = static_cast<double>(agent.dynamics->control_dim());
-    per_tick += 8.0 * (state + control + 3.0);  // one column of each track (track.hpp)
-    const auto horizon = agent.controller->prediction_horizon();
-    const double steps = horizon ? static_cast<double>(horizon->steps) : 0.0;
-    longest_horizon = std::max(longest_horizon, horizon ? horizon->steps : 0);
-    // Every pair keeps what it last heard (a pointer), a word and a flag. The
-    // predictions themselves reach every neighbour unless culling can leave some out
-    // (the controller reads less than everyone and the dynamics bound their travel);
-    // how many it leaves out is not known before the run, so then none is charged.
-    inbox += (n - 1.0) * (static_cast<double>(sizeof(NeighbourWord)) + 16.0 + 1.0);
-    bool culled = false;
-    if (culling && horizon) {
-      ControlInput before_any;
-      before_any.agent_id = agent.id;
-      before_any.state = agent.state;
-      const NeighbourInterest interest = agent.controller->neighbour_interest(before_any);
-      culled = !interest.everyone_matters() &&
-               (interest.reach_m == 0.0 ||
-                agent.dynamics->travel_bound_m(agent.state, horizon->steps, horizon->dt_s));
-    }
-    if (!culled) inbox += (n - 1.0) * (steps + 1.0) * 8.0 * (state + 3.0);
-    const double decision_count =
-        static_cast<double>(tick_count) / static_cast<double>(ticks_per_decision[i]) + 1.0;
-    // The entry and its answer (recorded_solve drops the log and population).
-    decisions +=
-        decision_count * (static_cast<double>(sizeof(DecisionRecord)) + 8.0 * steps * control);
-  }
-  const double needed = static_cast<double>(tick_count + 1) * per_tick + inbox + decisions;
-  constexpr double usable_share = 0.75;
-  const double available = usable_share * physical_memory_bytes();
-  if (needed > available) {
-    throw InputError("this run would hold at least " + gibibytes(needed) + " in memory (" +
-                     number_text(static_cast<double>(tick_count)) + " ticks of " + number_text(n) +
-                     " agents, horizon up to " + std::to_string(longest_horizon) +
-                     " steps), more than the " + gibibytes(available) +
-                     " this machine allows a run; shorten duration_s, lengthen base_period_s, "
-                     "or use fewer agents or a shorter horizon");
-  }
-}
-
 std::string at_time(int tick, double base_period_s) {
   return "t = " + number_text(tick * base_period_s) + " s";
 }
@@ -272,16 +218,22 @@ ReceiverView receiver_view(const Agent& agent, const Horizon& horizon, const Con
 // The exchanges of a run shared by several processes (transport.hpp). Each is
 // collective: every process calls it at the same point of the same tick.
 
-// All-gathers `out`, then hands every other process's message to `read`, which takes
-// one record from it at a time until the message ends.
+// Hands every other process's message (by process, as the exchanges return them) to
+// `read`, which takes one record from it at a time until the message ends.
 template <class Read>
-void gather_from_others(Transport& transport, wire::Writer& out, Read read) {
-  const auto all = transport.all_gather(out.bytes());
-  for (int p = 0; p < static_cast<int>(all.size()); ++p) {
+void read_from_others(const Transport& transport, const std::vector<std::string>& messages,
+                      Read read) {
+  for (int p = 0; p < static_cast<int>(messages.size()); ++p) {
     if (p == transport.process()) continue;
-    wire::Reader in(all[static_cast<std::size_t>(p)]);
+    wire::Reader in(messages[static_cast<std::size_t>(p)]);
     while (!in.done()) read(in);
   }
+}
+
+// All-gathers `out`, then reads the others' messages as read_from_others does.
+template <class Read>
+void gather_from_others(Transport& transport, wire::Writer& out, Read read) {
+  read_from_others(transport, transport.all_gather(out.bytes()), read);
 }
 
 // Every process learns what the others' due receivers can feel.
@@ -359,27 +311,22 @@ void send_needed_predictions(
   std::vector<std::string> outgoing;
   outgoing.reserve(out.size());
   for (auto& w : out) outgoing.push_back(std::move(w.bytes()));
-  const auto incoming = transport.all_to_all(outgoing);
-  for (int p = 0; p < static_cast<int>(incoming.size()); ++p) {
-    if (p == me) continue;
-    wire::Reader in(incoming[static_cast<std::size_t>(p)]);
-    while (!in.done()) {
-      const auto j = in.get<int>();
-      const auto published_after_tick = in.get<int>();
-      Prediction prediction;
-      prediction.start_time_s = in.get<double>();
-      prediction.dt_s = in.get<double>();
-      prediction.mode = in.get<int>();
-      prediction.states = in.get_matrix<Eigen::MatrixXd>();
-      prediction.controls = ControlSequence(in.get_matrix<Eigen::MatrixXd>());
-      // The positions and bounding sphere are computed here as the sender computed
-      // them: the same code on the same bits.
-      auto box = std::make_shared<Mailbox>(
-          post(*agents[static_cast<std::size_t>(j)].dynamics, std::move(prediction)));
-      box->published_after_tick = published_after_tick;
-      arrived[{j, published_after_tick}] = std::move(box);
-    }
-  }
+  read_from_others(transport, transport.all_to_all(outgoing), [&](wire::Reader& in) {
+    const auto j = in.get<int>();
+    const auto published_after_tick = in.get<int>();
+    Prediction prediction;
+    prediction.start_time_s = in.get<double>();
+    prediction.dt_s = in.get<double>();
+    prediction.mode = in.get<int>();
+    prediction.states = in.get_matrix<Eigen::MatrixXd>();
+    prediction.controls = ControlSequence(in.get_matrix<Eigen::MatrixXd>());
+    // The positions and bounding sphere are computed here as the sender computed
+    // them: the same code on the same bits.
+    auto box = std::make_shared<Mailbox>(
+        post(*agents[static_cast<std::size_t>(j)].dynamics, std::move(prediction)));
+    box->published_after_tick = published_after_tick;
+    arrived[{j, published_after_tick}] = std::move(box);
+  });
 }
 
 // Every process learns every decision of this tick: the control and the record of
@@ -484,7 +431,8 @@ void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecor
   // Every rank stepped every agent itself: the same build on the same kind of machine
   // gives the same bits, and a rank whose arithmetic differs (another CPU or libm) is
   // caught here rather than writing a run that is not the one-process run.
-  std::uint64_t states_hash = 1469598103934665603ULL;  // FNV-1a over the final states
+  // FNV-1a's constants, over the final states a 64-bit word at a time.
+  std::uint64_t states_hash = 1469598103934665603ULL;
   for (const Track& track : record.states) {
     const auto last = track.back();
     for (Eigen::Index k = 0; k < last.size(); ++k) {
@@ -524,6 +472,57 @@ void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecor
       const std::string row = in.get_string();
       record.heard_ever[i].assign(row.begin(), row.end());
     }
+  }
+}
+
+// A lower bound on what the run holds in memory at its end: the record of every tick,
+// every agent's inbox (all-to-all at worst; without culling the predictions in it too)
+// and one record per decision. Heap overheads and solver work space come on top, so the bound is compared
+// with a share of the machine's memory, not all of it.
+void check_memory(const std::vector<Agent>& agents, const std::vector<int>& ticks_per_decision,
+                  long long tick_count, bool culling) {
+  const double n = static_cast<double>(agents.size());
+  double per_tick = 0.0;
+  double inbox = 0.0;
+  double decisions = 0.0;
+  int longest_horizon = 0;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const Agent& agent = agents[i];
+    const double state = static_cast<double>(agent.dynamics->state_dim());
+    const double control = static_cast<double>(agent.dynamics->control_dim());
+    per_tick += 8.0 * (state + control + 3.0);  // one column of each track (track.hpp)
+    const auto horizon = agent.controller->prediction_horizon();
+    const double steps = horizon ? static_cast<double>(horizon->steps) : 0.0;
+    longest_horizon = std::max(longest_horizon, horizon ? horizon->steps : 0);
+    // Every pair keeps what it last heard (a pointer), a word and a flag. The
+    // predictions themselves reach every neighbour unless culling can leave some out
+    // (the controller reads less than everyone and the dynamics bound their travel);
+    // how many it leaves out is not known before the run, so then none is charged.
+    inbox += (n - 1.0) * (static_cast<double>(sizeof(NeighbourWord)) + 16.0 + 1.0);
+    bool culled = false;
+    if (culling && horizon) {
+      ControlInput before_any;
+      before_any.agent_id = agent.id;
+      before_any.state = agent.state;
+      culled = receiver_view(agent, *horizon, before_any, Eigen::Vector3d::Zero(), true).cull;
+    }
+    if (!culled) inbox += (n - 1.0) * (steps + 1.0) * 8.0 * (state + 3.0);
+    const double decision_count =
+        static_cast<double>(tick_count) / static_cast<double>(ticks_per_decision[i]) + 1.0;
+    // The entry and its answer (recorded_solve drops the log and population).
+    decisions +=
+        decision_count * (static_cast<double>(sizeof(DecisionRecord)) + 8.0 * steps * control);
+  }
+  const double needed = static_cast<double>(tick_count + 1) * per_tick + inbox + decisions;
+  constexpr double usable_share = 0.75;
+  const double available = usable_share * physical_memory_bytes();
+  if (needed > available) {
+    throw InputError("this run would hold at least " + gibibytes(needed) + " in memory (" +
+                     number_text(static_cast<double>(tick_count)) + " ticks of " + number_text(n) +
+                     " agents, horizon up to " + std::to_string(longest_horizon) +
+                     " steps), more than the " + gibibytes(available) +
+                     " this machine allows a run; shorten duration_s, lengthen base_period_s, "
+                     "or use fewer agents or a shorter horizon");
   }
 }
 
