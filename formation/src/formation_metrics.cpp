@@ -280,6 +280,23 @@ class Metrics {
     out.push_back({"stable_distance_m", stable_distance_m,
                    "the leader's horizontal distance from its take-off point at stable_time_s "
                    "(Table 3)"});
+    // Holding it: once stable, does every wing stay within the tolerance to the end?
+    double held_largest_m = nan;
+    int ticks_out = 0;
+    if (stable_tick >= 0) {
+      held_largest_m = 0.0;
+      for (int t = stable_tick; t < ticks; ++t) {
+        const double largest = wing_errors.largest[static_cast<std::size_t>(t)];
+        held_largest_m = std::max(held_largest_m, largest);
+        if (!(largest < m.stable.tolerance_m)) ++ticks_out;
+      }
+    }
+    out.push_back({"max_wing_error_after_stable_m", held_largest_m,
+                   "largest wing-to-slot distance from stable_time_s to the end (null: never "
+                   "stable)"});
+    out.push_back({"ticks_out_of_tolerance_after_stable", stable_tick >= 0 ? ticks_out : nan,
+                   "ticks from stable_time_s on with a wing stable_tolerance_m or more from its "
+                   "slot (null: never stable)"});
 
     double assembly_end_s = 0.0;
     for (const auto& e : entries) {

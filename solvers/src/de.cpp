@@ -1,5 +1,6 @@
 #include "skein/solvers/de.hpp"
 
+#include <optional>
 #include <vector>
 
 #include "skein/framework/random.hpp"
@@ -53,8 +54,15 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
   Eigen::Index best = initial.best;
   long long evaluations = initial.evaluations;
 
+  // While member 0 is still the inherited plan, the tracker is told the best of the
+  // others, so that a best nothing has come near is not taken for a stall.
+  bool inherited_held = start_ == Start::warm && warm_start.previous_best.has_value();
+  const auto best_searched = [&]() -> std::optional<Fitness> {
+    if (!inherited_held) return std::nullopt;
+    return fitness[best_member(fitness, evaluate, 1)];
+  };
   ConvergenceTracker tracker(options_.stopping, size, evaluate.tolerance());
-  tracker.record(fitness[best], evaluations);
+  tracker.record(fitness[best], evaluations, best_searched());
 
   // Two columns per target: the member of this generation and a spare the trial is
   // built in. A trial that wins becomes the member of the next generation by a pointer
@@ -109,6 +117,7 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
       ++evaluations;
       // Only target i reads fitness[i] in a generation, so it is updated in place.
       if (evaluate.no_worse(candidate, fitness[i])) {
+        if (i == 0) inherited_held = false;
         next[static_cast<std::size_t>(i)] = trial;
         spare[static_cast<std::size_t>(i)] = column(member, i);
         fitness.set(i, candidate);
@@ -118,7 +127,7 @@ SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& war
     }
     member.swap(next);
     best = best_member(fitness, evaluate);
-    tracker.record(fitness[best], evaluations);
+    tracker.record(fitness[best], evaluations, best_searched());
   }
 
   Eigen::MatrixXd population(dim, size);

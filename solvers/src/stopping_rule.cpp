@@ -23,11 +23,18 @@ void StoppingOptions::validate(const std::string& owner) const {
   }
 }
 
-void ConvergenceTracker::record(const Fitness& best, long long evaluations) {
+void ConvergenceTracker::record(const Fitness& best, long long evaluations,
+                                const std::optional<Fitness>& best_searched) {
+  const int generation = static_cast<int>(log_.size());
   if (!history_.empty() &&
       better(best, history_[static_cast<std::size_t>(iterations_to_best_)], tolerance_)) {
-    iterations_to_best_ = static_cast<int>(log_.size());
+    iterations_to_best_ = generation;
   }
+  // The search has reached the inherited best once the best no longer leads its own
+  // points by more than the stall tolerance; the inherited point may still be there.
+  const bool unreached = best_searched && !stalled_between(*best_searched, best);
+  if (inherited_unreached_ && !unreached) stall_window_opened_ = generation;
+  if (generation == 0 || inherited_unreached_) inherited_unreached_ = unreached;
   log_.push_back(best.cost);
   history_.push_back(best);
   evaluations_ = evaluations;
@@ -56,7 +63,7 @@ std::optional<SolveStatus> ConvergenceTracker::stop_reason() const {
   }
   const int g = generation();
   const int window = options_.stall_generations;
-  if (window > 0 && g >= window &&
+  if (window > 0 && !inherited_unreached_ && g - stall_window_opened_ >= window &&
       stalled_between(history_[static_cast<std::size_t>(g - window)], best)) {
     return SolveStatus::stalled;
   }

@@ -122,16 +122,18 @@ struct PopulationFitness {
   }
 };
 
-// The index of the best member under the rule, the first of equals. Without
-// constraints it is costs.minCoeff's answer, computed by minCoeff itself.
+// The index of the best member under the rule, the first of equals, among members
+// `first` on (pre-dmpc-de asks for the best apart from its inherited member 0).
+// Without constraints it is costs.minCoeff's answer, computed by minCoeff itself.
 inline Eigen::Index best_member(const PopulationFitness& population,
-                                const FitnessEvaluator& evaluator) {
-  Eigen::Index best = 0;
+                                const FitnessEvaluator& evaluator, Eigen::Index first = 0) {
+  const Eigen::Index size = population.costs.size();
+  Eigen::Index best = first;
   if (!evaluator.constrained()) {
-    population.costs.minCoeff(&best);
-    return best;
+    population.costs.tail(size - first).minCoeff(&best);
+    return best + first;
   }
-  for (Eigen::Index i = 1; i < population.costs.size(); ++i) {
+  for (Eigen::Index i = first + 1; i < size; ++i) {
     if (evaluator.better(population[i], population[best])) best = i;
   }
   return best;

@@ -6,10 +6,21 @@
 //                     (so the budget is never exceeded; the initial population is
 //                     always evaluated)
 //   stalled           best cost improved by no more than stall_tolerance * |best|
-//                     over the last stall_generations generations
+//                     over the last stall_generations generations, counted from the
+//                     generation the search reached an inherited best (below)
 //   iteration_limit   max_generations generations done
 // Generation 0 is the initial population; "iterations to best" is the generation at
 // which the final best cost was first reached (Fig. 9b's "iterations").
+//
+// An inherited best is not convergence. A warm start (pre-dmpc-de's shifted previous
+// plan) can put in generation 0 a point far better than anything the search has found;
+// then the best stays flat for many generations while the rest of the population is
+// still closing in, and a stall window counted from generation 0 would end the solve
+// with the previous plan unrefined. So while the backend reports that the best is an
+// inherited point the search's own points have not come within stall_tolerance of,
+// no generation counts towards a stall: the window opens at the generation they do
+// (or the search beats it), and the solve runs at most max_generations. A backend
+// without a warm start never reports one, and the rule is the plain window.
 //
 // On a problem with constraints "best" means best under the feasibility rule
 // (feasibility_rule.hpp): while no feasible point is known the best is the least
@@ -59,7 +70,10 @@ class ConvergenceTracker {
         tolerance_(constraint_tolerance) {}
 
   // Record the best after the initial population, then after each generation.
-  void record(const Fitness& best, long long evaluations);
+  // `best_searched`: while the best is an inherited point, the best of the points the
+  // search found itself (nullopt once the inherited point is gone, or for a fresh start).
+  void record(const Fitness& best, long long evaluations,
+              const std::optional<Fitness>& best_searched = std::nullopt);
   void record(double best_cost, long long evaluations) {
     record(Fitness{best_cost, 0.0}, evaluations);
   }
@@ -87,6 +101,8 @@ class ConvergenceTracker {
   std::vector<Fitness> history_;  // the best's fitness per generation
   int iterations_to_best_ = 0;
   long long evaluations_ = 0;
+  int stall_window_opened_ = 0;     // the generation the stall window counts from
+  bool inherited_unreached_ = false;  // the best is inherited and the search is behind
 };
 
 }  // namespace skein::solvers
