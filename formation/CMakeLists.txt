@@ -15,6 +15,7 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/circle_controller.cpp
     src/flight_holds.cpp
     src/mission.cpp
+    src/orbit_exit.cpp
     src/mission_controller.cpp)
 target_link_libraries(skein_formation PUBLIC skein_framework)
 

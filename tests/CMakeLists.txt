@@ -50,6 +50,7 @@ skein_test(skein_formation_tests
   formation/formation_step_test.cpp
   formation/circle_guidance_test.cpp
   formation/mission_test.cpp
+  formation/orbit_exit_test.cpp
   formation/formation_hardening_test.cpp
   formation/scale_test.cpp)
 skein_test(skein_cli_tests

@@ -158,6 +158,8 @@ struct MissionKeys {
   double spacing_gain_per_s = MissionSettings{}.spacing_gain_per_s;
   double spacing_speed_band_mps = MissionSettings{}.spacing_speed_band_mps;
   double exit_heading_tolerance_deg = 180.0;
+  std::optional<std::array<double, 2>> exit_phase_deg;
+  std::string exit_phase = "ready";
   double stable_tolerance_m = StableCriterion{}.tolerance_m;
   double stable_hold_s = StableCriterion{}.hold_s;
 
@@ -183,6 +185,15 @@ struct MissionKeys {
       "circle: leave the orbit only with the leader heading within this of the destination's "
       "bearing (180: at any heading)",
       KeyRules::in(KeyRange::above_to(0.0, 180.0)));
+    v("exit_phase_deg", exit_phase_deg,
+      "circle: leave the orbit only with the leader's heading, relative to the destination's "
+      "bearing and counter-clockwise positive, in this window [from, to] (it may wrap through "
+      "180)",
+      KeyRules::in(KeyRange::closed(-180.0, 180.0)).with_default("any phase"));
+    v("exit_phase", exit_phase,
+      "circle: ready (leave once on the orbit and spaced) or auto (leave at the step a fold "
+      "model predicts gives the earliest formation)",
+      KeyRules::one_of({"ready", "auto"}));
     v("stable_tolerance_m", stable_tolerance_m, "stable: every wing within this of its slot",
       positive);
     v("stable_hold_s", stable_hold_s, "stable: for this long without a break", positive);

@@ -345,6 +345,25 @@ class Metrics {
                    "the same, from the last departure to assembly_end_time_s"});
 
     if (m.assembly != AssemblyMode::circle) return out;
+    // Where the fleet left the orbit, and the fold that followed against the model's.
+    double exit_phase_deg = nan;
+    double predicted_fold_s = nan;
+    for (int t = 0; t < ticks && !std::isnan(assembly_end_s); ++t) {
+      if (record.times_s[t] < assembly_end_s - 1e-9) continue;
+      const double phase = exit_phase_rad(record.states[0][t], m.destination_m);
+      exit_phase_deg = phase / kDegree;
+      const double fold_s = formation::predicted_fold_s(m.fold, phase);
+      predicted_fold_s = std::isfinite(fold_s) ? fold_s : nan;
+      break;
+    }
+    out.push_back({"exit_phase_deg", exit_phase_deg,
+                   "the leader's heading relative to the bearing to the destination when the "
+                   "formation left the orbit, counter-clockwise positive (null: never left)"});
+    out.push_back({"fold_time_s", stable_s - assembly_end_s,
+                   "from leaving the orbit to stable_time_s (null: never stable)"});
+    out.push_back({"predicted_fold_s", predicted_fold_s,
+                   "the fold model's time for that exit phase (orbit_exit.hpp; null: never "
+                   "left, or the model does not fold within its limit)"});
     // Fig. 7: tracking the orbit, each vehicle until it left it.
     const auto tracking = tracking_errors(record, m.guidance.orbit);
     for (int a = 0; a < record.agent_count(); ++a) {

@@ -64,6 +64,66 @@ CircleGuidanceSettings guidance_settings(const GuidanceKeys& keys, const OrbitKe
   return g;
 }
 
+// When the fleet leaves the orbit (orbit_exit.hpp): one of exit_heading_tolerance_deg (a
+// window round the bearing), exit_phase_deg (any window) and exit_phase: auto.
+ExitRule exit_rule(const MissionKeys& keys, const ScenarioNode& node, MissionSettings& m) {
+  const bool tolerance = node.has("exit_heading_tolerance_deg");
+  const bool window = node.has("exit_phase_deg");
+  const bool predicted = keys.exit_phase == "auto";
+  if (int(tolerance) + int(window) + int(predicted) > 1) {
+    const char* second = window ? "exit_phase_deg" : "exit_phase";
+    node[second].fail(
+        "give one of exit_heading_tolerance_deg, exit_phase_deg and exit_phase: auto; each "
+        "says on its own when the fleet leaves the orbit");
+  }
+  if (predicted) return ExitRule::predicted;
+  if (window) {
+    for (const double end_deg : *keys.exit_phase_deg) {
+      if (!(end_deg >= -180.0 && end_deg <= 180.0)) {
+        node["exit_phase_deg"].fail("must be two angles in [-180, 180] deg, [from, to] "
+                                    "counter-clockwise; got " + number_text(end_deg));
+      }
+    }
+    m.exit_window = {(*keys.exit_phase_deg)[0] * kDegree, (*keys.exit_phase_deg)[1] * kDegree};
+    return ExitRule::window;
+  }
+  if (tolerance && keys.exit_heading_tolerance_deg < 180.0) {
+    const double t = keys.exit_heading_tolerance_deg * kDegree;
+    m.exit_window = {-t, t};
+    return ExitRule::window;
+  }
+  return ExitRule::when_ready;
+}
+
+// With the fleet known: a window the leader's heading cannot step over between two
+// DMPC steps, or the predicted exit's fold table.
+void prepare_exit(const ScenarioNode& node, Config& c, const Horizon& horizon) {
+  MissionSettings& m = *c.mission;
+  if (m.assembly != AssemblyMode::circle) return;
+  const Orbit& orbit = m.guidance.orbit;
+  if (m.exit_rule == ExitRule::window) {
+    // On the orbit the leader flies at most its V_0 (the spacing law only slows it: it
+    // has no vehicle ahead), so its heading turns at most V_0 / R per second.
+    const double sweep_rad = c.vehicles[0].expected_speed_mps / orbit.radius_m * m.decision_period_s;
+    if (window_width_rad(m.exit_window) < sweep_rad) {
+      const char* key = node.has("exit_phase_deg") ? "exit_phase_deg" : "exit_heading_tolerance_deg";
+      node[key].fail("the window is " + number_text(window_width_rad(m.exit_window) / kDegree) +
+                     " deg wide, but the leader's heading turns " + number_text(sweep_rad / kDegree) +
+                     " deg between two DMPC steps on this orbit (V_0 / R x horizon.dt_s), so "
+                     "the fleet could step over it every time round; widen it to at least " +
+                     number_text(sweep_rad / kDegree) + " deg");
+    }
+  }
+  std::vector<double> speeds;
+  std::vector<VehicleLimits> limits;
+  for (const Vehicle& v : c.vehicles) {
+    speeds.push_back(v.expected_speed_mps);
+    limits.push_back(v.limits);
+  }
+  m.fold = fold_model(m, speeds, limits, horizon.duration_s());
+  if (m.exit_rule == ExitRule::predicted) m.predicted_folds = FoldTable(m.fold, kFoldTableSamples);
+}
+
 // The mission block; the fleet and destination are filled in once the vehicles are read.
 MissionSettings mission_settings(const MissionKeys& keys, const ScenarioNode& node,
                                  const Horizon& horizon) {
@@ -72,7 +132,8 @@ MissionSettings mission_settings(const MissionKeys& keys, const ScenarioNode& no
   if (m.assembly == AssemblyMode::line) {
     for (const char* key :
          {"orbit", "lambda", "tolerance", "aim_ahead", "spacing_m", "spacing_tolerance_m",
-          "spacing_gain_per_s", "spacing_speed_band_mps", "exit_heading_tolerance_deg"}) {
+          "spacing_gain_per_s", "spacing_speed_band_mps", "exit_heading_tolerance_deg",
+          "exit_phase_deg", "exit_phase"}) {
       if (node.has(key)) {
         node[key].fail(std::string("'") + key +
                        "' applies to circle assembly only; this mission's assembly is line");
@@ -97,7 +158,8 @@ MissionSettings mission_settings(const MissionKeys& keys, const ScenarioNode& no
   m.spacing_tolerance_m = keys.spacing_tolerance_m;
   m.spacing_gain_per_s = keys.spacing_gain_per_s;
   m.spacing_speed_band_mps = keys.spacing_speed_band_mps;
-  m.exit_heading_tolerance_rad = keys.exit_heading_tolerance_deg * kDegree;
+  m.decision_period_s = horizon.dt_s;
+  m.exit_rule = exit_rule(keys, node, m);
   m.stable.tolerance_m = keys.stable_tolerance_m;
   m.stable.hold_s = keys.stable_hold_s;
   return m;
@@ -345,6 +407,7 @@ Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
       if (i > 0) member.slot_m = c.wing_slots_m[i - 1];
       c.mission->fleet.push_back(member);
     }
+    prepare_exit(problem["mission"], c, context.horizon);
     try {
       c.mission->validate();
     } catch (const InputError& error) {

@@ -42,9 +42,10 @@ void MissionSettings::validate() const {
   positive(spacing_speed_band_mps, "spacing speed band");
   positive(stable.tolerance_m, "stable tolerance");
   positive(stable.hold_s, "stable hold");
-  if (!(exit_heading_tolerance_rad > 0.0 && exit_heading_tolerance_rad <= std::numbers::pi)) {
-    throw InputError("exit heading tolerance must be in (0, 180] deg");
+  if (exit_rule == ExitRule::predicted && predicted_folds.empty()) {
+    throw InputError("the predicted exit needs its fold table");
   }
+  positive(decision_period_s, "decision period");
   if (fleet.empty()) throw InputError("a mission needs at least one vehicle");
   const double circumference_m = 2.0 * std::numbers::pi * guidance.orbit.radius_m;
   if (assembly == AssemblyMode::circle &&
@@ -125,10 +126,37 @@ bool ready_to_leave_orbit(const FleetStates& states, const MissionSettings& miss
     if (std::abs(gap - mission.spacing_m) > mission.spacing_tolerance_m) return false;
   }
   const Eigen::VectorXd& leader = *states[0];
-  const Eigen::Vector2d to_go = mission.destination_m - leader.head<2>();
-  const double bearing = std::atan2(to_go.y(), to_go.x());
-  return std::abs(wrap_angle(bearing - leader[FixedWing::heading])) <=
-         mission.exit_heading_tolerance_rad;
+  const double phase = exit_phase_rad(leader, mission.destination_m);
+  switch (mission.exit_rule) {
+    case ExitRule::when_ready:
+      return true;
+    case ExitRule::window:
+      return in_window(phase, mission.exit_window);
+    case ExitRule::predicted: {
+      // The spaced fleet turns round the centre at the leader's angular speed.
+      const double turn = orbit.counter_clockwise ? 1.0 : -1.0;
+      const double rate = turn * leader[FixedWing::speed] / orbit.radius_m;
+      return leave_now_is_best(mission.predicted_folds, phase, rate, mission.decision_period_s);
+    }
+  }
+  return true;
+}
+
+FoldModel fold_model(const MissionSettings& mission, const std::vector<double>& orbit_speeds_mps,
+                     const std::vector<VehicleLimits>& limits, double horizon_s) {
+  FoldModel model;
+  model.orbit = mission.guidance.orbit;
+  model.destination_m = mission.destination_m;
+  model.spacing_m = mission.spacing_m;
+  model.tolerance_m = mission.stable.tolerance_m;
+  model.period_s = mission.guidance.period_s;
+  model.pursuit_gain_per_s = 1.0 / horizon_s;
+  for (const int id : departure_order(mission.fleet)) {
+    const auto i = static_cast<std::size_t>(id);
+    if (id == 0) model.leader = model.string.size();
+    model.string.push_back({orbit_speeds_mps[i], limits[i], mission.fleet[i].slot_m});
+  }
+  return model;
 }
 
 }  // namespace skein::formation

@@ -106,12 +106,19 @@ TEST(Mission, LeavesTheOrbitOnlyWhenEveryVehicleIsOnItAndSpaced) {
   off[2].reset();  // not heard
   EXPECT_FALSE(ready_to_leave_orbit(off, mission));
 
-  // With an exit heading tolerance, the leader must head for the destination.
-  mission.exit_heading_tolerance_rad = 10.0 * kPi / 180.0;
+  // With an exit window round the bearing, the leader must head for the destination.
+  mission.exit_rule = ExitRule::window;
+  mission.exit_window = {-10.0 * kPi / 180.0, 10.0 * kPi / 180.0};
   EXPECT_TRUE(ready_to_leave_orbit(states, mission));
   FleetStates north;  // the leader heading north
   for (int i = 0; i < 3; ++i) north.push_back(on_circle(orbit_100(), -0.6 * i));
   EXPECT_FALSE(ready_to_leave_orbit(north, mission));
+  // A window through +-180: heading west, 180 deg off a destination in the east.
+  mission.exit_window = {170.0 * kPi / 180.0, -170.0 * kPi / 180.0};
+  FleetStates west;
+  for (int i = 0; i < 3; ++i) west.push_back(on_circle(orbit_100(), kPi / 2 - 0.6 * i));
+  EXPECT_TRUE(ready_to_leave_orbit(west, mission));
+  EXPECT_FALSE(ready_to_leave_orbit(states, mission));
 }
 
 TEST(Mission, SlotErrorsAreMeasuredAroundTheLeader) {
@@ -160,11 +167,11 @@ double time_of(const std::vector<std::pair<double, std::string>>& events, const 
 }
 
 // Measured with pre-dmpc-de, seeds 1-5: the fleet leaves the orbit at 19.5 s, is stable
-// from 30.5-33.5 s (1034-1213 m out), the closest airborne pair 22 m; at the end every
-// wing is within 0.35-0.95 m of its slot. In between, late heading corrections of the
-// leader take wings out of 5 m for a few seconds (docs/results.md).
+// from 30.6-30.7 s (1026 m out), the closest airborne pair 22 m; once stable every wing
+// stays within 5 m of its slot to the end (at most 4.35-4.93 m, at the window's start),
+// and ends within 0.28-0.87 m (docs/results.md).
 TEST(PaperSim3, TakesOffAssemblesAndEndsInFormationWithoutAnAirbornePairWithinD) {
-  for (const std::string seed : {"1", "2", "3"}) {
+  for (const std::string seed : {"1", "2", "3", "4", "5"}) {
     const RunOutcome outcome = run_mission("scenarios/paper-sim3.yaml", {"seed=" + seed});
     const auto events = events_of(outcome);
     ASSERT_EQ(events.size(), 5u);
@@ -202,6 +209,13 @@ TEST(PaperSim3, TakesOffAssemblesAndEndsInFormationWithoutAnAirbornePairWithinD)
     // On a 150 m orbit no wing is farther from the leader than its diameter.
     EXPECT_LE(testing::metric(outcome, "max_wing_to_leader_assembly_m"), 300.0 + 1e-9);
     EXPECT_LT(testing::metric(outcome, "final_max_wing_error_m"), 5.0) << "seed " << seed;
+    // The formation holds once stable: pre-dmpc-de refines its inherited plan instead of
+    // stopping with it (the stopping rule's inherited best), so the leader's heading does
+    // not drift and then swing every slot with a late correction.
+    EXPECT_LT(testing::metric(outcome, "max_wing_error_after_stable_m"), 5.0) << "seed " << seed;
+    EXPECT_EQ(testing::metric(outcome, "ticks_out_of_tolerance_after_stable"), 0.0)
+        << "seed " << seed;
+    EXPECT_LT(testing::metric(outcome, "leader_heading_error_deg"), 1.0) << "seed " << seed;
   }
 }
 

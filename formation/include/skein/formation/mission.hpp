@@ -16,9 +16,9 @@
 //                way to the destination
 //
 // Leaving the orbit (circle -> reconfigure) needs every vehicle heard, each on the orbit
-// (on_orbit below), each gap within its tolerance and the leader's heading
-// within its tolerance of the bearing to the destination; or a neighbour heard that has
-// left already, so that the decision spreads where not everyone hears everyone. In the line
+// (on_orbit below), each gap within its tolerance and the exit rule met (orbit_exit.hpp:
+// at once, with the leader's exit phase in a window, or at the predicted best step); or a
+// neighbour heard that has left already, so that the decision spreads where not everyone hears everyone. In the line
 // baseline each vehicle hands over to DMPC on its own once it reaches the assembly altitude.
 // Hand-overs happen at DMPC steps only (multiples of the DMPC period), so every plan is made on one
 // grid.
@@ -30,6 +30,7 @@
 #include <Eigen/Core>
 
 #include "skein/formation/circle_guidance.hpp"
+#include "skein/formation/orbit_exit.hpp"
 
 namespace skein::formation {
 
@@ -64,7 +65,11 @@ struct MissionSettings {
   double spacing_tolerance_m = 5.0;      // a gap counted as spaced
   double spacing_gain_per_s = 0.2;       // speed change per metre of gap error, m/s per m
   double spacing_speed_band_mps = 10.0;  // the spacing law's speed stays this near V_0
-  double exit_heading_tolerance_rad = std::numbers::pi;  // pi: leave at any heading
+  ExitRule exit_rule = ExitRule::when_ready;
+  PhaseWindow exit_window;          // ExitRule::window
+  FoldModel fold;                   // circle: the spaced fleet's fold (fold_model below)
+  FoldTable predicted_folds;        // ExitRule::predicted: `fold` over the circle
+  double decision_period_s = 0.5;   // DMPC's: the exit is decided at its steps
   Eigen::Vector2d destination_m = Eigen::Vector2d::Zero();
   StableCriterion stable;
   std::vector<FleetMember> fleet;  // by agent id; [0] is the leader
@@ -72,6 +77,12 @@ struct MissionSettings {
   // Throws InputError naming the setting out of range.
   void validate() const;
 };
+
+// The fold model of `mission`'s spaced fleet (orbit_exit.hpp), with each vehicle's orbit
+// speed and limits by agent id, and the table ExitRule::predicted decides on.
+FoldModel fold_model(const MissionSettings& mission, const std::vector<double>& orbit_speeds_mps,
+                     const std::vector<VehicleLimits>& limits, double horizon_s);
+inline constexpr int kFoldTableSamples = 360;
 
 // On the orbit: within the tracking tolerance of it horizontally (Fig. 7's error), and
 // within the same fraction of R of its altitude.

@@ -387,7 +387,9 @@ class ScenarioKeyDescriber {
     add_section(name, "map", meaning, rules);
     ScenarioKeyDescriber inner(prefix_ + std::string(name) + ".");
     if constexpr (keys_detail::IsOptional<S>::value) {
-      typename S::value_type sample = section.value_or(typename S::value_type{});
+      // Copied, not value_or(T{}): GCC 12 takes the temporary's strings for uninitialised.
+      typename S::value_type sample;
+      if (section) sample = *section;
       sample.visit(inner);
     } else {
       section.visit(inner);
