@@ -137,9 +137,7 @@ TEST(Mission, SlotErrorsAreMeasuredAroundTheLeader) {
 }
 
 RunOutcome run_mission(const std::string& file, const std::vector<std::string>& sets = {}) {
-  const Scenario scenario = load_scenario(testing::source_path(file), sets);
-  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2);
-  return run.run();
+  return testing::run_shipped(file, sets);
 }
 
 // Each agent's events, in order, with their times.
@@ -219,9 +217,9 @@ TEST(PaperSim3, TakesOffAssemblesAndEndsInFormationWithoutAnAirbornePairWithinD)
   }
 }
 
-// Measured, seed 1: circular stable at 39.8 s, 1285 m out, 200.3 m the farthest wing on
-// the orbit; linear stable at 34.9 s, 1648 m out, 240 m the farthest wing (Table 3 and
-// docs/results.md).
+// Measured, seeds 1-5: circular stable at 40.4-40.5 s, 1323-1329 m out, 200.3 m the
+// farthest wing on the orbit; linear stable at 34.9 s, 1648 m out, 240 m the farthest
+// wing (Table 3 and docs/results.md).
 TEST(PaperSim1, CircularAndLinearAssemblyBothReachAStableFormation) {
   const RunOutcome circular = run_mission("scenarios/paper-sim1-circular.yaml");
   const RunOutcome linear = run_mission("scenarios/paper-sim1-linear.yaml");
@@ -289,12 +287,7 @@ TEST(PaperSim1, TheSameSeedGivesTheSameMission) {
 }
 
 std::string mission_error(const std::vector<std::string>& sets) {
-  try {
-    run_mission("scenarios/paper-sim3.yaml", sets);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "no error";
+  return testing::error_of([&] { run_mission("scenarios/paper-sim3.yaml", sets); });
 }
 
 TEST(MissionScenario, ErrorsNameTheKeyAndWhatWouldBeValid) {

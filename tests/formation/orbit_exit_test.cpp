@@ -92,19 +92,15 @@ TEST(OrbitExit, ThePredictedRuleWaitsForAShorterFoldOnlyWhenItPaysForTheWait) {
   EXPECT_TRUE(leave_now_is_best(table, -95.2 * kDeg, 0.0, 0.5));
 }
 
-RunOutcome run_mission(const std::string& file, const std::vector<std::string>& sets = {}) {
-  const Scenario scenario = load_scenario(testing::source_path(file), sets);
-  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2);
-  return run.run();
-}
+using testing::run_shipped;
 
 // Simulation 1 with the predicted exit: ready at 20.5 s with the leader at -95 deg, the
 // fleet circles on to 26 s and leaves at 94 deg; stable at 37.6 s against 40.4 s when it
 // leaves at once (seeds 1-5 the same to 0.1 s). Two seeds here.
 TEST(OrbitExit, ThePredictedExitFormsSoonerOnThePapersOrbit) {
   for (const std::string seed : {"1", "2"}) {
-    const RunOutcome ready = run_mission("scenarios/paper-sim1-circular.yaml", {"seed=" + seed});
-    const RunOutcome predicted = run_mission("scenarios/paper-sim1-circular.yaml",
+    const RunOutcome ready = run_shipped("scenarios/paper-sim1-circular.yaml", {"seed=" + seed});
+    const RunOutcome predicted = run_shipped("scenarios/paper-sim1-circular.yaml",
                                              {"seed=" + seed, "problem.mission.exit_phase=auto"});
     EXPECT_DOUBLE_EQ(testing::metric(ready, "assembly_end_time_s"), 20.5);
     EXPECT_NEAR(testing::metric(ready, "exit_phase_deg"), -95.2, 0.5);
@@ -121,7 +117,7 @@ TEST(OrbitExit, ThePredictedExitFormsSoonerOnThePapersOrbit) {
 }
 
 TEST(OrbitExit, AWindowIsWhereTheFleetLeaves) {
-  const RunOutcome outcome = run_mission("scenarios/paper-sim1-circular.yaml",
+  const RunOutcome outcome = run_shipped("scenarios/paper-sim1-circular.yaml",
                                          {"problem.mission.exit_phase_deg=[120, 140]"});
   const double phase = testing::metric(outcome, "exit_phase_deg");
   EXPECT_GE(phase, 120.0);
@@ -131,12 +127,7 @@ TEST(OrbitExit, AWindowIsWhereTheFleetLeaves) {
 
 std::string exit_error(const std::vector<std::string>& sets,
                        const std::string& file = "scenarios/paper-sim1-circular.yaml") {
-  try {
-    run_mission(file, sets);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "no error";
+  return testing::error_of([&] { run_shipped(file, sets); });
 }
 
 TEST(OrbitExit, ExitKeysThatCannotWorkAreRefusedByName) {

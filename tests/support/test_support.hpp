@@ -24,6 +24,7 @@
 #include "skein/framework/run_record.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
 
 namespace skein::testing {
 
@@ -395,6 +396,15 @@ inline CommandResult run_skein(const std::string& arguments, const std::string& 
 
 inline std::string source_path(const std::string& relative) {
   return std::string(SKEIN_SOURCE_DIR) + "/" + relative;
+}
+
+// A shipped scenario (`relative` to the source tree) with `sets` applied, run with the
+// built-in plugins and solvers on `threads` threads.
+inline RunOutcome run_shipped(const std::string& relative, const std::vector<std::string>& sets = {},
+                              int threads = 2) {
+  const Scenario scenario = load_scenario(source_path(relative), sets);
+  ScenarioRun run(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), threads);
+  return run.run();
 }
 
 // The agents of a scenario, as its plugin builds them.
