@@ -1,5 +1,6 @@
 // skein run SCENARIO [--plugin LIB] [--solver NAME] [--set key=value ...] [--seed S]
 //           [--out DIR] [--plot]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -14,8 +15,9 @@
 #include "processes.hpp"
 #include "progress.hpp"
 #include "registries.hpp"
-#include "skein/framework/error.hpp"
 #include "skein/experiment/recorder.hpp"
+#include "skein/experiment/result_text.hpp"
+#include "skein/framework/error.hpp"
 #include "skein/framework/scenario_run.hpp"
 
 namespace skein::cli {
@@ -57,6 +59,50 @@ std::string byte_text(long long bytes) {
     text << std::fixed << std::setprecision(1) << static_cast<double>(bytes) / 1e6 << " MB";
   }
   return text.str();
+}
+
+// Counted in characters, not bytes: the degree sign is two bytes of UTF-8.
+std::size_t characters(const std::string& text) {
+  std::size_t count = 0;
+  for (const char c : text) count += (static_cast<unsigned char>(c) & 0xC0) != 0x80 ? 1 : 0;
+  return count;
+}
+
+std::string padded(const std::string& text, std::size_t width) {
+  const std::size_t length = characters(text);
+  return text + std::string(width > length ? width - length : 0, ' ');
+}
+
+// The headline in words, then every metric rounded for reading (exact in summary.json).
+void print_results(const RunOutcome& outcome) {
+  std::size_t label_width = 0;
+  std::size_t value_width = 0;
+  std::vector<std::string> values;
+  for (const HeadlineResult& result : outcome.headline) {
+    values.push_back(headline_value_text(result));
+    label_width = std::max(label_width, characters(result.label));
+    // A value in words ("never in the run's 85 s") sets no column for the numbers.
+    const std::size_t value_length = characters(values.back());
+    if (value_length <= 10) value_width = std::max(value_width, value_length);
+  }
+  if (!outcome.headline.empty()) std::cout << "results\n";
+  for (std::size_t i = 0; i < outcome.headline.size(); ++i) {
+    const HeadlineResult& result = outcome.headline[i];
+    std::cout << "  " << padded(result.label, label_width) << "  ";
+    if (result.note.empty()) {
+      std::cout << values[i] << "\n";
+    } else {
+      std::cout << padded(values[i], value_width) << "  (" << result.note << ")\n";
+    }
+  }
+  if (outcome.metrics.empty()) return;
+  std::size_t name_width = 0;
+  for (const auto& metric : outcome.metrics) name_width = std::max(name_width, metric.name.size());
+  std::cout << "all metrics (rounded; exact in summary.json)\n";
+  for (const auto& metric : outcome.metrics) {
+    std::cout << "  " << padded(metric.name, name_width) << "  " << metric_value_text(metric.value)
+              << "\n";
+  }
 }
 
 int run(const RunArguments& a) {
@@ -136,25 +182,7 @@ int run(const RunArguments& a) {
     std::cout << "safety      " << outcome.safety << "; " << refused
               << " proposals refused (the committed plan flew on)\n";
   }
-  const SeparationSummary separation = min_separation(record);
-  if (std::isfinite(separation.min_distance_m)) {
-    // Every pair counts here, on the ground too; a plugin's own separation metrics may
-    // count fewer (a mission counts only airborne pairs).
-    std::cout << "closest     " << separation.min_distance_m << " m (any pair: "
-              << record.agents[static_cast<std::size_t>(separation.agent_a)].name << " and "
-              << record.agents[static_cast<std::size_t>(separation.agent_b)].name
-              << " at t = " << separation.time_s << " s)\n";
-  }
-  std::cout << "metrics\n";
-  for (const auto& metric : outcome.metrics) {
-    std::cout << "  " << std::left << std::setw(28) << metric.name << " ";
-    if (std::isnan(metric.value)) {
-      std::cout << "n/a";
-    } else {
-      std::cout << metric.value;
-    }
-    std::cout << "\n";
-  }
+  print_results(outcome);
   std::cout << "outputs     " << out
             << "/ (report.html, trajectories.csv, controls.csv, solver_stats.csv, events.csv, "
             << "step_times.csv, summary.json, scenario.yaml"

@@ -5,6 +5,7 @@ skein_add_library(skein_experiment EXPORT_NAME experiment
   SOURCES
     src/recorder.cpp
     src/report.cpp
+    src/result_text.cpp
     src/comparison.cpp
     src/problem_comparison.cpp)
 target_link_libraries(skein_experiment PUBLIC skein_framework PRIVATE nlohmann_json::nlohmann_json)

@@ -9,6 +9,7 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/leader_takeover.cpp
     src/takeover_report.cpp
     src/formation_metrics.cpp
+    src/formation_headline.cpp
     src/formation_plugin.cpp
     src/paper_figures.cpp
     src/circle_guidance.cpp

@@ -41,6 +41,7 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/effort_term.cpp
     src/consistency_term.cpp
     src/closest_pair.cpp
+    src/headline.cpp
   src/committed_plan.cpp
     src/settled_time.cpp
     src/formation_error.cpp

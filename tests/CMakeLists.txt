@@ -27,6 +27,7 @@ skein_test(skein_framework_tests
   framework/dmpc_loop_test.cpp
   framework/track_test.cpp
   framework/recorder_test.cpp
+  framework/report_test.cpp
   framework/derivatives_test.cpp
   framework/hardening_test.cpp
   framework/terms_test.cpp
@@ -51,12 +52,14 @@ skein_test(skein_formation_tests
   formation/circle_guidance_test.cpp
   formation/mission_test.cpp
   formation/formation_hardening_test.cpp
-  formation/scale_test.cpp)
+  formation/scale_test.cpp
+  formation/headline_test.cpp)
 skein_test(skein_cli_tests
   cli/cli_test.cpp
   cli/compare_test.cpp
   cli/plot_test.cpp
   cli/hardening_cli_test.cpp
+  cli/run_summary_test.cpp
   docs_test.cpp)
 add_dependencies(skein_cli_tests skein)
 

@@ -1,8 +1,11 @@
 #include "formation_metrics.hpp"
 
+#include <limits>
 #include <numeric>
+#include <string>
 
 #include <skein/framework/closest_pair.hpp>
+#include <skein/framework/error.hpp>
 #include <skein/framework/formation_error.hpp>
 
 namespace unicycle {
@@ -39,6 +42,37 @@ std::vector<skein::Metric> formation_metrics(const skein::RunRecord& record,
       {"ticks_below_separation",
        static_cast<double>(skein::ticks_closer_than(record, config.separation_m)),
        "recorded ticks with a pair closer than separation_m"},
+  };
+}
+
+std::vector<skein::HeadlineResult> formation_headline(const std::vector<skein::Metric>& metrics,
+                                                      const FormationConfig& config) {
+  const auto value = [&metrics](const std::string& name) {
+    for (const skein::Metric& metric : metrics) {
+      if (metric.name == name) return metric.value;
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  const std::string tolerance = skein::number_text(config.formed_tolerance_m) + " m";
+  const std::string separation = skein::number_text(config.separation_m) + " m";
+  return {
+      {.label = "formation formed at",
+       .value = value("formed_at_s"),
+       .unit = "s",
+       .if_null = "never",
+       .note = "every robot within " + tolerance + " of its slot from then on",
+       .metric = "formed_at_s"},
+      {.label = "largest slot error at the end",
+       .value = value("final_max_slot_error_m"),
+       .unit = "m",
+       .digits = 2,
+       .metric = "final_max_slot_error_m"},
+      {.label = "closest pair",
+       .value = value("closest_pair_m"),
+       .unit = "m",
+       .digits = 2,
+       .note = "the robots are to keep " + separation + " apart",
+       .metric = "closest_pair_m"},
   };
 }
 

@@ -9,9 +9,11 @@
 //   ticks_below_separation  recorded ticks with a pair closer than separation_m
 //
 // and per tick (metrics.csv): time_s, max_slot_error_m, closest_pair_m. The core measures
-// them (formation_error.hpp, closest_pair.hpp); the plugin says where the slots are.
+// them (formation_error.hpp, closest_pair.hpp); the plugin says where the slots are. The
+// run's headline (headline.hpp) reads three of them in words.
 #include <vector>
 
+#include <skein/framework/headline.hpp>
 #include <skein/framework/plugin.hpp>
 #include <skein/framework/run_record.hpp>
 
@@ -21,6 +23,9 @@ namespace unicycle {
 
 std::vector<skein::Metric> formation_metrics(const skein::RunRecord& record,
                                              const FormationConfig& config);
+// `metrics` are formation_metrics' for the run.
+std::vector<skein::HeadlineResult> formation_headline(const std::vector<skein::Metric>& metrics,
+                                                      const FormationConfig& config);
 skein::MetricTable formation_step_metrics(const skein::RunRecord& record,
                                           const FormationConfig& config);
 

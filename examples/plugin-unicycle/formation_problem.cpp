@@ -35,6 +35,11 @@ class FormationInstance final : public skein::ProblemInstance {
   skein::MetricTable step_metrics(const skein::RunRecord& record) const override {
     return formation_step_metrics(record, config_);
   }
+  std::vector<skein::HeadlineResult> headline(
+      const skein::RunRecord& /*record*/,
+      const std::vector<skein::Metric>& metrics) const override {
+    return formation_headline(metrics, config_);
+  }
 
  private:
   FormationConfig config_;

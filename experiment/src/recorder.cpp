@@ -129,13 +129,13 @@ void write_text_file(const fs::path& file, const std::string& text) {
   finish(out, file);
 }
 
-nlohmann::json spread_json(const Spread& s) {
+nlohmann::ordered_json spread_json(const Spread& s) {
   return {{"median", s.median}, {"p95", s.p95}, {"max", s.max}};
 }
 
 // JSON has no infinity; a run with one agent has no separation.
-nlohmann::json finite_or_null(double value) {
-  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+nlohmann::ordered_json finite_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
 }
 
 }  // namespace
@@ -298,11 +298,12 @@ void check_run_directory_target(const fs::path& directory) {
 
 std::string summary_json(const RunOutcome& outcome, const std::string& command_line) {
   const RunRecord& record = outcome.record;
-  nlohmann::json summary;
+  // Ordered: the metrics stay in the plugin's order, as report.html lists them.
+  nlohmann::ordered_json summary;
   summary["scenario"] = outcome.scenario_name;
   summary["plugin"] = outcome.plugin;
   summary["solver"] = outcome.solver;
-  summary["solver_options"] = nlohmann::json::object();
+  summary["solver_options"] = nlohmann::ordered_json::object();
   for (const auto& [key, value] : outcome.solver_options) summary["solver_options"][key] = value;
   summary["seed"] = outcome.seed;
   summary["command"] = command_line;
@@ -347,13 +348,31 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   summary["min_separation"] = {{"distance_m", finite_or_null(separation.min_distance_m)},
                                {"time_s", separation.time_s},
                                {"agents", {separation.agent_a, separation.agent_b}}};
-  nlohmann::json metrics = nlohmann::json::object();
-  for (const auto& metric : outcome.metrics) metrics[metric.name] = finite_or_null(metric.value);
+  // The headline as the plugin supplied it: value exact (null: not reached), the words
+  // and digits it reads with.
+  nlohmann::ordered_json headline = nlohmann::ordered_json::array();
+  for (const HeadlineResult& result : outcome.headline) {
+    headline.push_back({{"label", result.label},
+                        {"value", finite_or_null(result.value)},
+                        {"unit", result.unit},
+                        {"digits", result.digits},
+                        {"if_null", result.if_null},
+                        {"note", result.note},
+                        {"metric", result.metric}});
+  }
+  summary["headline"] = headline;
+  nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+  nlohmann::ordered_json meanings = nlohmann::ordered_json::object();
+  for (const auto& metric : outcome.metrics) {
+    metrics[metric.name] = finite_or_null(metric.value);
+    meanings[metric.name] = metric.meaning;
+  }
   summary["metrics"] = metrics;
+  summary["metric_meanings"] = meanings;
 
-  nlohmann::json final_states = nlohmann::json::array();
+  nlohmann::ordered_json final_states = nlohmann::ordered_json::array();
   for (const auto& agent : record.agents) {
-    nlohmann::json state = nlohmann::json::object();
+    nlohmann::ordered_json state = nlohmann::ordered_json::object();
     if (record.tick_count() > 0) {
       const Track::View x = record.states[agent.id].back();
       for (std::size_t c = 0; c < agent.state_names.size(); ++c) {

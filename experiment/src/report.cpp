@@ -4,17 +4,21 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "skein/experiment/result_text.hpp"
 #include "skein/framework/error.hpp"
 #include "text_format.hpp"
 
 namespace skein {
 
 namespace fs = std::filesystem;
+// Ordered: summary.json's metrics stay in the plugin's order.
+using Json = nlohmann::ordered_json;
 
 namespace {
 
@@ -50,9 +54,9 @@ std::string read_text(const fs::path& file) {
   return text.str();
 }
 
-nlohmann::json read_json(const fs::path& file) {
+Json read_json(const fs::path& file) {
   try {
-    return nlohmann::json::parse(read_text(file));
+    return Json::parse(read_text(file));
   } catch (const nlohmann::json::parse_error& error) {
     throw InputError(file.string() + ": not valid JSON (" + error.what() + ")");
   }
@@ -140,7 +144,7 @@ std::string markdown_to_html(const std::string& markdown) {
   return out;
 }
 
-std::string number(const nlohmann::json& value) {
+std::string number(const Json& value) {
   if (value.is_null()) return "n/a";
   if (value.is_number_integer()) return value.dump();  // seeds and counts in full
   if (value.is_number()) return text::shortest(value.get<double>());
@@ -158,7 +162,7 @@ std::string figures_html(const fs::path& directory) {
     return "<p class=\"note\">No figures yet: <code>skein plot</code> on this directory draws "
            "them (it needs Debian's python3-matplotlib).</p>\n";
   }
-  const nlohmann::json list = read_json(manifest);
+  const Json list = read_json(manifest);
   if (!list.is_array()) throw InputError(manifest.string() + ": expected a list of figures");
   std::string out;
   for (const auto& entry : list) {
@@ -206,69 +210,122 @@ std::string page(const std::string& title, const std::string& body) {
          "figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #eee; }\n"
          "figcaption { font-size: 0.9em; color: #444; }\n"
          ".note { color: #666; }\n"
+         ".lede { font-size: 1.1em; color: #444; }\n"
+         "table.metrics td.value { white-space: nowrap; }\n"
+         "table.results { font-size: 1.1em; }\n"
+         "code.metric { color: #888; font-size: 0.8em; }\n"
          "</style>\n</head>\n<body>\n" +
          body + "</body>\n</html>\n";
 }
 
-std::string spread(const nlohmann::json& s) {
+std::string spread(const Json& s) {
   if (!s.is_object()) return "n/a";
   const auto ms = [&](const char* key) {
     if (!s.contains(key) || !s[key].is_number()) return std::string("n/a");
-    std::ostringstream out;
-    out << s[key].get<double>() * 1e3;
-    return out.str();
+    return text::fixed(s[key].get<double>() * 1e3, 2);
   };
   return "median " + ms("median") + " ms, p95 " + ms("p95") + " ms, max " + ms("max") + " ms";
 }
 
+double value_or_nan(const Json& value) {
+  return value.is_number() ? value.get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::string text_or_empty(const Json& entry, const char* key) {
+  return entry.contains(key) && entry[key].is_string() ? entry[key].get<std::string>() : "";
+}
+
+// summary.json's "headline" (headline.hpp), in words; empty for a summary without one.
+std::string results_html(const Json& s) {
+  if (!s.contains("headline") || !s["headline"].is_array() || s["headline"].empty()) return "";
+  std::string out =
+      "<h2>Results</h2>\n<table class=\"results\">\n"
+      "<tr><th>result</th><th>value</th><th>what it means</th><th>metric</th></tr>\n";
+  for (const auto& entry : s["headline"]) {
+    if (!entry.is_object()) continue;
+    HeadlineResult result;
+    result.label = text_or_empty(entry, "label");
+    result.value = value_or_nan(entry.value("value", Json()));
+    result.unit = text_or_empty(entry, "unit");
+    if (entry.contains("digits") && entry["digits"].is_number_integer()) {
+      result.digits = entry["digits"].get<int>();
+    }
+    if (entry.contains("if_null")) result.if_null = text_or_empty(entry, "if_null");
+    result.note = text_or_empty(entry, "note");
+    result.metric = text_or_empty(entry, "metric");
+    out += "<tr><th>" + escape(result.label) + "</th><td class=\"value\">" +
+           escape(headline_value_text(result)) + "</td><td>" + escape(result.note) +
+           "</td><td><code class=\"metric\">" + escape(result.metric) + "</code></td></tr>\n";
+  }
+  return out + "</table>\n";
+}
+
+// Every metric in the plugin's order, rounded for reading, with its meaning.
+std::string metrics_html(const Json& s) {
+  if (!s.contains("metrics") || !s["metrics"].is_object() || s["metrics"].empty()) return "";
+  const Json meanings = s.value("metric_meanings", Json::object());
+  std::string out =
+      "<h2>All metrics</h2>\n<p class=\"note\">In the plugin's order, rounded for reading; "
+      "<code>summary.json</code> holds the exact values (<code>null</code> where undefined).</p>\n"
+      "<table class=\"metrics\">\n<tr><th>metric</th><th>value</th><th>meaning</th></tr>\n";
+  for (const auto& [name, value] : s["metrics"].items()) {
+    const std::string meaning =
+        meanings.is_object() && meanings.contains(name) && meanings[name].is_string()
+            ? meanings[name].get<std::string>()
+            : "";
+    out += "<tr><th><code>" + escape(name) + "</code></th><td class=\"value\">" +
+           escape(metric_value_text(value_or_nan(value))) + "</td><td>" + escape(meaning) +
+           "</td></tr>\n";
+  }
+  return out + "</table>\n";
+}
+
 std::string run_page(const fs::path& directory) {
   const fs::path summary_file = directory / "summary.json";
-  const nlohmann::json s = read_json(summary_file);
+  const Json s = read_json(summary_file);
   if (!s.is_object() || !s.contains("scenario")) {
     throw InputError(summary_file.string() + ": not a run summary (no \"scenario\")");
   }
   const std::string name = number(s["scenario"]);
   std::string body = "<h1>Run: " + escape(name) + "</h1>\n";
-  body += "<p>Reproduce with</p>\n<pre>" + escape(number(s.value("command", nlohmann::json()))) +
-          "</pre>\n";
+  body += "<p class=\"lede\">" +
+          escape(number(s.value("agents", Json())) + " agents, " +
+                 number(s.value("duration_s", Json())) + " s simulated; plugin " +
+                 number(s.value("plugin", Json())) + ", solver " +
+                 number(s.value("solver", Json())) + ", seed " + number(s.value("seed", Json()))) +
+          "</p>\n";
+  body += results_html(s);
+  body += "<h2>Figures</h2>\n" + figures_html(directory);
+  body += metrics_html(s);
   body += "<h2>Run</h2>\n<table>\n";
-  body += row("plugin", escape(number(s.value("plugin", nlohmann::json()))));
-  std::string solver = escape(number(s.value("solver", nlohmann::json())));
+  body += row("plugin", escape(number(s.value("plugin", Json()))));
+  std::string solver = escape(number(s.value("solver", Json())));
   if (s.contains("solver_options") && !s["solver_options"].empty()) {
     solver += " <code>" + escape(s["solver_options"].dump()) + "</code>";
   }
   body += row("solver", solver);
-  body += row("seed", escape(number(s.value("seed", nlohmann::json()))));
-  body += row("agents", escape(number(s.value("agents", nlohmann::json()))));
+  body += row("seed", escape(number(s.value("seed", Json()))));
+  body += row("agents", escape(number(s.value("agents", Json()))));
   if (s.contains("horizon") && s["horizon"].is_object()) {
-    body += row("horizon", escape(number(s["horizon"].value("steps", nlohmann::json())) + " x " +
-                                  number(s["horizon"].value("dt_s", nlohmann::json())) + " s"));
+    body += row("horizon", escape(number(s["horizon"].value("steps", Json())) + " x " +
+                                  number(s["horizon"].value("dt_s", Json())) + " s"));
   }
-  body +=
-      row("simulated", escape(number(s.value("duration_s", nlohmann::json())) + " s, base period " +
-                              number(s.value("base_period_s", nlohmann::json())) + " s"));
-  body += row("network", escape(number(s.value("network", nlohmann::json()))));
-  const auto wall = s.value("wall_time_s", nlohmann::json());
+  body += row("simulated", escape(number(s.value("duration_s", Json())) + " s, base period " +
+                                  number(s.value("base_period_s", Json())) + " s"));
+  body += row("network", escape(number(s.value("network", Json()))));
+  const auto wall = s.value("wall_time_s", Json());
   body += row("wall time",
               escape(wall.is_number() ? text::fixed(wall.get<double>(), 2) + " s" : number(wall)));
-  body +=
-      row("one local solve", escape(spread(s.value("solve_time_per_agent_s", nlohmann::json()))));
-  body += row("decision step", escape(spread(s.value("decision_step_time_s", nlohmann::json()))));
+  body += row("one local solve", escape(spread(s.value("solve_time_per_agent_s", Json()))));
+  body += row("decision step", escape(spread(s.value("decision_step_time_s", Json()))));
   if (s.contains("decisions") && s["decisions"].is_object()) {
     const auto& d = s["decisions"];
-    body += row("solves", escape(number(d.value("solves", nlohmann::json())) + ", failed " +
-                                 number(d.value("failed", nlohmann::json())) + ", fell back " +
-                                 number(d.value("fell_back", nlohmann::json()))));
+    body += row("solves", escape(number(d.value("solves", Json())) + ", failed " +
+                                 number(d.value("failed", Json())) + ", fell back " +
+                                 number(d.value("fell_back", Json()))));
   }
   body += "</table>\n";
-  if (s.contains("metrics") && s["metrics"].is_object() && !s["metrics"].empty()) {
-    body += "<h2>Metrics</h2>\n<table>\n<tr><th>metric</th><th>value</th></tr>\n";
-    for (const auto& [key, value] : s["metrics"].items()) body += row(key, escape(number(value)));
-    body +=
-        "</table>\n<p class=\"note\">Definitions: <code>skein plugins</code> and the "
-        "plugin's documentation.</p>\n";
-  }
-  body += "<h2>Figures</h2>\n" + figures_html(directory);
+  body += "<p>Reproduce with</p>\n<pre>" + escape(number(s.value("command", Json()))) + "</pre>\n";
   body += "<h2>Files</h2>\n" +
           links(directory, {"summary.json", "scenario.yaml", "trajectories.csv", "controls.csv",
                             "metrics.csv", "solver_stats.csv", "step_times.csv", "events.csv"});

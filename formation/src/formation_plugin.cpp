@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "formation_headline.hpp"
 #include "formation_keys.hpp"
 #include "formation_metrics.hpp"
 #include "formation_setup.hpp"
@@ -27,6 +28,10 @@ class FormationInstance final : public ProblemInstance {
   }
   std::vector<std::string> warnings(const RunRecord& record) const override {
     return formation_warnings(config_, record);
+  }
+  std::vector<HeadlineResult> headline(const RunRecord& record,
+                                       const std::vector<Metric>& metrics) const override {
+    return formation_headline(config_, record, metrics);
   }
   // D is the collision radius (the metrics' "ticks below D"); the floor min_altitude_m.
   SafetyDefaults safety_defaults() const override {

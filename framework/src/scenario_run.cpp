@@ -239,6 +239,8 @@ RunOutcome ScenarioRun::run(LoopObserver* observer) {
   RunOutcome outcome = outcome_;
   outcome.record = loop_->run(observer);
   outcome.metrics = instance_->metrics(outcome.record);
+  outcome.headline = instance_->headline(outcome.record, outcome.metrics);
+  if (outcome.headline.empty()) outcome.headline = generic_headline(outcome.record);
   outcome.step_metrics = instance_->step_metrics(outcome.record);
   outcome.warnings = instance_->warnings(outcome.record);
   return outcome;

@@ -454,8 +454,11 @@ void check_json(const nlohmann::json& value, const std::string& path,
       check_json(value[i], path + "[" + std::to_string(i) + "]", problems);
     }
   } else if (value.is_null()) {
+    // A headline result's value is its metric's, or not reached (headline.hpp).
+    const bool headline_value = path.rfind("headline[", 0) == 0 && path.size() > 6 &&
+                                path.compare(path.size() - 6, 6, ".value") == 0;
     const bool may_be_missing =
-        path.rfind("metrics.", 0) == 0 || path == "min_separation.distance_m";
+        path.rfind("metrics.", 0) == 0 || path == "min_separation.distance_m" || headline_value;
     if (!may_be_missing) problems->push_back("summary.json: " + path + " is null (non-finite)");
   } else if (value.is_number()) {
     const double number = value.get<double>();
@@ -495,10 +498,10 @@ std::vector<std::string> check_finished_run(const fs::path& out, const std::stri
     }
   }
   // JSON writes an infinite metric as null, like a metric not reached; stdout tells them
-  // apart ("n/a" against "inf").
+  // apart ("null" against "inf").
   bool in_metrics = false;
   for (const auto& line : lines_of(stdout_text)) {
-    if (line == "metrics") {
+    if (line == "all metrics (rounded; exact in summary.json)") {
       in_metrics = true;
       continue;
     }
@@ -510,7 +513,8 @@ std::vector<std::string> check_finished_run(const fs::path& out, const std::stri
     } else {
       in_metrics = false;
     }
-    if (line.rfind("closest", 0) == 0 && fields.size() > 1 && non_finite_word(fields[1])) {
+    // A headline's number, or its words where undefined: never "nan" or "inf".
+    if (!in_metrics && std::any_of(fields.begin(), fields.end(), non_finite_word)) {
       problems.push_back("stdout: " + line);
     }
   }

@@ -11,47 +11,7 @@ namespace skein {
 namespace {
 
 using ::testing::HasSubstr;
-
-RunOutcome small_outcome() {
-  RunOutcome outcome;
-  outcome.scenario_name = "tiny";
-  outcome.scenario_yaml = "name: tiny\n";
-  outcome.plugin = "test";
-  outcome.solver = "de";
-  outcome.solver_options = {{"population", "8"}};
-  outcome.seed = 5;
-  outcome.base_period_s = 0.1;
-  outcome.duration_s = 0.1;
-  outcome.horizon = {2, 0.1};
-  outcome.network = "all-to-all";
-  RunRecord& r = outcome.record;
-  r.agents = {{0, "a", "leader", {"x_m", "v_mps"}, {"a_mps2"}},
-              {1, "b, the second", "wing", {"x_m", "v_mps"}, {"a_mps2"}}};
-  r.times_s = {0.0, 0.1};
-  r.states = {{Eigen::Vector2d(0.1, 1.0 / 3.0), Eigen::Vector2d(0.2, 2.0 / 3.0)},
-              {Eigen::Vector2d(5.0, -1e-17), Eigen::Vector2d(5.5, 1e300)}};
-  r.controls = {{Eigen::VectorXd::Constant(1, 0.7), Eigen::VectorXd::Constant(1, 0.7)},
-                {Eigen::VectorXd::Constant(1, -0.2), Eigen::VectorXd::Constant(1, -0.2)}};
-  r.positions_m = {{Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0.2, 0, 0)},
-                   {Eigen::Vector3d(5.0, 0, 0), Eigen::Vector3d(5.5, 0, 0)}};
-  DecisionRecord d;
-  d.step = 0;
-  d.agent_id = 1;
-  d.controller = "mpc";
-  SolveResult solve;
-  solve.status = SolveStatus::stalled;
-  solve.cost = 12.25;
-  solve.iterations = 40;
-  solve.iterations_to_best = 31;
-  solve.evaluations = 328;
-  solve.wall_time_s = 0.002;
-  d.solve = solve;
-  d.events = {"phase: reconfiguration", "orbit_left"};
-  r.decisions = {d};
-  r.step_wall_times_s = {0.003};
-  outcome.metrics = {{"score_m", 1.5, "a score"}, {"never_s", std::nan(""), "not reached"}};
-  return outcome;
-}
+using testing::small_outcome;
 
 TEST(Recorder, FilesParseBackToWhatWasRecorded) {
   testing::TempDir dir;

@@ -12,6 +12,7 @@
 
 #include "skein/framework/cost.hpp"
 #include "skein/framework/dynamics.hpp"
+#include "skein/framework/headline.hpp"
 #include "skein/framework/horizon.hpp"
 #include "skein/framework/mpc_controller.hpp"
 #include "skein/framework/plan_constraint.hpp"
@@ -81,6 +82,14 @@ class ProblemInstance {
   // What went wrong in a run that its metrics would not say plainly (a wing that never
   // heard its leader), one sentence each, for the run's summary; none by default.
   virtual std::vector<std::string> warnings(const RunRecord&) const { return {}; }
+  // The few results the run's summary and report.html lead with (headline.hpp), read
+  // from the run and its `metrics` (this instance's, computed once). None by default: the
+  // run then leads with generic_headline, the closest approach of any two agents. A
+  // plugin that supplies a headline supplies all of it, its own separation included.
+  virtual std::vector<HeadlineResult> headline(const RunRecord& /*record*/,
+                                               const std::vector<Metric>& /*metrics*/) const {
+    return {};
+  }
 };
 
 class ProblemPlugin {

@@ -31,6 +31,8 @@ struct RunOutcome {
   std::vector<std::string> warnings;  // ProblemInstance::warnings
   RunRecord record;
   std::vector<Metric> metrics;  // the plugin's
+  // ProblemInstance::headline, or generic_headline where the plugin supplies none.
+  std::vector<HeadlineResult> headline;
   MetricTable step_metrics;     // the plugin's per-tick metrics (metrics.csv), maybe empty
 };
 
