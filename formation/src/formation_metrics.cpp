@@ -345,11 +345,12 @@ class Metrics {
                    "the same, from the last departure to assembly_end_time_s"});
 
     if (m.assembly != AssemblyMode::circle) return out;
-    // Where the fleet left the orbit, and the fold that followed against the model's.
+    // Where the leader left the orbit, and the fold that followed against the model's.
+    const double leader_left_s = entered(entries[0], MissionPhase::reconfigure);
     double exit_phase_deg = nan;
     double predicted_fold_s = nan;
-    for (int t = 0; t < ticks && !std::isnan(assembly_end_s); ++t) {
-      if (record.times_s[t] < assembly_end_s - 1e-9) continue;
+    for (int t = 0; t < ticks && !std::isnan(leader_left_s); ++t) {
+      if (record.times_s[t] < leader_left_s - 1e-9) continue;
       const double phase = exit_phase_rad(record.states[0][t], m.destination_m);
       exit_phase_deg = phase / kDegree;
       const double fold_s = formation::predicted_fold_s(m.fold, phase);
@@ -357,10 +358,12 @@ class Metrics {
       break;
     }
     out.push_back({"exit_phase_deg", exit_phase_deg,
-                   "the leader's heading relative to the bearing to the destination when the "
-                   "formation left the orbit, counter-clockwise positive (null: never left)"});
-    out.push_back({"fold_time_s", stable_s - assembly_end_s,
-                   "from leaving the orbit to stable_time_s (null: never stable)"});
+                   "the leader's heading relative to the bearing to the destination when it "
+                   "left the orbit, counter-clockwise positive (null: never left)"});
+    // A fleet stable before it left (no wings) has no fold to speak of.
+    out.push_back({"fold_time_s", stable_s >= assembly_end_s ? stable_s - assembly_end_s : nan,
+                   "from leaving the orbit to stable_time_s (null: never stable, or stable "
+                   "before it left)"});
     out.push_back({"predicted_fold_s", predicted_fold_s,
                    "the fold model's time for that exit phase (orbit_exit.hpp; null: never "
                    "left, or the model does not fold within its limit)"});

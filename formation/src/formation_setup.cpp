@@ -1,6 +1,7 @@
 #include "formation_setup.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "formation_keys.hpp"
@@ -78,7 +79,12 @@ ExitRule exit_rule(const MissionKeys& keys, const ScenarioNode& node, MissionSet
   }
   if (predicted) return ExitRule::predicted;
   if (window) {
-    for (const double end_deg : *keys.exit_phase_deg) {
+    const auto& ends = *keys.exit_phase_deg;
+    if (ends[0] == ends[1]) {
+      node["exit_phase_deg"].fail("[from, to] must differ (the window runs counter-clockwise "
+                                  "from `from` to `to`); [-180, 180] is the whole circle");
+    }
+    for (const double end_deg : ends) {
       if (!(end_deg >= -180.0 && end_deg <= 180.0)) {
         node["exit_phase_deg"].fail("must be two angles in [-180, 180] deg, [from, to] "
                                     "counter-clockwise; got " + number_text(end_deg));
@@ -95,23 +101,47 @@ ExitRule exit_rule(const MissionKeys& keys, const ScenarioNode& node, MissionSet
   return ExitRule::when_ready;
 }
 
-// With the fleet known: a window the leader's heading cannot step over between two
-// DMPC steps, or the predicted exit's fold table.
-void prepare_exit(const ScenarioNode& node, Config& c, const Horizon& horizon) {
+// With the fleet known and the mission valid: an exit phase that means something (the
+// destination well outside the orbit), a window the leader's heading cannot step over
+// between two DMPC steps, and the predicted exit's fold table.
+void prepare_exit(const ScenarioNode& node, Config& c, const Horizon& horizon,
+                  double duration_s) {
   MissionSettings& m = *c.mission;
   if (m.assembly != AssemblyMode::circle) return;
   const Orbit& orbit = m.guidance.orbit;
+  const bool by_phase = m.exit_rule != ExitRule::when_ready;
+  const char* key = node.has("exit_phase_deg")              ? "exit_phase_deg"
+                    : node.has("exit_heading_tolerance_deg") ? "exit_heading_tolerance_deg"
+                                                              : "exit_phase";
+  // The phase turns once a revolution only while the destination is outside the orbit,
+  // and the bearing's own swing stays below the heading's while it is beyond 2 R.
+  const double centre_to_destination_m = (m.destination_m - orbit.centre_m).norm();
+  if (by_phase && !(centre_to_destination_m > 2.0 * orbit.radius_m)) {
+    node[key].fail("an exit phase needs the destination more than 2 R (" +
+                   number_text(2.0 * orbit.radius_m) + " m) from the orbit's centre; it is " +
+                   number_text(centre_to_destination_m) +
+                   " m: move problem.destination_m out or leave at once (no exit key)");
+  }
   if (m.exit_rule == ExitRule::window) {
-    // On the orbit the leader flies at most its V_0 (the spacing law only slows it: it
-    // has no vehicle ahead), so its heading turns at most V_0 / R per second.
-    const double sweep_rad = c.vehicles[0].expected_speed_mps / orbit.radius_m * m.decision_period_s;
+    // The fastest the leader's phase turns on the orbit: its heading at the spacing law's
+    // upper speed (V_0 unless it has a vehicle ahead to close on), plus the bearing's
+    // swing, at most R / (d - R) of the heading's.
+    const VehicleLimits& l = c.vehicles[0].limits;
+    const double v0 = c.vehicles[0].expected_speed_mps;
+    const bool departs_first = departure_order(m.fleet).front() == 0;
+    const double ceiling =
+        std::max(v0, std::min(l.max_speed_mps, 0.95 * orbit.radius_m * l.max_heading_rate_radps));
+    const double fastest_mps = departs_first ? v0 : std::min(ceiling, v0 + m.spacing_speed_band_mps);
+    const double bearing_factor =
+        centre_to_destination_m / (centre_to_destination_m - orbit.radius_m);
+    const double sweep_rad = fastest_mps / orbit.radius_m * bearing_factor * m.decision_period_s;
     if (window_width_rad(m.exit_window) < sweep_rad) {
-      const char* key = node.has("exit_phase_deg") ? "exit_phase_deg" : "exit_heading_tolerance_deg";
       node[key].fail("the window is " + number_text(window_width_rad(m.exit_window) / kDegree) +
-                     " deg wide, but the leader's heading turns " + number_text(sweep_rad / kDegree) +
-                     " deg between two DMPC steps on this orbit (V_0 / R x horizon.dt_s), so "
-                     "the fleet could step over it every time round; widen it to at least " +
-                     number_text(sweep_rad / kDegree) + " deg");
+                     " deg wide, but the leader's exit phase turns up to " +
+                     number_text(sweep_rad / kDegree) +
+                     " deg between two DMPC steps on this orbit (its speed / R x horizon.dt_s, "
+                     "and the bearing's swing), so the fleet could step over it every time "
+                     "round; widen it to at least " + number_text(sweep_rad / kDegree) + " deg");
     }
   }
   std::vector<double> speeds;
@@ -121,7 +151,17 @@ void prepare_exit(const ScenarioNode& node, Config& c, const Horizon& horizon) {
     limits.push_back(v.limits);
   }
   m.fold = fold_model(m, speeds, limits, horizon.duration_s());
-  if (m.exit_rule == ExitRule::predicted) m.predicted_folds = FoldTable(m.fold, kFoldTableSamples);
+  // A fold longer than the run is never seen: the model need not fly further.
+  m.fold.limit_s = std::min(m.fold.limit_s, duration_s);
+  if (m.exit_rule == ExitRule::predicted) {
+    m.predicted_folds = FoldTable(m.fold, kFoldTableSamples);
+    if (!std::isfinite(m.predicted_folds.at(m.predicted_folds.best_phase_rad()))) {
+      node[key].fail("the fold model does not bring the wings to their slots within the run (" +
+                     number_text(m.fold.limit_s) +
+                     " s) from any exit phase, so there is nothing to choose between; leave "
+                     "at once (no exit key) or give exit_phase_deg");
+    }
+  }
 }
 
 // The mission block; the fleet and destination are filled in once the vehicles are read.
@@ -407,12 +447,12 @@ Config make_config(const FormationKeys& keys, const ScenarioNode& problem,
       if (i > 0) member.slot_m = c.wing_slots_m[i - 1];
       c.mission->fleet.push_back(member);
     }
-    prepare_exit(problem["mission"], c, context.horizon);
     try {
       c.mission->validate();
     } catch (const InputError& error) {
       problem["mission"].fail(error.what());
     }
+    prepare_exit(problem["mission"], c, context.horizon, context.duration_s);
   }
   return c;
 }

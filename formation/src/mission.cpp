@@ -42,9 +42,6 @@ void MissionSettings::validate() const {
   positive(spacing_speed_band_mps, "spacing speed band");
   positive(stable.tolerance_m, "stable tolerance");
   positive(stable.hold_s, "stable hold");
-  if (exit_rule == ExitRule::predicted && predicted_folds.empty()) {
-    throw InputError("the predicted exit needs its fold table");
-  }
   positive(decision_period_s, "decision period");
   if (fleet.empty()) throw InputError("a mission needs at least one vehicle");
   const double circumference_m = 2.0 * std::numbers::pi * guidance.orbit.radius_m;
@@ -133,6 +130,7 @@ bool ready_to_leave_orbit(const FleetStates& states, const MissionSettings& miss
     case ExitRule::window:
       return in_window(phase, mission.exit_window);
     case ExitRule::predicted: {
+      SKEIN_ASSERT(!mission.predicted_folds.empty(), "the predicted exit needs its fold table");
       // The spaced fleet turns round the centre at the leader's angular speed.
       const double turn = orbit.counter_clockwise ? 1.0 : -1.0;
       const double rate = turn * leader[FixedWing::speed] / orbit.radius_m;

@@ -88,8 +88,8 @@ double exit_phase_rad(const Eigen::VectorXd& leader_state, const Eigen::Vector2d
 }
 
 double predicted_fold_s(const FoldModel& model, double phase_rad) {
-  SKEIN_ASSERT(model.leader < model.string.size() && model.period_s > 0.0,
-               "a fold model needs its leader in the string");
+  SKEIN_ASSERT(model.leader < model.string.size(), "a fold model needs its leader in the string");
+  SKEIN_ASSERT(model.period_s > 0.0, "a fold model needs a step > 0");
   std::vector<Flyer> fleet = spaced_string(model, phase_rad);
   const FoldVehicle& lead = model.string[model.leader];
   const double dt = model.period_s;
@@ -159,9 +159,11 @@ bool leave_now_is_best(const FoldTable& folds, double phase_rad, double phase_ra
                        double decision_period_s) {
   const double now = folds.at(phase_rad);
   const double sweep = std::abs(phase_rate_radps) * decision_period_s;
-  // Enough steps to come round once more; a rate of 0 (a stopped leader) never gets
-  // anywhere by waiting.
-  const int revolution = sweep > 0.0 ? static_cast<int>(std::ceil(kTwoPi / sweep)) : 0;
+  // Enough steps to come round once more (at most as many as the table has samples
+  // ten times over: a leader that slow gains nothing finer); a rate of 0 (a stopped
+  // leader) never gets anywhere by waiting.
+  const double steps = sweep > 0.0 ? std::ceil(kTwoPi / sweep) : 0.0;
+  const int revolution = static_cast<int>(std::min(steps, 10.0 * 360.0));
   for (int k = 1; k <= revolution; ++k) {
     const double later = k * decision_period_s + folds.at(phase_rad + k * phase_rate_radps * decision_period_s);
     if (later < now) return false;

@@ -82,6 +82,35 @@ TEST(OrbitExit, TheModelFoldsFasterPastTheBearingThanShortOfIt) {
   for (int d = -180; d < 180; d += 5) EXPECT_TRUE(std::isfinite(table.at(d * kDeg))) << d;
 }
 
+// The table interpolates across the seam at +-180 deg, and a clockwise orbit mirrors the
+// counter-clockwise one: the same fleet mirrored in the runway's line folds in the same
+// time from the mirrored phase.
+TEST(OrbitExit, TheTableWrapsAndAClockwiseOrbitMirrorsTheModel) {
+  const FoldModel ccw = paper_sim1_fold();
+  const FoldTable table(ccw, kFoldTableSamples);
+  const double below = table.at(179.0 * kDeg);
+  const double above = table.at(-180.0 * kDeg);
+  const double between = table.at(179.5 * kDeg);
+  EXPECT_GE(between, std::min(below, above) - 1e-9);
+  EXPECT_LE(between, std::max(below, above) + 1e-9);
+  FoldModel cw = ccw;
+  cw.orbit.centre_m.y() = -cw.orbit.centre_m.y();
+  cw.orbit.counter_clockwise = false;
+  cw.destination_m.y() = -cw.destination_m.y();
+  for (auto& vehicle : cw.string) {
+    if (vehicle.slot_m) vehicle.slot_m->y() = -vehicle.slot_m->y();
+  }
+  for (const double phase_deg : {-95.2, 0.0, 93.6, 146.0}) {
+    EXPECT_NEAR(predicted_fold_s(cw, -phase_deg * kDeg), predicted_fold_s(ccw, phase_deg * kDeg),
+                0.11)
+        << phase_deg;
+  }
+  // On the clockwise orbit the phase falls: the rule looks the other way round.
+  const FoldTable mirrored(cw, kFoldTableSamples);
+  EXPECT_FALSE(leave_now_is_best(mirrored, 95.2 * kDeg, -0.6, 0.5));
+  EXPECT_TRUE(leave_now_is_best(mirrored, -93.6 * kDeg, -0.6, 0.5));
+}
+
 TEST(OrbitExit, ThePredictedRuleWaitsForAShorterFoldOnlyWhenItPaysForTheWait) {
   const FoldTable table(paper_sim1_fold(), kFoldTableSamples);
   const double rate = 60.0 / 100.0;  // rad/s, counter-clockwise
@@ -133,7 +162,8 @@ std::string exit_error(const std::vector<std::string>& sets,
 TEST(OrbitExit, ExitKeysThatCannotWorkAreRefusedByName) {
   EXPECT_THAT(exit_error({"problem.mission.exit_phase_deg=[90, 100]"}),
               HasSubstr("key 'problem.mission.exit_phase_deg': the window is 10 deg wide, but "
-                        "the leader's heading turns 17.1887 deg between two DMPC steps"));
+                        "the leader's exit phase turns up to 17.5623 deg between two DMPC "
+                        "steps"));
   EXPECT_THAT(exit_error({"problem.mission.exit_heading_tolerance_deg=5"}),
               HasSubstr("key 'problem.mission.exit_heading_tolerance_deg': the window is 10 deg "
                         "wide"));
@@ -141,6 +171,11 @@ TEST(OrbitExit, ExitKeysThatCannotWorkAreRefusedByName) {
                           "problem.mission.exit_phase=auto"}),
               HasSubstr("give one of exit_heading_tolerance_deg, exit_phase_deg and "
                         "exit_phase: auto"));
+  EXPECT_THAT(exit_error({"problem.mission.exit_phase_deg=[90, 90]"}),
+              HasSubstr("key 'problem.mission.exit_phase_deg': [from, to] must differ"));
+  EXPECT_THAT(exit_error({"problem.mission.exit_phase=auto", "problem.destination_m=[400, 100]"}),
+              HasSubstr("key 'problem.mission.exit_phase': an exit phase needs the destination "
+                        "more than 2 R (200 m) from the orbit's centre; it is 100 m"));
   EXPECT_THAT(exit_error({"problem.mission.exit_phase=soon"}),
               HasSubstr("key 'problem.mission.exit_phase': unknown"));
   EXPECT_THAT(exit_error({"problem.mission.exit_phase_deg=[90, 200]"}),

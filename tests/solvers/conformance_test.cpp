@@ -218,6 +218,30 @@ TEST(PreDmpcDe, TheShiftedPreviousBestIsInTheFirstPopulation) {
   }
 }
 
+// The stopping rule's inherited best (stopping_rule.hpp): a shifted plan far better
+// than the random rest is not taken for convergence at generation 30; the solve goes on
+// until the search reaches or beats it. On a flat problem the rest is level with it at
+// once, and the plain window stops the solve at 30 as it does for de.
+TEST(PreDmpcDe, AnInheritedBestIsRefinedNotTakenForConvergence) {
+  const auto problem = testing::sphere(15);
+  WarmStart warm;
+  warm.previous_best = Eigen::VectorXd::Constant(15, 0.05);  // cost 0.0375; random: ~125
+  const auto solver = builtin_solvers().make("pre-dmpc-de");
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto result = solver->solve(problem, warm, seed);
+    EXPECT_GT(result.iterations, 30) << "seed " << seed;
+    EXPECT_GT(result.iterations_to_best, 0) << "seed " << seed;
+    EXPECT_LT(result.cost, 0.0375) << "seed " << seed;
+  }
+  const FunctionProblem flat("flat", Eigen::VectorXd::Zero(3), Eigen::VectorXd::Ones(3),
+                             [](const Eigen::Ref<const Eigen::VectorXd>&) { return 1.0; });
+  WarmStart level;
+  level.previous_best = Eigen::VectorXd::Constant(3, 0.5);
+  const auto result = solver->solve(flat, level, 1);
+  EXPECT_EQ(result.status, SolveStatus::stalled);
+  EXPECT_EQ(result.iterations, 30);
+}
+
 TEST(PreDmpcDe, KeepsThePopulationSizeAndCutsIterationsFromANearbyStart) {
   // A warm start near (not at) the optimum: the best is reached sooner than from
   // scratch, averaged over seeds, and the population stays at its configured size.

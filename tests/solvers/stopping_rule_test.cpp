@@ -109,5 +109,53 @@ TEST(StoppingRule, AnInfeasibleBestSaysSoInTheResult) {
   EXPECT_EQ(result.message, "no feasible point among 10 evaluations; least total violation 0.25");
 }
 
+// An inherited best is not convergence: while the search's own best is still far
+// behind it, flat generations do not count; the window opens when the search reaches it.
+TEST(StoppingRule, AnInheritedBestOpensTheStallWindowOnlyOnceTheSearchReachesIt) {
+  StoppingOptions options;
+  options.stall_generations = 2;
+  options.stall_tolerance = 1e-3;
+  ConvergenceTracker tracker(options, 10);
+  tracker.record(Fitness{1.0, 0.0}, 10, Fitness{50.0, 0.0});  // inherited 1, the rest 50
+  tracker.record(Fitness{1.0, 0.0}, 20, Fitness{20.0, 0.0});
+  tracker.record(Fitness{1.0, 0.0}, 30, Fitness{5.0, 0.0});
+  tracker.record(Fitness{1.0, 0.0}, 40, Fitness{2.0, 0.0});
+  EXPECT_EQ(tracker.stop_reason(), std::nullopt);  // four flat generations, no stall
+  tracker.record(Fitness{1.0, 0.0}, 50, Fitness{1.0005, 0.0});  // within 0.1 %: reached
+  EXPECT_EQ(tracker.stop_reason(), std::nullopt);  // the window opens here, at 4
+  tracker.record(Fitness{1.0, 0.0}, 60, Fitness{1.0, 0.0});
+  EXPECT_EQ(tracker.stop_reason(), std::nullopt);
+  tracker.record(Fitness{1.0, 0.0}, 70, std::nullopt);  // the inherited point replaced
+  EXPECT_EQ(tracker.stop_reason(), SolveStatus::stalled);  // two flat generations from 4
+  EXPECT_EQ(tracker.iterations_to_best(), 0);
+}
+
+TEST(StoppingRule, BeatingTheInheritedBestOpensTheWindowAsWell) {
+  StoppingOptions options;
+  options.stall_generations = 2;
+  options.stall_tolerance = 1e-3;
+  ConvergenceTracker tracker(options, 10);
+  tracker.record(Fitness{1.0, 0.0}, 10, Fitness{50.0, 0.0});
+  tracker.record(Fitness{1.0, 0.0}, 20, Fitness{30.0, 0.0});
+  tracker.record(Fitness{0.5, 0.0}, 30, std::nullopt);  // the search found better
+  tracker.record(Fitness{0.5, 0.0}, 40, std::nullopt);
+  EXPECT_EQ(tracker.stop_reason(), std::nullopt);
+  tracker.record(Fitness{0.5, 0.0}, 50, std::nullopt);
+  EXPECT_EQ(tracker.stop_reason(), SolveStatus::stalled);
+  EXPECT_EQ(tracker.iterations_to_best(), 2);
+}
+
+// Without a report the rule is the plain window, as every fresh start has it.
+TEST(StoppingRule, WithoutAnInheritedBestTheWindowCountsFromTheStart) {
+  StoppingOptions options;
+  options.stall_generations = 2;
+  ConvergenceTracker tracker(options, 10);
+  tracker.record(1.0, 10);
+  tracker.record(1.0, 20);
+  EXPECT_EQ(tracker.stop_reason(), std::nullopt);
+  tracker.record(1.0, 30);
+  EXPECT_EQ(tracker.stop_reason(), SolveStatus::stalled);
+}
+
 }  // namespace
 }  // namespace skein::solvers

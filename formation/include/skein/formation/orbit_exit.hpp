@@ -6,7 +6,9 @@
 // destination, counter-clockwise positive, in [-pi, pi). On a counter-clockwise orbit the
 // phase grows as the leader flies round: at -90 deg it still has a quarter turn to make
 // towards the destination, at +90 deg it has passed the bearing and must turn back
-// against the orbit's direction.
+// against the orbit's direction. On a clockwise orbit all of it is mirrored: the phase
+// falls, and +90 deg is short of the bearing. The phase winds once a revolution only
+// with the destination outside the orbit; setup asks for it beyond 2 R.
 //
 // Where the fleet leaves decides the fold after the orbit. The wings are strung out
 // behind the leader along the arc, spacing_m apart. Leaving with the leader short of the
@@ -26,7 +28,8 @@
 //     limits (the DMPC stand-in: a horizon of N steps closes an error in about N dt, so
 //     the gain is 1 / (N dt));
 //   - the fold is the time from leaving until every wing is within tolerance_m of its
-//     slot, measured on the guidance grid.
+//     slot horizontally, measured on the guidance grid (the spaced fleet is level, and
+//     a slot's height offset is left out).
 //
 // The model leaves out what DMPC adds — the collision cost, the effort cost, the
 // leader's own slower turn when its heading weight is small — so it predicts which
@@ -103,10 +106,13 @@ class FoldTable {
 
 // The predicted rule, asked at a DMPC step with the fleet ready: leave now when no
 // later step within one revolution promises an earlier formation. A step k periods on
-// finds the leader at phase + k x phase_rate x period (the spaced fleet turns as one) and
-// costs k x period of waiting; ties leave now. Every vehicle asks with the same
-// broadcast states and gets the same answer, and a fleet that waited leaves at the step
-// the first asking chose, since later asking compares the same future steps.
+// finds the leader at phase + k x phase_rate x period (the spaced fleet turns as one; the
+// bearing's slower swing is left out) and costs k x period of waiting; ties leave now.
+// Every vehicle asks with the leader's state as it hears it, so on a network that
+// delivers every broadcast they agree; where one does not, a vehicle that left is heard
+// by the rest, who follow at their next DMPC step (mission.hpp). A fleet that waited
+// leaves at about the step the first asking chose, since later asking compares the same
+// future steps.
 bool leave_now_is_best(const FoldTable& folds, double phase_rad, double phase_rate_radps,
                        double decision_period_s);
 
