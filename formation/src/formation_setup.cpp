@@ -90,7 +90,7 @@ ExitRule exit_rule(const MissionKeys& keys, const ScenarioNode& node, MissionSet
                                     "counter-clockwise; got " + number_text(end_deg));
       }
     }
-    m.exit_window = {(*keys.exit_phase_deg)[0] * kDegree, (*keys.exit_phase_deg)[1] * kDegree};
+    m.exit_window = {ends[0] * kDegree, ends[1] * kDegree};
     return ExitRule::window;
   }
   if (tolerance && keys.exit_heading_tolerance_deg < 180.0) {
@@ -126,12 +126,11 @@ void prepare_exit(const ScenarioNode& node, Config& c, const Horizon& horizon,
     // The fastest the leader's phase turns on the orbit: its heading at the spacing law's
     // upper speed (V_0 unless it has a vehicle ahead to close on), plus the bearing's
     // swing, at most R / (d - R) of the heading's.
-    const VehicleLimits& l = c.vehicles[0].limits;
-    const double v0 = c.vehicles[0].expected_speed_mps;
+    const Vehicle& leader = c.vehicles[0];
     const bool departs_first = departure_order(m.fleet).front() == 0;
-    const double ceiling =
-        std::max(v0, std::min(l.max_speed_mps, 0.95 * orbit.radius_m * l.max_heading_rate_radps));
-    const double fastest_mps = departs_first ? v0 : std::min(ceiling, v0 + m.spacing_speed_band_mps);
+    const double fastest_mps =
+        departs_first ? leader.expected_speed_mps
+                      : spacing_speed_range(m, leader.expected_speed_mps, leader.limits).upper_mps;
     const double bearing_factor =
         centre_to_destination_m / (centre_to_destination_m - orbit.radius_m);
     const double sweep_rad = fastest_mps / orbit.radius_m * bearing_factor * m.decision_period_s;

@@ -140,6 +140,16 @@ bool ready_to_leave_orbit(const FleetStates& states, const MissionSettings& miss
   return true;
 }
 
+SpeedRange spacing_speed_range(const MissionSettings& mission, double expected_speed_mps,
+                               const VehicleLimits& limits) {
+  const double v0 = expected_speed_mps;
+  const double band = mission.spacing_speed_band_mps;
+  const double ceiling = std::max(
+      v0, std::min(limits.max_speed_mps,
+                   0.95 * mission.guidance.orbit.radius_m * limits.max_heading_rate_radps));
+  return {std::max(limits.min_speed_mps, v0 - band), std::min(ceiling, v0 + band)};
+}
+
 FoldModel fold_model(const MissionSettings& mission, const std::vector<double>& orbit_speeds_mps,
                      const std::vector<VehicleLimits>& limits, double horizon_s) {
   FoldModel model;

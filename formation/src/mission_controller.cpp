@@ -133,13 +133,7 @@ double MissionController::spacing_speed_mps(const FleetStates& fleet) const {
     largest_error_m = std::max(largest_error_m, error_m);
     if (order_[rank] == vehicle_.agent_id) own_error_m = error_m;
   }
-  // Holding the orbit needs V / R <= chi_dot_max: faster than that (with a margin) the
-  // vehicle would leave the circle it is spacing itself on.
-  const VehicleLimits& limits = dynamics_->limits();
-  const double ceiling = std::max(
-      v0, std::min(limits.max_speed_mps, 0.95 * orbit.radius_m * limits.max_heading_rate_radps));
-  const double upper = std::min(ceiling, v0 + mission_->spacing_speed_band_mps);
-  const double lower = std::max(limits.min_speed_mps, v0 - mission_->spacing_speed_band_mps);
+  const auto [lower, upper] = spacing_speed_range(*mission_, v0, dynamics_->limits());
   const double target =
       v0 + k * (own_error_m - largest_error_m) + std::min(upper - v0, k * largest_error_m);
   return std::clamp(target, lower, upper);

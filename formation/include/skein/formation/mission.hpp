@@ -84,6 +84,17 @@ FoldModel fold_model(const MissionSettings& mission, const std::vector<double>& 
                      const std::vector<VehicleLimits>& limits, double horizon_s);
 inline constexpr int kFoldTableSamples = 360;
 
+// The speeds the spacing law may command on the orbit: within spacing_speed_band_mps of
+// V_0 and the vehicle's own range, and above V_0 only while V / R stays within its
+// heading-rate limit (with a margin): faster, it would leave the circle it is spacing
+// itself on.
+struct SpeedRange {
+  double lower_mps = 0.0;
+  double upper_mps = 0.0;
+};
+SpeedRange spacing_speed_range(const MissionSettings& mission, double expected_speed_mps,
+                               const VehicleLimits& limits);
+
 // On the orbit: within the tracking tolerance of it horizontally (Fig. 7's error), and
 // within the same fraction of R of its altitude.
 bool on_orbit(const Eigen::VectorXd& state, const CircleGuidanceSettings& guidance);
