@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(skein VERSION 0.1.0 LANGUAGES CXX
+project(skein VERSION 0.2.0 LANGUAGES CXX
         DESCRIPTION "Distributed model predictive control for multi-agent systems")
 
 set(CMAKE_CXX_STANDARD 20)
@@ -83,6 +83,7 @@ if(SKEIN_BUILD_FUZZERS)
 endif()
 
 add_subdirectory(framework)
+add_subdirectory(scenario)
 if(SKEIN_WITH_MPI)
   add_subdirectory(mpi)
 endif()

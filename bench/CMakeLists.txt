@@ -1,6 +1,6 @@
 # Speed lives here, never in unit tests. Run: build/bin/skein_bench
 add_executable(skein_bench solver_bench.cpp)
-target_link_libraries(skein_bench PRIVATE skein_framework skein_solvers skein_rendezvous skein_formation skein_plugins
+target_link_libraries(skein_bench PRIVATE skein_framework skein_scenario skein_solvers skein_rendezvous skein_formation skein_plugins
                       benchmark::benchmark skein_warnings)
 target_compile_definitions(skein_bench PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -8,7 +8,7 @@ target_compile_definitions(skein_bench PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURC
 # build/bin/skein_pagmo_bench
 if(pagmo_FOUND)
   add_executable(skein_pagmo_bench pagmo_bench.cpp)
-  target_link_libraries(skein_pagmo_bench PRIVATE skein_framework skein_solvers skein_formation
+  target_link_libraries(skein_pagmo_bench PRIVATE skein_framework skein_scenario skein_solvers skein_formation
                         skein_plugins Pagmo::pagmo CLI11::CLI11 skein_warnings)
   target_compile_definitions(skein_pagmo_bench PRIVATE SKEIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 else()

@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "skein/framework/mpc_problem.hpp"
-#include "skein/framework/scenario.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 

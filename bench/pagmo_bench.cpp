@@ -39,10 +39,10 @@
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
 
-#include "skein/framework/function_problem.hpp"
-#include "skein/framework/mpc_problem.hpp"
-#include "skein/framework/scenario.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/framework/optimization/function_problem.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/de.hpp"

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/function_problem.hpp"
-#include "skein/framework/mpc_problem.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/framework/optimization/function_problem.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 #include "skein/rendezvous/rendezvous_costs.hpp"

@@ -1,7 +1,7 @@
 add_executable(skein main.cpp run_command.cpp compare_command.cpp list_commands.cpp
   command_line.cpp registries.cpp
   plot_command.cpp plotting.cpp progress.cpp output_flags.cpp processes.cpp)
-target_link_libraries(skein PRIVATE skein_framework skein_experiment skein_solvers skein_plugins CLI11::CLI11 skein_warnings)
+target_link_libraries(skein PRIVATE skein_framework skein_scenario skein_experiment skein_solvers skein_plugins CLI11::CLI11 skein_warnings)
 if(SKEIN_WITH_MPI)
   target_link_libraries(skein PRIVATE skein_mpi)
   target_compile_definitions(skein PRIVATE SKEIN_WITH_MPI=1)

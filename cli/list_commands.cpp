@@ -8,11 +8,11 @@
 
 #include "commands.hpp"
 #include "registries.hpp"
-#include "skein/framework/common_keys.hpp"
+#include "skein/scenario/common_keys.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/options.hpp"
-#include "skein/framework/scenario.hpp"
-#include "skein/framework/scenario_keys.hpp"
+#include "skein/framework/optimization/options.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_keys.hpp"
 
 namespace skein::cli {
 

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "skein/framework/transport.hpp"
+#include "skein/framework/loop/transport.hpp"
 
 namespace skein::cli {
 

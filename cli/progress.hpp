@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <string>
 
-#include "skein/framework/dmpc_loop.hpp"
+#include "skein/framework/loop/dmpc_loop.hpp"
 
 namespace skein::cli {
 

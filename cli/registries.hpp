@@ -6,8 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "skein/framework/registries.hpp"
-#include "skein/framework/scenario.hpp"
+#include "skein/scenario/registries.hpp"
+#include "skein/scenario/scenario.hpp"
 
 namespace skein::cli {
 

@@ -15,10 +15,11 @@
 #include "processes.hpp"
 #include "progress.hpp"
 #include "registries.hpp"
+#include "skein/experiment/headline.hpp"
 #include "skein/experiment/recorder.hpp"
 #include "skein/experiment/result_text.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario_run.hpp"
 
 namespace skein::cli {
 
@@ -129,6 +130,7 @@ int run(const RunArguments& a) {
   {
     ProgressDisplay progress(scenario.name, a.output.show_progress() && ranks.speaks());
     outcome = run.run(&progress);
+    outcome.headline = run_headline(run.instance(), outcome.record, outcome.metrics);
   }
   if (!ranks.speaks()) return exit_ok;
   const auto seed = a.seed.empty() ? std::nullopt : std::optional<std::uint64_t>(scenario.seed);

@@ -7,7 +7,7 @@
 #include <string>
 #include <type_traits>
 
-#include "skein/framework/constrained_function_problem.hpp"
+#include "skein/framework/optimization/constrained_function_problem.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 
 int main() {

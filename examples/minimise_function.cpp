@@ -2,7 +2,7 @@
 // solver layer. Any backend in `skein solvers` can be named here.
 #include <cstdio>
 
-#include "skein/framework/function_problem.hpp"
+#include "skein/framework/optimization/function_problem.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 
 int main() {

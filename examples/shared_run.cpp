@@ -7,7 +7,7 @@
 // two records are the same to the bit.
 #include <cstdio>
 
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/mpi/mpi_transport.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "skein/framework/dmpc_loop.hpp"
-#include "skein/framework/mpc_controller.hpp"
+#include "skein/framework/loop/dmpc_loop.hpp"
+#include "skein/framework/mpc/mpc_controller.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 
 namespace {

@@ -18,7 +18,9 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/mission.cpp
     src/orbit_exit.cpp
     src/mission_controller.cpp)
-target_link_libraries(skein_formation PUBLIC skein_framework)
+# The formation plugin reports its runs through the experiment layer's optional
+# interfaces (its headline, the paper's published figures).
+target_link_libraries(skein_formation PUBLIC skein_experiment)
 
 # The paper's published figures, from the repository's copy, compiled in so that a
 # comparison can print them beside ours with nothing from outside the build.

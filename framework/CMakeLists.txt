@@ -4,8 +4,9 @@ skein_add_library(skein_framework EXPORT_NAME framework
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}/include
   SOURCES
     src/error.cpp
-    src/version.cpp
     src/input_text.cpp
+    src/key_rules.cpp
+    src/version.cpp
     src/random.cpp
     src/options.cpp
     src/horizon.cpp
@@ -19,15 +20,15 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/network.cpp
     src/mpc_controller.cpp
     src/dmpc_loop.cpp
+    src/delivery.cpp
+    src/exchange.cpp
+    src/verified_plans.cpp
+    src/run_limits.cpp
+    src/record_builder.cpp
     src/spatial_partition.cpp
     src/message_board.cpp
-    src/scenario_node.cpp
-    src/scenario_keys.cpp
-    src/scenario.cpp
-    src/plugin.cpp
     src/run_record.cpp
-  src/safety.cpp
-    src/scenario_run.cpp
+    src/safety.cpp
     src/dual.cpp
     src/dynamics.cpp
     src/cost_term.cpp
@@ -41,12 +42,12 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/effort_term.cpp
     src/consistency_term.cpp
     src/closest_pair.cpp
-    src/headline.cpp
-  src/committed_plan.cpp
+    src/committed_plan.cpp
     src/settled_time.cpp
     src/formation_error.cpp
     src/fault_model.cpp)
-# The core API exposes Eigen only; YAML and TBB stay behind the sources.
+# The core API exposes Eigen only; TBB stays behind the sources. The core reads no
+# files and links no YAML: scenario files are the scenario layer's (scenario/).
 target_link_libraries(skein_framework
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp TBB::tbb)
+  PRIVATE TBB::tbb)

@@ -8,7 +8,7 @@
 #include <boost/dll/shared_library.hpp>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/plugin_export.hpp"
+#include "skein/scenario/plugin_export.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 
@@ -80,7 +80,7 @@ LoadedPlugin load_plugin(const fs::path& path, Registries& registries) {
     refuse(path, std::string("is not a skein plugin: it does not define ") + plugin_abi_symbol +
                      " and " + plugin_register_symbol +
                      " (a plugin names its registration function with "
-                     "SKEIN_PLUGIN, from <skein/framework/plugin_export.hpp>)");
+                     "SKEIN_PLUGIN, from <skein/scenario/plugin_export.hpp>)");
   }
   const PluginAbi* abi = library.get<PluginAbiFunction>(plugin_abi_symbol)();
   const PluginAbi here = SKEIN_PLUGIN_ABI_HERE;

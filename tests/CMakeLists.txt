@@ -9,7 +9,7 @@ target_link_libraries(skein_test_support INTERFACE GTest::gtest_main nlohmann_js
 
 function(skein_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE skein_framework skein_experiment skein_solvers skein_rendezvous skein_formation skein_plugins
+  target_link_libraries(${name} PRIVATE skein_framework skein_scenario skein_experiment skein_solvers skein_rendezvous skein_formation skein_plugins
                         skein_test_support)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -68,7 +68,7 @@ add_dependencies(skein_cli_tests skein)
 # every hard scenario, four solvers, each fault, solvers written to collide. Minutes,
 # not seconds: select them with `ctest -L safety`.
 add_executable(skein_safety_tests safety/safety_property_test.cpp)
-target_link_libraries(skein_safety_tests PRIVATE skein_framework skein_experiment skein_solvers
+target_link_libraries(skein_safety_tests PRIVATE skein_framework skein_scenario skein_experiment skein_solvers
                       skein_rendezvous skein_formation skein_plugins skein_test_support)
 gtest_discover_tests(skein_safety_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "safety."
                      PROPERTIES LABELS safety TIMEOUT 600)

@@ -13,7 +13,7 @@ project(skein_unicycle LANGUAGES CXX)
 
 # A plugin runs inside the `skein` tool and shares its libraries, so it is built
 # against exactly the skein it runs in: the tool refuses any other version by name.
-find_package(skein 0.1.0 EXACT CONFIG REQUIRED)
+find_package(skein 0.2.0 EXACT CONFIG REQUIRED)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
@@ -30,7 +30,7 @@ add_library(skein_unicycle MODULE
   formation_problem.cpp
   coordinate_search.cpp
   register_plugin.cpp)
-target_link_libraries(skein_unicycle PRIVATE unicycle_model skein::framework)
+target_link_libraries(skein_unicycle PRIVATE unicycle_model skein::scenario skein::experiment)
 
 # Not part of the plugin: a program that checks its exact derivatives against central
 # differences (the install.plugin_unicycle test runs it).

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <memory>
 
-#include <skein/framework/mpc_problem.hpp>
+#include <skein/framework/mpc/mpc_problem.hpp>
 
 #include "formation_cost.hpp"
 #include "unicycle.hpp"

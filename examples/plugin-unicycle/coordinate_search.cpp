@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include <skein/framework/error.hpp>
-#include <skein/framework/options.hpp>
+#include <skein/framework/optimization/options.hpp>
 
 namespace unicycle {
 

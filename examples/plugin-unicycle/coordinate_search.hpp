@@ -8,7 +8,7 @@
 //
 // It needs no gradient, takes no constraints and draws no random numbers: its
 // capabilities say so, and skein refuses it for a problem with constraints.
-#include <skein/framework/solver.hpp>
+#include <skein/framework/optimization/solver.hpp>
 
 namespace unicycle {
 

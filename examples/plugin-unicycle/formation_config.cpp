@@ -6,13 +6,13 @@
 #include <optional>
 
 #include <skein/framework/error.hpp>
-#include <skein/framework/scenario_keys.hpp>
+#include <skein/scenario/scenario_keys.hpp>
 
 namespace unicycle {
 
 namespace {
 
-// The `problem:` keys, each declared once (skein/framework/scenario_keys.hpp): name,
+// The `problem:` keys, each declared once (skein/scenario/scenario_keys.hpp): name,
 // default (the field's initial value), valid values and meaning. read_formation_config
 // reads them and `skein plugins` lists them from this one list.
 struct FormationKeys {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <skein/framework/plugin.hpp>
+#include <skein/scenario/plugin.hpp>
 
 namespace unicycle {
 

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include <skein/framework/effort_term.hpp>
-#include <skein/framework/separation_term.hpp>
-#include <skein/framework/tracking_term.hpp>
+#include <skein/framework/mpc/terms/effort_term.hpp>
+#include <skein/framework/mpc/terms/separation_term.hpp>
+#include <skein/framework/mpc/terms/tracking_term.hpp>
 
 #include "heading_term.hpp"
 #include "unicycle.hpp"

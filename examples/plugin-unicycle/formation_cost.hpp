@@ -11,7 +11,7 @@
 //   unicycle.heading     the plugin's own (heading_term.hpp)
 #include <memory>
 
-#include <skein/framework/cost.hpp>
+#include <skein/framework/mpc/cost.hpp>
 
 #include "formation_config.hpp"
 

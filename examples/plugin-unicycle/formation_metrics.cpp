@@ -4,9 +4,9 @@
 #include <numeric>
 #include <string>
 
-#include <skein/framework/closest_pair.hpp>
+#include <skein/framework/metrics/closest_pair.hpp>
 #include <skein/framework/error.hpp>
-#include <skein/framework/formation_error.hpp>
+#include <skein/framework/metrics/formation_error.hpp>
 
 namespace unicycle {
 

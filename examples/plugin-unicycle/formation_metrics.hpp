@@ -13,9 +13,9 @@
 // run's headline (headline.hpp) reads three of them in words.
 #include <vector>
 
-#include <skein/framework/headline.hpp>
-#include <skein/framework/plugin.hpp>
-#include <skein/framework/run_record.hpp>
+#include <skein/experiment/headline.hpp>
+#include <skein/scenario/plugin.hpp>
+#include <skein/framework/loop/run_record.hpp>
 
 #include "formation_config.hpp"
 

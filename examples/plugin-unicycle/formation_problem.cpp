@@ -9,7 +9,7 @@ namespace unicycle {
 
 namespace {
 
-class FormationInstance final : public skein::ProblemInstance {
+class FormationInstance final : public skein::ProblemInstance, public skein::HeadlineSource {
  public:
   explicit FormationInstance(FormationConfig config) : config_(std::move(config)) {}
 

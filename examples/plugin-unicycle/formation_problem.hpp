@@ -5,7 +5,7 @@
 // formation_metrics.hpp.
 #include <memory>
 
-#include <skein/framework/plugin.hpp>
+#include <skein/scenario/plugin.hpp>
 
 namespace unicycle {
 

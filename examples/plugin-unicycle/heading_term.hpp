@@ -11,7 +11,7 @@
 // gradient ones.
 #include <cmath>
 
-#include <skein/framework/differentiable_term.hpp>
+#include <skein/framework/mpc/differentiable_term.hpp>
 
 #include "unicycle.hpp"
 

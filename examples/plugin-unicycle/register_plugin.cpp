@@ -1,6 +1,6 @@
 // The plugin's one entry point: what `skein --plugin libskein_unicycle.so` adds to the
 // tool's registries, a problem type and a solver backend.
-#include <skein/framework/plugin_export.hpp>
+#include <skein/scenario/plugin_export.hpp>
 
 #include "coordinate_search.hpp"
 #include "formation_problem.hpp"

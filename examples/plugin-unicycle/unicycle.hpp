@@ -11,7 +11,7 @@
 // (sinc(a) = sin(a) / a: the chord of the arc; at w = 0 the straight line).
 #include <cmath>
 
-#include <skein/framework/differentiable_dynamics.hpp>
+#include <skein/framework/mpc/differentiable_dynamics.hpp>
 
 namespace unicycle {
 

@@ -11,9 +11,11 @@
 #include <sstream>
 
 #include "skein/framework/error.hpp"
+#include "skein/experiment/headline.hpp"
+#include "skein/experiment/published_figures.hpp"
 #include "skein/experiment/recorder.hpp"
 #include "skein/experiment/report.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "text_format.hpp"
 
 namespace skein {
@@ -159,7 +161,9 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
   comparison.scenario_name = base.name;
   comparison.curve_step = spec.curve_step;
   const ProblemPlugin& plugin = plugins.get(base.plugin);
-  comparison.headline = plugin.headline_metrics();
+  // The plugin's own columns and published figures, where it offers them.
+  const auto* figures = dynamic_cast<const PublishedFiguresSource*>(&plugin);
+  if (figures) comparison.headline = figures->headline_metrics();
   const int total = static_cast<int>(spec.solvers.size()) * spec.runs;
   int done = 0;
   write_directory_atomically(out, "compare.csv", [&](const fs::path& staging) {
@@ -185,7 +189,8 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
         const std::string label = "compare: " + solver + " seed " + std::to_string(seed) + " (" +
                                   std::to_string(++done) + "/" + std::to_string(total) + ")";
         const auto observer = spec.observe_run ? spec.observe_run(label) : nullptr;
-        const RunOutcome outcome = run.run(observer.get());
+        RunOutcome outcome = run.run(observer.get());
+        outcome.headline = run_headline(run.instance(), outcome.record, outcome.metrics);
         // "nlopt:slsqp" -> "nlopt-slsqp": no colons in file names.
         std::string run_name = solver + "-seed" + std::to_string(seed);
         std::replace(run_name.begin(), run_name.end(), ':', '-');
@@ -209,7 +214,7 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
       }
       if (!logs.empty()) comparison.curves[solver] = mean_curve(logs);
     }
-    comparison.published = plugin.published_figures(comparison.agents);
+    if (figures) comparison.published = figures->published_figures(comparison.agents);
     write_csv(staging / "compare.csv", comparison);
     write_curves(staging / "compare_curve.csv", comparison);
     {

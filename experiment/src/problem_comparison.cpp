@@ -13,7 +13,7 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/experiment/recorder.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "text_format.hpp"
 
 namespace skein {

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "formation_setup.hpp"
-#include "skein/framework/headline.hpp"
-#include "skein/framework/plugin.hpp"
-#include "skein/framework/run_record.hpp"
+#include "skein/experiment/headline.hpp"
+#include "skein/scenario/plugin.hpp"
+#include "skein/framework/loop/run_record.hpp"
 
 namespace skein::formation {
 

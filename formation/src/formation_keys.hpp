@@ -15,7 +15,7 @@
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/mission.hpp"
 #include "skein/formation/random_start.hpp"
-#include "skein/framework/scenario_keys.hpp"
+#include "skein/scenario/scenario_keys.hpp"
 
 namespace skein::formation {
 

@@ -11,9 +11,9 @@
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/mission.hpp"
-#include "skein/framework/closest_pair.hpp"
-#include "skein/framework/formation_error.hpp"
-#include "skein/framework/settled_time.hpp"
+#include "skein/framework/metrics/closest_pair.hpp"
+#include "skein/framework/metrics/formation_error.hpp"
+#include "skein/framework/metrics/settled_time.hpp"
 #include "takeover_report.hpp"
 
 namespace skein::formation {

@@ -13,7 +13,7 @@ namespace skein::formation {
 
 namespace {
 
-class FormationInstance final : public ProblemInstance {
+class FormationInstance final : public ProblemInstance, public HeadlineSource {
  public:
   explicit FormationInstance(Config config) : config_(std::move(config)) {
     if (config_.mission) mission_ = std::make_shared<const MissionSettings>(*config_.mission);
@@ -44,7 +44,7 @@ class FormationInstance final : public ProblemInstance {
   std::shared_ptr<const MissionSettings> mission_;
 };
 
-class FormationPlugin final : public ProblemPlugin {
+class FormationPlugin final : public ProblemPlugin, public PublishedFiguresSource {
  public:
   std::string name() const override { return "formation"; }
   std::string summary() const override {

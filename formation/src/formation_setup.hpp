@@ -14,7 +14,7 @@
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/formation/formation_constraints.hpp"
 #include "skein/formation/mission.hpp"
-#include "skein/framework/plugin.hpp"
+#include "skein/scenario/plugin.hpp"
 
 namespace skein::formation {
 

@@ -38,9 +38,9 @@
 #include <vector>
 
 #include "formation_setup.hpp"
-#include "skein/framework/controller.hpp"
-#include "skein/framework/cost.hpp"
-#include "skein/framework/mpc_controller.hpp"
+#include "skein/framework/mpc/controller.hpp"
+#include "skein/framework/mpc/cost.hpp"
+#include "skein/framework/mpc/mpc_controller.hpp"
 
 namespace skein::formation {
 

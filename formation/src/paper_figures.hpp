@@ -2,7 +2,7 @@
 // The paper's published figures (formation/data/paper-results.json, compiled in), in
 // the shape a comparison prints beside its own: Fig. 9b's iterations to best, Fig. 11's
 // time to a summed error below 30 m, and Table 7's computation times by fleet size.
-#include "skein/framework/published_figures.hpp"
+#include "skein/experiment/published_figures.hpp"
 
 namespace skein::formation {
 

@@ -8,7 +8,7 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
-#include "skein/framework/uniform_grid.hpp"
+#include "skein/framework/loop/uniform_grid.hpp"
 
 namespace skein::formation {
 

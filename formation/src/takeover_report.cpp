@@ -9,7 +9,7 @@
 #include "leader_takeover.hpp"
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/formation/formation_geometry.hpp"
-#include "skein/framework/formation_error.hpp"
+#include "skein/framework/metrics/formation_error.hpp"
 
 namespace skein::formation {
 

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "formation_setup.hpp"
-#include "skein/framework/plugin.hpp"
-#include "skein/framework/run_record.hpp"
+#include "skein/scenario/plugin.hpp"
+#include "skein/framework/loop/run_record.hpp"
 
 namespace skein::formation {
 

@@ -1,11 +1,11 @@
-#include "skein/framework/closest_pair.hpp"
+#include "skein/framework/metrics/closest_pair.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <tuple>
 
-#include "skein/framework/uniform_grid.hpp"
+#include "skein/framework/loop/uniform_grid.hpp"
 
 namespace skein {
 

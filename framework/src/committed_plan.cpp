@@ -1,4 +1,4 @@
-#include "skein/framework/committed_plan.hpp"
+#include "skein/framework/loop/committed_plan.hpp"
 
 #include <algorithm>
 #include <vector>

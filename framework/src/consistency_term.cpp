@@ -1,4 +1,4 @@
-#include "skein/framework/consistency_term.hpp"
+#include "skein/framework/mpc/terms/consistency_term.hpp"
 
 namespace skein {
 

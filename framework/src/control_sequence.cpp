@@ -1,6 +1,6 @@
-#include "skein/framework/control_sequence.hpp"
+#include "skein/framework/mpc/control_sequence.hpp"
 
-#include "skein/framework/dynamics.hpp"
+#include "skein/framework/mpc/dynamics.hpp"
 #include "skein/framework/error.hpp"
 
 namespace skein {

@@ -1,4 +1,4 @@
-#include "skein/framework/cost.hpp"
+#include "skein/framework/mpc/cost.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "skein/framework/cost_term.hpp"
+#include "skein/framework/mpc/cost_term.hpp"
 
 #include "skein/framework/error.hpp"
 

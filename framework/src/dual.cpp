@@ -1,4 +1,4 @@
-#include "skein/framework/dual.hpp"
+#include "skein/framework/optimization/dual.hpp"
 
 namespace skein {
 

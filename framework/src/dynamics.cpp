@@ -1,4 +1,4 @@
-#include "skein/framework/dynamics.hpp"
+#include "skein/framework/mpc/dynamics.hpp"
 
 #include "skein/framework/error.hpp"
 

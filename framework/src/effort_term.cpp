@@ -1,4 +1,4 @@
-#include "skein/framework/effort_term.hpp"
+#include "skein/framework/mpc/terms/effort_term.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "skein/framework/floor_constraint.hpp"
+#include "skein/framework/mpc/constraints/floor_constraint.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "skein/framework/formation_error.hpp"
+#include "skein/framework/metrics/formation_error.hpp"
 
 #include <algorithm>
 #include <string>

@@ -1,4 +1,4 @@
-#include "skein/framework/horizon.hpp"
+#include "skein/framework/mpc/horizon.hpp"
 
 #include <cmath>
 #include <limits>

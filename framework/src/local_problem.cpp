@@ -1,4 +1,4 @@
-#include "skein/framework/local_problem.hpp"
+#include "skein/framework/optimization/local_problem.hpp"
 
 #include <cmath>
 #include <limits>

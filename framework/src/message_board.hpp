@@ -15,9 +15,9 @@
 
 #include <Eigen/Core>
 
-#include "skein/framework/committed_plan.hpp"
-#include "skein/framework/fault_model.hpp"
-#include "skein/framework/prediction.hpp"
+#include "skein/framework/loop/committed_plan.hpp"
+#include "skein/framework/loop/fault_model.hpp"
+#include "skein/framework/mpc/prediction.hpp"
 
 namespace skein {
 

@@ -1,7 +1,7 @@
-#include "skein/framework/mpc_controller.hpp"
+#include "skein/framework/mpc/mpc_controller.hpp"
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/mpc_problem.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
 
 namespace skein {
 

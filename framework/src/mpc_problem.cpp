@@ -1,4 +1,4 @@
-#include "skein/framework/mpc_problem.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "skein/framework/network.hpp"
+#include "skein/framework/loop/network.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "skein/framework/options.hpp"
+#include "skein/framework/optimization/options.hpp"
 
 #include <charconv>
 #include <cmath>

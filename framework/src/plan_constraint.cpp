@@ -1,4 +1,4 @@
-#include "skein/framework/plan_constraint.hpp"
+#include "skein/framework/mpc/plan_constraint.hpp"
 
 #include "skein/framework/error.hpp"
 

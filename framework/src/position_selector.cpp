@@ -1,4 +1,4 @@
-#include "skein/framework/position_selector.hpp"
+#include "skein/framework/mpc/position_selector.hpp"
 
 #include <algorithm>
 #include <string>

@@ -1,4 +1,4 @@
-#include "skein/framework/prediction.hpp"
+#include "skein/framework/mpc/prediction.hpp"
 
 #include <cmath>
 #include <string>

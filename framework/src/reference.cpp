@@ -1,4 +1,4 @@
-#include "skein/framework/reference.hpp"
+#include "skein/framework/mpc/reference.hpp"
 
 #include <string>
 

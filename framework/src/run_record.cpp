@@ -1,9 +1,9 @@
-#include "skein/framework/run_record.hpp"
+#include "skein/framework/loop/run_record.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "skein/framework/closest_pair.hpp"
+#include "skein/framework/metrics/closest_pair.hpp"
 #include "skein/framework/error.hpp"
 
 namespace skein {

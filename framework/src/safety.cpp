@@ -1,9 +1,9 @@
-#include "skein/framework/safety.hpp"
+#include "skein/framework/loop/safety.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "skein/framework/closest_approach.hpp"
+#include "skein/framework/mpc/terms/closest_approach.hpp"
 #include "skein/framework/error.hpp"
 
 namespace skein {

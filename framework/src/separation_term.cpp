@@ -1,9 +1,9 @@
-#include "skein/framework/separation_term.hpp"
+#include "skein/framework/mpc/terms/separation_term.hpp"
 
 #include <cmath>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/separation_constraint.hpp"
+#include "skein/framework/mpc/constraints/separation_constraint.hpp"
 
 namespace skein {
 

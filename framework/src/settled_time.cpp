@@ -1,4 +1,4 @@
-#include "skein/framework/settled_time.hpp"
+#include "skein/framework/metrics/settled_time.hpp"
 
 namespace skein {
 

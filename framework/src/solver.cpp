@@ -1,4 +1,4 @@
-#include "skein/framework/solver.hpp"
+#include "skein/framework/optimization/solver.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "skein/framework/solver_registry.hpp"
+#include "skein/framework/optimization/solver_registry.hpp"
 
 #include "skein/framework/error.hpp"
 

@@ -1,4 +1,4 @@
-#include "skein/framework/spatial_partition.hpp"
+#include "spatial_partition.hpp"
 
 #include <algorithm>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "skein/framework/terminal_term.hpp"
+#include "skein/framework/mpc/terms/terminal_term.hpp"
 
 #include <cmath>
 

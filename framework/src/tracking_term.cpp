@@ -1,4 +1,4 @@
-#include "skein/framework/tracking_term.hpp"
+#include "skein/framework/mpc/terms/tracking_term.hpp"
 
 #include "skein/framework/error.hpp"
 

@@ -92,4 +92,92 @@ class Reader {
   std::size_t position_ = 0;
 };
 
+// Codecs: a record's fields listed once, in a function template over `io`, serve both
+// directions. `Put` writes each field it is handed, `Get` reads each into the field it
+// is handed, in the same order:
+//
+//   template <class Io, class S>  // S: SolveResult or const SolveResult
+//   void transfer(Io& io, S& solve) { io(solve.status); io(solve.best); ... }
+//
+// An optional travels as a flag and then its value; a list as its size and then each
+// item; a matrix as its rows, columns and values; a trivially copyable value as its
+// bytes; any other struct through the `transfer` overload found for it by argument-
+// dependent lookup.
+class Put {
+ public:
+  explicit Put(Writer& out) : out_(out) {}
+  template <typename T>
+  void operator()(const T& value) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      out_.put(value);
+    } else if constexpr (std::is_trivially_copyable_v<T>) {
+      out_.put(value);
+    } else {
+      transfer(*this, value);
+    }
+  }
+  template <typename S, int R, int C, int O, int MR, int MC>
+  void operator()(const Eigen::Matrix<S, R, C, O, MR, MC>& matrix) {
+    out_.put_matrix(matrix);
+  }
+  template <typename T>
+  void operator()(const std::optional<T>& value) {
+    out_.put(value.has_value());
+    if (value) (*this)(*value);
+  }
+  template <typename T>
+  void operator()(const std::vector<T>& items) {
+    out_.put(static_cast<std::uint64_t>(items.size()));
+    for (const T& item : items) (*this)(item);
+  }
+  // Only a matrix's column count (its rows stay behind): for the stub of a broadcast
+  // whose states another process holds.
+  template <typename Derived>
+  void columns(const Eigen::PlainObjectBase<Derived>& matrix) {
+    out_.put(static_cast<int>(matrix.cols()));
+  }
+
+ private:
+  Writer& out_;
+};
+
+class Get {
+ public:
+  explicit Get(Reader& in) : in_(in) {}
+  template <typename T>
+  void operator()(T& value) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      value = in_.get_string();
+    } else if constexpr (std::is_trivially_copyable_v<T>) {
+      value = in_.get<T>();
+    } else {
+      transfer(*this, value);
+    }
+  }
+  template <typename S, int R, int C, int O, int MR, int MC>
+  void operator()(Eigen::Matrix<S, R, C, O, MR, MC>& matrix) {
+    matrix = in_.get_matrix<Eigen::Matrix<S, R, C, O, MR, MC>>();
+  }
+  template <typename T>
+  void operator()(std::optional<T>& value) {
+    value.reset();
+    if (!in_.get<bool>()) return;
+    T item;
+    (*this)(item);
+    value = std::move(item);
+  }
+  template <typename T>
+  void operator()(std::vector<T>& items) {
+    items.resize(in_.get<std::uint64_t>());
+    for (T& item : items) (*this)(item);
+  }
+  template <typename Derived>
+  void columns(Eigen::PlainObjectBase<Derived>& matrix) {
+    matrix.resize(0, in_.get<int>());
+  }
+
+ private:
+  Reader& in_;
+};
+
 }  // namespace skein::wire

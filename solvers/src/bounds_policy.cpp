@@ -1,7 +1,7 @@
 #include "skein/solvers/bounds_policy.hpp"
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/options.hpp"
+#include "skein/framework/optimization/options.hpp"
 
 namespace skein::solvers {
 

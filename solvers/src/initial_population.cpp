@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "skein/framework/options.hpp"
+#include "skein/framework/optimization/options.hpp"
 #include "skein/solvers/bounds_policy.hpp"
 
 namespace skein::solvers {

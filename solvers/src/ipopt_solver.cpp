@@ -13,7 +13,7 @@
 #include <set>
 #include <sstream>
 
-#include "skein/framework/differentiable_function_problem.hpp"
+#include "skein/framework/optimization/differentiable_function_problem.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/solvers/starting_point.hpp"
 

@@ -9,7 +9,7 @@ step("configure consumer" ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${
 step("build consumer" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 step("run consumer" ${WORK_DIR}/build/consumer)
 message(STATUS "consumer printed: ${last_output}")
-if(NOT EXISTS ${WORK_DIR}/prefix/bin/skein OR NOT EXISTS ${WORK_DIR}/prefix/include/skein/framework/solver.hpp)
+if(NOT EXISTS ${WORK_DIR}/prefix/bin/skein OR NOT EXISTS ${WORK_DIR}/prefix/include/skein/framework/optimization/solver.hpp)
   message(FATAL_ERROR "install tree lacks the tool or the public headers")
 endif()
 if(NOT EXISTS ${WORK_DIR}/prefix/share/skein/skein_plot.py)

@@ -7,7 +7,7 @@
 
 #include "skein/formation/random_start.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/mpc_problem.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "test_support.hpp"
 

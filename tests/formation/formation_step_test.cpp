@@ -3,7 +3,7 @@
 // long DE run.
 #include <gtest/gtest.h>
 
-#include "skein/framework/mpc_problem.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "test_support.hpp"
 

@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "skein/experiment/result_text.hpp"
-#include "skein/framework/scenario.hpp"
+#include "skein/scenario/scenario.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "test_support.hpp"
 

@@ -12,7 +12,7 @@
 
 #include "skein/formation/mission.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "test_support.hpp"

@@ -12,10 +12,10 @@
 
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/random_start.hpp"
-#include "skein/framework/closest_pair.hpp"
+#include "skein/framework/metrics/closest_pair.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
-#include "skein/framework/run_record.hpp"
+#include "skein/framework/loop/run_record.hpp"
 
 namespace skein::formation {
 namespace {

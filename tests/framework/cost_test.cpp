@@ -1,9 +1,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "skein/framework/cost.hpp"
+#include "skein/framework/mpc/cost.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/mpc_problem.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 
 namespace skein {

@@ -8,9 +8,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "skein/framework/dual.hpp"
+#include "skein/framework/optimization/dual.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/mpc_problem.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
 #include "skein/framework/random.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "test_support.hpp"

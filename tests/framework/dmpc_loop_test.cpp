@@ -5,9 +5,9 @@
 
 #include <mutex>
 
-#include "skein/framework/dmpc_loop.hpp"
+#include "skein/framework/loop/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/mpc_controller.hpp"
+#include "skein/framework/mpc/mpc_controller.hpp"
 #include "skein/framework/random.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 

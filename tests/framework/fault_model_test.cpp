@@ -11,8 +11,9 @@
 #include <vector>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/fault_model.hpp"
-#include "skein/framework/scenario_node.hpp"
+#include "skein/framework/loop/fault_model.hpp"
+#include "skein/scenario/fault_keys.hpp"
+#include "skein/scenario/scenario_node.hpp"
 
 namespace skein {
 namespace {

@@ -11,15 +11,15 @@
 #include <filesystem>
 #include <limits>
 
-#include "skein/framework/dmpc_loop.hpp"
-#include "skein/framework/dual.hpp"
+#include "skein/framework/loop/dmpc_loop.hpp"
+#include "skein/framework/optimization/dual.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/function_problem.hpp"
-#include "skein/framework/horizon.hpp"
+#include "skein/framework/optimization/function_problem.hpp"
+#include "skein/framework/mpc/horizon.hpp"
 #include "skein/experiment/recorder.hpp"
-#include "skein/framework/run_record.hpp"
-#include "skein/framework/scenario.hpp"
-#include "skein/framework/solver.hpp"
+#include "skein/framework/loop/run_record.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/framework/optimization/solver.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 #include "test_support.hpp"
 

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/network.hpp"
-#include "skein/framework/scenario.hpp"
+#include "skein/framework/loop/network.hpp"
+#include "skein/scenario/scenario.hpp"
 
 namespace skein {
 namespace {

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/options.hpp"
+#include "skein/framework/optimization/options.hpp"
 
 namespace skein {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "skein/experiment/recorder.hpp"
 #include "skein/experiment/result_text.hpp"
-#include "skein/framework/headline.hpp"
+#include "skein/experiment/headline.hpp"
 #include "test_support.hpp"
 
 namespace skein {

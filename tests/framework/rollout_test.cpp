@@ -4,7 +4,7 @@
 #include <utility>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/prediction.hpp"
+#include "skein/framework/mpc/prediction.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 
 namespace skein {

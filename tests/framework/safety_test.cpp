@@ -3,10 +3,10 @@
 
 #include <random>
 
-#include "skein/framework/committed_plan.hpp"
-#include "skein/framework/dmpc_loop.hpp"
+#include "skein/framework/loop/committed_plan.hpp"
+#include "skein/framework/loop/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/safety.hpp"
+#include "skein/framework/loop/safety.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 #include "../../framework/src/message_board.hpp"
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/scenario_keys.hpp"
+#include "skein/scenario/scenario_keys.hpp"
 
 namespace skein {
 namespace {

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/scenario_node.hpp"
+#include "skein/scenario/scenario_node.hpp"
 
 namespace skein {
 namespace {

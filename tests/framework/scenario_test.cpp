@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/scenario.hpp"
+#include "skein/scenario/scenario.hpp"
 #include "test_support.hpp"
 
 namespace skein {

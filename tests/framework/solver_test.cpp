@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/solver_registry.hpp"
+#include "skein/framework/optimization/solver_registry.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "test_support.hpp"
 

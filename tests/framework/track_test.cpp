@@ -3,8 +3,8 @@
 #include <cmath>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/run_record.hpp"
-#include "skein/framework/track.hpp"
+#include "skein/framework/loop/run_record.hpp"
+#include "skein/framework/loop/track.hpp"
 
 namespace skein {
 namespace {

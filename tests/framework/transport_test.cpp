@@ -9,8 +9,8 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/random.hpp"
-#include "skein/framework/scenario_run.hpp"
-#include "skein/framework/spatial_partition.hpp"
+#include "skein/scenario/scenario_run.hpp"
+#include "spatial_partition.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "test_support.hpp"

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/scenario.hpp"
-#include "skein/framework/scenario_node.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_node.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 

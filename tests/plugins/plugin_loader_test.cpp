@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/scenario.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/framework/version.hpp"
 #include "skein/plugins/plugin_loader.hpp"
 #include "test_support.hpp"

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/plugin_export.hpp"
+#include "skein/scenario/plugin_export.hpp"
 #include "skein/rendezvous/rendezvous_plugin.hpp"
 
 namespace {

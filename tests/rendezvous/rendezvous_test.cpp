@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 #include "skein/rendezvous/rendezvous_costs.hpp"

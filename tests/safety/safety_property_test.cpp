@@ -23,12 +23,12 @@
 
 #include <gtest/gtest.h>
 
-#include "skein/framework/mpc_problem.hpp"
-#include "skein/framework/run_record.hpp"
-#include "skein/framework/scenario.hpp"
-#include "skein/framework/scenario_run.hpp"
-#include "skein/framework/solver.hpp"
-#include "skein/framework/solver_registry.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
+#include "skein/framework/loop/run_record.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_run.hpp"
+#include "skein/framework/optimization/solver.hpp"
+#include "skein/framework/optimization/solver_registry.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "test_support.hpp"

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/scenario.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/function_problem.hpp"
+#include "skein/framework/optimization/function_problem.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "test_support.hpp"
 

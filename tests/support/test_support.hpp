@@ -16,13 +16,13 @@
 
 #include <gtest/gtest.h>
 
-#include "skein/framework/constrained_function_problem.hpp"
-#include "skein/framework/dmpc_loop.hpp"
+#include "skein/framework/optimization/constrained_function_problem.hpp"
+#include "skein/framework/loop/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/differentiable_function_problem.hpp"
-#include "skein/framework/function_problem.hpp"
-#include "skein/framework/run_record.hpp"
-#include "skein/framework/scenario_run.hpp"
+#include "skein/framework/optimization/differentiable_function_problem.hpp"
+#include "skein/framework/optimization/function_problem.hpp"
+#include "skein/framework/loop/run_record.hpp"
+#include "skein/scenario/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 

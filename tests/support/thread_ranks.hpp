@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/transport.hpp"
+#include "skein/framework/loop/transport.hpp"
 
 namespace skein::testing {
 

@@ -7,10 +7,10 @@
 #include <numeric>
 #include <optional>
 
-#include "skein/framework/closest_pair.hpp"
+#include "skein/framework/metrics/closest_pair.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/formation_error.hpp"
-#include "skein/framework/scenario_keys.hpp"
+#include "skein/framework/metrics/formation_error.hpp"
+#include "skein/scenario/scenario_keys.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 #include "skein/rendezvous/rendezvous_costs.hpp"
 

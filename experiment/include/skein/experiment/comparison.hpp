@@ -19,11 +19,11 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/dmpc_loop.hpp"
-#include "skein/framework/plugin.hpp"
-#include "skein/framework/published_figures.hpp"
-#include "skein/framework/scenario.hpp"
-#include "skein/framework/solver_registry.hpp"
+#include "skein/framework/loop/dmpc_loop.hpp"
+#include "skein/scenario/plugin.hpp"
+#include "skein/experiment/published_figures.hpp"
+#include "skein/scenario/scenario.hpp"
+#include "skein/framework/optimization/solver_registry.hpp"
 
 namespace skein {
 

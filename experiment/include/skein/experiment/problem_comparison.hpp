@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/plugin.hpp"
-#include "skein/framework/solver.hpp"
-#include "skein/framework/solver_registry.hpp"
+#include "skein/scenario/plugin.hpp"
+#include "skein/framework/optimization/solver.hpp"
+#include "skein/framework/optimization/solver_registry.hpp"
 
 namespace skein {
 

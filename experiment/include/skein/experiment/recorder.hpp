@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/scenario_run.hpp"
+#include "skein/scenario/scenario_run.hpp"
 
 namespace skein {
 

@@ -4,7 +4,7 @@
 // rounded for reading. summary.json keeps every value exact.
 #include <string>
 
-#include "skein/framework/headline.hpp"
+#include "skein/experiment/headline.hpp"
 
 namespace skein {
 

@@ -7,7 +7,7 @@
 
 #include "skein/formation/circle_guidance.hpp"
 #include "skein/formation/fixed_wing.hpp"
-#include "skein/framework/controller.hpp"
+#include "skein/framework/mpc/controller.hpp"
 
 namespace skein::formation {
 

@@ -15,7 +15,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "skein/framework/differentiable_dynamics.hpp"
+#include "skein/framework/mpc/differentiable_dynamics.hpp"
 
 namespace skein::formation {
 

@@ -20,8 +20,8 @@
 #include <memory>
 
 #include "skein/formation/fixed_wing.hpp"
-#include "skein/framework/floor_constraint.hpp"
-#include "skein/framework/separation_constraint.hpp"
+#include "skein/framework/mpc/constraints/floor_constraint.hpp"
+#include "skein/framework/mpc/constraints/separation_constraint.hpp"
 
 namespace skein::formation {
 

@@ -33,9 +33,9 @@
 #include <Eigen/Core>
 
 #include "skein/formation/fixed_wing.hpp"
-#include "skein/framework/differentiable_term.hpp"
-#include "skein/framework/effort_term.hpp"
-#include "skein/framework/tracking_term.hpp"
+#include "skein/framework/mpc/differentiable_term.hpp"
+#include "skein/framework/mpc/terms/effort_term.hpp"
+#include "skein/framework/mpc/terms/tracking_term.hpp"
 
 namespace skein::formation {
 

@@ -4,7 +4,7 @@
 // take their slots in a formation around it, each with the cost of eq. 3-10.
 #include <memory>
 
-#include "skein/framework/plugin.hpp"
+#include "skein/scenario/plugin.hpp"
 
 namespace skein::formation {
 

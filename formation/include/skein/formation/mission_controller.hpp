@@ -16,7 +16,7 @@
 #include "skein/formation/circle_guidance.hpp"
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/formation/mission.hpp"
-#include "skein/framework/mpc_controller.hpp"
+#include "skein/framework/mpc/mpc_controller.hpp"
 
 namespace skein::formation {
 

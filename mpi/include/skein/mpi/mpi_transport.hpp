@@ -2,7 +2,7 @@
 // MpiTransport: a run shared by the ranks of an MPI job (Boost.MPI over Open MPI), on
 // one machine or many. Each rank runs `skein` (or a program of its own) on the same
 // scenario; the DMPC loop partitions the agents among the ranks and exchanges what they
-// decide through this transport (skein/framework/transport.hpp).
+// decide through this transport (skein/framework/loop/transport.hpp).
 //
 // MpiSession starts MPI once per process and ends it at exit; a program that uses MPI
 // itself may start it instead and hand the world communicator over.
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/transport.hpp"
+#include "skein/framework/loop/transport.hpp"
 
 namespace skein::mpi {
 

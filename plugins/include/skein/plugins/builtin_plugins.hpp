@@ -1,6 +1,6 @@
 #pragma once
 // The problem plugins built into the `skein` tool.
-#include "skein/framework/plugin.hpp"
+#include "skein/scenario/plugin.hpp"
 
 namespace skein::plugins {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/registries.hpp"
+#include "skein/scenario/registries.hpp"
 
 namespace skein::plugins {
 

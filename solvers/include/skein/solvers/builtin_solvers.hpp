@@ -1,6 +1,6 @@
 #pragma once
 // The registry of every backend built into skein.
-#include "skein/framework/solver_registry.hpp"
+#include "skein/framework/optimization/solver_registry.hpp"
 
 namespace skein::solvers {
 

@@ -16,8 +16,8 @@
 // (feasibility_rule.hpp); equality constraints are refused.
 #include <string>
 
-#include "skein/framework/options.hpp"
-#include "skein/framework/solver.hpp"
+#include "skein/framework/optimization/options.hpp"
+#include "skein/framework/optimization/solver.hpp"
 #include "skein/solvers/stopping_rule.hpp"
 
 namespace skein::solvers {

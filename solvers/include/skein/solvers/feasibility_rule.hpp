@@ -20,7 +20,7 @@
 
 #include <Eigen/Core>
 
-#include "skein/framework/local_problem.hpp"
+#include "skein/framework/optimization/local_problem.hpp"
 
 namespace skein::solvers {
 

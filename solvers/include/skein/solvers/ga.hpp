@@ -11,8 +11,8 @@
 // its bounds with probability mutation_probability. With constraints c(z) <= 0,
 // "best" (elites, tournaments, the best ever seen) follows the feasibility rule
 // (feasibility_rule.hpp).
-#include "skein/framework/options.hpp"
-#include "skein/framework/solver.hpp"
+#include "skein/framework/optimization/options.hpp"
+#include "skein/framework/optimization/solver.hpp"
 #include "skein/solvers/stopping_rule.hpp"
 
 namespace skein::solvers {

@@ -20,8 +20,8 @@
 // rule (feasibility_rule.hpp).
 #include <string>
 
-#include "skein/framework/options.hpp"
-#include "skein/framework/solver.hpp"
+#include "skein/framework/optimization/options.hpp"
+#include "skein/framework/optimization/solver.hpp"
 #include "skein/solvers/stopping_rule.hpp"
 
 namespace skein::solvers {

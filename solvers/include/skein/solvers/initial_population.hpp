@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "skein/framework/local_problem.hpp"
+#include "skein/framework/optimization/local_problem.hpp"
 #include "skein/framework/random.hpp"
 #include "skein/solvers/feasibility_rule.hpp"
 

@@ -11,8 +11,8 @@
 #include <memory>
 #include <string>
 
-#include "skein/framework/options.hpp"
-#include "skein/framework/solver.hpp"
+#include "skein/framework/optimization/options.hpp"
+#include "skein/framework/optimization/solver.hpp"
 
 namespace skein::solvers {
 

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/options.hpp"
-#include "skein/framework/solver.hpp"
+#include "skein/framework/optimization/options.hpp"
+#include "skein/framework/optimization/solver.hpp"
 
 namespace skein::solvers {
 

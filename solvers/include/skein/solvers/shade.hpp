@@ -27,8 +27,8 @@
 // successes mix the two units weights them equally.
 #include <string>
 
-#include "skein/framework/options.hpp"
-#include "skein/framework/solver.hpp"
+#include "skein/framework/optimization/options.hpp"
+#include "skein/framework/optimization/solver.hpp"
 #include "skein/solvers/stopping_rule.hpp"
 
 namespace skein::solvers {

@@ -3,8 +3,8 @@
 // clipped into the box, or the middle of the box when there is none (the first step).
 #include <Eigen/Core>
 
-#include "skein/framework/local_problem.hpp"
-#include "skein/framework/solver.hpp"
+#include "skein/framework/optimization/local_problem.hpp"
+#include "skein/framework/optimization/solver.hpp"
 #include "skein/solvers/bounds_policy.hpp"
 
 namespace skein::solvers {

@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/options.hpp"
-#include "skein/framework/solver.hpp"
+#include "skein/framework/optimization/options.hpp"
+#include "skein/framework/optimization/solver.hpp"
 #include "skein/solvers/feasibility_rule.hpp"
 
 namespace skein::solvers {

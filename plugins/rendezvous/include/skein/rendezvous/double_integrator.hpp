@@ -3,7 +3,7 @@
 // [ax_mps2, ay_mps2] in a box. Exact zero-order-hold discretisation:
 //   p' = p + v dt + a dt^2 / 2,   v' = v + a dt,
 // then the speed |v'| is capped at max_speed_mps (direction kept).
-#include "skein/framework/differentiable_dynamics.hpp"
+#include "skein/framework/mpc/differentiable_dynamics.hpp"
 
 namespace skein::rendezvous {
 

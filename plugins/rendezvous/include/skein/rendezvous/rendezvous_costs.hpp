@@ -12,11 +12,11 @@
 //                              during (q-1, q], r_a the activation distance (SeparationTerm)
 #include <Eigen/Core>
 
-#include "skein/framework/consistency_term.hpp"
-#include "skein/framework/effort_term.hpp"
-#include "skein/framework/separation_term.hpp"
-#include "skein/framework/terminal_term.hpp"
-#include "skein/framework/tracking_term.hpp"
+#include "skein/framework/mpc/terms/consistency_term.hpp"
+#include "skein/framework/mpc/terms/effort_term.hpp"
+#include "skein/framework/mpc/terms/separation_term.hpp"
+#include "skein/framework/mpc/terms/terminal_term.hpp"
+#include "skein/framework/mpc/terms/tracking_term.hpp"
 
 namespace skein::rendezvous {
 

@@ -4,7 +4,7 @@
 // It exists to show that skein's concepts are not shaped around UAVs.
 #include <memory>
 
-#include "skein/framework/plugin.hpp"
+#include "skein/scenario/plugin.hpp"
 
 namespace skein::rendezvous {
 

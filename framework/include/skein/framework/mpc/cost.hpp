@@ -1,0 +1,50 @@
+#pragma once
+// Cost: a named collection of weighted cost terms, J = sum_i w_i * term_i.
+// Terms are listed, reweighted and switched off by name (scenario files do this).
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "skein/framework/mpc/cost_term.hpp"
+
+namespace skein {
+
+class Cost {
+ public:
+  struct Entry {
+    std::shared_ptr<const CostTerm> term;
+    double weight = 1.0;
+    bool enabled = true;
+  };
+
+  // Throws Error if a term of that name is already present.
+  void add(std::shared_ptr<const CostTerm> term, double weight = 1.0);
+
+  std::vector<std::string> names() const;
+  bool contains(const std::string& name) const;
+  // The following throw InputError for an unknown name, listing the valid ones.
+  double weight(const std::string& name) const;
+  bool enabled(const std::string& name) const;
+  void set_weight(const std::string& name, double weight);  // finite, >= 0
+  void set_enabled(const std::string& name, bool enabled);
+
+  double evaluate(const CostContext& context) const;
+  // True when every enabled term of non-zero weight offers derivatives.
+  bool differentiable() const;
+  // The weighted sum on dual numbers; only for a differentiable() cost.
+  Dual evaluate_dual(const DualCostContext<Dual>& context) const;
+  Dual2 evaluate_dual(const DualCostContext<Dual2>& context) const;
+  // Weighted value of each enabled term, in insertion order.
+  std::vector<std::pair<std::string, double>> breakdown(const CostContext& context) const;
+
+  const std::vector<Entry>& entries() const { return entries_; }
+
+ private:
+  Entry& find(const std::string& name);
+  const Entry& find(const std::string& name) const;
+
+  std::vector<Entry> entries_;
+};
+
+}  // namespace skein

@@ -1,0 +1,262 @@
+#include "exchange.hpp"
+
+#include <cstring>
+#include <set>
+#include <string>
+#include <type_traits>
+
+#include "skein/framework/error.hpp"
+#include "wire.hpp"
+
+namespace skein {
+
+// A solve's answer and statistics, as a decision's record keeps them (recorded_solve);
+// found by the codecs' argument-dependent lookup (wire.hpp).
+template <class Io, class S>
+  requires std::is_same_v<std::remove_const_t<S>, SolveResult>
+void transfer(Io& io, S& solve) {
+  io(solve.status);
+  io(solve.best);
+  io(solve.cost);
+  io(solve.iterations);
+  io(solve.iterations_to_best);
+  io(solve.evaluations);
+  io(solve.wall_time_s);
+  io(solve.constraint_violation);
+  io(solve.message);
+}
+
+namespace {
+
+// Hands every other process's message (by process, as the exchanges return them) to
+// `read`, which takes one record from it at a time until the message ends.
+template <class Read>
+void read_from_others(const Transport& transport, const std::vector<std::string>& messages,
+                      Read read) {
+  for (int p = 0; p < static_cast<int>(messages.size()); ++p) {
+    if (p == transport.process()) continue;
+    wire::Reader in(messages[static_cast<std::size_t>(p)]);
+    while (!in.done()) read(in);
+  }
+}
+
+// All-gathers `out`, then reads the others' messages as read_from_others does.
+template <class Read>
+void gather_from_others(Transport& transport, wire::Writer& out, Read read) {
+  read_from_others(transport, transport.all_gather(out.bytes()), read);
+}
+
+// The codecs: each record's fields, once, for both directions (wire.hpp).
+
+// What culling needs of a receiver's view; where it is here is known everywhere.
+template <class Io, class View>
+void transfer_view(Io& io, View& view) {
+  io(view.cull);
+  if (!view.cull) return;
+  io(view.interest.reach_m);
+  io(view.interest.axes);
+  io(view.interest.always);
+  io(view.travel_m);
+}
+
+template <class Io, class P>
+void transfer_prediction(Io& io, P& prediction) {
+  io(prediction.start_time_s);
+  io(prediction.dt_s);
+  io(prediction.mode);
+  io(prediction.states);
+}
+
+// A decision as its record and the safety scheme read it.
+template <class Io, class D>
+void transfer_decision(Io& io, D& decision, bool safety_on) {
+  io(decision.control);
+  io(decision.fell_back);
+  io(decision.events);
+  if (safety_on) io(decision.proposal);  // only the safety scheme reads a proposal
+  io(decision.solve);
+}
+
+// What culling reads of a broadcast: its times, column count and bounding sphere.
+template <class Io, class B>
+void transfer_stub(Io& io, B& box) {
+  io(box.mode);
+  io(box.prediction.start_time_s);
+  io(box.prediction.dt_s);
+  io.columns(box.prediction.states);
+  for (int a = 0; a < 3; ++a) io(box.bound_center_m[a]);
+  io(box.bound_radius_m);
+}
+
+// FNV-1a's constants, over the final states a 64-bit word at a time.
+std::uint64_t final_states_hash(const RunRecord& record) {
+  std::uint64_t hash = 1469598103934665603ULL;
+  for (const Track& track : record.states) {
+    const auto last = track.back();
+    for (Eigen::Index k = 0; k < last.size(); ++k) {
+      std::uint64_t bits = 0;
+      const double value = last[k];
+      std::memcpy(&bits, &value, sizeof bits);
+      hash = (hash ^ bits) * 1099511628211ULL;
+    }
+  }
+  return hash;
+}
+
+}  // namespace
+
+void share_views(Transport& transport, const std::vector<int>& due_mine,
+                 const std::vector<Eigen::Vector3d>& positions_now,
+                 std::vector<ReceiverView>& views) {
+  wire::Writer out;
+  wire::Put put(out);
+  for (const int i : due_mine) {
+    put(i);
+    transfer_view(put, views[static_cast<std::size_t>(i)]);
+  }
+  gather_from_others(transport, out, [&](wire::Reader& in) {
+    const auto i = in.get<int>();
+    ReceiverView view;
+    view.here_m = positions_now[static_cast<std::size_t>(i)];
+    wire::Get get(in);
+    transfer_view(get, view);
+    views[static_cast<std::size_t>(i)] = std::move(view);
+  });
+}
+
+bool whole_everywhere(const Mailbox& box) { return box.plan || box.published_after_tick < 0; }
+
+void send_needed_predictions(Transport& transport, const DueReceivers& r,
+                             ArrivedPredictions& arrived) {
+  const int me = transport.process();
+  std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
+  std::vector<std::set<std::pair<int, int>>> sent(out.size());
+  for (const int i : r.due) {
+    const auto to = static_cast<std::size_t>(r.owner[static_cast<std::size_t>(i)]);
+    if (static_cast<int>(to) == me) continue;
+    const Agent& receiver = r.agents[static_cast<std::size_t>(i)];
+    const auto horizon = receiver.controller->prediction_horizon();
+    if (!horizon) continue;
+    const WindowClock clock{*horizon, r.tick, r.base_period_s,
+                            r.plan_step_ticks[static_cast<std::size_t>(i)]};
+    for (const auto& [j, box] : r.heard_boxes[static_cast<std::size_t>(i)]) {
+      if (whole_everywhere(*box)) continue;
+      std::optional<WindowLayout> layout;
+      if (r.views[static_cast<std::size_t>(i)].culls(*box, r.agents[static_cast<std::size_t>(j)],
+                                                     receiver, clock, j, layout)) {
+        continue;
+      }
+      if (!sent[to].insert({j, box->published_after_tick}).second) continue;
+      wire::Put put(out[to]);
+      put(j);
+      put(box->published_after_tick);
+      transfer_prediction(put, box->prediction);
+      put(box->prediction.controls.values());
+    }
+  }
+  std::vector<std::string> outgoing;
+  outgoing.reserve(out.size());
+  for (auto& w : out) outgoing.push_back(std::move(w.bytes()));
+  read_from_others(transport, transport.all_to_all(outgoing), [&](wire::Reader& in) {
+    const auto j = in.get<int>();
+    const auto published_after_tick = in.get<int>();
+    Prediction prediction;
+    wire::Get get(in);
+    transfer_prediction(get, prediction);
+    prediction.controls = ControlSequence(in.get_matrix<Eigen::MatrixXd>());
+    // The positions and bounding sphere are computed here as the sender computed
+    // them: the same code on the same bits.
+    auto box = std::make_shared<Mailbox>(
+        post(*r.agents[static_cast<std::size_t>(j)].dynamics, std::move(prediction)));
+    box->published_after_tick = published_after_tick;
+    arrived[{j, published_after_tick}] = std::move(box);
+  });
+}
+
+void share_decisions(Transport& transport, const std::vector<int>& due_mine,
+                     std::vector<ControlDecision>& decisions,
+                     std::vector<std::shared_ptr<Mailbox>>& posted, int tick, bool safety_on) {
+  wire::Writer out;
+  wire::Put put(out);
+  for (const int i : due_mine) {
+    const ControlDecision& d = decisions[static_cast<std::size_t>(i)];
+    put(i);
+    transfer_decision(put, d, safety_on);
+    if (safety_on) {
+      put(d.broadcast.mode);
+    } else {
+      transfer_stub(put, *posted[static_cast<std::size_t>(i)]);
+    }
+  }
+  gather_from_others(transport, out, [&](wire::Reader& in) {
+    const auto i = static_cast<std::size_t>(in.get<int>());
+    wire::Get get(in);
+    ControlDecision d;
+    transfer_decision(get, d, safety_on);
+    if (safety_on) {
+      get(d.broadcast.mode);
+    } else {
+      auto box = std::make_shared<Mailbox>();
+      box->published_after_tick = tick;
+      transfer_stub(get, *box);
+      box->prediction.mode = box->mode;
+      box->contents_elsewhere = true;
+      posted[i] = std::move(box);
+    }
+    decisions[i] = std::move(d);
+  });
+}
+
+void share_refusals(Transport& transport, const std::vector<int>& due_mine,
+                    std::vector<std::string>& refusals) {
+  wire::Writer out;
+  for (const int i : due_mine) {
+    out.put(i);
+    out.put(refusals[static_cast<std::size_t>(i)]);
+  }
+  gather_from_others(transport, out, [&](wire::Reader& in) {
+    const auto i = in.get<int>();
+    refusals[static_cast<std::size_t>(i)] = in.get_string();
+  });
+}
+
+void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecord& record) {
+  wire::Writer out;
+  // Every rank stepped every agent itself: the same build on the same kind of machine
+  // gives the same bits, and a rank whose arithmetic differs (another CPU or libm) is
+  // caught here rather than writing a run that is not the one-process run.
+  const std::uint64_t states_hash = final_states_hash(record);
+  out.put(states_hash);
+  out.put(record.predictions_delivered);
+  out.put(record.predictions_culled);
+  out.put(transport.bytes_sent());
+  for (std::size_t i = 0; i < owner.size(); ++i) {
+    if (owner[i] != transport.process()) continue;
+    out.put(static_cast<int>(i));
+    out.put(std::string(record.heard_ever[i].begin(), record.heard_ever[i].end()));
+  }
+  const auto all = transport.all_gather(out.bytes());
+  record.predictions_delivered = 0;
+  record.predictions_culled = 0;
+  record.bytes_exchanged = 0;
+  for (std::size_t p = 0; p < all.size(); ++p) {
+    wire::Reader in(all[p]);
+    if (in.get<std::uint64_t>() != states_hash) {
+      throw Error("process " + std::to_string(p) + " of " + std::to_string(all.size()) +
+                  " ended the run in other states than process " +
+                  std::to_string(transport.process()) +
+                  ": every process steps every agent, so all must run the same build of "
+                  "skein on the same kind of processor, with the same libraries");
+    }
+    record.predictions_delivered += in.get<long long>();
+    record.predictions_culled += in.get<long long>();
+    record.bytes_exchanged += in.get<long long>();
+    while (!in.done()) {
+      const auto i = static_cast<std::size_t>(in.get<int>());
+      const std::string row = in.get_string();
+      record.heard_ever[i].assign(row.begin(), row.end());
+    }
+  }
+}
+
+}  // namespace skein

@@ -1,0 +1,69 @@
+#pragma once
+// The exchanges of a run shared by several processes (transport.hpp). Internal to the
+// DMPC loop. Each is collective: every process calls it at the same point of the same
+// tick. Each record's fields are listed once, in a codec (wire.hpp) that serves both
+// the process that puts them and the processes that get them.
+#include <map>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "delivery.hpp"
+#include "message_board.hpp"
+#include "skein/framework/loop/agent.hpp"
+#include "skein/framework/loop/run_record.hpp"
+#include "skein/framework/loop/transport.hpp"
+
+namespace skein {
+
+// What each due receiver heard, as (sender, box).
+using HeardBoxes = std::vector<std::vector<std::pair<int, const Mailbox*>>>;
+// Predictions sent to this process for its receivers, by (sender, the tick it was
+// published after).
+using ArrivedPredictions = std::map<std::pair<int, int>, std::shared_ptr<const Mailbox>>;
+
+// Every process learns what the others' due receivers can feel.
+void share_views(Transport& transport, const std::vector<int>& due_mine,
+                 const std::vector<Eigen::Vector3d>& positions_now,
+                 std::vector<ReceiverView>& views);
+
+// Whether every process holds this broadcast whole: the initial broadcasts (every
+// process computes them) and committed plans (every process keeps all of them).
+bool whole_everywhere(const Mailbox& box);
+
+// What the due receivers of this tick need to lay out their windows.
+struct DueReceivers {
+  const std::vector<int>& due;
+  const std::vector<int>& owner;        // per agent: the process that decides it
+  const std::vector<int>& plan_step_ticks;  // per agent: its horizon's dt in base periods
+  const HeardBoxes& heard_boxes;
+  const std::vector<ReceiverView>& views;
+  const std::vector<Agent>& agents;
+  int tick = 0;
+  double base_period_s = 0.0;
+};
+
+// Sends each other process the predictions of this process's agents that its due
+// receivers heard and need (culling leaves out the rest), each once; fills `arrived`
+// with those sent here.
+void send_needed_predictions(Transport& transport, const DueReceivers& receivers,
+                             ArrivedPredictions& arrived);
+
+// Every process learns every decision of this tick: the control and the record of
+// each, with the safety scheme its proposal, and without it what culling reads of each
+// new broadcast; a broadcast decided elsewhere is kept here as that alone.
+void share_decisions(Transport& transport, const std::vector<int>& due_mine,
+                     std::vector<ControlDecision>& decisions,
+                     std::vector<std::shared_ptr<Mailbox>>& posted, int tick, bool safety_on);
+
+// Every process learns why each of the others' proposals was refused (empty: adopted).
+void share_refusals(Transport& transport, const std::vector<int>& due_mine,
+                    std::vector<std::string>& refusals);
+
+// At the end, the tallies each process kept for its own receivers, summed, and the
+// bytes all of them sent; throws Error if another process ended in other states.
+void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecord& record);
+
+}  // namespace skein

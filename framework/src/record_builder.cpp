@@ -1,0 +1,69 @@
+#include "record_builder.hpp"
+
+namespace skein {
+
+RecordBuilder::RecordBuilder(const std::vector<Agent>& agents, int tick_count,
+                             const std::vector<int>& ticks_per_decision) {
+  const std::size_t n = agents.size();
+  // Each series is one block sized for the whole run (tick_count + 1 ticks).
+  record_.states.resize(n);
+  record_.controls.resize(n);
+  record_.positions_m.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    record_.states[i].reserve(tick_count + 1);
+    record_.controls[i].reserve(tick_count + 1);
+    record_.positions_m[i].reserve(tick_count + 1);
+  }
+  // At most one decision per agent at each of its controller's ticks before the last,
+  // and one dropout each: grown by doubling, the list could hold twice that, and thrice
+  // while it moves.
+  std::size_t most_decisions = n;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int period = ticks_per_decision[i];
+    most_decisions += static_cast<std::size_t>((tick_count + period - 1) / period);
+  }
+  record_.decisions.reserve(most_decisions);
+  record_.heard_ever.assign(n, std::vector<char>(n, 0));
+  for (const Agent& agent : agents) {
+    record_.agents.push_back({agent.id, agent.name, agent.role, agent.dynamics->state_names(),
+                              agent.dynamics->control_names()});
+  }
+}
+
+void RecordBuilder::dropout(const Agent& agent, double time_s, bool leader) {
+  DecisionRecord entry;
+  entry.time_s = time_s;
+  entry.agent_id = agent.id;
+  entry.controller = agent.controller->name();
+  entry.events.push_back(leader ? "leader_lost" : "dropout");
+  record_.decisions.push_back(std::move(entry));
+}
+
+void RecordBuilder::decision(const Agent& agent, const ControlInput& input,
+                             ControlDecision&& decision, bool refused) {
+  DecisionRecord entry;
+  entry.step = input.step;
+  entry.time_s = input.time_s;
+  entry.agent_id = agent.id;
+  entry.controller = agent.controller->name();
+  entry.solve = std::move(decision.solve);
+  entry.fell_back = decision.fell_back;
+  entry.refused = refused;
+  entry.injected_failure = input.solver_fails;
+  entry.events = std::move(decision.events);
+  record_.decisions.push_back(std::move(entry));
+}
+
+void RecordBuilder::decision_step(double time_s, double wall_time_s) {
+  record_.step_times_s.push_back(time_s);
+  record_.step_wall_times_s.push_back(wall_time_s);
+}
+
+void RecordBuilder::sample(const Agent& agent, const Eigen::VectorXd& control) {
+  const auto i = static_cast<std::size_t>(agent.id);
+  record_.states[i].push_back(agent.state);
+  record_.controls[i].push_back(control);
+  record_.positions_m[i].push_back(agent.dynamics->position_m(agent.state));
+}
+
+}  // namespace skein

@@ -1,0 +1,144 @@
+#include "run_limits.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "delivery.hpp"
+#include "skein/framework/error.hpp"
+
+namespace skein {
+
+namespace {
+
+// The machine's memory, or the container's where a cgroup (v2) limits it lower.
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page_size = ::sysconf(_SC_PAGE_SIZE);
+  double bytes = pages > 0 && page_size > 0
+                     ? static_cast<double>(pages) * static_cast<double>(page_size)
+                     : std::numeric_limits<double>::infinity();
+  std::ifstream cgroup("/sys/fs/cgroup/memory.max");
+  double limit = 0.0;
+  if (cgroup >> limit && limit > 0.0) bytes = std::min(bytes, limit);  // "max" reads as no limit
+  return bytes;
+}
+
+std::string gibibytes(double bytes) {
+  std::ostringstream text;
+  text << std::setprecision(3) << bytes / (1024.0 * 1024.0 * 1024.0) << " GiB";
+  return text.str();
+}
+
+// What one agent adds to the run's memory: per tick, in its inbox, in its decisions.
+struct AgentMemory {
+  double per_tick = 0.0;
+  double inbox_words = 0.0;        // what every pair keeps of the last broadcast heard
+  double inbox_predictions = 0.0;  // the predictions themselves, where culling cannot apply
+  double decisions = 0.0;
+  int horizon_steps = 0;
+};
+
+AgentMemory agent_memory(const Agent& agent, double agent_count, int ticks_per_decision,
+                         long long tick_count, bool culling) {
+  AgentMemory memory;
+  const double state = static_cast<double>(agent.dynamics->state_dim());
+  const double control = static_cast<double>(agent.dynamics->control_dim());
+  memory.per_tick = 8.0 * (state + control + 3.0);  // one column of each track (track.hpp)
+  const auto horizon = agent.controller->prediction_horizon();
+  const double steps = horizon ? static_cast<double>(horizon->steps) : 0.0;
+  memory.horizon_steps = horizon ? horizon->steps : 0;
+  // Every pair keeps what it last heard (a pointer), a word and a flag. The
+  // predictions themselves reach every neighbour unless culling can leave some out
+  // (the controller reads less than everyone and the dynamics bound their travel);
+  // how many it leaves out is not known before the run, so then none is charged.
+  memory.inbox_words = (agent_count - 1.0) * (static_cast<double>(sizeof(NeighbourWord)) + 16.0 + 1.0);
+  bool culled = false;
+  if (culling && horizon) {
+    ControlInput before_any;
+    before_any.agent_id = agent.id;
+    before_any.state = agent.state;
+    culled = receiver_view(agent, *horizon, before_any, Eigen::Vector3d::Zero(), true).cull;
+  }
+  if (!culled) memory.inbox_predictions = (agent_count - 1.0) * (steps + 1.0) * 8.0 * (state + 3.0);
+  const double decision_count =
+      static_cast<double>(tick_count) / static_cast<double>(ticks_per_decision) + 1.0;
+  // The entry and its answer (recorded_solve drops the log and population).
+  memory.decisions =
+      decision_count * (static_cast<double>(sizeof(DecisionRecord)) + 8.0 * steps * control);
+  return memory;
+}
+
+}  // namespace
+
+int whole_ratio(double numerator, double denominator, const std::string& what) {
+  const auto steps = steps_per_period(numerator, denominator);
+  if (!steps) {
+    throw InputError(what + " (" + number_text(numerator) +
+                     " s) must be a whole multiple of the base period (" +
+                     number_text(denominator) + " s)");
+  }
+  return *steps;
+}
+
+int checked_tick_count(const LoopSettings& settings) {
+  if (!std::isfinite(settings.base_period_s) || settings.base_period_s <= 0.0) {
+    throw InputError("base_period_s must be > 0 (got " + number_text(settings.base_period_s) +
+                     ")");
+  }
+  if (!std::isfinite(settings.duration_s) || settings.duration_s <= 0.0) {
+    throw InputError("duration_s must be > 0 (got " + number_text(settings.duration_s) + ")");
+  }
+  if (settings.threads < 0) throw InputError("threads must be >= 0");
+  // Ticks are counted in int; far below that a run is already days of wall time.
+  const double ticks = settings.duration_s / settings.base_period_s;
+  if (!(ticks <= static_cast<double>(max_tick_count))) {
+    throw InputError("duration_s / base_period_s = " + number_text(settings.duration_s) + " / " +
+                     number_text(settings.base_period_s) + " is " + number_text(ticks) +
+                     " ticks; a run may take at most " + std::to_string(max_tick_count) +
+                     " ticks (shorten duration_s or lengthen base_period_s)");
+  }
+  return whole_ratio(settings.duration_s, settings.base_period_s, "duration_s");
+}
+
+// Heap overheads and solver work space come on top of the bound, so it is compared with
+// a share of the machine's memory, not all of it.
+void check_memory(const std::vector<Agent>& agents, const std::vector<int>& ticks_per_decision,
+                  long long tick_count, bool culling) {
+  const double n = static_cast<double>(agents.size());
+  double per_tick = 0.0;
+  double inbox = 0.0;
+  double decisions = 0.0;
+  int longest_horizon = 0;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const AgentMemory memory = agent_memory(agents[i], n, ticks_per_decision[i], tick_count, culling);
+    per_tick += memory.per_tick;
+    // Added one after the other, as the bound has always been summed.
+    inbox += memory.inbox_words;
+    if (memory.inbox_predictions > 0.0) inbox += memory.inbox_predictions;
+    decisions += memory.decisions;
+    longest_horizon = std::max(longest_horizon, memory.horizon_steps);
+  }
+  const double needed = static_cast<double>(tick_count + 1) * per_tick + inbox + decisions;
+  constexpr double usable_share = 0.75;
+  const double available = usable_share * physical_memory_bytes();
+  if (needed > available) {
+    throw InputError("this run would hold at least " + gibibytes(needed) + " in memory (" +
+                     number_text(static_cast<double>(tick_count)) + " ticks of " + number_text(n) +
+                     " agents, horizon up to " + std::to_string(longest_horizon) +
+                     " steps), more than the " + gibibytes(available) +
+                     " this machine allows a run; shorten duration_s, lengthen base_period_s, "
+                     "or use fewer agents or a shorter horizon");
+  }
+}
+
+std::string at_time(int tick, double base_period_s) {
+  return "t = " + number_text(tick * base_period_s) + " s";
+}
+
+}  // namespace skein
