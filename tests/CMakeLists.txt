@@ -7,69 +7,91 @@ target_compile_definitions(skein_test_support INTERFACE
   SKEIN_CLI_PATH="$<TARGET_FILE:skein>")
 target_link_libraries(skein_test_support INTERFACE GTest::gtest_main nlohmann_json::nlohmann_json skein_warnings)
 
+# A test binary: its sources, and the libraries it links, which are the library it
+# tests and those below it (skein_test_support adds GoogleTest and the helpers).
 function(skein_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE skein_framework skein_experiment skein_solvers skein_rendezvous skein_formation skein_plugins
-                        skein_test_support)
+  cmake_parse_arguments(PARSE_ARGV 1 test "" "" "SOURCES;LIBRARIES")
+  add_executable(${name} ${test_SOURCES})
+  target_link_libraries(${name} PRIVATE ${test_LIBRARIES} skein_test_support)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 skein_test(skein_framework_tests
-  framework/options_test.cpp
-  framework/random_test.cpp
-  framework/rollout_test.cpp
-  framework/cost_test.cpp
-  framework/solver_test.cpp
-  framework/scenario_test.cpp
-  framework/scenario_node_test.cpp
-  framework/scenario_keys_test.cpp
-  framework/network_test.cpp
-  framework/dmpc_loop_test.cpp
-  framework/track_test.cpp
-  framework/recorder_test.cpp
-  framework/report_test.cpp
-  framework/derivatives_test.cpp
-  framework/hardening_test.cpp
-  framework/terms_test.cpp
-  framework/fault_model_test.cpp
-  framework/safety_test.cpp
-  framework/neighbour_culling_test.cpp
-  framework/transport_test.cpp)
+  SOURCES
+    framework/options_test.cpp
+    framework/random_test.cpp
+    framework/rollout_test.cpp
+    framework/cost_test.cpp
+    framework/solver_test.cpp
+    framework/network_test.cpp
+    framework/dmpc_loop_test.cpp
+    framework/track_test.cpp
+    framework/derivatives_test.cpp
+    framework/error_test.cpp
+    framework/terms_test.cpp
+    framework/fault_model_test.cpp
+    framework/safety_test.cpp
+    framework/neighbour_culling_test.cpp
+    framework/transport_test.cpp
+  LIBRARIES skein_framework)
+skein_test(skein_scenario_tests
+  SOURCES
+    scenario/scenario_test.cpp
+    scenario/scenario_node_test.cpp
+    scenario/scenario_keys_test.cpp
+    scenario/fault_keys_test.cpp
+    scenario/culling_run_test.cpp
+    scenario/shared_run_test.cpp
+  LIBRARIES skein_framework skein_plugins skein_solvers)  # scenario library
+skein_test(skein_experiment_tests
+  SOURCES
+    experiment/recorder_test.cpp
+    experiment/report_test.cpp
+  LIBRARIES skein_experiment)
 skein_test(skein_solver_tests
-  solvers/de_test.cpp
-  solvers/stopping_rule_test.cpp
-  solvers/bounds_policy_test.cpp
-  solvers/conformance_test.cpp
-  solvers/nlopt_test.cpp
-  solvers/ipopt_test.cpp
-  solvers/constrained_test.cpp
-  solvers/golden_test.cpp)
+  SOURCES
+    solvers/de_test.cpp
+    solvers/stopping_rule_test.cpp
+    solvers/bounds_policy_test.cpp
+    solvers/conformance_test.cpp
+    solvers/nlopt_test.cpp
+    solvers/ipopt_test.cpp
+    solvers/constrained_test.cpp
+    solvers/golden_test.cpp
+  LIBRARIES skein_solvers)
 skein_test(skein_rendezvous_tests
-  rendezvous/rendezvous_test.cpp)
+  SOURCES rendezvous/rendezvous_test.cpp
+  LIBRARIES skein_rendezvous skein_plugins skein_solvers)
 skein_test(skein_formation_tests
-  formation/formation_test.cpp
-  formation/formation_step_test.cpp
-  formation/circle_guidance_test.cpp
-  formation/mission_test.cpp
-  formation/orbit_exit_test.cpp
-  formation/formation_hardening_test.cpp
-  formation/scale_test.cpp
-  formation/headline_test.cpp)
+  SOURCES
+    formation/formation_test.cpp
+    formation/formation_step_test.cpp
+    formation/circle_guidance_test.cpp
+    formation/mission_test.cpp
+    formation/orbit_exit_test.cpp
+    formation/formation_hardening_test.cpp
+    formation/scale_test.cpp
+    formation/headline_test.cpp
+    formation/neighbour_interest_test.cpp
+  LIBRARIES skein_formation skein_experiment skein_plugins skein_solvers)
+# The command line as users run it: these tests start the `skein` binary.
 skein_test(skein_cli_tests
-  cli/cli_test.cpp
-  cli/compare_test.cpp
-  cli/plot_test.cpp
-  cli/hardening_cli_test.cpp
-  cli/run_summary_test.cpp
-  docs_test.cpp)
+  SOURCES
+    cli/cli_test.cpp
+    cli/compare_test.cpp
+    cli/plot_test.cpp
+    cli/hardening_cli_test.cpp
+    cli/run_summary_test.cpp
+    docs_test.cpp
+  LIBRARIES skein_framework)
 add_dependencies(skein_cli_tests skein)
 
 # Properties of the safety scheme over many seeds (tests/safety/safety_property_test.cpp):
 # every hard scenario, four solvers, each fault, solvers written to collide. Minutes,
 # not seconds: select them with `ctest -L safety`.
 add_executable(skein_safety_tests safety/safety_property_test.cpp)
-target_link_libraries(skein_safety_tests PRIVATE skein_framework skein_experiment skein_solvers
-                      skein_rendezvous skein_formation skein_plugins skein_test_support)
+target_link_libraries(skein_safety_tests PRIVATE skein_framework skein_solvers skein_plugins
+                      skein_test_support)
 gtest_discover_tests(skein_safety_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "safety."
                      PROPERTIES LABELS safety TIMEOUT 600)
 
@@ -109,7 +131,11 @@ target_compile_definitions(skein_test_plugin_old PRIVATE SKEIN_TEST_PLUGIN_VERSI
 target_compile_definitions(skein_test_plugin_throws PRIVATE SKEIN_TEST_PLUGIN_THROWS)
 target_compile_definitions(skein_test_plugin_clash PRIVATE SKEIN_TEST_PLUGIN_CLASH)
 target_compile_definitions(skein_test_plugin_no_entry PRIVATE SKEIN_TEST_PLUGIN_NO_ENTRY)
-skein_test(skein_plugin_tests plugins/plugin_loader_test.cpp)
+skein_test(skein_plugin_tests
+  SOURCES
+    plugins/plugin_loader_test.cpp
+    plugins/plugin_derivatives_test.cpp
+  LIBRARIES skein_plugins skein_solvers)
 target_compile_definitions(skein_plugin_tests PRIVATE
   SKEIN_TEST_PLUGIN_DIR="${CMAKE_CURRENT_BINARY_DIR}/plugins")
 add_dependencies(skein_plugin_tests skein skein_test_plugin skein_test_plugin_old

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein {
 namespace {

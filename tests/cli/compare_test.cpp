@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <filesystem>
 
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein {
 namespace {

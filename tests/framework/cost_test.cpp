@@ -4,7 +4,7 @@
 #include "skein/framework/cost.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/mpc_problem.hpp"
-#include "skein/rendezvous/double_integrator.hpp"
+#include "test_model.hpp"
 
 namespace skein {
 namespace {
@@ -34,7 +34,7 @@ class EffortTerm final : public CostTerm {
 
 struct Fixture {
   Horizon horizon{2, 0.5};
-  rendezvous::DoubleIntegrator dynamics{1.0, 5.0};
+  testing::PlanarDoubleIntegrator dynamics{1.0, 5.0};
   Eigen::MatrixXd states = Eigen::MatrixXd::Zero(4, 3);
   Eigen::MatrixXd controls = Eigen::MatrixXd::Zero(2, 2);
   Eigen::Ref<const Eigen::MatrixXd> states_view{states};
@@ -91,7 +91,7 @@ TEST(Cost, RejectsNegativeOrNonFiniteWeights) {
 }
 
 TEST(MpcProblem, EvaluatesTheCostOfTheRolledOutPlan) {
-  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 5.0);
+  auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, 5.0);
   auto cost = std::make_shared<Cost>();
   cost->add(std::make_shared<EffortTerm>(), 3.0);
   const MpcProblem problem(0, 0.0, dynamics, Horizon{3, 0.5}, Eigen::VectorXd::Zero(4), cost, {});

@@ -1,15 +1,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
+#include <limits>
 #include <mutex>
 
 #include "skein/framework/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/mpc_controller.hpp"
 #include "skein/framework/random.hpp"
-#include "skein/rendezvous/double_integrator.hpp"
+#include "test_model.hpp"
 
 namespace skein {
 namespace {
@@ -60,7 +61,7 @@ class MarkerController final : public Controller {
 };
 
 std::vector<Agent> marker_agents(int count, double period_s, std::vector<MarkerController*>& out) {
-  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, 10.0);
   std::vector<Agent> agents;
   for (int i = 0; i < count; ++i) {
     auto controller = std::make_unique<MarkerController>(i, period_s, 3);
@@ -94,7 +95,7 @@ TEST(DmpcLoop, EveryAgentHearsTheOthersPreviousPredictionsJacobiStyle) {
 // A guidance law predicting every 0.1 s (18 states), heard by a planner that needs
 // states every 0.5 s: it gets every fifth column of the latest broadcast.
 TEST(DmpcLoop, AFinerPredictionIsSampledAtTheReceiversStep) {
-  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, 10.0);
   auto planner = std::make_unique<MarkerController>(0, 0.5, 3);  // needs t .. t + 1.5 s
   auto guidance = std::make_unique<MarkerController>(1, 0.1, 16, /*listens=*/false);
   MarkerController* receiver = planner.get();
@@ -117,7 +118,7 @@ TEST(DmpcLoop, AFinerPredictionIsSampledAtTheReceiversStep) {
 }
 
 TEST(DmpcLoop, APredictionThatCannotBeSampledIsBadInput) {
-  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, 10.0);
   std::vector<Agent> agents;
   agents.push_back({0, "planner", "test", dynamics, Eigen::Vector4d::Zero(),
                     std::make_unique<MarkerController>(0, 0.5, 3)});
@@ -207,7 +208,7 @@ TEST(DmpcLoop, RangeLimitedNetworkFiltersWhatArrives) {
 // With a 12 m range they hear each other only while the gap is under 12 m: at the
 // decisions of t = 2.0 .. 4.0 s, not before and not after.
 TEST(DmpcLoop, RangeLimitedNetworkFollowsThePositionsAtEveryStep) {
-  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, 10.0);
   std::vector<MarkerController*> controllers;
   std::vector<Agent> agents;
   const Eigen::Vector4d starts[] = {{0, 0, 0, 0}, {30, 0, -10, 0}, {0, 500, 0, 0}};
@@ -289,7 +290,7 @@ class ZeroTerm final : public CostTerm {
 };
 
 TEST(DmpcLoop, AFailedSolveFallsBackToTheShiftedPreviousPlanAndTheRunGoesOn) {
-  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, 10.0);
   auto cost = std::make_shared<Cost>();
   cost->add(std::make_shared<ZeroTerm>());
   std::vector<Agent> agents;
@@ -349,7 +350,7 @@ class OverconfidentSolver final : public Solver {
 };
 
 TEST(DmpcLoop, AnAnswerOutsideTheConstraintsIsRecordedAsInfeasibleAndNotApplied) {
-  auto dynamics = std::make_shared<rendezvous::DoubleIntegrator>(1.0, 10.0);
+  auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, 10.0);
   auto cost = std::make_shared<Cost>();
   cost->add(std::make_shared<ZeroTerm>());
   std::vector<Agent> agents;
@@ -372,6 +373,111 @@ TEST(DmpcLoop, AnAnswerOutsideTheConstraintsIsRecordedAsInfeasibleAndNotApplied)
   // No plan was ever usable: the neutral control throughout.
   EXPECT_EQ(record.controls[0][0], Eigen::Vector2d::Zero());
   EXPECT_EQ(record.controls[0][5], Eigen::Vector2d::Zero());
+}
+
+// Holds a zero control (of `control_dim` entries) and listens over a horizon of `steps`.
+class HoldController final : public Controller {
+ public:
+  HoldController(double period_s, int steps, int control_dim = 2)
+      : period_s_(period_s), steps_(steps), control_dim_(control_dim) {}
+  std::string name() const override { return "hold"; }
+  double period_s() const override { return period_s_; }
+  std::optional<Horizon> prediction_horizon() const override { return Horizon{steps_, period_s_}; }
+  Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override {
+    Prediction p;
+    p.start_time_s = time_s;
+    p.dt_s = period_s_;
+    p.states = state.replicate(1, steps_ + 2);
+    p.controls = ControlSequence(control_dim_, steps_ + 1);
+    return p;
+  }
+  ControlDecision decide(const ControlInput& input) override {
+    ControlDecision decision;
+    decision.control = Eigen::VectorXd::Zero(control_dim_);
+    decision.broadcast = initial_broadcast(input.state, input.time_s);
+    return decision;
+  }
+
+ private:
+  double period_s_;
+  int steps_;
+  int control_dim_;
+};
+
+std::vector<Agent> hold_agents(int count, double period_s, int steps) {
+  const double max_speed = 10.0;
+  auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, max_speed);
+  std::vector<Agent> agents;
+  for (int i = 0; i < count; ++i) {
+    agents.push_back({i, "a" + std::to_string(i), "test", dynamics,
+                      Eigen::Vector4d(10.0 * i, 0, 0, 0),
+                      std::make_unique<HoldController>(period_s, steps)});
+  }
+  return agents;
+}
+
+TEST(DmpcLoop, RefusesMoreTicksThanItCanCount) {
+  try {
+    DmpcLoop loop(hold_agents(1, 0.1, 1), nullptr, testing::loop_settings(0.1, 1e12, 1, 1));
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("1e+13 ticks"));
+    EXPECT_THAT(error.what(), HasSubstr("at most 100000000 ticks"));
+  }
+  // Just past int: the old code wrapped to -1 ticks and ran nothing.
+  EXPECT_THROW(DmpcLoop(hold_agents(1, 0.1, 1), nullptr, testing::loop_settings(1.0, 2147483648.0, 1, 1)), InputError);
+}
+
+TEST(DmpcLoop, RefusesARunLargerThanTheMachineBeforeAllocating) {
+  // 1000 agents hearing each other over a 1000-step horizon: the inboxes alone are
+  // about 70 GiB.
+  try {
+    DmpcLoop loop(hold_agents(1000, 0.5, 1000), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("in memory"));
+    EXPECT_THAT(error.what(), HasSubstr("1000 agents"));
+  }
+  // A long run of a few agents: the record of 1e8 ticks.
+  EXPECT_THROW(DmpcLoop(hold_agents(100, 0.1, 3), nullptr, testing::loop_settings(0.1, 1e7, 1, 1)), InputError);
+  // Small runs pass.
+  EXPECT_NO_THROW(DmpcLoop(hold_agents(10, 0.5, 10), nullptr, testing::loop_settings(0.1, 10.0, 1, 1)));
+}
+
+// A state that overflows stops the run with an Error (the tool's exit 1), instead of
+// finishing with infinite trajectories and metrics.
+class ExplodingDynamics final : public Dynamics {
+ public:
+  int state_dim() const override { return 1; }
+  int control_dim() const override { return 1; }
+  std::vector<std::string> state_names() const override { return {"x"}; }
+  std::vector<std::string> control_names() const override { return {"u"}; }
+  Eigen::VectorXd control_lower() const override { return Eigen::VectorXd::Constant(1, -1); }
+  Eigen::VectorXd control_upper() const override { return Eigen::VectorXd::Constant(1, 1); }
+  void step(const Eigen::Ref<const Eigen::VectorXd>& state,
+            const Eigen::Ref<const Eigen::VectorXd>&, double,
+            Eigen::Ref<Eigen::VectorXd> next) const override {
+    next = state * 1e100;
+  }
+  Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const override {
+    return {state[0], 0, 0};
+  }
+};
+
+TEST(DmpcLoop, StopsWhenAStateStopsBeingFinite) {
+  std::vector<Agent> agents;
+  agents.push_back({0, "boom", "test", std::make_shared<ExplodingDynamics>(),
+                    Eigen::VectorXd::Constant(1, 1.0), nullptr});
+  agents[0].controller = std::make_unique<HoldController>(0.1, 1, /*control_dim=*/1);
+  DmpcLoop loop(std::move(agents), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
+  try {
+    loop.run();
+    FAIL() << "expected an Error";
+  } catch (const InputError&) {
+    FAIL() << "an overflow in the run is not an input error";
+  } catch (const Error& error) {
+    EXPECT_THAT(error.what(), HasSubstr("agent 'boom' reached a state that is not finite"));
+  }
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/network.hpp"
-#include "skein/framework/scenario.hpp"
 
 namespace skein {
 namespace {
@@ -36,11 +35,6 @@ TEST(Network, RangeLimitedFollowsThePairAsItMoves) {
   EXPECT_TRUE(network.delivers(1, 0, receiver + Eigen::Vector3d(0, 0, 12), receiver));
   EXPECT_FALSE(network.delivers(1, 0, receiver + Eigen::Vector3d(0, 0, 12.001), receiver));
   EXPECT_TRUE(network.delivers(1, 0, receiver + Eigen::Vector3d(0, 0, 11.999), receiver));
-}
-
-TEST(Network, MadeFromTheScenarioSetting) {
-  EXPECT_EQ(make_network({"all-to-all", 0.0})->describe(), "all-to-all");
-  EXPECT_EQ(make_network({"range", 25.0})->describe(), "range-limited (25.000000 m)");
 }
 
 }  // namespace

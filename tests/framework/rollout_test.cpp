@@ -1,19 +1,22 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <utility>
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/prediction.hpp"
-#include "skein/rendezvous/double_integrator.hpp"
+#include "skein/framework/horizon.hpp"
+#include "test_model.hpp"
 
 namespace skein {
 namespace {
 
-using rendezvous::DoubleIntegrator;
+using testing::PlanarDoubleIntegrator;
 
 TEST(Rollout, MatchesStepsComputedByHand) {
-  const DoubleIntegrator dynamics(3.0, 10.0);
+  const PlanarDoubleIntegrator dynamics(3.0, 10.0);
   Eigen::VectorXd x0(4);
   x0 << 0.0, 0.0, 1.0, 0.0;  // at the origin, 1 m/s east
   Eigen::MatrixXd u(2, 2);
@@ -40,7 +43,7 @@ TEST(Rollout, MatchesStepsComputedByHand) {
 //   v = v0 + sum_{j<k} a_j dt,   p = p0 + v0 t_k + sum_{j<k} a_j (dt^2 / 2 + dt (t_k - t_{j+1}))
 // (the speed stays under the cap).
 TEST(Rollout, IntoAPreallocatedBufferMatchesTheClosedForm) {
-  const DoubleIntegrator dynamics(3.0, 10.0);
+  const PlanarDoubleIntegrator dynamics(3.0, 10.0);
   const Eigen::Vector2d p0(1.0, -2.0);
   const Eigen::Vector2d v0(0.5, 0.25);
   const Eigen::VectorXd x0 = Eigen::Vector4d(p0.x(), p0.y(), v0.x(), v0.y());
@@ -102,7 +105,7 @@ TEST(ControlSequence, FlatLayoutIsStepAfterStep) {
 }
 
 TEST(Prediction, ExtendHeldAddsOneStepWithTheLastControl) {
-  const DoubleIntegrator dynamics(3.0, 10.0);
+  const PlanarDoubleIntegrator dynamics(3.0, 10.0);
   const Eigen::VectorXd x0 = Eigen::Vector4d(0.0, 0.0, 0.0, 0.0);
   Eigen::MatrixXd u(2, 2);
   u << 1.0, 2.0,  //
@@ -130,17 +133,15 @@ TEST(Prediction, WindowAlignsByTime) {
   EXPECT_THROW(p.window(0.5, 2), Error);   // before the start
 }
 
-TEST(DoubleIntegrator, CapsTheSpeedAndKeepsTheDirection) {
-  const DoubleIntegrator dynamics(3.0, 2.0);
-  Eigen::VectorXd next(4);
-  dynamics.step(Eigen::Vector4d(0, 0, 1.5, 1.5), Eigen::Vector2d(3.0, 3.0), 1.0, next);
-  EXPECT_NEAR(next.tail<2>().norm(), 2.0, 1e-12);
-  EXPECT_NEAR(next[2], next[3], 1e-12);
+TEST(Dynamics, NeutralControlIsZeroClampedIntoTheBounds) {
+  const PlanarDoubleIntegrator dynamics(3.0, 2.0);
+  EXPECT_EQ(dynamics.neutral_control(), Eigen::Vector2d::Zero());
 }
 
-TEST(Dynamics, NeutralControlIsZeroClampedIntoTheBounds) {
-  const DoubleIntegrator dynamics(3.0, 2.0);
-  EXPECT_EQ(dynamics.neutral_control(), Eigen::Vector2d::Zero());
+TEST(Horizon, StepsPerPeriodRefusesRatiosPastInt) {
+  EXPECT_EQ(steps_per_period(1e300, 0.1), std::nullopt);
+  EXPECT_EQ(steps_per_period(std::numeric_limits<double>::infinity(), 1.0), std::nullopt);
+  EXPECT_EQ(steps_per_period(0.5, 0.1), 5);
 }
 
 }  // namespace

@@ -7,14 +7,14 @@
 #include "skein/framework/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/safety.hpp"
-#include "skein/rendezvous/double_integrator.hpp"
+#include "test_model.hpp"
 #include "../../framework/src/message_board.hpp"
 
 namespace skein {
 namespace {
 
 using ::testing::HasSubstr;
-using rendezvous::DoubleIntegrator;
+using testing::PlanarDoubleIntegrator;
 
 constexpr double kBase = 0.1;
 
@@ -23,7 +23,7 @@ Eigen::VectorXd robot(double x, double y, double vx, double vy) {
 }
 
 TEST(CommittedPlan, FliesThePlanThenStopsAndRests) {
-  const DoubleIntegrator dynamics(1.0, 10.0);
+  const PlanarDoubleIntegrator dynamics(1.0, 10.0);
   // Two steps of five ticks (1 s) accelerating east at 1 m/s^2, then the stop.
   const Eigen::VectorXd plan = Eigen::Vector4d(1.0, 0.0, 1.0, 0.0);
   const auto p = CommittedPlan::build(dynamics, robot(0, 0, 2, 0), 7, plan, 5, kBase);
@@ -50,7 +50,7 @@ TEST(CommittedPlan, FliesThePlanThenStopsAndRests) {
 }
 
 TEST(CommittedPlan, GivesTheKeptPlanAsAControllerSeesIt) {
-  const DoubleIntegrator dynamics(1.0, 10.0);
+  const PlanarDoubleIntegrator dynamics(1.0, 10.0);
   const Eigen::VectorXd plan = Eigen::Vector4d(1.0, 0.5, -1.0, 0.25);
   const auto p = CommittedPlan::build(dynamics, robot(0, 0, 0, 0), 0, plan, 5, kBase);
   // One step later: the plan's second control, then the stop's first.
@@ -87,7 +87,7 @@ TEST(CommittedPlan, RefusesDynamicsThatCannotStop) {
 }
 
 TEST(SafetyCheck, CatchesACrossingBetweenTicks) {
-  const DoubleIntegrator dynamics(1.0, 100.0);
+  const PlanarDoubleIntegrator dynamics(1.0, 100.0);
   // Head on at 50 m/s each, 5 m apart along y, offset so that they pass within a tick:
   // at every tick they are farther than 5 m apart, between two ticks they meet.
   const auto a = CommittedPlan::build(dynamics, robot(-7.5, 0, 50, 0), 0, {}, 1, kBase);
@@ -118,7 +118,7 @@ TEST(SafetySettings, DescribesAndValidates) {
 // worst a solver could answer. The scheme must keep every pair apart anyway.
 class RammingController final : public Controller {
  public:
-  RammingController(std::shared_ptr<const DoubleIntegrator> dynamics, double accel)
+  RammingController(std::shared_ptr<const PlanarDoubleIntegrator> dynamics, double accel)
       : dynamics_(std::move(dynamics)), accel_(accel) {}
   std::string name() const override { return "ramming"; }
   double period_s() const override { return 0.5; }
@@ -148,12 +148,12 @@ class RammingController final : public Controller {
   }
 
  private:
-  std::shared_ptr<const DoubleIntegrator> dynamics_;
+  std::shared_ptr<const PlanarDoubleIntegrator> dynamics_;
   double accel_;
 };
 
 std::vector<Agent> rammers(int count, std::uint64_t seed, double spacing_m) {
-  auto dynamics = std::make_shared<const DoubleIntegrator>(2.0, 15.0);
+  auto dynamics = std::make_shared<const PlanarDoubleIntegrator>(2.0, 15.0);
   std::mt19937_64 draw(seed);
   std::uniform_real_distribution<double> jitter(-0.2, 0.2);
   std::vector<Agent> agents;
@@ -228,7 +228,7 @@ TEST(SafetyScheme, KeepsApartUnderLossDelayAndDropout) {
 // same-round proposal (the lower id's) keeps them apart.
 class DashController final : public Controller {
  public:
-  explicit DashController(std::shared_ptr<const DoubleIntegrator> dynamics)
+  explicit DashController(std::shared_ptr<const PlanarDoubleIntegrator> dynamics)
       : dynamics_(std::move(dynamics)) {}
   std::string name() const override { return "dash"; }
   double period_s() const override { return 0.5; }
@@ -249,11 +249,11 @@ class DashController final : public Controller {
   }
 
  private:
-  std::shared_ptr<const DoubleIntegrator> dynamics_;
+  std::shared_ptr<const PlanarDoubleIntegrator> dynamics_;
 };
 
 TEST(SafetyScheme, TwoPlansSafeAloneButNotTogetherAreNotBothAdopted) {
-  auto dynamics = std::make_shared<const DoubleIntegrator>(20.0, 50.0);
+  auto dynamics = std::make_shared<const PlanarDoubleIntegrator>(20.0, 50.0);
   std::vector<Agent> agents;
   for (int i = 0; i < 2; ++i) {
     Agent a;

@@ -5,8 +5,7 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/solver_registry.hpp"
-#include "skein/solvers/builtin_solvers.hpp"
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein {
 namespace {
@@ -94,36 +93,20 @@ TEST(Solver, RejectsAWarmStartOfTheWrongSize) {
   EXPECT_THROW(solver.solve(testing::sphere(3), warm), InputError);
 }
 
-TEST(SolverRegistry, UnknownNameListsTheValidOnes) {
+// A registry of two scripted backends: an unknown name lists the registered ones.
+TEST(SolverRegistry, AnUnknownNameListsTheRegisteredOnes) {
+  SolverRegistry registry;
+  for (const std::string name : {"de", "pso"}) {
+    registry.add({name, "scripted", {}, true, "", {}}, [](const OptionMap&) -> std::unique_ptr<Solver> {
+      return std::make_unique<ScriptedSolver>(ScriptedSolver::Mode::answer_zero);
+    });
+  }
   try {
-    solvers::builtin_solvers().make("dee");
+    registry.make("dee");
     FAIL() << "expected an InputError";
   } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("unknown solver 'dee'; valid solvers: de"));
+    EXPECT_THAT(error.what(), HasSubstr("unknown solver 'dee'; valid solvers: de, pso"));
   }
-}
-
-TEST(SolverRegistry, UnknownOptionListsTheValidOnes) {
-  try {
-    solvers::builtin_solvers().make("de", {{"popsize", "10"}});
-    FAIL() << "expected an InputError";
-  } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("unknown option 'popsize' for solver 'de'"));
-    EXPECT_THAT(error.what(), HasSubstr("population, differential_weight, crossover_rate"));
-  }
-}
-
-TEST(SolverRegistry, ListsEveryBackendWithItsOptionsAndDefaults) {
-  const auto& info = solvers::builtin_solvers().info("de");
-  EXPECT_TRUE(info.available);
-  bool found = false;
-  for (const auto& option : info.options) {
-    if (option.name == "population") {
-      found = true;
-      EXPECT_EQ(option.default_value, "30");
-    }
-  }
-  EXPECT_TRUE(found);
 }
 
 TEST(SolverRegistry, AnUnavailableBackendSaysWhy) {
@@ -137,6 +120,30 @@ TEST(SolverRegistry, AnUnavailableBackendSaysWhy) {
     EXPECT_STREQ(error.what(), "solver 'ipopt' is not compiled in (SKEIN_WITH_IPOPT=OFF)");
   }
   EXPECT_THROW(registry.add({"ipopt", "", {}, true, "", {}}, nullptr), Error);
+}
+
+class InfiniteCostSolver final : public Solver {
+ public:
+  std::string name() const override { return "infinite"; }
+  SolverCapabilities capabilities() const override { return {}; }
+
+ protected:
+  SolveResult do_solve(const LocalProblem& problem, const WarmStart&, std::uint64_t) override {
+    SolveResult result;
+    result.status = SolveStatus::converged;
+    result.best = Eigen::VectorXd::Zero(problem.dimension());
+    result.cost = std::numeric_limits<double>::infinity();
+    return result;
+  }
+};
+
+TEST(Solver, AnInfiniteCostIsAFailedSolve) {
+  const auto problem = testing::sphere(2);
+  InfiniteCostSolver solver;
+  const SolveResult result = solver.solve(problem);
+  EXPECT_EQ(result.status, SolveStatus::failed);
+  EXPECT_FALSE(result.usable());
+  EXPECT_THAT(result.message, HasSubstr("not finite"));
 }
 
 }  // namespace

@@ -18,14 +18,13 @@
 #include "skein/framework/formation_error.hpp"
 #include "skein/framework/mpc_problem.hpp"
 #include "skein/framework/random.hpp"
-#include "skein/framework/scenario.hpp"
 #include "skein/framework/separation_constraint.hpp"
 #include "skein/framework/separation_term.hpp"
 #include "skein/framework/settled_time.hpp"
 #include "skein/framework/solver.hpp"
 #include "skein/framework/terminal_term.hpp"
 #include "skein/framework/tracking_term.hpp"
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein {
 namespace {
@@ -597,36 +596,6 @@ TEST(Metrics, ClosestPair) {
   EXPECT_TRUE(std::isinf(none.distance_m));
   EXPECT_TRUE(std::isnan(none.time_s));
   EXPECT_EQ(none.agent_a, -1);
-}
-
-const char* const kScenario = R"(name: demo
-plugin: rendezvous
-duration_s: 2
-horizon: {steps: 4, dt_s: 0.5}
-solver:
-  name: de
-  options: {population: 12}
-problem:
-  goal: {shape: point, center_m: [0, 0]}
-)";
-
-TEST(SolverOverride, SetSolverNameMeansWhatSolverFlagMeans) {
-  testing::TempDir dir;
-  testing::write_text(dir / "s.yaml", kScenario);
-  for (const std::string& form : {std::string("solver=pso"), solver_override("pso")}) {
-    const Scenario s = load_scenario(dir / "s.yaml", {form, "solver.options.max_iterations=7"});
-    EXPECT_EQ(s.solver, "pso") << form;
-    // The old backend's options went with it; later --set adds options for the new one.
-    EXPECT_EQ(s.solver_options.size(), 1u) << form;
-    EXPECT_EQ(s.solver_options.at("max_iterations"), "7") << form;
-  }
-  // A quoted name, and a name with a colon, are names too.
-  EXPECT_EQ(load_scenario(dir / "s.yaml", {"solver='nlopt:slsqp'"}).solver, "nlopt:slsqp");
-  EXPECT_EQ(load_scenario(dir / "s.yaml", {"solver=nlopt:slsqp"}).solver, "nlopt:slsqp");
-  // The map form still replaces the whole key.
-  const Scenario map = load_scenario(dir / "s.yaml", {"solver={name: ga}"});
-  EXPECT_EQ(map.solver, "ga");
-  EXPECT_TRUE(map.solver_options.empty());
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -113,6 +114,19 @@ TEST(RecordedSolve, DropsTheLogAndPopulationAndKeepsTheStatistics) {
   EXPECT_EQ(kept->message, solve.message);
   EXPECT_TRUE(kept->usable());
   EXPECT_FALSE(recorded_solve(std::nullopt).has_value());
+}
+
+using ::testing::HasSubstr;
+
+TEST(SolveFailures, AShareAboveHalfIsTooMany) {
+  SolveFailures failures;
+  EXPECT_FALSE(failures.too_many());  // no solves at all: guidance-only runs
+  failures.solves = 10;
+  failures.failed = 5;
+  EXPECT_FALSE(failures.too_many());
+  failures.failed = 6;
+  EXPECT_TRUE(failures.too_many());
+  EXPECT_THAT(failures.describe(), HasSubstr("6 of 10 solves failed"));
 }
 
 }  // namespace

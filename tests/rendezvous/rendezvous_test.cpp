@@ -10,6 +10,7 @@
 #include "skein/rendezvous/rendezvous_costs.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "test_support.hpp"
+#include "travel_bound_check.hpp"
 
 namespace skein::rendezvous {
 namespace {
@@ -178,6 +179,24 @@ TEST(Rendezvous, PluginListsItsKeysWithDefaults) {
   EXPECT_EQ(find("agents[].velocity_mps").default_value, "[0, 0]");
   EXPECT_EQ(find("agents[].slot").default_value, "its index");
   EXPECT_EQ(keys.size(), 15u);  // 13 keys, and the goal map and agents list themselves
+}
+
+TEST(DoubleIntegrator, CapsTheSpeedAndKeepsTheDirection) {
+  const DoubleIntegrator dynamics(3.0, 2.0);
+  Eigen::VectorXd next(4);
+  dynamics.step(Eigen::Vector4d(0, 0, 1.5, 1.5), Eigen::Vector2d(3.0, 3.0), 1.0, next);
+  EXPECT_NEAR(next.tail<2>().norm(), 2.0, 1e-12);
+  EXPECT_NEAR(next[2], next[3], 1e-12);
+}
+
+TEST(TravelBound, HoldsForTheDoubleIntegratorWhateverTheControls) {
+  const DoubleIntegrator cart(2.0, 4.0);
+  testing::expect_travel_within_bound(cart, [](Random& random) {
+    Eigen::VectorXd s(4);
+    s << random.uniform(-100, 100), random.uniform(-100, 100), random.uniform(-6, 6),
+        random.uniform(-6, 6);
+    return s;
+  });
 }
 
 }  // namespace

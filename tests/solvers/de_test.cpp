@@ -8,7 +8,7 @@
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/de.hpp"
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein::solvers {
 namespace {
@@ -214,6 +214,39 @@ TEST(De, InvalidOptionsAreRejectedByName) {
               HasSubstr("'max_generations' of solver 'de' must be >= 1"));
   EXPECT_THAT(message({{"stall_tolerance", "-1"}}), HasSubstr("must be >= 0"));
   EXPECT_EQ(message({{"population", "40"}, {"bounds", "clip"}}), "no error");
+}
+
+// The built-in registry as the tool sees it: names and options of the `de` backend.
+TEST(SolverRegistry, UnknownNameListsTheValidOnes) {
+  try {
+    solvers::builtin_solvers().make("dee");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("unknown solver 'dee'; valid solvers: de"));
+  }
+}
+
+TEST(SolverRegistry, UnknownOptionListsTheValidOnes) {
+  try {
+    solvers::builtin_solvers().make("de", {{"popsize", "10"}});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("unknown option 'popsize' for solver 'de'"));
+    EXPECT_THAT(error.what(), HasSubstr("population, differential_weight, crossover_rate"));
+  }
+}
+
+TEST(SolverRegistry, ListsEveryBackendWithItsOptionsAndDefaults) {
+  const auto& info = solvers::builtin_solvers().info("de");
+  EXPECT_TRUE(info.available);
+  bool found = false;
+  for (const auto& option : info.options) {
+    if (option.name == "population") {
+      found = true;
+      EXPECT_EQ(option.default_value, "30");
+    }
+  }
+  EXPECT_TRUE(found);
 }
 
 }  // namespace

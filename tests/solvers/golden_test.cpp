@@ -19,7 +19,7 @@
 
 #include "skein/framework/function_problem.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein::solvers {
 namespace {

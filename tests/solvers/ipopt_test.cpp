@@ -6,7 +6,7 @@
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/ipopt_solver.hpp"
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein::solvers {
 namespace {

@@ -9,7 +9,7 @@
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/nlopt_solver.hpp"
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein::solvers {
 namespace {

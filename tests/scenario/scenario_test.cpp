@@ -3,12 +3,13 @@
 
 #include "skein/framework/error.hpp"
 #include "skein/framework/scenario.hpp"
-#include "test_support.hpp"
+#include "framework_support.hpp"
 
 namespace skein {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const char* const kValid = R"(name: demo
 plugin: rendezvous
@@ -191,6 +192,90 @@ TEST(ScenarioNode, ReadsListsWithTheirSize) {
   } catch (const InputError& error) {
     EXPECT_STREQ(error.what(), "t.yaml:2: key 'b[1]': expected a real number, got 'x'");
   }
+}
+
+Scenario rendezvous_with(const std::vector<std::string>& overrides) {
+  return load_scenario(testing::source_path("scenarios/rendezvous-4.yaml"), overrides);
+}
+
+std::string input_error_of(const std::vector<std::string>& overrides) {
+  try {
+    rendezvous_with(overrides);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(Scenario, RefusesNumbersBeyondThePhysicalScale) {
+  const std::string far = input_error_of({"problem.goal.center_m=[1e308, 0]"});
+  EXPECT_THAT(far, HasSubstr("key 'problem.goal.center_m[0]'"));
+  EXPECT_THAT(far, HasSubstr("<= 1e+07 for a key in m)"));
+  const std::string listed = input_error_of(
+      {"problem.agents=[{name: r1, position_m: [-1e300, 0]}, {name: r2, position_m: [1, 1]}]"});
+  EXPECT_THAT(listed, HasSubstr("key 'problem.agents[0].position_m[0]'"));
+  EXPECT_THAT(input_error_of({"problem.arrival_tolerance_m=-1e300"}), HasSubstr("-1e+300"));
+  const std::string huge_length = input_error_of({"problem.max_speed_mps=1e300"});
+  EXPECT_THAT(huge_length, HasSubstr("key 'problem.max_speed_mps'"));
+  EXPECT_THAT(huge_length, HasSubstr("1e+300 is beyond skein's physical scale"));
+  EXPECT_THAT(huge_length, HasSubstr("<= 100000 for a key in m/s"));
+  EXPECT_THAT(huge_length, Not(HasSubstr("000000000000")));
+  EXPECT_THAT(input_error_of({"duration_s=1e300"}), HasSubstr("for a key in s"));
+  EXPECT_THAT(input_error_of({"horizon.dt_s=1e300"}), HasSubstr("key 'horizon.dt_s'"));
+  // At the limits themselves, accepted.
+  EXPECT_EQ(input_error_of({"problem.max_speed_mps=100000"}), "");
+}
+
+TEST(Scenario, RefusesAbsurdWeightsAndTickCounts) {
+  const std::string weight = input_error_of({"costs.rendezvous.effort=1e308"});
+  EXPECT_THAT(weight, HasSubstr("key 'costs.rendezvous.effort'"));
+  EXPECT_THAT(weight, HasSubstr("a weight must be in [0, 1e12]"));
+  const std::string ticks = input_error_of({"duration_s=1e8", "base_period_s=0.5"});
+  EXPECT_THAT(ticks, HasSubstr("key 'duration_s'"));
+  EXPECT_THAT(ticks, HasSubstr("at most 100000000 ticks"));
+  EXPECT_THAT(input_error_of({"horizon.steps=1001"}), HasSubstr("must be in [1, 1000]"));
+}
+
+TEST(Scenario, SolverOverridesQuoteTheName) {
+  EXPECT_EQ(solver_override("de"), "solver={name: 'de'}");
+  EXPECT_EQ(solver_override("a'}, x: {"), "solver={name: 'a''}, x: {'}");
+  const Scenario scenario = rendezvous_with({solver_override("it's}")});
+  EXPECT_EQ(scenario.solver, "it's}");
+}
+
+const char* const kScenario = R"(name: demo
+plugin: rendezvous
+duration_s: 2
+horizon: {steps: 4, dt_s: 0.5}
+solver:
+  name: de
+  options: {population: 12}
+problem:
+  goal: {shape: point, center_m: [0, 0]}
+)";
+
+TEST(SolverOverride, SetSolverNameMeansWhatSolverFlagMeans) {
+  testing::TempDir dir;
+  testing::write_text(dir / "s.yaml", kScenario);
+  for (const std::string& form : {std::string("solver=pso"), solver_override("pso")}) {
+    const Scenario s = load_scenario(dir / "s.yaml", {form, "solver.options.max_iterations=7"});
+    EXPECT_EQ(s.solver, "pso") << form;
+    // The old backend's options went with it; later --set adds options for the new one.
+    EXPECT_EQ(s.solver_options.size(), 1u) << form;
+    EXPECT_EQ(s.solver_options.at("max_iterations"), "7") << form;
+  }
+  // A quoted name, and a name with a colon, are names too.
+  EXPECT_EQ(load_scenario(dir / "s.yaml", {"solver='nlopt:slsqp'"}).solver, "nlopt:slsqp");
+  EXPECT_EQ(load_scenario(dir / "s.yaml", {"solver=nlopt:slsqp"}).solver, "nlopt:slsqp");
+  // The map form still replaces the whole key.
+  const Scenario map = load_scenario(dir / "s.yaml", {"solver={name: ga}"});
+  EXPECT_EQ(map.solver, "ga");
+  EXPECT_TRUE(map.solver_options.empty());
+}
+
+TEST(Network, MadeFromTheScenarioSetting) {
+  EXPECT_EQ(make_network({"all-to-all", 0.0})->describe(), "all-to-all");
+  EXPECT_EQ(make_network({"range", 25.0})->describe(), "range-limited (25.000000 m)");
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 #include "skein/experiment/recorder.hpp"
 #include "skein/experiment/result_text.hpp"
 #include "skein/framework/headline.hpp"
-#include "test_support.hpp"
+#include "outcome_support.hpp"
 
 namespace skein {
 namespace {

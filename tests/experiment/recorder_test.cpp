@@ -1,11 +1,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "skein/framework/error.hpp"
 #include "skein/experiment/recorder.hpp"
-#include "test_support.hpp"
+#include "outcome_support.hpp"
 
 namespace skein {
 namespace {
@@ -115,6 +120,80 @@ TEST(RunRecord, MinSeparationFindsTheClosestPairAndTick) {
   EXPECT_DOUBLE_EQ(s.min_distance_m, 4.9);
   EXPECT_DOUBLE_EQ(s.time_s, 0.0);
   EXPECT_EQ(ticks_closer_than(outcome.record, 5.0), 1);
+}
+
+TEST(Recorder, OutputDirectoryIsCheckedBeforeAnyWork) {
+  testing::TempDir dir;
+  EXPECT_NO_THROW(check_run_directory_target(dir / "new" / "run"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "new")) << "the check writes nothing";
+  try {
+    check_run_directory_target("/proc/skein-cannot-write-here");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("cannot be written"));
+  }
+  // A name that fits alone but not with the staging directory's ".NAME.tmp-PID-N".
+  try {
+    check_run_directory_target(dir / std::string(240, 'r'));
+    FAIL() << "expected an InputError";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("staging directory"));
+  }
+  EXPECT_THROW(check_run_directory_target(dir / std::string(300, 'r')), InputError);
+  testing::write_text(dir / "file", "x");
+  EXPECT_THROW(check_run_directory_target(dir / "file" / "run"), InputError);
+  EXPECT_NO_THROW(check_run_directory_target((dir / "run").string() + "/"));  // runs/x/
+  const auto leftovers = std::distance(std::filesystem::directory_iterator(dir.path()),
+                                       std::filesystem::directory_iterator());
+  EXPECT_EQ(leftovers, 1) << "no probe directory is left behind";
+}
+
+TEST(Recorder, StaleStagingDirectoriesOfDeadProcessesAreRemoved) {
+  testing::TempDir dir;
+  // pid 2^22 + 1 is above Linux's largest pid, so no process has it; pid 1 always runs.
+  const auto dead = dir / ".run.tmp-4194305-1";
+  const auto alive = dir / ".run.tmp-1-1";
+  const auto retired = dir / ".other.old-4194305-3";
+  // Named like staging, without skein's marker: a user's directory, never touched.
+  const auto unmarked = dir / ".run.tmp-4194305-2";
+  const auto lookalike = dir / ".run.tmp-4194305-2x";
+  for (const auto& path : {dead, alive, retired, unmarked, lookalike}) {
+    std::filesystem::create_directories(path);
+  }
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  testing::write_text(dead / ".skein-staging", "4194305 " + std::string(host) + "\n");
+  testing::write_text(alive / ".skein-staging", "1 " + std::string(host) + "\n");
+  testing::write_text(lookalike / ".skein-staging", "4194305 " + std::string(host) + "\n");
+  testing::write_text(retired / "summary.json", "{}");
+  write_directory_atomically(dir / "run", "summary.json", [](const std::filesystem::path& staging) {
+    testing::write_text(staging / "summary.json", "{}");
+  });
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(alive)) << "another skein may still be writing it";
+  EXPECT_TRUE(std::filesystem::exists(unmarked));
+  EXPECT_TRUE(std::filesystem::exists(lookalike));
+  EXPECT_TRUE(std::filesystem::exists(dir / "run" / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "run" / ".skein-staging"));
+  // A retired directory of another name is that name's business.
+  EXPECT_TRUE(std::filesystem::exists(retired));
+  write_directory_atomically(dir / "other", "summary.json", [](const std::filesystem::path& s) {
+    testing::write_text(s / "summary.json", "{\"new\": 1}");
+  });
+  EXPECT_FALSE(std::filesystem::exists(retired));
+  EXPECT_EQ(testing::read_text(dir / "other" / "summary.json"), "{\"new\": 1}");
+}
+
+TEST(Recorder, AFailedWriteLeavesNothingUnderTheFinalName) {
+  testing::TempDir dir;
+  EXPECT_THROW(write_directory_atomically(dir / "run", "summary.json",
+                                          [](const std::filesystem::path& staging) {
+                                            testing::write_text(staging / "half.csv", "1,2");
+                                            throw Error("disk full");
+                                          }),
+               Error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
 }  // namespace
