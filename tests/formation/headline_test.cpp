@@ -2,6 +2,7 @@
 // says when the formation never became stable, did not hold or the leader arrived; that
 // metrics it does not know are ignored and a metric the run lacks leaves its line out.
 #include <limits>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "skein/experiment/headline.hpp"
 #include "skein/experiment/result_text.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
@@ -21,10 +23,15 @@ using ::testing::ElementsAre;
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-std::unique_ptr<ProblemInstance> instance_of(const std::string& scenario_file) {
+// The formation instance of a scenario, as the headline source it also is (headline.hpp).
+std::shared_ptr<const HeadlineSource> instance_of(const std::string& scenario_file) {
   const Scenario scenario = load_scenario(testing::source_path(scenario_file));
   const PluginContext context{scenario.horizon, scenario.duration_s, scenario.seed};
-  return plugins::builtin_plugins().get(scenario.plugin).build(*scenario.problem, context);
+  std::shared_ptr<const ProblemInstance> instance =
+      plugins::builtin_plugins().get(scenario.plugin).build(*scenario.problem, context);
+  const auto* source = dynamic_cast<const HeadlineSource*>(instance.get());
+  if (!source) throw std::logic_error("the formation instance supplies no headline");
+  return {instance, source};
 }
 
 // The headline reads only the run's times from the record.
