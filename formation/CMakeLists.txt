@@ -5,9 +5,15 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/formation_geometry.cpp
     src/formation_costs.cpp
     src/random_start.cpp
+    src/agent_costs.cpp
+    src/vehicle_setup.cpp
+    src/mission_setup.cpp
     src/formation_setup.cpp
     src/leader_takeover.cpp
     src/takeover_report.cpp
+    src/common_metrics.cpp
+    src/assembly_metrics.cpp
+    src/mission_metrics.cpp
     src/formation_metrics.cpp
     src/formation_headline.cpp
     src/formation_plugin.cpp

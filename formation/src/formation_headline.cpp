@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <variant>
 
+#include "formation_metrics.hpp"
 #include "skein/framework/error.hpp"
 
 namespace skein::formation {
@@ -47,7 +49,7 @@ class Headline {
   }
 
   std::vector<HeadlineResult> results() {
-    if (config_.mission) {
+    if (std::holds_alternative<Mission>(config_.phase)) {
       assembly_end();
       stable();
       closest_pair("closest airborne pair", "no two vehicles were airborne together");
@@ -76,7 +78,7 @@ class Headline {
   std::string in_the_run() const { return "in the run's " + number_text(run_s_) + " s"; }
 
   void stable() {
-    const StableCriterion& stable = config_.mission->stable;
+    const StableCriterion& stable = config_.mission()->stable;
     const bool reported = add({.label = "formation stable at",
                                .unit = "s",
                                .if_null = "never " + in_the_run(),
@@ -99,7 +101,7 @@ class Headline {
   }
 
   void assembly_end() {
-    const bool orbit = config_.mission->assembly == AssemblyMode::circle;
+    const bool orbit = config_.mission()->assembly == AssemblyMode::circle;
     add({.label = orbit ? "formation left the orbit at" : "last vehicle handed over to DMPC at",
          .unit = "s",
          .if_null = "never " + in_the_run(),
@@ -136,7 +138,8 @@ class Headline {
     const bool arrived = arrival_s && !std::isnan(*arrival_s);
     std::string note;
     if (arrived)
-      note = "within 100 m" + (to_go_m ? "; " + metres(*to_go_m) + " from it at the end" : "");
+      note = "within " + number_text(kArrivalRadiusM) + " m" +
+             (to_go_m ? "; " + metres(*to_go_m) + " from it at the end" : "");
     add({.label = "leader at the destination",
          .unit = "s",
          .if_null =
@@ -160,7 +163,7 @@ class Headline {
 
 std::vector<HeadlineResult> formation_headline(const Config& config, const RunRecord& record,
                                                const std::vector<Metric>& metrics) {
-  if (config.assembly) return {};
+  if (std::holds_alternative<Assembly>(config.phase)) return {};
   return Headline(config, record, metrics).results();
 }
 

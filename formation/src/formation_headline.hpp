@@ -7,7 +7,7 @@
 // guidance alone) has none, and gets the framework's.
 #include <vector>
 
-#include "formation_setup.hpp"
+#include "formation_config.hpp"
 #include "skein/framework/headline.hpp"
 #include "skein/framework/plugin.hpp"
 #include "skein/framework/run_record.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // The formation plugin's `problem:` keys, each declared once (scenario_keys.hpp): the
 // same lists fill these structs from a scenario and print them in `skein plugins`.
-// Values are as the file writes them (degrees, [x, y] lists); formation_setup turns them
+// Values are as the file writes them (degrees, [x, y] lists); make_config turns them
 // into the plugin's settings and checks what relates several keys.
 #include <array>
 #include <numbers>
@@ -26,11 +26,18 @@ inline constexpr double kDegree = std::numbers::pi / 180.0;
 // its way again within 2 s (160 m at 80 m/s).
 inline constexpr double kDefaultLeaderTimeoutS = 2.0;
 
+// V_0 of a vehicle that sets none (expected_speed_mps).
+inline constexpr double kDefaultExpectedSpeedMps = 80.0;
+// D of eq. 3-9, which the paper does not give (a reading; collision_radius_m).
+inline constexpr double kDefaultCollisionRadiusM = 5.0;
+// The summed wing error counted as formed (formation_threshold_m, Fig. 11).
+inline constexpr double kDefaultFormationThresholdM = 30.0;
+
 // Keys a vehicle may set, under vehicle_defaults: or per vehicle. The angular limits'
 // defaults are VehicleLimits' radians in degrees, so that converting back gives them
 // exactly.
 struct VehicleParameterKeys {
-  double expected_speed_mps = 80.0;
+  double expected_speed_mps = kDefaultExpectedSpeedMps;
   std::optional<double> speed_mps;
   double min_speed_mps = VehicleLimits{}.min_speed_mps;
   double max_speed_mps = VehicleLimits{}.max_speed_mps;
@@ -249,12 +256,12 @@ struct RandomStartKeys {
 
 struct FormationKeys {
   std::optional<std::array<double, 2>> destination_m;
-  double collision_radius_m = 5.0;
+  double collision_radius_m = kDefaultCollisionRadiusM;
   std::string collision = "penalty";
   double min_altitude_m = kDefaultMinAltitudeM;
   bool leader_holds_altitude = true;
   std::optional<double> leader_altitude_m;
-  double formation_threshold_m = 30.0;
+  double formation_threshold_m = kDefaultFormationThresholdM;
   double leader_timeout_s = kDefaultLeaderTimeoutS;
   std::optional<FormationShapeKeys> formation;
   std::optional<AssemblyKeys> assembly;

@@ -16,7 +16,9 @@ namespace {
 class FormationInstance final : public ProblemInstance {
  public:
   explicit FormationInstance(Config config) : config_(std::move(config)) {
-    if (config_.mission) mission_ = std::make_shared<const MissionSettings>(*config_.mission);
+    if (const MissionSettings* mission = config_.mission()) {
+      mission_ = std::make_shared<const MissionSettings>(*mission);
+    }
   }
 
   std::vector<AgentSetup> agents() const override { return make_agents(config_, mission_); }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "agent_costs.hpp"
 #include "skein/framework/error.hpp"
 
 namespace skein::formation {

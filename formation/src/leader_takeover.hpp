@@ -37,7 +37,7 @@
 #include <string_view>
 #include <vector>
 
-#include "formation_setup.hpp"
+#include "formation_config.hpp"
 #include "skein/framework/controller.hpp"
 #include "skein/framework/cost.hpp"
 #include "skein/framework/mpc_controller.hpp"

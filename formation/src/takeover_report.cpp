@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <utility>
+#include <variant>
 
 #include "leader_takeover.hpp"
 #include "skein/formation/fixed_wing.hpp"
@@ -103,7 +104,7 @@ std::string seconds(double value) { return number_text(value) + " s"; }
 }  // namespace
 
 void add_takeover_metrics(const Config& config, const RunRecord& record, std::vector<Metric>& out) {
-  if (config.assembly || config.mission || record.tick_count() == 0) return;
+  if (!std::holds_alternative<NoPhase>(config.phase) || record.tick_count() == 0) return;
   const auto histories = read_histories(record);
   std::optional<double> first_s;
   for (const LeadHistory& h : histories) {
@@ -136,7 +137,7 @@ void add_takeover_metrics(const Config& config, const RunRecord& record, std::ve
 std::vector<std::string> formation_warnings(const Config& config, const RunRecord& record) {
   std::vector<std::string> out;
   // A mission's vehicles fly guidance before DMPC and take no lead over (open).
-  if (config.assembly || config.mission || record.tick_count() == 0) return out;
+  if (!std::holds_alternative<NoPhase>(config.phase) || record.tick_count() == 0) return out;
   const auto histories = read_histories(record);
   const int n = record.agent_count();
   const int last = record.tick_count() - 1;

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "formation_setup.hpp"
+#include "formation_config.hpp"
 #include "skein/framework/plugin.hpp"
 #include "skein/framework/run_record.hpp"
 
