@@ -15,6 +15,7 @@
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/mission.hpp"
 #include "skein/formation/random_start.hpp"
+#include "skein/framework/error.hpp"
 #include "skein/framework/scenario_keys.hpp"
 
 namespace skein::formation {
@@ -25,6 +26,9 @@ inline constexpr double kDegree = std::numbers::pi / 180.0;
 // messages in a row do not hand the lead on, while a fleet that lost its leader is on
 // its way again within 2 s (160 m at 80 m/s).
 inline constexpr double kDefaultLeaderTimeoutS = 2.0;
+
+// mission.exit_heading_tolerance_deg that lets the fleet leave the orbit at any heading.
+inline constexpr double kAnyHeadingToleranceDeg = 180.0;
 
 // V_0 of a vehicle that sets none (expected_speed_mps).
 inline constexpr double kDefaultExpectedSpeedMps = 80.0;
@@ -164,7 +168,7 @@ struct MissionKeys {
   double spacing_tolerance_m = MissionSettings{}.spacing_tolerance_m;
   double spacing_gain_per_s = MissionSettings{}.spacing_gain_per_s;
   double spacing_speed_band_mps = MissionSettings{}.spacing_speed_band_mps;
-  double exit_heading_tolerance_deg = 180.0;
+  double exit_heading_tolerance_deg = kAnyHeadingToleranceDeg;
   std::optional<std::array<double, 2>> exit_phase_deg;
   std::string exit_phase = "ready";
   double stable_tolerance_m = StableCriterion{}.tolerance_m;
@@ -188,10 +192,12 @@ struct MissionKeys {
       "circle: speed change per metre of gap error, m/s per m", positive);
     v("spacing_speed_band_mps", spacing_speed_band_mps,
       "circle: the spacing law keeps speeds within this of V_0", positive);
-    v("exit_heading_tolerance_deg", exit_heading_tolerance_deg,
-      "circle: leave the orbit only with the leader heading within this of the destination's "
-      "bearing (180: at any heading)",
-      KeyRules::in(KeyRange::above_to(0.0, 180.0)));
+    const std::string heading_tolerance_meaning =
+        "circle: leave the orbit only with the leader heading within this of the destination's "
+        "bearing (" +
+        number_text(kAnyHeadingToleranceDeg) + ": at any heading)";
+    v("exit_heading_tolerance_deg", exit_heading_tolerance_deg, heading_tolerance_meaning,
+      KeyRules::in(KeyRange::above_to(0.0, kAnyHeadingToleranceDeg)));
     v("exit_phase_deg", exit_phase_deg,
       "circle: leave the orbit only with the leader's heading, relative to the destination's "
       "bearing and counter-clockwise positive, in this window [from, to] (it may wrap through "

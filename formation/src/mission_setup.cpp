@@ -65,7 +65,7 @@ ExitRule exit_rule(const MissionKeys& keys, const ScenarioNode& node, MissionSet
     m.exit_window = phase_window(*keys.exit_phase_deg, node["exit_phase_deg"]);
     return ExitRule::window;
   }
-  if (tolerance && keys.exit_heading_tolerance_deg < 180.0) {
+  if (tolerance && keys.exit_heading_tolerance_deg < kAnyHeadingToleranceDeg) {
     const double t = keys.exit_heading_tolerance_deg * kDegree;
     m.exit_window = {-t, t};
     return ExitRule::window;

@@ -176,99 +176,156 @@ std::vector<int> hungarian_slots(const std::vector<Eigen::Vector3d>& wing_offset
   return slot_of;
 }
 
+namespace {
+
+// Prices only rise, so a wing's value c + p of every slot only rises: its kCandidates
+// cheapest slots and the next value (its floor) stay a valid shortlist while the
+// shortlist's two best are still at or below that floor. Else the row is scanned again.
+// 128: at 3000 wings 16 took 5x and 64 1.4x the time (stale shortlists, more scans).
+constexpr int kCandidates = 128;
+
+// The auction's bidding state: each slot's price, each wing's shortlist of slots and the
+// slot each wing holds.
+class Auction {
+ public:
+  Auction(const std::vector<Eigen::Vector3d>& wing_offsets_m,
+          const std::vector<Eigen::Vector3d>& slots_m)
+      : wings_m_(wing_offsets_m),
+        slots_m_(slots_m),
+        n_(static_cast<int>(slots_m.size())),
+        listed_(std::min(kCandidates, n_)),
+        shortlist_(static_cast<std::size_t>(n_) * listed_),
+        floor_of_(static_cast<std::size_t>(n_), -1.0),
+        price_(static_cast<std::size_t>(n_), 0.0),
+        ranked_(static_cast<std::size_t>(n_)),
+        slot_of_(static_cast<std::size_t>(n_), -1),
+        wing_in_(static_cast<std::size_t>(n_), -1) {}
+
+  // The scale of the costs, from a sample of every wing's row (at least 1).
+  double largest_cost() const {
+    double largest = 0.0;
+    for (int w = 0; w < n_; ++w) {
+      for (int s = 0; s < n_; s += std::max(1, n_ / 64)) largest = std::max(largest, cost(w, s));
+    }
+    return std::max(largest, 1.0);
+  }
+
+  // One epsilon phase from no assignment: ends with every wing within epsilon of its best
+  // slot (epsilon-complementary slackness).
+  void run_phase(double epsilon) {
+    std::fill(slot_of_.begin(), slot_of_.end(), -1);
+    std::fill(wing_in_.begin(), wing_in_.end(), -1);
+    std::deque<int> unassigned;
+    for (int w = 0; w < n_; ++w) unassigned.push_back(w);
+    while (!unassigned.empty()) {
+      const int w = unassigned.front();
+      unassigned.pop_front();
+      const Bid bid = best_bid(w);
+      // With one slot the bid is just epsilon.
+      const double raise =
+          (std::isfinite(bid.second_value) ? bid.second_value - bid.best_value : 0.0) + epsilon;
+      price_[static_cast<std::size_t>(bid.slot)] += raise;
+      const int evicted = wing_in_[static_cast<std::size_t>(bid.slot)];
+      if (evicted >= 0) {
+        slot_of_[static_cast<std::size_t>(evicted)] = -1;
+        unassigned.push_back(evicted);
+      }
+      wing_in_[static_cast<std::size_t>(bid.slot)] = w;
+      slot_of_[static_cast<std::size_t>(w)] = bid.slot;
+    }
+  }
+
+  const std::vector<int>& slot_of() const { return slot_of_; }
+
+ private:
+  struct Bid {
+    int slot = -1;
+    double best_value = std::numeric_limits<double>::infinity();
+    double second_value = std::numeric_limits<double>::infinity();
+  };
+
+  double cost(int wing, int slot) const {
+    return (wings_m_[static_cast<std::size_t>(wing)] - slots_m_[static_cast<std::size_t>(slot)])
+        .squaredNorm();
+  }
+  double value(int wing, int slot) const {
+    return cost(wing, slot) + price_[static_cast<std::size_t>(slot)];
+  }
+
+  // Wing w's shortlist and floor from its whole row at today's prices.
+  void rescan(int w) {
+    for (int s = 0; s < n_; ++s) ranked_[static_cast<std::size_t>(s)] = {value(w, s), s};
+    if (listed_ < n_) {
+      std::nth_element(ranked_.begin(), ranked_.begin() + listed_, ranked_.end());
+      floor_of_[static_cast<std::size_t>(w)] = ranked_[static_cast<std::size_t>(listed_)].first;
+    } else {
+      floor_of_[static_cast<std::size_t>(w)] = std::numeric_limits<double>::infinity();
+    }
+    for (int k = 0; k < listed_; ++k) {
+      shortlist_[static_cast<std::size_t>(w) * listed_ + k] =
+          ranked_[static_cast<std::size_t>(k)].second;
+    }
+  }
+
+  // The best and second-best values on wing w's shortlist, the lower slot on a tie.
+  Bid shortlist_bid(int w) const {
+    Bid bid;
+    for (int k = 0; k < listed_; ++k) {
+      const int s = shortlist_[static_cast<std::size_t>(w) * listed_ + k];
+      const double v = value(w, s);
+      if (v < bid.best_value || (v == bid.best_value && s < bid.slot)) {
+        bid.second_value = bid.best_value;
+        bid.best_value = v;
+        bid.slot = s;
+      } else if (v < bid.second_value) {
+        bid.second_value = v;
+      }
+    }
+    return bid;
+  }
+
+  // Wing w's bid from its shortlist, scanning its row again if the shortlist went stale.
+  Bid best_bid(int w) {
+    if (floor_of_[static_cast<std::size_t>(w)] < 0.0) rescan(w);
+    Bid bid = shortlist_bid(w);
+    if (listed_ == n_ || !(bid.second_value > floor_of_[static_cast<std::size_t>(w)])) return bid;
+    rescan(w);
+    bid = shortlist_bid(w);
+    // After a rescan the floor is the true third-or-later value.
+    bid.second_value = std::min(bid.second_value, floor_of_[static_cast<std::size_t>(w)]);
+    return bid;
+  }
+
+  const std::vector<Eigen::Vector3d>& wings_m_;
+  const std::vector<Eigen::Vector3d>& slots_m_;
+  const int n_;
+  const int listed_;
+  std::vector<int> shortlist_;
+  std::vector<double> floor_of_;  // < 0: no shortlist yet
+  std::vector<double> price_;
+  std::vector<std::pair<double, int>> ranked_;  // (value, slot)
+  std::vector<int> slot_of_;
+  std::vector<int> wing_in_;
+};
+
+}  // namespace
+
 std::vector<int> auction_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
                                const std::vector<Eigen::Vector3d>& slots_m) {
   SKEIN_ASSERT(wing_offsets_m.size() == slots_m.size(), "one slot per wing");
   check_finite_costs(wing_offsets_m, slots_m);
-  const int n = static_cast<int>(slots_m.size());
-  if (n == 0) return {};
-  const auto cost = [&](int wing, int slot) {
-    return (wing_offsets_m[static_cast<std::size_t>(wing)] - slots_m[static_cast<std::size_t>(slot)])
-        .squaredNorm();
-  };
-  double largest = 0.0;
-  for (int w = 0; w < n; ++w) {
-    for (int s = 0; s < n; s += std::max(1, n / 64)) largest = std::max(largest, cost(w, s));
-  }
-  largest = std::max(largest, 1.0);
-  // Prices only rise, so a wing's value c + p of every slot only rises: its kCandidates
-  // cheapest slots and the next value (`floor`) stay a valid shortlist while the
-  // shortlist's two best are still at or below that floor. Else the row is scanned again.
-  // 128: at 3000 wings 16 took 5x and 64 1.4x the time (stale shortlists, more scans).
-  constexpr int kCandidates = 128;
-  const int listed = std::min(kCandidates, n);
-  std::vector<int> shortlist(static_cast<std::size_t>(n) * listed);
-  std::vector<double> floor_of(static_cast<std::size_t>(n), -1.0);  // < 0: no shortlist yet
-  std::vector<double> price(static_cast<std::size_t>(n), 0.0);
-  std::vector<std::pair<double, int>> ranked(static_cast<std::size_t>(n));  // (value, slot)
-  const auto rescan = [&](int w) {
-    for (int s = 0; s < n; ++s) ranked[static_cast<std::size_t>(s)] = {cost(w, s) + price[static_cast<std::size_t>(s)], s};
-    if (listed < n) {
-      std::nth_element(ranked.begin(), ranked.begin() + listed, ranked.end());
-      floor_of[static_cast<std::size_t>(w)] = ranked[static_cast<std::size_t>(listed)].first;
-    } else {
-      floor_of[static_cast<std::size_t>(w)] = std::numeric_limits<double>::infinity();
-    }
-    for (int k = 0; k < listed; ++k) {
-      shortlist[static_cast<std::size_t>(w) * listed + k] = ranked[static_cast<std::size_t>(k)].second;
-    }
-  };
-  std::vector<int> slot_of(static_cast<std::size_t>(n), -1);
-  std::vector<int> wing_in(static_cast<std::size_t>(n), -1);
-  // epsilon-scaling: each phase ends with every wing within epsilon of its best slot
-  // (epsilon-complementary slackness), so the last phase's total is within n epsilon of
-  // the least; large epsilons first settle the prices cheaply.
+  if (slots_m.empty()) return {};
+  Auction auction(wing_offsets_m, slots_m);
+  const double largest = auction.largest_cost();
+  // epsilon-scaling: each phase ends with every wing within epsilon of its best slot, so
+  // the last phase's total is within n epsilon of the least; large epsilons first settle
+  // the prices cheaply.
   const double final_epsilon = largest * 1e-7;
   for (double epsilon = largest / 4.0;; epsilon = std::max(epsilon / 5.0, final_epsilon)) {
-    std::fill(slot_of.begin(), slot_of.end(), -1);
-    std::fill(wing_in.begin(), wing_in.end(), -1);
-    std::deque<int> unassigned;
-    for (int w = 0; w < n; ++w) unassigned.push_back(w);
-    while (!unassigned.empty()) {
-      const int w = unassigned.front();
-      unassigned.pop_front();
-      int best = -1;
-      double best_value = std::numeric_limits<double>::infinity();
-      double second_value = std::numeric_limits<double>::infinity();
-      for (int attempt = 0; attempt < 2 && best < 0; ++attempt) {
-        if (floor_of[static_cast<std::size_t>(w)] < 0.0 || attempt == 1) rescan(w);
-        best_value = second_value = std::numeric_limits<double>::infinity();
-        for (int k = 0; k < listed; ++k) {
-          const int s = shortlist[static_cast<std::size_t>(w) * listed + k];
-          const double v = cost(w, s) + price[static_cast<std::size_t>(s)];
-          if (v < best_value || (v == best_value && s < best)) {
-            second_value = best_value;
-            best_value = v;
-            best = s;
-          } else if (v < second_value) {
-            second_value = v;
-          }
-        }
-        if (listed < n) {
-          const double floor = floor_of[static_cast<std::size_t>(w)];
-          if (second_value > floor) {
-            if (attempt == 0) {
-              best = -1;  // the shortlist went stale: scan the row
-              continue;
-            }
-            second_value = floor;  // after a rescan the floor is the true third-or-later
-          }
-        }
-      }
-      // With one slot the bid is just epsilon.
-      const double raise = (std::isfinite(second_value) ? second_value - best_value : 0.0) + epsilon;
-      price[static_cast<std::size_t>(best)] += raise;
-      const int evicted = wing_in[static_cast<std::size_t>(best)];
-      if (evicted >= 0) {
-        slot_of[static_cast<std::size_t>(evicted)] = -1;
-        unassigned.push_back(evicted);
-      }
-      wing_in[static_cast<std::size_t>(best)] = w;
-      slot_of[static_cast<std::size_t>(w)] = best;
-    }
+    auction.run_phase(epsilon);
     if (epsilon <= final_epsilon) break;
   }
-  return slot_of;
+  return auction.slot_of();
 }
 
 std::vector<int> assign_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,

@@ -17,6 +17,9 @@ namespace {
 
 Eigen::Vector2d interval(const Interval& range) { return {range.min, range.max}; }
 
+// The name of vehicle `index` (0: the leader) that sets none: uav1, uav2, ...
+std::string default_vehicle_name(std::size_t index) { return "uav" + std::to_string(index + 1); }
+
 // The vehicle parameters on top of `vehicle`; `where` reports limits that do not fit
 // together.
 void apply_parameters(const VehicleParameterKeys& p, const ScenarioNode& where, Vehicle& vehicle) {
@@ -71,7 +74,7 @@ void check_mission_vehicle(const ScenarioNode& node, const Vehicle& v,
 Vehicle listed_vehicle(const VehicleKeys& keys, std::size_t index, const ScenarioNode& node,
                        const MissionSettings* mission) {
   Vehicle v;
-  v.name = keys.name.value_or("uav" + std::to_string(index + 1));
+  v.name = keys.name.value_or(default_vehicle_name(index));
   v.start_m = vector3(keys.start_m);
   v.heading_rad = keys.heading_deg * kDegree;
   apply_parameters(keys.parameters, node, v);
@@ -98,7 +101,7 @@ std::vector<Vehicle> random_vehicles(const RandomStartKeys& keys, const Vehicle&
   const Eigen::Vector3d leader = vector3(keys.leader_start_m);
   std::vector<Vehicle> out;
   Vehicle lead = defaults;
-  lead.name = "uav1";
+  lead.name = default_vehicle_name(0);
   lead.start_m = leader;
   out.push_back(lead);
   std::vector<StartPose> poses;
@@ -109,7 +112,7 @@ std::vector<Vehicle> random_vehicles(const RandomStartKeys& keys, const Vehicle&
   }
   for (std::size_t i = 0; i < poses.size(); ++i) {
     Vehicle v = defaults;
-    v.name = "uav" + std::to_string(i + 2);
+    v.name = default_vehicle_name(i + 1);
     v.start_m = poses[i].position_m;
     v.heading_rad = poses[i].heading_rad;
     out.push_back(v);
