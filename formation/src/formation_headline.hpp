@@ -7,10 +7,10 @@
 // guidance alone) has none, and gets the framework's.
 #include <vector>
 
-#include "formation_setup.hpp"
-#include "skein/experiment/headline.hpp"
-#include "skein/scenario/plugin.hpp"
-#include "skein/framework/loop/run_record.hpp"
+#include "formation_config.hpp"
+#include "skein/framework/headline.hpp"
+#include "skein/framework/plugin.hpp"
+#include "skein/framework/run_record.hpp"
 
 namespace skein::formation {
 

@@ -1,7 +1,7 @@
 #pragma once
 // The formation plugin's `problem:` keys, each declared once (scenario_keys.hpp): the
 // same lists fill these structs from a scenario and print them in `skein plugins`.
-// Values are as the file writes them (degrees, [x, y] lists); formation_setup turns them
+// Values are as the file writes them (degrees, [x, y] lists); make_config turns them
 // into the plugin's settings and checks what relates several keys.
 #include <array>
 #include <numbers>
@@ -15,7 +15,8 @@
 #include "skein/formation/formation_geometry.hpp"
 #include "skein/formation/mission.hpp"
 #include "skein/formation/random_start.hpp"
-#include "skein/scenario/scenario_keys.hpp"
+#include "skein/framework/error.hpp"
+#include "skein/framework/scenario_keys.hpp"
 
 namespace skein::formation {
 
@@ -26,11 +27,21 @@ inline constexpr double kDegree = std::numbers::pi / 180.0;
 // its way again within 2 s (160 m at 80 m/s).
 inline constexpr double kDefaultLeaderTimeoutS = 2.0;
 
+// mission.exit_heading_tolerance_deg that lets the fleet leave the orbit at any heading.
+inline constexpr double kAnyHeadingToleranceDeg = 180.0;
+
+// V_0 of a vehicle that sets none (expected_speed_mps).
+inline constexpr double kDefaultExpectedSpeedMps = 80.0;
+// D of eq. 3-9, which the paper does not give (a reading; collision_radius_m).
+inline constexpr double kDefaultCollisionRadiusM = 5.0;
+// The summed wing error counted as formed (formation_threshold_m, Fig. 11).
+inline constexpr double kDefaultFormationThresholdM = 30.0;
+
 // Keys a vehicle may set, under vehicle_defaults: or per vehicle. The angular limits'
 // defaults are VehicleLimits' radians in degrees, so that converting back gives them
 // exactly.
 struct VehicleParameterKeys {
-  double expected_speed_mps = 80.0;
+  double expected_speed_mps = kDefaultExpectedSpeedMps;
   std::optional<double> speed_mps;
   double min_speed_mps = VehicleLimits{}.min_speed_mps;
   double max_speed_mps = VehicleLimits{}.max_speed_mps;
@@ -157,7 +168,7 @@ struct MissionKeys {
   double spacing_tolerance_m = MissionSettings{}.spacing_tolerance_m;
   double spacing_gain_per_s = MissionSettings{}.spacing_gain_per_s;
   double spacing_speed_band_mps = MissionSettings{}.spacing_speed_band_mps;
-  double exit_heading_tolerance_deg = 180.0;
+  double exit_heading_tolerance_deg = kAnyHeadingToleranceDeg;
   std::optional<std::array<double, 2>> exit_phase_deg;
   std::string exit_phase = "ready";
   double stable_tolerance_m = StableCriterion{}.tolerance_m;
@@ -181,10 +192,12 @@ struct MissionKeys {
       "circle: speed change per metre of gap error, m/s per m", positive);
     v("spacing_speed_band_mps", spacing_speed_band_mps,
       "circle: the spacing law keeps speeds within this of V_0", positive);
-    v("exit_heading_tolerance_deg", exit_heading_tolerance_deg,
-      "circle: leave the orbit only with the leader heading within this of the destination's "
-      "bearing (180: at any heading)",
-      KeyRules::in(KeyRange::above_to(0.0, 180.0)));
+    const std::string heading_tolerance_meaning =
+        "circle: leave the orbit only with the leader heading within this of the destination's "
+        "bearing (" +
+        number_text(kAnyHeadingToleranceDeg) + ": at any heading)";
+    v("exit_heading_tolerance_deg", exit_heading_tolerance_deg, heading_tolerance_meaning,
+      KeyRules::in(KeyRange::above_to(0.0, kAnyHeadingToleranceDeg)));
     v("exit_phase_deg", exit_phase_deg,
       "circle: leave the orbit only with the leader's heading, relative to the destination's "
       "bearing and counter-clockwise positive, in this window [from, to] (it may wrap through "
@@ -249,12 +262,12 @@ struct RandomStartKeys {
 
 struct FormationKeys {
   std::optional<std::array<double, 2>> destination_m;
-  double collision_radius_m = 5.0;
+  double collision_radius_m = kDefaultCollisionRadiusM;
   std::string collision = "penalty";
   double min_altitude_m = kDefaultMinAltitudeM;
   bool leader_holds_altitude = true;
   std::optional<double> leader_altitude_m;
-  double formation_threshold_m = 30.0;
+  double formation_threshold_m = kDefaultFormationThresholdM;
   double leader_timeout_s = kDefaultLeaderTimeoutS;
   std::optional<FormationShapeKeys> formation;
   std::optional<AssemblyKeys> assembly;

@@ -37,10 +37,10 @@
 #include <string_view>
 #include <vector>
 
-#include "formation_setup.hpp"
-#include "skein/framework/mpc/controller.hpp"
-#include "skein/framework/mpc/cost.hpp"
-#include "skein/framework/mpc/mpc_controller.hpp"
+#include "formation_config.hpp"
+#include "skein/framework/controller.hpp"
+#include "skein/framework/cost.hpp"
+#include "skein/framework/mpc_controller.hpp"
 
 namespace skein::formation {
 

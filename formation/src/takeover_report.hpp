@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "formation_setup.hpp"
-#include "skein/scenario/plugin.hpp"
-#include "skein/framework/loop/run_record.hpp"
+#include "formation_config.hpp"
+#include "skein/framework/plugin.hpp"
+#include "skein/framework/run_record.hpp"
 
 namespace skein::formation {
 
