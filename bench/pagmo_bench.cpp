@@ -46,6 +46,7 @@
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/de.hpp"
+#include "skein/solvers/test_functions.hpp"
 #include "captured_problem.hpp"
 
 namespace {
@@ -167,17 +168,8 @@ std::vector<BenchProblem> all_problems() {
                       box_function("sphere-15", 15, [](const Eigen::Ref<const Eigen::VectorXd>& x) {
                         return x.squaredNorm();
                       })});
-  problems.push_back(
-      {"rosenbrock-15", "sum 100 (x_{i+1} - x_i^2)^2 + (1 - x_i)^2, box [-5, 5]^15",
-       box_function("rosenbrock-15", 15, [](const Eigen::Ref<const Eigen::VectorXd>& x) {
-         double sum = 0.0;
-         for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
-           const double a = x[i + 1] - x[i] * x[i];
-           const double b = 1.0 - x[i];
-           sum += 100.0 * a * a + b * b;
-         }
-         return sum;
-       })});
+  problems.push_back({"rosenbrock-15", "sum 100 (x_{i+1} - x_i^2)^2 + (1 - x_i)^2, box [-5, 5]^15",
+                      box_function("rosenbrock-15", 15, solvers::RosenbrockFunction{})});
   const auto sim2 = wing_problem("paper-sim2.yaml", 1, 5.0);
   problems.push_back({"paper-sim2 wing", wing_label("paper-sim2.yaml", *sim2), sim2});
   const auto table7 = wing_problem("table7-40.yaml", 20, 2.0);

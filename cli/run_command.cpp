@@ -105,6 +105,62 @@ void print_results(const RunOutcome& outcome) {
   }
 }
 
+// The summary: results only, on stdout. `shared`: the run was shared between processes;
+// `plotted`: out/figures/ was drawn.
+void print_summary(const RunOutcome& outcome, bool shared, const std::string& out, bool plotted) {
+  const RunRecord& record = outcome.record;
+  std::vector<double> solve_times;
+  int fallbacks = 0;
+  int refused = 0;
+  for (const auto& d : record.decisions) {
+    if (d.solve) solve_times.push_back(d.solve->wall_time_s);
+    fallbacks += d.fell_back ? 1 : 0;
+    refused += d.refused ? 1 : 0;
+  }
+  const Spread per_agent = spread_of(solve_times);
+  const Spread per_step = spread_of(record.step_wall_times_s);
+  std::cout << "scenario    " << outcome.scenario_name << " (plugin " << outcome.plugin << ")\n"
+            << "solver      " << outcome.solver << ", seed " << outcome.seed << "\n"
+            << "agents      " << record.agent_count() << ", " << outcome.duration_s
+            << " s simulated in " << record.tick_count() - 1 << " ticks of "
+            << outcome.base_period_s << " s, horizon " << outcome.horizon.steps << " x "
+            << outcome.horizon.dt_s << " s\n"
+            << "wall time   " << seconds(record.wall_time_s);
+  if (solve_times.empty()) {
+    std::cout << "; no optimiser ran\n";
+  } else {
+    std::cout << "; per agent solve median " << seconds(per_agent.median) << ", p95 "
+              << seconds(per_agent.p95) << "; per decision step median " << seconds(per_step.median)
+              << "\n";
+  }
+  std::cout << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
+  if (shared) {
+    const auto steps = record.step_wall_times_s.size();
+    std::cout << "processes   " << outcome.transport << "; " << byte_text(record.bytes_exchanged)
+              << " exchanged";
+    if (steps > 0) {
+      std::cout << ", " << byte_text(record.bytes_exchanged / static_cast<long long>(steps))
+                << " per decision step";
+    }
+    std::cout << "\n";
+  }
+  for (const auto& warning : outcome.warnings) std::cout << "warning     " << warning << "\n";
+  if (outcome.faults != "no faults") {
+    std::cout << "faults      " << outcome.faults << "; " << record.messages_lost << " of "
+              << record.messages_lost + record.messages_delivered << " broadcasts not heard\n";
+  }
+  if (outcome.safety != "none") {
+    std::cout << "safety      " << outcome.safety << "; " << refused
+              << " proposals refused (the committed plan flew on)\n";
+  }
+  print_results(outcome);
+  std::cout << "outputs     " << out
+            << "/ (report.html, trajectories.csv, controls.csv, solver_stats.csv, events.csv, "
+            << "step_times.csv, summary.json, scenario.yaml"
+            << (outcome.step_metrics.columns.empty() ? "" : ", metrics.csv")
+            << (plotted ? ", figures/" : "") << ")\n";
+}
+
 int run(const RunArguments& a) {
   // --solver replaces the scenario's solver, options included (they belong to the
   // other backend); --set then applies in order, so it can add options for it.
@@ -136,59 +192,8 @@ int run(const RunArguments& a) {
                       run_command_line({a.scenario, a.plugins, a.solver, a.sets, seed, out}));
   if (plotter) plot_directories(*plotter, {out});
 
-  // The summary: results only, on stdout.
-  const RunRecord& record = outcome.record;
-  std::vector<double> solve_times;
-  int fallbacks = 0;
-  int refused = 0;
-  for (const auto& d : record.decisions) {
-    if (d.solve) solve_times.push_back(d.solve->wall_time_s);
-    fallbacks += d.fell_back ? 1 : 0;
-    refused += d.refused ? 1 : 0;
-  }
-  const Spread per_agent = spread_of(solve_times);
-  const Spread per_step = spread_of(record.step_wall_times_s);
-  std::cout << "scenario    " << outcome.scenario_name << " (plugin " << outcome.plugin << ")\n"
-            << "solver      " << outcome.solver << ", seed " << outcome.seed << "\n"
-            << "agents      " << record.agent_count() << ", " << outcome.duration_s
-            << " s simulated in " << record.tick_count() - 1 << " ticks of "
-            << outcome.base_period_s << " s, horizon " << outcome.horizon.steps << " x "
-            << outcome.horizon.dt_s << " s\n"
-            << "wall time   " << seconds(record.wall_time_s);
-  if (solve_times.empty()) {
-    std::cout << "; no optimiser ran\n";
-  } else {
-    std::cout << "; per agent solve median " << seconds(per_agent.median) << ", p95 "
-              << seconds(per_agent.p95) << "; per decision step median " << seconds(per_step.median)
-              << "\n";
-  }
-  std::cout << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
-  if (ranks.shared()) {
-    const auto steps = record.step_wall_times_s.size();
-    std::cout << "processes   " << outcome.transport << "; " << byte_text(record.bytes_exchanged)
-              << " exchanged";
-    if (steps > 0) {
-      std::cout << ", " << byte_text(record.bytes_exchanged / static_cast<long long>(steps))
-                << " per decision step";
-    }
-    std::cout << "\n";
-  }
-  for (const auto& warning : outcome.warnings) std::cout << "warning     " << warning << "\n";
-  if (outcome.faults != "no faults") {
-    std::cout << "faults      " << outcome.faults << "; " << record.messages_lost << " of "
-              << record.messages_lost + record.messages_delivered << " broadcasts not heard\n";
-  }
-  if (outcome.safety != "none") {
-    std::cout << "safety      " << outcome.safety << "; " << refused
-              << " proposals refused (the committed plan flew on)\n";
-  }
-  print_results(outcome);
-  std::cout << "outputs     " << out
-            << "/ (report.html, trajectories.csv, controls.csv, solver_stats.csv, events.csv, "
-            << "step_times.csv, summary.json, scenario.yaml"
-            << (outcome.step_metrics.columns.empty() ? "" : ", metrics.csv")
-            << (plotter ? ", figures/" : "") << ")\n";
-  const SolveFailures failures = solve_failures(record);
+  print_summary(outcome, ranks.shared(), out, plotter.has_value());
+  const SolveFailures failures = solve_failures(outcome.record);
   if (failures.too_many()) {
     std::cerr << "skein: failed: " << failures.describe() << "; more than "
               << static_cast<int>(100 * max_failed_solve_share)

@@ -3,6 +3,7 @@
 skein_add_library(skein_experiment EXPORT_NAME experiment
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES
+    src/output_directory.cpp
     src/recorder.cpp
     src/report.cpp
     src/result_text.cpp

@@ -45,7 +45,8 @@ skein_add_library(skein_framework EXPORT_NAME framework
   src/committed_plan.cpp
     src/settled_time.cpp
     src/formation_error.cpp
-    src/fault_model.cpp)
+    src/fault_model.cpp
+    src/polygon_slots.cpp)
 # The core API exposes Eigen only; YAML and TBB stay behind the sources.
 target_link_libraries(skein_framework
   PUBLIC Eigen3::Eigen

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include <skein/framework/error.hpp>
+#include <skein/framework/polygon_slots.hpp>
 #include <skein/framework/scenario_keys.hpp>
 
 namespace unicycle {
@@ -125,26 +126,19 @@ FormationConfig read_formation_config(const skein::ScenarioNode& problem) {
         " m apart; they must be further apart than separation_m (" +
         skein::number_text(c.separation_m) + " m)");
   }
-  std::vector<bool> taken(count, false);
+  skein::PolygonSlotAssignment slots(count, "robot");
   for (std::size_t i = 0; i < count; ++i) {
     const RobotKeys& keyed = keys.robots[i];
     const skein::ScenarioNode entry = robots.at(i);
     Robot robot;
     robot.name = keyed.name.value_or("u" + std::to_string(i + 1));
     robot.start = {keyed.position_m[0], keyed.position_m[1], radians(keyed.heading_deg)};
-    const long long slot = keyed.slot.value_or(static_cast<long long>(i));
-    if (slot >= static_cast<long long>(count)) {
-      entry["slot"].fail("must be in [0, " + std::to_string(count - 1) + "]");
-    }
-    if (taken[static_cast<std::size_t>(slot)]) {
-      entry[keyed.slot ? "slot" : "position_m"].fail("slot " + std::to_string(slot) +
-                                                     " is taken by another robot");
-    }
-    taken[static_cast<std::size_t>(slot)] = true;
-    const double angle = radians(keys.formation.rotation_deg) + 2.0 * std::numbers::pi *
-                                                                    static_cast<double>(slot) /
-                                                                    static_cast<double>(count);
-    robot.offset_m = radius_m * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    const std::size_t slot =
+        slots.claim(i, keyed.slot, [&entry](const skein::SlotRefusal& refusal) {
+          entry[refusal.slot_named ? "slot" : "position_m"].fail(refusal.message);
+        });
+    robot.offset_m =
+        skein::polygon_vertex_offset_m(radius_m, radians(keys.formation.rotation_deg), slot, count);
     c.robots.push_back(std::move(robot));
   }
   return c;

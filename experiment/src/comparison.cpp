@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "skein/framework/error.hpp"
+#include "skein/experiment/output_directory.hpp"
 #include "skein/experiment/recorder.hpp"
 #include "skein/experiment/report.hpp"
 #include "skein/framework/scenario_run.hpp"
@@ -60,13 +61,13 @@ ComparisonRow summarise(const std::string& solver, std::uint64_t seed, const Run
   return row;
 }
 
-// The mean of logs of different lengths, each holding its last value past its end.
 // One agent's solve number curve_step as its observer saw it, for the convergence curve.
 struct CurveLog {
   int solves = 0;  // solves seen so far
   std::vector<double> log;
 };
 
+// The mean of logs of different lengths, each holding its last value past its end.
 std::vector<double> mean_curve(const std::vector<std::vector<double>>& logs) {
   std::size_t length = 0;
   for (const auto& log : logs) length = std::max(length, log.size());
@@ -126,10 +127,7 @@ void write_curves(const fs::path& file, const Comparison& c) {
   if (!out) throw Error("failed writing " + file.string());
 }
 
-}  // namespace
-
-Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plugins,
-                          const SolverRegistry& solvers, const fs::path& out) {
+void check_comparison_spec(const ComparisonSpec& spec, const SolverRegistry& solvers) {
   if (spec.solvers.empty()) throw InputError("--solvers needs at least one solver name");
   if (spec.runs < 1)
     throw InputError("--runs must be >= 1 (got " + std::to_string(spec.runs) + ")");
@@ -144,8 +142,9 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
       throw InputError("--solvers lists '" + name + "' twice; give each solver once");
     }
   }
-  check_output_directory(out, "compare.csv");
-  const Scenario base = load_scenario(spec.scenario_file, spec.overrides);
+}
+
+std::uint64_t first_seed_of(const ComparisonSpec& spec, const Scenario& base) {
   const std::uint64_t first_seed = spec.base_seed.value_or(base.seed);
   if (first_seed >
       std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(spec.runs - 1)) {
@@ -154,61 +153,106 @@ Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plug
                      std::to_string(std::numeric_limits<std::uint64_t>::max()) +
                      "); choose a smaller first seed");
   }
+  return first_seed;
+}
+
+// Each agent's solve number curve_step (from 0): its controller step under DMPC alone,
+// and still a DMPC step when a mission runs guidance in between. Taken in the record's
+// (time, agent) order, as the curve's mean sums them.
+void collect_curve_logs(const RunRecord& record, int curve_step,
+                        std::map<int, CurveLog>& curve_logs,
+                        std::vector<std::vector<double>>& logs) {
+  std::vector<int> solves(static_cast<std::size_t>(record.agent_count()), 0);
+  for (const auto& d : record.decisions) {
+    if (!d.solve) continue;
+    if (solves[static_cast<std::size_t>(d.agent_id)]++ != curve_step) continue;
+    const auto caught = curve_logs.find(d.agent_id);
+    if (caught != curve_logs.end() && !caught->second.log.empty()) {
+      logs.push_back(std::move(caught->second.log));
+    }
+  }
+}
+
+// The runs of one comparison, each written into the staging directory as it ends.
+class ComparisonRuns {
+ public:
+  ComparisonRuns(const ComparisonSpec& spec, const PluginRegistry& plugins,
+                 const SolverRegistry& solvers, std::uint64_t first_seed, Comparison& comparison)
+      : spec_(spec),
+        plugins_(plugins),
+        solvers_(solvers),
+        first_seed_(first_seed),
+        comparison_(comparison),
+        total_(static_cast<int>(spec.solvers.size()) * spec.runs) {}
+
+  // Every seed of one solver, and its mean convergence curve.
+  void run_solver(const std::string& solver, const fs::path& staging) {
+    std::vector<std::vector<double>> logs;  // at curve_step, every agent and run
+    for (int r = 0; r < spec_.runs; ++r) {
+      run_seed(solver, first_seed_ + static_cast<std::uint64_t>(r), staging, logs);
+    }
+    if (!logs.empty()) comparison_.curves[solver] = mean_curve(logs);
+  }
+
+ private:
+  void run_seed(const std::string& solver, std::uint64_t seed, const fs::path& staging,
+                std::vector<std::vector<double>>& logs) {
+    std::vector<std::string> overrides{solver_override(solver), "seed=" + std::to_string(seed)};
+    overrides.insert(overrides.end(), spec_.overrides.begin(), spec_.overrides.end());
+    const Scenario scenario = load_scenario(spec_.scenario_file, overrides);
+    // The record drops each solve's log (recorded_solve); each agent's solve number
+    // curve_step is caught whole as it is solved. One slot per agent, made before the
+    // run: the agents' observers run in parallel and each writes only its own.
+    std::map<int, CurveLog> curve_logs;
+    const auto catch_curve_log = [&](int agent_id) -> MpcController::ProblemObserver {
+      CurveLog* slot = &curve_logs[agent_id];
+      return [slot, step = spec_.curve_step](const MpcProblem&, const WarmStart&, std::uint64_t,
+                                             int, const SolveResult& answer) {
+        if (slot->solves++ == step) slot->log = answer.best_cost_log;
+      };
+    };
+    ScenarioRun run(scenario, plugins_, solvers_, spec_.threads, catch_curve_log);
+    const std::string label = "compare: " + solver + " seed " + std::to_string(seed) + " (" +
+                              std::to_string(++done_) + "/" + std::to_string(total_) + ")";
+    const auto observer = spec_.observe_run ? spec_.observe_run(label) : nullptr;
+    const RunOutcome outcome = run.run(observer.get());
+    // "nlopt:slsqp" -> "nlopt-slsqp": no colons in file names.
+    std::string run_name = solver + "-seed" + std::to_string(seed);
+    std::replace(run_name.begin(), run_name.end(), ':', '-');
+    fs::create_directories(staging / "runs" / run_name);
+    write_run_files(staging / "runs" / run_name, outcome,
+                    spec_.run_command ? spec_.run_command(solver, seed) : std::string());
+    comparison_.rows.push_back(summarise(solver, seed, outcome));
+    comparison_.agents = outcome.record.agent_count();
+    collect_curve_logs(outcome.record, spec_.curve_step, curve_logs, logs);
+  }
+
+  const ComparisonSpec& spec_;
+  const PluginRegistry& plugins_;
+  const SolverRegistry& solvers_;
+  const std::uint64_t first_seed_;
+  Comparison& comparison_;
+  const int total_;
+  int done_ = 0;
+};
+
+}  // namespace
+
+Comparison run_comparison(const ComparisonSpec& spec, const PluginRegistry& plugins,
+                          const SolverRegistry& solvers, const fs::path& out) {
+  check_comparison_spec(spec, solvers);
+  check_output_directory(out, "compare.csv");
+  const Scenario base = load_scenario(spec.scenario_file, spec.overrides);
+  const std::uint64_t first_seed = first_seed_of(spec, base);
 
   Comparison comparison;
   comparison.scenario_name = base.name;
   comparison.curve_step = spec.curve_step;
   const ProblemPlugin& plugin = plugins.get(base.plugin);
   comparison.headline = plugin.headline_metrics();
-  const int total = static_cast<int>(spec.solvers.size()) * spec.runs;
-  int done = 0;
+  ComparisonRuns runs(spec, plugins, solvers, first_seed, comparison);
   write_directory_atomically(out, "compare.csv", [&](const fs::path& staging) {
-    for (const auto& solver : spec.solvers) {
-      std::vector<std::vector<double>> logs;  // at curve_step, every agent and run
-      for (int r = 0; r < spec.runs; ++r) {
-        const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(r);
-        std::vector<std::string> overrides{solver_override(solver), "seed=" + std::to_string(seed)};
-        overrides.insert(overrides.end(), spec.overrides.begin(), spec.overrides.end());
-        const Scenario scenario = load_scenario(spec.scenario_file, overrides);
-        // The record drops each solve's log (recorded_solve); each agent's solve number
-        // curve_step is caught whole as it is solved. One slot per agent, made before the
-        // run: the agents' observers run in parallel and each writes only its own.
-        std::map<int, CurveLog> curve_logs;
-        const auto catch_curve_log = [&](int agent_id) -> MpcController::ProblemObserver {
-          CurveLog* slot = &curve_logs[agent_id];
-          return [slot, step = spec.curve_step](const MpcProblem&, const WarmStart&,
-                                                std::uint64_t, int, const SolveResult& answer) {
-            if (slot->solves++ == step) slot->log = answer.best_cost_log;
-          };
-        };
-        ScenarioRun run(scenario, plugins, solvers, spec.threads, catch_curve_log);
-        const std::string label = "compare: " + solver + " seed " + std::to_string(seed) + " (" +
-                                  std::to_string(++done) + "/" + std::to_string(total) + ")";
-        const auto observer = spec.observe_run ? spec.observe_run(label) : nullptr;
-        const RunOutcome outcome = run.run(observer.get());
-        // "nlopt:slsqp" -> "nlopt-slsqp": no colons in file names.
-        std::string run_name = solver + "-seed" + std::to_string(seed);
-        std::replace(run_name.begin(), run_name.end(), ':', '-');
-        fs::create_directories(staging / "runs" / run_name);
-        write_run_files(staging / "runs" / run_name, outcome,
-                        spec.run_command ? spec.run_command(solver, seed) : std::string());
-        comparison.rows.push_back(summarise(solver, seed, outcome));
-        comparison.agents = outcome.record.agent_count();
-        // Each agent's solve number curve_step (from 0): its controller step under DMPC
-        // alone, and still a DMPC step when a mission runs guidance in between.
-        std::vector<int> solves(static_cast<std::size_t>(outcome.record.agent_count()), 0);
-        // Taken in the record's (time, agent) order, as the curve's mean sums them.
-        for (const auto& d : outcome.record.decisions) {
-          if (!d.solve) continue;
-          if (solves[static_cast<std::size_t>(d.agent_id)]++ != spec.curve_step) continue;
-          const auto caught = curve_logs.find(d.agent_id);
-          if (caught != curve_logs.end() && !caught->second.log.empty()) {
-            logs.push_back(std::move(caught->second.log));
-          }
-        }
-      }
-      if (!logs.empty()) comparison.curves[solver] = mean_curve(logs);
-    }
+    for (const auto& solver : spec.solvers) runs.run_solver(solver, staging);
     comparison.published = plugin.published_figures(comparison.agents);
     write_csv(staging / "compare.csv", comparison);
     write_curves(staging / "compare_curve.csv", comparison);
@@ -253,24 +297,22 @@ std::string mean_where_defined(const std::vector<const ComparisonRow*>& rows,
   return mean + " (" + std::to_string(defined) + " of " + std::to_string(rows.size()) + ")";
 }
 
-}  // namespace
-
-std::string comparison_markdown(const Comparison& c, const std::string& command_line) {
-  using text::fixed;
+// A comparison's rows by solver, the solvers in the order they first appear.
+struct RowsBySolver {
   std::vector<std::string> order;
-  std::map<std::string, std::vector<const ComparisonRow*>> by_solver;
-  for (const auto& row : c.rows) {
-    if (by_solver[row.solver].empty()) order.push_back(row.solver);
-    by_solver[row.solver].push_back(&row);
-  }
-  std::ostringstream md;
-  md << "# Comparison: " << c.scenario_name << "\n\n";
-  if (!command_line.empty()) md << "Command: `" << command_line << "`\n\n";
-  const std::size_t runs = order.empty() ? 0 : by_solver[order[0]].size();
-  md << c.agents << " agents; " << runs << " run(s) per solver, seeds "
-     << (c.rows.empty() ? 0 : c.rows.front().seed) << " on; means over the runs. Times are "
-     << "wall-clock on the machine that ran this.\n\n";
+  std::map<std::string, std::vector<const ComparisonRow*>> rows;
+};
 
+RowsBySolver rows_by_solver(const Comparison& c) {
+  RowsBySolver by;
+  for (const auto& row : c.rows) {
+    if (by.rows[row.solver].empty()) by.order.push_back(row.solver);
+    by.rows[row.solver].push_back(&row);
+  }
+  return by;
+}
+
+void write_results_table(std::ostream& md, const Comparison& c, RowsBySolver& by) {
   md << "| solver | iterations to best | iterations run |";
   for (const auto& headline : c.headline) md << " " << headline.heading << " |";
   md << " closest pair, any run (m) | decision step median / p95 (ms) | one solve, median (ms) | "
@@ -278,8 +320,8 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
         "| failed / fell back |\n|---|---|---|";
   for (std::size_t i = 0; i < c.headline.size(); ++i) md << "---|";
   md << "---|---|---|---|---|\n";
-  for (const auto& solver : order) {
-    const auto& rows = by_solver[solver];
+  for (const auto& solver : by.order) {
+    const auto& rows = by.rows[solver];
     md << "| " << solver << " | "
        << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations_to_best; }), 1) << " | "
        << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations; }), 1) << " |";
@@ -297,44 +339,43 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
        << fixed(mean_over(rows, [](auto& r) { return static_cast<double>(r.fell_back); }), 0)
        << " |\n";
   }
-  md << "\nIterations are means per local solve: generations for the evolutionary backends, "
-        "objective evaluations for nlopt:*, interior-point iterations for ipopt. The "
-        "closest pair is the plugin's `min_separation_m` where it reports one (a formation "
-        "mission counts only airborne pairs); the decision step is timed at the ticks where "
-        "some agent ran its optimiser.\n";
-  if (!c.headline.empty()) {
-    md << "\nThe problem's own columns are means over the runs where the metric is defined; "
-          "\"(k of R)\" says how many runs that was, \"never\" that none.\n";
-  }
-  const PublishedFigures& published = c.published;
+}
+
+// The published iteration claims that this comparison ran both sides of.
+void write_iteration_claims(std::ostream& md, const PublishedFigures& published, RowsBySolver& by) {
   for (const auto& claim : published.iteration_claims) {
-    if (!by_solver.count(claim.solver) || !by_solver.count(claim.baseline)) continue;
+    if (!by.rows.count(claim.solver) || !by.rows.count(claim.baseline)) continue;
     const auto to_best = [](auto& r) { return r.mean_iterations_to_best; };
-    const double baseline = mean_over(by_solver[claim.baseline], to_best);
-    const double solver = mean_over(by_solver[claim.solver], to_best);
+    const double baseline = mean_over(by.rows[claim.baseline], to_best);
+    const double solver = mean_over(by.rows[claim.solver], to_best);
     md << "\n" << claim.solver << " reaches its best after "
        << fixed(100.0 * (baseline - solver) / baseline, 1) << " % fewer iterations than "
        << claim.baseline << " on average (published: " << claim.claim << ").\n";
   }
+}
 
-  if (!published.heading.empty()) {
-    md << "\n## " << published.heading << "\n\n" << published.source << "\n\n| solver |";
-    for (const auto& column : published.columns) md << " " << column << " |";
-    md << "\n|---|";
-    for (std::size_t i = 0; i < published.columns.size(); ++i) md << "---|";
-    md << "\n";
-    for (const auto& solver : order) {
-      md << "| " << solver << " |";
-      const auto it = published.by_solver.find(solver);
-      for (std::size_t i = 0; i < published.columns.size(); ++i) {
-        const bool have = it != published.by_solver.end() && i < it->second.size();
-        md << " " << (have ? it->second[i] : std::string("-")) << " |";
-      }
-      md << "\n";
+void write_published_table(std::ostream& md, const PublishedFigures& published,
+                           const std::vector<std::string>& order) {
+  if (published.heading.empty()) return;
+  md << "\n## " << published.heading << "\n\n" << published.source << "\n\n| solver |";
+  for (const auto& column : published.columns) md << " " << column << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < published.columns.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& solver : order) {
+    md << "| " << solver << " |";
+    const auto it = published.by_solver.find(solver);
+    for (std::size_t i = 0; i < published.columns.size(); ++i) {
+      const bool have = it != published.by_solver.end() && i < it->second.size();
+      md << " " << (have ? it->second[i] : std::string("-")) << " |";
     }
-    for (const auto& note : published.notes) md << "\n" << note << "\n";
+    md << "\n";
   }
+  for (const auto& note : published.notes) md << "\n" << note << "\n";
+}
 
+void write_convergence_table(std::ostream& md, const Comparison& c,
+                             const std::vector<std::string>& order) {
   md << "\n## Convergence at local solve " << c.curve_step << " of each agent (Fig. 9a)\n\n"
      << "Mean best cost after each generation over every agent and run "
         "(`compare_curve.csv` has every generation).\n\n| generation |";
@@ -352,6 +393,32 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
     }
     md << "\n";
   }
+}
+
+}  // namespace
+
+std::string comparison_markdown(const Comparison& c, const std::string& command_line) {
+  RowsBySolver by = rows_by_solver(c);
+  std::ostringstream md;
+  md << "# Comparison: " << c.scenario_name << "\n\n";
+  if (!command_line.empty()) md << "Command: `" << command_line << "`\n\n";
+  const std::size_t runs = by.order.empty() ? 0 : by.rows[by.order[0]].size();
+  md << c.agents << " agents; " << runs << " run(s) per solver, seeds "
+     << (c.rows.empty() ? 0 : c.rows.front().seed) << " on; means over the runs. Times are "
+     << "wall-clock on the machine that ran this.\n\n";
+  write_results_table(md, c, by);
+  md << "\nIterations are means per local solve: generations for the evolutionary backends, "
+        "objective evaluations for nlopt:*, interior-point iterations for ipopt. The "
+        "closest pair is the plugin's `min_separation_m` where it reports one (a formation "
+        "mission counts only airborne pairs); the decision step is timed at the ticks where "
+        "some agent ran its optimiser.\n";
+  if (!c.headline.empty()) {
+    md << "\nThe problem's own columns are means over the runs where the metric is defined; "
+          "\"(k of R)\" says how many runs that was, \"never\" that none.\n";
+  }
+  write_iteration_claims(md, c.published, by);
+  write_published_table(md, c.published, by.order);
+  write_convergence_table(md, c, by.order);
   return md.str();
 }
 

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "skein/framework/error.hpp"
+#include "skein/experiment/output_directory.hpp"
 #include "skein/experiment/recorder.hpp"
 #include "skein/framework/scenario_run.hpp"
 #include "text_format.hpp"

@@ -35,107 +35,156 @@ SolverCapabilities DeSolver::capabilities() const {
   return capabilities;
 }
 
+namespace {
+
+// One DE/rand/1/bin solve. Two columns per target: the member of this generation and a
+// spare the trial is built in. A trial that wins becomes the member of the next
+// generation by a pointer swap, a target that survives stays where it is, so no column
+// is ever copied. The generation stays synchronous: every mutant reads `member_`, which
+// only changes between generations.
+class DeSearch {
+ public:
+  DeSearch(const DeOptions& options, const std::string& owner, bool warm,
+           const LocalProblem& problem, const WarmStart& warm_start, std::uint64_t seed)
+      : size_(options.population),
+        dim_(problem.dimension()),
+        lo_(problem.lower_bounds().data()),
+        hi_(problem.upper_bounds().data()),
+        policy_(parse_bounds_policy(options.bounds, owner)),
+        weight_(options.differential_weight),
+        rate_(options.crossover_rate),
+        // The random-free policies are applied per component as the trial is built;
+        // resample draws, so it runs after the crossover's draws, as its own pass.
+        fused_repair_(policy_ != BoundsPolicy::resample),
+        random_(seed),
+        evaluate_(problem),
+        // While member 0 is still the inherited plan, the tracker is told the best of
+        // the others, so that a best nothing has come near is not taken for a stall.
+        inherited_held_(warm && warm_start.previous_best.has_value()),
+        tracker_(options.stopping, size_, evaluate_.tolerance()),
+        storage_(dim_, 2 * static_cast<Eigen::Index>(size_)),
+        member_(static_cast<std::size_t>(size_)),
+        spare_(static_cast<std::size_t>(size_)),
+        next_(static_cast<std::size_t>(size_)) {
+    // eq. 3-11: the shifted previous best takes the place of the first random individual
+    // (drawn all the same, so the random stream is the one `de` sees).
+    InitialPopulation initial =
+        random_population(problem, evaluate_, size_, random_,
+                          warm ? warm_start.previous_best : std::optional<Eigen::VectorXd>());
+    fitness_ = std::move(initial.fitness);
+    best_ = initial.best;
+    evaluations_ = initial.evaluations;
+    tracker_.record(fitness_[best_], evaluations_, best_searched());
+    storage_.leftCols(size_) = initial.members;
+    for (int i = 0; i < size_; ++i) {
+      member_[static_cast<std::size_t>(i)] = storage_.col(i).data();
+      spare_[static_cast<std::size_t>(i)] = storage_.col(size_ + i).data();
+    }
+  }
+
+  SolveResult run() {
+    std::optional<SolveStatus> stop;
+    while (!(stop = tracker_.stop_reason())) {
+      for (int i = 0; i < size_; ++i) {
+        build_trial(i);
+        select(i);
+      }
+      member_.swap(next_);
+      best_ = best_member(fitness_, evaluate_);
+      tracker_.record(fitness_[best_], evaluations_, best_searched());
+    }
+    Eigen::MatrixXd population(dim_, size_);
+    for (int i = 0; i < size_; ++i) {
+      population.col(i) = Eigen::Map<const Eigen::VectorXd>(column(member_, i), dim_);
+    }
+    Eigen::VectorXd answer = population.col(best_);  // before the population moves
+    return tracker_.result(*stop, std::move(answer), fitness_.costs[best_], std::move(population));
+  }
+
+ private:
+  static double* column(const std::vector<double*>& columns, int k) {
+    return columns[static_cast<std::size_t>(k)];
+  }
+
+  std::optional<Fitness> best_searched() const {
+    if (!inherited_held_) return std::nullopt;
+    return fitness_[best_member(fitness_, evaluate_, 1)];
+  }
+
+  // Target i's trial, in its spare column: x_r1 + F (x_r2 - x_r3), crossed with the
+  // target.
+  void build_trial(int i) {
+    int r1, r2, r3;
+    do r1 = static_cast<int>(random_.index(size_));
+    while (r1 == i);
+    do r2 = static_cast<int>(random_.index(size_));
+    while (r2 == i || r2 == r1);
+    do r3 = static_cast<int>(random_.index(size_));
+    while (r3 == i || r3 == r1 || r3 == r2);
+    const auto forced = static_cast<Eigen::Index>(random_.index(dim_));
+    const double* target = column(member_, i);
+    const double* x1 = column(member_, r1);
+    const double* x2 = column(member_, r2);
+    const double* x3 = column(member_, r3);
+    double* trial = column(spare_, i);
+    // Locals, so that the stores into `trial` need not reload them.
+    const double weight = weight_;
+    const double rate = rate_;
+    const double* lo = lo_;
+    const double* hi = hi_;
+    for (Eigen::Index d = 0; d < dim_; ++d) {
+      const double mutant = x1[d] + weight * (x2[d] - x3[d]);
+      const bool from_mutant = d == forced || random_.uniform() < rate;
+      double v = crossover_select(from_mutant, mutant, target[d]);
+      if (fused_repair_) v = within_bounds(policy_, v, target[d], lo[d], hi[d], random_);
+      trial[d] = v;
+    }
+    if (!fused_repair_) repair(policy_, trial, target, lo_, hi_, dim_, random_);
+  }
+
+  void select(int i) {
+    const double* trial = column(spare_, i);
+    const Fitness candidate = evaluate_(Eigen::Map<const Eigen::VectorXd>(trial, dim_));
+    ++evaluations_;
+    // Only target i reads fitness[i] in a generation, so it is updated in place.
+    if (evaluate_.no_worse(candidate, fitness_[i])) {
+      if (i == 0) inherited_held_ = false;
+      next_[static_cast<std::size_t>(i)] = column(spare_, i);
+      spare_[static_cast<std::size_t>(i)] = column(member_, i);
+      fitness_.set(i, candidate);
+    } else {
+      next_[static_cast<std::size_t>(i)] = column(member_, i);
+    }
+  }
+
+  const int size_;
+  const int dim_;
+  const double* lo_;
+  const double* hi_;
+  const BoundsPolicy policy_;
+  const double weight_;
+  const double rate_;
+  const bool fused_repair_;
+  Random random_;
+  FitnessEvaluator evaluate_;
+  bool inherited_held_;
+  ConvergenceTracker tracker_;
+  PopulationFitness fitness_;
+  Eigen::Index best_ = 0;
+  long long evaluations_ = 0;
+  Eigen::MatrixXd storage_;
+  std::vector<double*> member_;
+  std::vector<double*> spare_;
+  std::vector<double*> next_;
+};
+
+}  // namespace
+
 SolveResult DeSolver::do_solve(const LocalProblem& problem, const WarmStart& warm_start,
                                std::uint64_t seed) {
-  const int dim = problem.dimension();
-  const int size = options_.population;
-  const auto& lower = problem.lower_bounds();
-  const auto& upper = problem.upper_bounds();
-  const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver '" + name() + "'");
-  Random random(seed);
-  FitnessEvaluator evaluate(problem);
-
-  // eq. 3-11: the shifted previous best takes the place of the first random individual
-  // (drawn all the same, so the random stream is the one `de` sees).
-  InitialPopulation initial = random_population(
-      problem, evaluate, size, random,
-      start_ == Start::warm ? warm_start.previous_best : std::optional<Eigen::VectorXd>());
-  PopulationFitness fitness = std::move(initial.fitness);
-  Eigen::Index best = initial.best;
-  long long evaluations = initial.evaluations;
-
-  // While member 0 is still the inherited plan, the tracker is told the best of the
-  // others, so that a best nothing has come near is not taken for a stall.
-  bool inherited_held = start_ == Start::warm && warm_start.previous_best.has_value();
-  const auto best_searched = [&]() -> std::optional<Fitness> {
-    if (!inherited_held) return std::nullopt;
-    return fitness[best_member(fitness, evaluate, 1)];
-  };
-  ConvergenceTracker tracker(options_.stopping, size, evaluate.tolerance());
-  tracker.record(fitness[best], evaluations, best_searched());
-
-  // Two columns per target: the member of this generation and a spare the trial is
-  // built in. A trial that wins becomes the member of the next generation by a pointer
-  // swap, a target that survives stays where it is, so no column is ever copied. The
-  // generation stays synchronous: every mutant reads `member`, which only changes
-  // between generations.
-  Eigen::MatrixXd storage(dim, 2 * static_cast<Eigen::Index>(size));
-  storage.leftCols(size) = initial.members;
-  std::vector<double*> member(static_cast<std::size_t>(size));
-  std::vector<double*> spare(static_cast<std::size_t>(size));
-  std::vector<double*> next(static_cast<std::size_t>(size));
-  for (int i = 0; i < size; ++i) {
-    member[static_cast<std::size_t>(i)] = storage.col(i).data();
-    spare[static_cast<std::size_t>(i)] = storage.col(size + i).data();
-  }
-  const double* lo = lower.data();
-  const double* hi = upper.data();
-  const double weight = options_.differential_weight;
-  const double rate = options_.crossover_rate;
-  // The random-free policies are applied per component as the trial is built; resample
-  // draws, so it runs after the crossover's draws, as its own pass.
-  const bool fused_repair = policy != BoundsPolicy::resample;
-  const auto column = [](const std::vector<double*>& columns, int k) {
-    return columns[static_cast<std::size_t>(k)];
-  };
-
-  std::optional<SolveStatus> stop;
-  while (!(stop = tracker.stop_reason())) {
-    for (int i = 0; i < size; ++i) {
-      int r1, r2, r3;
-      do r1 = static_cast<int>(random.index(size));
-      while (r1 == i);
-      do r2 = static_cast<int>(random.index(size));
-      while (r2 == i || r2 == r1);
-      do r3 = static_cast<int>(random.index(size));
-      while (r3 == i || r3 == r1 || r3 == r2);
-      const auto forced = static_cast<Eigen::Index>(random.index(dim));
-      const double* target = column(member, i);
-      const double* x1 = column(member, r1);
-      const double* x2 = column(member, r2);
-      const double* x3 = column(member, r3);
-      double* trial = column(spare, i);
-      for (Eigen::Index d = 0; d < dim; ++d) {
-        const double mutant = x1[d] + weight * (x2[d] - x3[d]);
-        const bool from_mutant = d == forced || random.uniform() < rate;
-        double v = crossover_select(from_mutant, mutant, target[d]);
-        if (fused_repair) v = within_bounds(policy, v, target[d], lo[d], hi[d], random);
-        trial[d] = v;
-      }
-      if (!fused_repair) repair(policy, trial, target, lo, hi, dim, random);
-      const Fitness candidate = evaluate(Eigen::Map<const Eigen::VectorXd>(trial, dim));
-      ++evaluations;
-      // Only target i reads fitness[i] in a generation, so it is updated in place.
-      if (evaluate.no_worse(candidate, fitness[i])) {
-        if (i == 0) inherited_held = false;
-        next[static_cast<std::size_t>(i)] = trial;
-        spare[static_cast<std::size_t>(i)] = column(member, i);
-        fitness.set(i, candidate);
-      } else {
-        next[static_cast<std::size_t>(i)] = column(member, i);
-      }
-    }
-    member.swap(next);
-    best = best_member(fitness, evaluate);
-    tracker.record(fitness[best], evaluations, best_searched());
-  }
-
-  Eigen::MatrixXd population(dim, size);
-  for (int i = 0; i < size; ++i) {
-    population.col(i) = Eigen::Map<const Eigen::VectorXd>(column(member, i), dim);
-  }
-  Eigen::VectorXd answer = population.col(best);  // before the population moves
-  return tracker.result(*stop, std::move(answer), fitness.costs[best], std::move(population));
+  DeSearch search(options_, "solver '" + name() + "'", start_ == Start::warm, problem, warm_start,
+                  seed);
+  return search.run();
 }
 
 }  // namespace skein::solvers

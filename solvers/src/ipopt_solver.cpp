@@ -356,9 +356,41 @@ class IpoptSolver final : public Solver {
       set_unless_given("acceptable_constr_viol_tol", tolerance);
     }
     Eigen::VectorXd start = starting_point(problem, warm_start);
-    // The previous solve's multipliers, if asked for and of this problem's shape (they
-    // belong to the previous step's plan, unshifted: the solver does not know which
-    // entries are which step).
+    const bool reuse = prepare_multiplier_warm_start(problem, warm_start);
+    Ipopt::SmartPtr<LocalTnlp> tnlp =
+        new LocalTnlp(problem, std::move(start), exact, reuse ? &*last_multipliers_ : nullptr);
+    const Ipopt::ApplicationReturnStatus status = optimize(tnlp);
+    if (tnlp->error()) std::rethrow_exception(tnlp->error());
+
+    SolveResult result = result_of_status(status);
+    result.evaluations = tnlp->evaluations();
+    result.best_cost_log = tnlp->log();
+    result.iterations = std::max(0, static_cast<int>(result.best_cost_log.size()) - 1);
+    const bool has_answer =
+        tnlp->solution().size() == problem.dimension() && std::isfinite(tnlp->solution_cost());
+    if (result.status != SolveStatus::failed && !has_answer) {
+      result.status = SolveStatus::failed;
+      result.message = "Ipopt returned " + status_name(status) + " without a solution";
+    }
+    if (result.status == SolveStatus::failed) {
+      last_multipliers_.reset();
+    } else {
+      last_multipliers_ = tnlp->multipliers();
+      take_answer(*tnlp, result);
+    }
+    return result;
+  }
+
+ private:
+  // Per-solve settings give way to the same option given in `extra`.
+  void set_unless_given(const std::string& name, double value) {
+    if (extra_names_.count(name) == 0) app_->Options()->SetNumericValue(name, value);
+  }
+
+  // Whether to reuse the previous solve's multipliers: if asked for and of this
+  // problem's shape (they belong to the previous step's plan, unshifted: the solver
+  // does not know which entries are which step). Sets Ipopt's warm-start options.
+  bool prepare_multiplier_warm_start(const LocalProblem& problem, const WarmStart& warm_start) {
     const bool reuse = options_.warm_start_multipliers && last_multipliers_ &&
                        warm_start.previous_best &&
                        last_multipliers_->lower.size() == problem.dimension() &&
@@ -371,26 +403,21 @@ class IpoptSolver final : public Solver {
       set_unless_given("warm_start_mult_bound_push", reuse ? 1e-9 : 1e-3);
       set_unless_given("mu_init", reuse ? 1e-6 : 0.1);
     }
-    Ipopt::SmartPtr<LocalTnlp> tnlp =
-        new LocalTnlp(problem, std::move(start), exact, reuse ? &*last_multipliers_ : nullptr);
-    Ipopt::ApplicationReturnStatus status;
-    {
-      // Debian's Ipopt solves its linear systems with sequential MUMPS, which keeps
-      // global state: two solves at once, even in separate applications, crash it.
-      // Ipopt solves are serialised across the process; agents still evaluate in
-      // parallel with every other backend.
-      static std::mutex mumps_mutex;
-      const std::lock_guard<std::mutex> lock(mumps_mutex);
-      status = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
-    }
-    if (tnlp->error()) std::rethrow_exception(tnlp->error());
+    return reuse;
+  }
 
+  Ipopt::ApplicationReturnStatus optimize(const Ipopt::SmartPtr<LocalTnlp>& tnlp) {
+    // Debian's Ipopt solves its linear systems with sequential MUMPS, which keeps
+    // global state: two solves at once, even in separate applications, crash it.
+    // Ipopt solves are serialised across the process; agents still evaluate in
+    // parallel with every other backend.
+    static std::mutex mumps_mutex;
+    const std::lock_guard<std::mutex> lock(mumps_mutex);
+    return app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+  }
+
+  static SolveResult result_of_status(Ipopt::ApplicationReturnStatus status) {
     SolveResult result;
-    result.evaluations = tnlp->evaluations();
-    result.best_cost_log = tnlp->log();
-    result.iterations = std::max(0, static_cast<int>(result.best_cost_log.size()) - 1);
-    const bool has_answer =
-        tnlp->solution().size() == problem.dimension() && std::isfinite(tnlp->solution_cost());
     switch (status) {
       case Ipopt::Solve_Succeeded:
       case Ipopt::Solved_To_Acceptable_Level:
@@ -411,32 +438,20 @@ class IpoptSolver final : public Solver {
         result.status = SolveStatus::failed;
         result.message = "Ipopt: " + status_name(status);
     }
-    if (result.status != SolveStatus::failed && !has_answer) {
-      result.status = SolveStatus::failed;
-      result.message = "Ipopt returned " + status_name(status) + " without a solution";
-    }
-    if (result.status == SolveStatus::failed) {
-      last_multipliers_.reset();
-    } else {
-      last_multipliers_ = tnlp->multipliers();
-      result.best = tnlp->solution();
-      result.cost = tnlp->solution_cost();
-      // The answer is Ipopt's final iterate, whose cost an earlier iterate may have
-      // undercut (the objective alone need not fall monotonically): the log is clipped
-      // at the answer's cost, so that it ends there like every backend's.
-      for (double& entry : result.best_cost_log) entry = std::max(entry, result.cost);
-      if (result.best_cost_log.empty()) result.best_cost_log.push_back(result.cost);
-      result.iterations_to_best = static_cast<int>(
-          std::find(result.best_cost_log.begin(), result.best_cost_log.end(), result.cost) -
-          result.best_cost_log.begin());
-    }
     return result;
   }
 
- private:
-  // Per-solve settings give way to the same option given in `extra`.
-  void set_unless_given(const std::string& name, double value) {
-    if (extra_names_.count(name) == 0) app_->Options()->SetNumericValue(name, value);
+  // The answer is Ipopt's final iterate, whose cost an earlier iterate may have
+  // undercut (the objective alone need not fall monotonically): the log is clipped at
+  // the answer's cost, so that it ends there like every backend's.
+  static void take_answer(const LocalTnlp& tnlp, SolveResult& result) {
+    result.best = tnlp.solution();
+    result.cost = tnlp.solution_cost();
+    for (double& entry : result.best_cost_log) entry = std::max(entry, result.cost);
+    if (result.best_cost_log.empty()) result.best_cost_log.push_back(result.cost);
+    result.iterations_to_best = static_cast<int>(
+        std::find(result.best_cost_log.begin(), result.best_cost_log.end(), result.cost) -
+        result.best_cost_log.begin());
   }
 
   IpoptOptions options_;

@@ -136,8 +136,6 @@ class NloptSolver final : public Solver {
   SolveResult do_solve(const LocalProblem& problem, const WarmStart& warm_start,
                        std::uint64_t seed) override {
     const int n = problem.dimension();
-    const Eigen::VectorXd& lower = problem.lower_bounds();
-    const Eigen::VectorXd& upper = problem.upper_bounds();
     Optimizer optimizer{nlopt_create(code_, static_cast<unsigned>(n))};
     if (optimizer.handle == nullptr) throw Error("NLopt could not create " + algorithm_.nlopt_name);
 
@@ -145,37 +143,17 @@ class NloptSolver final : public Solver {
     evaluation.problem = &problem;
     evaluation.optimizer = optimizer.handle;
     evaluation.max_evaluations = options_.max_evaluations;
-    nlopt_set_min_objective(optimizer.handle, objective, &evaluation);
-    nlopt_set_lower_bounds(optimizer.handle, lower.data());
-    nlopt_set_upper_bounds(optimizer.handle, upper.data());
-    nlopt_set_ftol_rel(optimizer.handle, options_.ftol_rel);
-    nlopt_set_ftol_abs(optimizer.handle, options_.ftol_abs);
-    nlopt_set_xtol_rel(optimizer.handle, options_.xtol_rel);
-    nlopt_set_maxeval(optimizer.handle, static_cast<int>(options_.max_evaluations));
-    nlopt_set_maxtime(optimizer.handle, options_.max_time_s);
-    if (options_.population > 0) {
-      nlopt_set_population(optimizer.handle, static_cast<unsigned>(options_.population));
-    }
+    set_objective_and_limits(optimizer.handle, problem, evaluation);
     // Constraints (Solver::solve has checked this algorithm takes them). NLopt's
     // tolerance is a tenth of the problem's, so its answers pass skein's check.
     const int inequalities = problem.inequality_constraint_count();
     const int equalities = problem.equality_constraint_count();
     evaluation.constrained = inequalities + equalities > 0;
     evaluation.constraint_tolerance = problem.constraint_tolerance();
+    // Read by NLopt until the solve ends.
     ConstraintBlock inequality_block{&evaluation, 0};
     ConstraintBlock equality_block{&evaluation, inequalities};
-    const std::vector<double> tolerances(static_cast<std::size_t>(inequalities + equalities),
-                                         0.1 * evaluation.constraint_tolerance);
-    if (inequalities > 0) {
-      check_setup(nlopt_add_inequality_mconstraint(optimizer.handle, inequalities, constraints,
-                                                   &inequality_block, tolerances.data()),
-                  "inequality constraints");
-    }
-    if (equalities > 0) {
-      check_setup(nlopt_add_equality_mconstraint(optimizer.handle, equalities, constraints,
-                                                 &equality_block, tolerances.data()),
-                  "equality constraints");
-    }
+    add_constraints(optimizer.handle, inequality_block, inequalities, equality_block, equalities);
     // NLopt's generator is per thread; seeding it here makes each solve reproducible.
     nlopt_srand(static_cast<unsigned long>(seed));
 
@@ -186,7 +164,43 @@ class NloptSolver final : public Solver {
     double cost = 0.0;
     const nlopt_result code = nlopt_optimize(optimizer.handle, x.data(), &cost);
     if (evaluation.error) std::rethrow_exception(evaluation.error);
+    return result_of(evaluation, code, x, cost, optimizer.handle);
+  }
 
+ private:
+  void set_objective_and_limits(nlopt_opt handle, const LocalProblem& problem,
+                                Evaluation& evaluation) const {
+    nlopt_set_min_objective(handle, objective, &evaluation);
+    nlopt_set_lower_bounds(handle, problem.lower_bounds().data());
+    nlopt_set_upper_bounds(handle, problem.upper_bounds().data());
+    nlopt_set_ftol_rel(handle, options_.ftol_rel);
+    nlopt_set_ftol_abs(handle, options_.ftol_abs);
+    nlopt_set_xtol_rel(handle, options_.xtol_rel);
+    nlopt_set_maxeval(handle, static_cast<int>(options_.max_evaluations));
+    nlopt_set_maxtime(handle, options_.max_time_s);
+    if (options_.population > 0) {
+      nlopt_set_population(handle, static_cast<unsigned>(options_.population));
+    }
+  }
+
+  void add_constraints(nlopt_opt handle, ConstraintBlock& inequality_block, int inequalities,
+                       ConstraintBlock& equality_block, int equalities) const {
+    const std::vector<double> tolerances(static_cast<std::size_t>(inequalities + equalities),
+                                         0.1 * inequality_block.evaluation->constraint_tolerance);
+    if (inequalities > 0) {
+      check_setup(nlopt_add_inequality_mconstraint(handle, inequalities, constraints,
+                                                   &inequality_block, tolerances.data()),
+                  "inequality constraints");
+    }
+    if (equalities > 0) {
+      check_setup(nlopt_add_equality_mconstraint(handle, equalities, constraints, &equality_block,
+                                                 tolerances.data()),
+                  "equality constraints");
+    }
+  }
+
+  SolveResult result_of(Evaluation& evaluation, nlopt_result code, const Eigen::VectorXd& x,
+                        double cost, nlopt_opt handle) const {
     SolveResult result;
     result.evaluations = evaluation.evaluations;
     result.iterations = static_cast<int>(std::max<long long>(0, evaluation.evaluations - 1));
@@ -216,7 +230,14 @@ class NloptSolver final : public Solver {
       result.best = std::move(evaluation.best);
       result.cost = evaluation.best_cost;
     }
-    switch (code == NLOPT_FORCED_STOP && evaluation.budget_spent ? NLOPT_MAXEVAL_REACHED : code) {
+    set_status(result,
+               code == NLOPT_FORCED_STOP && evaluation.budget_spent ? NLOPT_MAXEVAL_REACHED : code,
+               handle);
+    return result;
+  }
+
+  void set_status(SolveResult& result, nlopt_result code, nlopt_opt handle) const {
+    switch (code) {
       case NLOPT_SUCCESS:
       case NLOPT_STOPVAL_REACHED:
       case NLOPT_FTOL_REACHED:
@@ -236,17 +257,15 @@ class NloptSolver final : public Solver {
         break;
       default: {
         result.status = SolveStatus::failed;
-        const char* detail = nlopt_get_errmsg(optimizer.handle);
+        const char* detail = nlopt_get_errmsg(handle);
         result.message = "NLopt " + algorithm_.nlopt_name +
                          " failed: " + nlopt_result_to_string(code) +
                          (detail != nullptr ? std::string(" (") + detail + ")" : "");
         result.best.resize(0);
       }
     }
-    return result;
   }
 
- private:
   void check_setup(nlopt_result code, const std::string& what) const {
     if (code < 0) {
       throw Error("NLopt " + algorithm_.nlopt_name + " refused the " + what + ": " +

@@ -43,155 +43,234 @@ SolverCapabilities ShadeSolver::capabilities() const {
   return capabilities;
 }
 
-SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
-                                  std::uint64_t seed) {
-  const int dim = problem.dimension();
-  const int size = options_.population;
-  const int memory = options_.memory_size;
-  const auto& lower = problem.lower_bounds();
-  const auto& upper = problem.upper_bounds();
-  const BoundsPolicy policy = parse_bounds_policy(options_.bounds, "solver 'shade'");
-  const double p_min = 2.0 / size;
-  const double p_max = options_.p_best_fraction_max;
-  const auto capacity = static_cast<int>(std::lround(options_.archive_rate * size));
-  Random random(seed);
-  FitnessEvaluator evaluate(problem);
+namespace {
 
-  InitialPopulation initial = random_population(problem, evaluate, size, random);
-  Eigen::MatrixXd population = std::move(initial.members);  // individuals are columns
-  PopulationFitness fitness = std::move(initial.fitness);
-  Eigen::Index best = initial.best;
-  long long evaluations = initial.evaluations;
+// SHADE's success history (Tanabe & Fukunaga 2013): `memory_size` (CR, F) means, and
+// the successes of the generation under way, which replace the oldest mean when it ends.
+class SuccessHistory {
+ public:
+  SuccessHistory(int memory, int population)
+      : memory_cr_(Eigen::VectorXd::Constant(memory, 0.5)),
+        memory_f_(Eigen::VectorXd::Constant(memory, 0.5)),
+        success_cr_(population),
+        success_f_(population),
+        success_gain_(population) {}
 
-  ConvergenceTracker tracker(options_.stopping, size, evaluate.tolerance());
-  tracker.record(fitness[best], evaluations);
+  // One trial's CR (normal about a remembered mean, clamped to [0, 1]) and F (Cauchy,
+  // redrawn until positive, capped at 1).
+  void draw(Random& random, double& cr, double& f) const {
+    const auto r = static_cast<Eigen::Index>(random.index(memory_cr_.size()));
+    cr = std::clamp(memory_cr_[r] + 0.1 * random.normal(), 0.0, 1.0);
+    do f = memory_f_[r] + 0.1 * std::tan(std::numbers::pi * (random.uniform() - 0.5));
+    while (f <= 0.0);
+    f = std::min(f, 1.0);
+  }
 
-  Eigen::VectorXd memory_cr = Eigen::VectorXd::Constant(memory, 0.5);
-  Eigen::VectorXd memory_f = Eigen::VectorXd::Constant(memory, 0.5);
-  int slot = 0;
-  Eigen::MatrixXd archive(dim, capacity);
-  int archived = 0;
-  std::vector<int> order(static_cast<std::size_t>(size));
-  std::iota(order.begin(), order.end(), 0);
-  Eigen::VectorXd success_cr(size);
-  Eigen::VectorXd success_f(size);
-  Eigen::VectorXd success_gain(size);
+  // A trial that beat its target by `gain`, in cost or (`violation_gain`) in violation.
+  void succeed(double cr, double f, double gain, bool violation_gain) {
+    success_cr_[successes_] = cr;
+    success_f_[successes_] = f;
+    success_gain_[successes_] = gain;
+    violation_gains_ += violation_gain ? 1 : 0;
+    ++successes_;
+  }
 
-  // NaN ranks last so the sort keeps a strict weak order whatever the objective returns.
-  const auto rank_key = [&fitness](int i) {
-    const double cost = fitness.costs[i];
-    return Fitness{std::isnan(cost) ? std::numeric_limits<double>::infinity() : cost,
-                   fitness.violations[i]};
-  };
-
-  Eigen::MatrixXd next = population;
-  PopulationFitness next_fitness = fitness;
-  Eigen::VectorXd trial(dim);
-  std::optional<SolveStatus> stop;
-  while (!(stop = tracker.stop_reason())) {
-    // Index order breaks ties, so the ranking is a total order and any sort gives the
-    // same one. An insertion sort from the last generation's ranking, which few
-    // successes disturb, does it in close to one comparison per member and allocates
-    // nothing.
-    const auto ranks_before = [&rank_key, &evaluate](int a, int b) {
-      const Fitness ka = rank_key(a);
-      const Fitness kb = rank_key(b);
-      return evaluate.better(ka, kb) || (!evaluate.better(kb, ka) && a < b);
-    };
-    for (std::size_t k = 1; k < order.size(); ++k) {
-      const int moving = order[k];
-      std::size_t j = k;
-      for (; j > 0 && ranks_before(moving, order[j - 1]); --j) order[j] = order[j - 1];
-      order[j] = moving;
-    }
-    int successes = 0;
-    int violation_gains = 0;  // successes whose gain is violation removed, not cost
-    for (int i = 0; i < size; ++i) {
-      const auto r = static_cast<Eigen::Index>(random.index(memory));
-      const double cr = std::clamp(memory_cr[r] + 0.1 * random.normal(), 0.0, 1.0);
-      double f;
-      do f = memory_f[r] + 0.1 * std::tan(std::numbers::pi * (random.uniform() - 0.5));
-      while (f <= 0.0);
-      f = std::min(f, 1.0);
-
-      const double p = random.uniform(p_min, p_max);
-      const int pool = std::clamp(static_cast<int>(std::lround(p * size)), 2, size);
-      const int pbest = order[random.index(pool)];
-      int r1, r2;
-      do r1 = static_cast<int>(random.index(size));
-      while (r1 == i);
-      // Indices from `size` on name archive members, which never coincide with i or r1.
-      do r2 = static_cast<int>(random.index(size + archived));
-      while (r2 == i || r2 == r1);
-      const auto x_r2 = r2 < size ? population.col(r2) : archive.col(r2 - size);
-
-      const auto forced = static_cast<Eigen::Index>(random.index(dim));
-      for (Eigen::Index d = 0; d < dim; ++d) {
-        const double x = population(d, i);
-        const double mutant =
-            x + f * (population(d, pbest) - x) + f * (population(d, r1) - x_r2[d]);
-        const bool from_mutant = d == forced || random.uniform() < cr;
-        trial[d] = crossover_select(from_mutant, mutant, x);
-      }
-      repair(policy, trial, population.col(i), lower, upper, random);
-      const Fitness candidate = evaluate(trial);
-      const Fitness target = fitness[i];
-      ++evaluations;
-      if (evaluate.no_worse(candidate, target)) {
-        next.col(i) = trial;
-        next_fitness.set(i, candidate);
-        // A tie carries no evidence that (CR, F) helped, so only gains adapt the history.
-        if (evaluate.better(candidate, target)) {
-          success_cr[successes] = cr;
-          success_f[successes] = f;
-          if (is_feasible(target, evaluate.tolerance())) {
-            success_gain[successes] = target.cost - candidate.cost;
-          } else {
-            success_gain[successes] = target.violation - candidate.violation;
-            ++violation_gains;
-          }
-          ++successes;
-        }
-      } else {
-        next.col(i) = population.col(i);
-        next_fitness.set(i, target);
-      }
-    }
-
-    // Archived after the generation, so every target drew r2 from the same archive.
-    if (capacity > 0) {
-      for (int i = 0; i < size; ++i) {
-        if (!evaluate.better(next_fitness[i], fitness[i])) continue;
-        const int place =
-            archived < capacity ? archived++ : static_cast<int>(random.index(capacity));
-        archive.col(place) = population.col(i);
-      }
-    }
-
-    if (successes > 0) {
-      auto gains = success_gain.head(successes);
+  // Ends the generation: its successes, weighted by gain, become the next mean.
+  void adapt() {
+    if (successes_ > 0) {
+      auto gains = success_gain_.head(successes_);
       const double total = gains.sum();
       // An infinite gain (a parent that cost inf) would turn every weight into NaN.
       // Nor can a cost be weighed against a violation.
       if (!(std::isfinite(total) && total > 0.0) ||
-          (violation_gains > 0 && violation_gains < successes)) {
+          (violation_gains_ > 0 && violation_gains_ < successes_)) {
         gains.setOnes();
       }
-      const auto crs = success_cr.head(successes);
-      const auto fs = success_f.head(successes);
-      memory_cr[slot] = gains.dot(crs) / gains.sum();
-      memory_f[slot] = gains.dot(fs.cwiseProduct(fs)) / gains.dot(fs);
-      slot = (slot + 1) % memory;
+      const auto crs = success_cr_.head(successes_);
+      const auto fs = success_f_.head(successes_);
+      memory_cr_[slot_] = gains.dot(crs) / gains.sum();
+      memory_f_[slot_] = gains.dot(fs.cwiseProduct(fs)) / gains.dot(fs);
+      slot_ = (slot_ + 1) % static_cast<int>(memory_cr_.size());
     }
-
-    population.swap(next);
-    fitness.swap(next_fitness);
-    best = best_member(fitness, evaluate);
-    tracker.record(fitness[best], evaluations);
+    successes_ = 0;
+    violation_gains_ = 0;
   }
 
-  Eigen::VectorXd answer = population.col(best);  // before the population moves
-  return tracker.result(*stop, std::move(answer), fitness.costs[best], std::move(population));
+ private:
+  Eigen::VectorXd memory_cr_;
+  Eigen::VectorXd memory_f_;
+  int slot_ = 0;
+  Eigen::VectorXd success_cr_;
+  Eigen::VectorXd success_f_;
+  Eigen::VectorXd success_gain_;
+  int successes_ = 0;
+  int violation_gains_ = 0;  // successes whose gain is violation removed, not cost
+};
+
+// One SHADE solve: current-to-pbest/1 mutation with an archive of replaced parents,
+// binomial crossover and the success history.
+class ShadeSearch {
+ public:
+  ShadeSearch(const ShadeOptions& options, const LocalProblem& problem, std::uint64_t seed)
+      : size_(options.population),
+        dim_(problem.dimension()),
+        lower_(problem.lower_bounds()),
+        upper_(problem.upper_bounds()),
+        policy_(parse_bounds_policy(options.bounds, "solver 'shade'")),
+        p_min_(2.0 / size_),
+        p_max_(options.p_best_fraction_max),
+        capacity_(static_cast<int>(std::lround(options.archive_rate * size_))),
+        random_(seed),
+        evaluate_(problem),
+        tracker_(options.stopping, size_, evaluate_.tolerance()),
+        history_(options.memory_size, size_),
+        archive_(dim_, capacity_),
+        order_(static_cast<std::size_t>(size_)),
+        trial_(dim_) {
+    InitialPopulation initial = random_population(problem, evaluate_, size_, random_);
+    population_ = std::move(initial.members);  // individuals are columns
+    fitness_ = std::move(initial.fitness);
+    best_ = initial.best;
+    evaluations_ = initial.evaluations;
+    tracker_.record(fitness_[best_], evaluations_);
+    std::iota(order_.begin(), order_.end(), 0);
+    next_ = population_;
+    next_fitness_ = fitness_;
+  }
+
+  SolveResult run() {
+    std::optional<SolveStatus> stop;
+    while (!(stop = tracker_.stop_reason())) {
+      rank_members();
+      for (int i = 0; i < size_; ++i) breed(i);
+      archive_replaced_parents();
+      history_.adapt();
+      population_.swap(next_);
+      fitness_.swap(next_fitness_);
+      best_ = best_member(fitness_, evaluate_);
+      tracker_.record(fitness_[best_], evaluations_);
+    }
+    Eigen::VectorXd answer = population_.col(best_);  // before the population moves
+    return tracker_.result(*stop, std::move(answer), fitness_.costs[best_], std::move(population_));
+  }
+
+ private:
+  // NaN ranks last so the sort keeps a strict weak order whatever the objective returns.
+  Fitness rank_key(int i) const {
+    const double cost = fitness_.costs[i];
+    return Fitness{std::isnan(cost) ? std::numeric_limits<double>::infinity() : cost,
+                   fitness_.violations[i]};
+  }
+
+  // Index order breaks ties, so the ranking is a total order and any sort gives the
+  // same one. An insertion sort from the last generation's ranking, which few
+  // successes disturb, does it in close to one comparison per member and allocates
+  // nothing.
+  void rank_members() {
+    const auto ranks_before = [this](int a, int b) {
+      const Fitness ka = rank_key(a);
+      const Fitness kb = rank_key(b);
+      return evaluate_.better(ka, kb) || (!evaluate_.better(kb, ka) && a < b);
+    };
+    for (std::size_t k = 1; k < order_.size(); ++k) {
+      const int moving = order_[k];
+      std::size_t j = k;
+      for (; j > 0 && ranks_before(moving, order_[j - 1]); --j) order_[j] = order_[j - 1];
+      order_[j] = moving;
+    }
+  }
+
+  // Builds target i's trial, evaluates it and keeps the better of the two for the next
+  // generation.
+  void breed(int i) {
+    double cr;
+    double f;
+    history_.draw(random_, cr, f);
+    build_trial(i, cr, f);
+    const Fitness candidate = evaluate_(trial_);
+    const Fitness target = fitness_[i];
+    ++evaluations_;
+    if (evaluate_.no_worse(candidate, target)) {
+      next_.col(i) = trial_;
+      next_fitness_.set(i, candidate);
+      // A tie carries no evidence that (CR, F) helped, so only gains adapt the history.
+      if (evaluate_.better(candidate, target)) {
+        if (is_feasible(target, evaluate_.tolerance())) {
+          history_.succeed(cr, f, target.cost - candidate.cost, false);
+        } else {
+          history_.succeed(cr, f, target.violation - candidate.violation, true);
+        }
+      }
+    } else {
+      next_.col(i) = population_.col(i);
+      next_fitness_.set(i, target);
+    }
+  }
+
+  void build_trial(int i, double cr, double f) {
+    const double p = random_.uniform(p_min_, p_max_);
+    const int pool = std::clamp(static_cast<int>(std::lround(p * size_)), 2, size_);
+    const int pbest = order_[random_.index(pool)];
+    int r1, r2;
+    do r1 = static_cast<int>(random_.index(size_));
+    while (r1 == i);
+    // Indices from `size` on name archive members, which never coincide with i or r1.
+    do r2 = static_cast<int>(random_.index(size_ + archived_));
+    while (r2 == i || r2 == r1);
+    const auto x_r2 = r2 < size_ ? population_.col(r2) : archive_.col(r2 - size_);
+
+    const auto forced = static_cast<Eigen::Index>(random_.index(dim_));
+    for (Eigen::Index d = 0; d < dim_; ++d) {
+      const double x = population_(d, i);
+      const double mutant =
+          x + f * (population_(d, pbest) - x) + f * (population_(d, r1) - x_r2[d]);
+      const bool from_mutant = d == forced || random_.uniform() < cr;
+      trial_[d] = crossover_select(from_mutant, mutant, x);
+    }
+    repair(policy_, trial_, population_.col(i), lower_, upper_, random_);
+  }
+
+  // Archived after the generation, so every target drew r2 from the same archive.
+  void archive_replaced_parents() {
+    if (capacity_ <= 0) return;
+    for (int i = 0; i < size_; ++i) {
+      if (!evaluate_.better(next_fitness_[i], fitness_[i])) continue;
+      const int place =
+          archived_ < capacity_ ? archived_++ : static_cast<int>(random_.index(capacity_));
+      archive_.col(place) = population_.col(i);
+    }
+  }
+
+  const int size_;
+  const int dim_;
+  const Eigen::VectorXd& lower_;
+  const Eigen::VectorXd& upper_;
+  const BoundsPolicy policy_;
+  const double p_min_;
+  const double p_max_;
+  const int capacity_;
+  Random random_;
+  FitnessEvaluator evaluate_;
+  ConvergenceTracker tracker_;
+  SuccessHistory history_;
+  Eigen::MatrixXd population_;
+  PopulationFitness fitness_;
+  Eigen::Index best_ = 0;
+  long long evaluations_ = 0;
+  Eigen::MatrixXd archive_;
+  int archived_ = 0;
+  std::vector<int> order_;
+  Eigen::MatrixXd next_;
+  PopulationFitness next_fitness_;
+  Eigen::VectorXd trial_;
+};
+
+}  // namespace
+
+SolveResult ShadeSolver::do_solve(const LocalProblem& problem, const WarmStart&,
+                                  std::uint64_t seed) {
+  ShadeSearch search(options_, problem, seed);
+  return search.run();
 }
 
 }  // namespace skein::solvers

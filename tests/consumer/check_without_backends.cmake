@@ -2,11 +2,24 @@
 # SKEIN_WITH_MPI=OFF, then checks that the gradient backends stay listed, answer "not
 # compiled in" and that asking for one is bad input (exit 2) that writes nothing; and
 # that under mpirun (when there is one) it says it cannot share a run, and writes nothing.
+#
+# Only the `skein` target is built, and without optimisation or debug information: the
+# checks list solvers and read error messages, which no run's speed touches, and an
+# unoptimised build of the tree compiles several times faster. CXX_COMPILER and
+# CXX_COMPILER_LAUNCHER (e.g. ccache), when given, are passed on.
 file(REMOVE_RECURSE ${WORK_DIR})
 include(${CMAKE_CURRENT_LIST_DIR}/step.cmake)
-step("configure" ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR} -DCMAKE_BUILD_TYPE=Release
-     -DSKEIN_WITH_NLOPT=OFF -DSKEIN_WITH_IPOPT=OFF -DSKEIN_WITH_MPI=OFF -DSKEIN_BUILD_TESTS=OFF
-     -DSKEIN_BUILD_EXAMPLES=OFF -DSKEIN_BUILD_BENCHMARKS=OFF)
+set(configure_args -S ${SOURCE_DIR} -B ${WORK_DIR} -DCMAKE_BUILD_TYPE=Debug
+    -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DSKEIN_WITH_NLOPT=OFF -DSKEIN_WITH_IPOPT=OFF
+    -DSKEIN_WITH_MPI=OFF -DSKEIN_BUILD_TESTS=OFF -DSKEIN_BUILD_EXAMPLES=OFF
+    -DSKEIN_BUILD_BENCHMARKS=OFF -DSKEIN_BUILD_FUZZERS=OFF)
+if(CXX_COMPILER)
+  list(APPEND configure_args -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
+endif()
+if(CXX_COMPILER_LAUNCHER)
+  list(APPEND configure_args -DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_COMPILER_LAUNCHER})
+endif()
+step("configure" ${CMAKE_COMMAND} ${configure_args})
 step("build" ${CMAKE_COMMAND} --build ${WORK_DIR} --target skein -j2)
 step("list" ${WORK_DIR}/bin/skein solvers)
 foreach(expected "ipopt — .*\\[not compiled in \\(SKEIN_WITH_IPOPT=OFF\\)\\]"

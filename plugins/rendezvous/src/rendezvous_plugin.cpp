@@ -10,6 +10,7 @@
 #include "skein/framework/closest_pair.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/formation_error.hpp"
+#include "skein/framework/polygon_slots.hpp"
 #include "skein/framework/scenario_keys.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
 #include "skein/rendezvous/rendezvous_costs.hpp"
@@ -111,7 +112,7 @@ Config read_config(const ScenarioNode& problem) {
 
   const ScenarioNode agents = problem["agents"];
   const std::size_t count = keys.agents.size();
-  std::vector<bool> taken(count, false);
+  PolygonSlotAssignment slots(count, "agent");
   for (std::size_t i = 0; i < count; ++i) {
     const AgentKeys& a = keys.agents[i];
     const ScenarioNode agent = agents.at(i);
@@ -122,20 +123,13 @@ Config read_config(const ScenarioNode& problem) {
       c.goals.push_back(center);
       continue;
     }
-    const long long slot = a.slot.value_or(static_cast<long long>(i));
-    if (slot >= static_cast<long long>(count)) {
-      agent["slot"].fail("must be in [0, " + std::to_string(count - 1) + "]");
-    }
-    if (taken[static_cast<std::size_t>(slot)]) {
-      agent[a.slot ? "slot" : "position_m"].fail("slot " + std::to_string(slot) +
-                                                 " is taken by another agent");
-    }
-    taken[static_cast<std::size_t>(slot)] = true;
+    const std::size_t slot = slots.claim(i, a.slot, [&agent](const SlotRefusal& refusal) {
+      agent[refusal.slot_named ? "slot" : "position_m"].fail(refusal.message);
+    });
     if (!g.radius_m) (void)goal["radius_m"];  // throws: missing required key
-    const double angle = g.rotation_deg * std::numbers::pi / 180.0 + 2.0 * std::numbers::pi *
-                                                                         static_cast<double>(slot) /
-                                                                         static_cast<double>(count);
-    c.goals.push_back(center + *g.radius_m * Eigen::Vector2d(std::cos(angle), std::sin(angle)));
+    c.goals.push_back(center + polygon_vertex_offset_m(*g.radius_m,
+                                                       g.rotation_deg * std::numbers::pi / 180.0,
+                                                       slot, count));
   }
   return c;
 }

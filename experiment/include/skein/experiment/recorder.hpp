@@ -12,31 +12,23 @@
 //   scenario.yaml      the scenario exactly as run (overrides applied)
 //   report.html        all of it on one page (report.hpp); figures once plotted
 //
-// Atomically: everything is written to a sibling temporary directory that is renamed
-// into place, so a reader never sees a half-written run, and a failure leaves nothing.
-// An existing run directory at the target is replaced; anything else there is refused.
+// Atomically (output_directory.hpp): everything is written to a sibling temporary
+// directory that is renamed into place, so a reader never sees a half-written run, and a
+// failure leaves nothing. An existing run directory at the target is replaced; anything
+// else there is refused.
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "skein/experiment/output_directory.hpp"
 #include "skein/framework/scenario_run.hpp"
 
 namespace skein {
 
-// Throws InputError if `directory` exists and is neither empty nor a directory skein
-// wrote (one holding `marker`). Called before a run so that a long run does not fail at
-// the very end.
-void check_output_directory(const std::filesystem::path& directory, const std::string& marker);
-void check_run_directory_target(const std::filesystem::path& directory);  // marker summary.json
-
-// Writes a directory atomically: `fill` writes into a hidden sibling staging directory,
-// which then replaces `directory` (an earlier one holding `marker` is swapped out and
-// removed). On any failure the staging directory is removed and nothing changes.
-void write_directory_atomically(const std::filesystem::path& directory, const std::string& marker,
-                                const std::function<void(const std::filesystem::path&)>& fill);
+// check_output_directory for a run directory (marker summary.json).
+void check_run_directory_target(const std::filesystem::path& directory);
 
 // The files of a run directory, written into an existing directory. `command_line`
 // (the command that reproduces the run, if known) is recorded in summary.json.
