@@ -45,7 +45,9 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/committed_plan.cpp
     src/settled_time.cpp
     src/formation_error.cpp
-    src/fault_model.cpp)
+    src/fault_model.cpp
+    src/polygon_slots.cpp
+    src/planar_double_integrator.cpp)
 # The core API exposes Eigen only; TBB stays behind the sources. The core reads no
 # files and links no YAML: scenario files are the scenario layer's (scenario/).
 target_link_libraries(skein_framework

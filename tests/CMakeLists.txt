@@ -109,6 +109,8 @@ add_test(NAME install.find_package
 add_test(NAME build.without_gradient_backends
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/without_gradient_backends
+          -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+          "-DCXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_without_backends.cmake)
 set_tests_properties(build.without_gradient_backends PROPERTIES TIMEOUT 1200)
 

@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 
 #include "formation_config.hpp"
-#include "skein/framework/plugin.hpp"
+#include "skein/scenario/plugin.hpp"
 
 namespace skein::formation {
 

@@ -8,7 +8,7 @@
 #include "skein/formation/circle_guidance.hpp"
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/settled_time.hpp"
+#include "skein/framework/metrics/settled_time.hpp"
 
 namespace skein::formation {
 

@@ -16,7 +16,7 @@
 #include "skein/formation/mission.hpp"
 #include "skein/formation/random_start.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/scenario_keys.hpp"
+#include "skein/scenario/scenario_keys.hpp"
 
 namespace skein::formation {
 

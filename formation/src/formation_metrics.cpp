@@ -12,9 +12,9 @@
 #include "mission_metrics.hpp"
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/formation/formation_geometry.hpp"
-#include "skein/framework/closest_pair.hpp"
+#include "skein/framework/metrics/closest_pair.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/formation_error.hpp"
+#include "skein/framework/metrics/formation_error.hpp"
 #include "takeover_report.hpp"
 
 namespace skein::formation {

@@ -6,7 +6,7 @@
 #include "agent_costs.hpp"
 #include "formation_config.hpp"
 #include "formation_keys.hpp"
-#include "skein/framework/plugin.hpp"
+#include "skein/scenario/plugin.hpp"
 #include "vehicle_setup.hpp"
 
 namespace skein::formation {

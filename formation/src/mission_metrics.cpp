@@ -9,7 +9,7 @@
 #include "common_metrics.hpp"
 #include "formation_keys.hpp"
 #include "skein/formation/orbit_exit.hpp"
-#include "skein/framework/settled_time.hpp"
+#include "skein/framework/metrics/settled_time.hpp"
 
 namespace skein::formation {
 

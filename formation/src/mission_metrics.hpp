@@ -5,10 +5,10 @@
 #include <vector>
 
 #include "skein/formation/mission.hpp"
-#include "skein/framework/closest_pair.hpp"
-#include "skein/framework/formation_error.hpp"
-#include "skein/framework/plugin.hpp"
-#include "skein/framework/run_record.hpp"
+#include "skein/framework/metrics/closest_pair.hpp"
+#include "skein/framework/metrics/formation_error.hpp"
+#include "skein/scenario/plugin.hpp"
+#include "skein/framework/loop/run_record.hpp"
 
 namespace skein::formation {
 

@@ -3,7 +3,7 @@
 // take-off, assembly and exit settings, or an assembly run's circle guidance.
 #include "formation_config.hpp"
 #include "formation_keys.hpp"
-#include "skein/framework/plugin.hpp"
+#include "skein/scenario/plugin.hpp"
 
 namespace skein::formation {
 

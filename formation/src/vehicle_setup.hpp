@@ -10,7 +10,7 @@
 
 #include "formation_config.hpp"
 #include "formation_keys.hpp"
-#include "skein/framework/plugin.hpp"
+#include "skein/scenario/plugin.hpp"
 
 namespace skein::formation {
 

@@ -38,7 +38,15 @@ TEST(NeighbourInterest, TermsDeclareWhatTheyRead) {
   EXPECT_FALSE(planar.neighbour_interest().axes[2]);
 }
 
-TEST(TravelBound, HoldsForTheTestModelWhateverTheControls) {
+TEST(PlanarDoubleIntegrator, CapsTheSpeedAndKeepsTheDirection) {
+  const testing::PlanarDoubleIntegrator dynamics(3.0, 2.0);
+  Eigen::VectorXd next(4);
+  dynamics.step(Eigen::Vector4d(0, 0, 1.5, 1.5), Eigen::Vector2d(3.0, 3.0), 1.0, next);
+  EXPECT_NEAR(next.tail<2>().norm(), 2.0, 1e-12);
+  EXPECT_NEAR(next[2], next[3], 1e-12);
+}
+
+TEST(TravelBound, HoldsForThePlanarDoubleIntegratorWhateverTheControls) {
   const testing::PlanarDoubleIntegrator cart(2.0, 4.0);
   testing::expect_travel_within_bound(cart, [](Random& random) {
     Eigen::VectorXd s(4);

@@ -22,6 +22,7 @@
 #include "skein/framework/error.hpp"
 #include "skein/framework/optimization/differentiable_function_problem.hpp"
 #include "skein/framework/optimization/function_problem.hpp"
+#include "skein/framework/optimization/test_functions.hpp"
 #include "skein/framework/loop/run_record.hpp"
 #include "same_run.hpp"
 
@@ -66,16 +67,7 @@ inline FunctionProblem sphere(int dim, double bound = 5.0) {
 
 inline FunctionProblem rosenbrock(int dim) {
   return FunctionProblem("rosenbrock-" + std::to_string(dim), Eigen::VectorXd::Constant(dim, -5.0),
-                         Eigen::VectorXd::Constant(dim, 10.0),
-                         [](const Eigen::Ref<const Eigen::VectorXd>& x) {
-                           double sum = 0.0;
-                           for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
-                             const double a = x[i + 1] - x[i] * x[i];
-                             const double b = 1.0 - x[i];
-                             sum += 100.0 * a * a + b * b;
-                           }
-                           return sum;
-                         });
+                         Eigen::VectorXd::Constant(dim, 10.0), RosenbrockFunction{});
 }
 
 // Rastrigin on the usual box [-5.12, 5.12]^dim: optimum 0 at the origin, a local
@@ -94,20 +86,7 @@ inline FunctionProblem rastrigin(int dim) {
 }
 
 // Sphere and Rosenbrock written once for any scalar, with exact derivatives, for the
-// gradient backends.
-struct RosenbrockFunction {
-  template <class Vector>
-  typename Vector::Scalar operator()(const Vector& x) const {
-    using T = typename Vector::Scalar;
-    T sum = constant_like(x[0], 0.0);
-    for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
-      const T a = x[i + 1] - x[i] * x[i];
-      const T b = 1.0 - x[i];
-      sum += 100.0 * a * a + b * b;
-    }
-    return sum;
-  }
-};
+// gradient backends (Rosenbrock: test_functions.hpp, which the benchmarks share).
 struct SphereFunction {
   template <class Vector>
   typename Vector::Scalar operator()(const Vector& x) const {

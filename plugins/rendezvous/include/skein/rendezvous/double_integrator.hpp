@@ -1,53 +1,10 @@
 #pragma once
-// A planar double integrator: state [x_m, y_m, vx_mps, vy_mps], control
-// [ax_mps2, ay_mps2] in a box. Exact zero-order-hold discretisation:
-//   p' = p + v dt + a dt^2 / 2,   v' = v + a dt,
-// then the speed |v'| is capped at max_speed_mps (direction kept).
-#include "skein/framework/mpc/differentiable_dynamics.hpp"
+// The rendezvous plugin's vehicles: the core's planar double integrator
+// (skein/framework/mpc/models/planar_double_integrator.hpp).
+#include "skein/framework/mpc/models/planar_double_integrator.hpp"
 
 namespace skein::rendezvous {
 
-class DoubleIntegrator final : public DifferentiableDynamics<DoubleIntegrator> {
- public:
-  DoubleIntegrator(double max_acceleration_mps2, double max_speed_mps);
-
-  int state_dim() const override { return 4; }
-  int control_dim() const override { return 2; }
-  std::vector<std::string> state_names() const override;
-  std::vector<std::string> control_names() const override;
-  Eigen::VectorXd control_lower() const override;
-  Eigen::VectorXd control_upper() const override;
-  Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
-  // The stop: each axis decelerates at up to max_acceleration_mps2 toward zero velocity.
-  std::optional<Eigen::VectorXd> stopping_control(const Eigen::Ref<const Eigen::VectorXd>& state,
-                                                  double dt_s) const override;
-  // At rest to 1e-12 m/s: the last braking step leaves a rounding residue, which moves
-  // the vehicle by less than 1e-12 m in all.
-  bool at_rest(const Eigen::Ref<const Eigen::VectorXd>& state) const override {
-    return state.tail<2>().cwiseAbs().maxCoeff() <= 1e-12;
-  }
-
-  // |v| dt + |a| dt^2 / 2 a step, with |v| at most max_speed_mps after the first step
-  // (the cap) and |a| at most the box's diagonal.
-  std::optional<double> travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>& state, int steps,
-                                       double dt_s) const override;
-  double max_acceleration_mps2() const { return max_acceleration_mps2_; }
-  double max_speed_mps() const { return max_speed_mps_; }
-
-  // One step on any scalar (DifferentiableDynamics makes step() and step_dual() of it).
-  template <class State, class Control, class Next>
-  void advance(const State& state, const Control& control, double dt_s, Next& next) const {
-    next.template head<2>() =
-        state.template head<2>() + state.template tail<2>() * dt_s + 0.5 * control * dt_s * dt_s;
-    next.template tail<2>() = state.template tail<2>() + control * dt_s;
-    using T = typename State::Scalar;  // never `auto`: AutoDiff yields expression types
-    const T speed = norm_of(next.template tail<2>());
-    if (value_of(speed) > max_speed_mps_) next.template tail<2>() *= max_speed_mps_ / speed;
-  }
-
- private:
-  double max_acceleration_mps2_;
-  double max_speed_mps_;
-};
+using DoubleIntegrator = PlanarDoubleIntegrator;
 
 }  // namespace skein::rendezvous

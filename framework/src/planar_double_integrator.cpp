@@ -1,42 +1,42 @@
-#include "skein/rendezvous/double_integrator.hpp"
+#include "skein/framework/mpc/models/planar_double_integrator.hpp"
 
 #include <cmath>
 
 #include "skein/framework/error.hpp"
 
-namespace skein::rendezvous {
+namespace skein {
 
-DoubleIntegrator::DoubleIntegrator(double max_acceleration_mps2, double max_speed_mps)
+PlanarDoubleIntegrator::PlanarDoubleIntegrator(double max_acceleration_mps2, double max_speed_mps)
     : max_acceleration_mps2_(max_acceleration_mps2), max_speed_mps_(max_speed_mps) {
   SKEIN_ASSERT(max_acceleration_mps2 > 0.0 && max_speed_mps > 0.0,
                "double integrator limits must be positive");
 }
 
-std::vector<std::string> DoubleIntegrator::state_names() const {
+std::vector<std::string> PlanarDoubleIntegrator::state_names() const {
   return {"x_m", "y_m", "vx_mps", "vy_mps"};
 }
 
-std::vector<std::string> DoubleIntegrator::control_names() const { return {"ax_mps2", "ay_mps2"}; }
+std::vector<std::string> PlanarDoubleIntegrator::control_names() const { return {"ax_mps2", "ay_mps2"}; }
 
-Eigen::VectorXd DoubleIntegrator::control_lower() const {
+Eigen::VectorXd PlanarDoubleIntegrator::control_lower() const {
   return Eigen::VectorXd::Constant(2, -max_acceleration_mps2_);
 }
 
-Eigen::VectorXd DoubleIntegrator::control_upper() const {
+Eigen::VectorXd PlanarDoubleIntegrator::control_upper() const {
   return Eigen::VectorXd::Constant(2, max_acceleration_mps2_);
 }
 
-Eigen::Vector3d DoubleIntegrator::position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const {
+Eigen::Vector3d PlanarDoubleIntegrator::position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const {
   return {state[0], state[1], 0.0};
 }
 
-std::optional<Eigen::VectorXd> DoubleIntegrator::stopping_control(
+std::optional<Eigen::VectorXd> PlanarDoubleIntegrator::stopping_control(
     const Eigen::Ref<const Eigen::VectorXd>& state, double dt_s) const {
   return Eigen::VectorXd(
       (-state.tail<2>() / dt_s).cwiseMax(-max_acceleration_mps2_).cwiseMin(max_acceleration_mps2_));
 }
 
-std::optional<double> DoubleIntegrator::travel_bound_m(
+std::optional<double> PlanarDoubleIntegrator::travel_bound_m(
     const Eigen::Ref<const Eigen::VectorXd>& state, int steps, double dt_s) const {
   if (steps <= 0) return 0.0;
   const double first_mps = state.tail<2>().norm();
@@ -44,4 +44,4 @@ std::optional<double> DoubleIntegrator::travel_bound_m(
   return dt_s * (first_mps + (steps - 1) * max_speed_mps_) + steps * 0.5 * accel_mps2 * dt_s * dt_s;
 }
 
-}  // namespace skein::rendezvous
+}  // namespace skein
