@@ -99,6 +99,14 @@ target_link_libraries(skein_safety_tests PRIVATE skein_framework skein_solvers s
 gtest_discover_tests(skein_safety_tests DISCOVERY_TIMEOUT 60 TEST_PREFIX "safety."
                      PROPERTIES LABELS safety TIMEOUT 600)
 
+# The layers: every file includes only its layer and those below, and the core links
+# no YAML (tests/layers/check_layers.cmake).
+find_program(SKEIN_READELF readelf)
+add_test(NAME layers.includes
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DFRAMEWORK_LIBRARY=$<TARGET_FILE:skein_framework> -DREADELF=${SKEIN_READELF}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
+
 # find_package(skein CONFIG) from a separate project against an installed tree.
 add_test(NAME install.find_package
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

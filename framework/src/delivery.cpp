@@ -122,7 +122,8 @@ NeighbourPrediction heard_window(const Mailbox& box, const Agent& sender, const 
   if (layout.needed <= box.prediction.count()) {
     const int count = clock.horizon.steps + 1;
     heard.states = box.prediction.window(clock.tick * clock.base_period_s, count, layout.stride);
-    heard.positions_m = box.positions_m(Eigen::all, Eigen::seqN(layout.first, count, layout.stride));
+    heard.positions_m =
+        box.positions_m(Eigen::all, Eigen::seqN(layout.first, count, layout.stride));
     return heard;
   }
   sample_extended(box, sender, clock, layout, heard);

@@ -36,7 +36,8 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
   transport_ = settings_.transport ? settings_.transport : std::make_shared<InProcessTransport>();
   std::vector<Eigen::Vector3d> start_positions_m;
   start_positions_m.reserve(agents_.size());
-  for (const Agent& agent : agents_) start_positions_m.push_back(agent.dynamics->position_m(agent.state));
+  for (const Agent& agent : agents_)
+    start_positions_m.push_back(agent.dynamics->position_m(agent.state));
   owner_ = spatial_partition(start_positions_m, transport_->process_count());
   if (settings_.safety.on()) {
     verified_ = std::make_unique<VerifiedPlans>(agents_, settings_.safety, settings_.base_period_s);
@@ -192,10 +193,10 @@ void DmpcLoop::Run::hear(int tick) {
         plan_step_ticks[i] = clock_of(*horizon, tick).plan_step_ticks;
       }
     }
-    send_needed_predictions(transport_,
-                            {due_, loop_.owner_, plan_step_ticks, heard_boxes_, views_,
-                             loop_.agents_, tick, base_},
-                            arrived_);
+    send_needed_predictions(
+        transport_,
+        {due_, loop_.owner_, plan_step_ticks, heard_boxes_, views_, loop_.agents_, tick, base_},
+        arrived_);
     for (const int i : due_mine_) {
       if (loop_.agents_[i].controller->prediction_horizon()) deliver(i, tick);
     }
@@ -283,8 +284,8 @@ void DmpcLoop::Run::decide(int tick) {
       decisions_[i] = agent.controller->decide(inputs_[i]);
       decisions_[i].solve = recorded_solve(std::move(decisions_[i].solve));
       if (!verified_) {
-        posted_[i] = std::make_shared<Mailbox>(
-            post(*agent.dynamics, std::move(decisions_[i].broadcast)));
+        posted_[i] =
+            std::make_shared<Mailbox>(post(*agent.dynamics, std::move(decisions_[i].broadcast)));
         posted_[i]->published_after_tick = tick;
       }
     });
@@ -318,8 +319,8 @@ void DmpcLoop::Run::verify(int tick) {
 
 void DmpcLoop::Run::time_decision_step(int tick,
                                        std::chrono::steady_clock::time_point decide_start) {
-  const bool solved = std::any_of(due_.begin(), due_.end(),
-                                  [&](int i) { return decisions_[i].solve.has_value(); });
+  const bool solved =
+      std::any_of(due_.begin(), due_.end(), [&](int i) { return decisions_[i].solve.has_value(); });
   if (!solved) return;
   record_.decision_step(
       tick * base_,
@@ -337,9 +338,8 @@ void DmpcLoop::Run::adopt_and_publish(int tick) {
         // Kept: the committed plan flies on, and the controller warm-starts from it.
         if (mine(i)) {
           const auto horizon = agent.controller->prediction_horizon();
-          agent.controller->proposal_refused(agent.state,
-                                             verified_->plan_from(i, tick, horizon->steps),
-                                             tick * base_);
+          agent.controller->proposal_refused(
+              agent.state, verified_->plan_from(i, tick, horizon->steps), tick * base_);
         }
         if (decision.proposal) {
           refused = true;
@@ -368,8 +368,8 @@ void DmpcLoop::Run::record_and_advance(int tick) {
     // A state that overflowed would make every later cost, metric and file nonsense;
     // the run stops here instead of finishing as if it had worked.
     if (!next_.allFinite()) {
-      throw Error("agent '" + agent.name + "' reached a state that is not finite at t = " +
-                  number_text(time_s + base_) +
+      throw Error("agent '" + agent.name +
+                  "' reached a state that is not finite at t = " + number_text(time_s + base_) +
                   " s; the problem's scale overflows double precision");
     }
     agent.state = next_;

@@ -13,7 +13,7 @@ namespace skein {
 // A solve's answer and statistics, as a decision's record keeps them (recorded_solve);
 // found by the codecs' argument-dependent lookup (wire.hpp).
 template <class Io, class S>
-  requires std::is_same_v<std::remove_const_t<S>, SolveResult>
+requires std::is_same_v<std::remove_const_t<S>, SolveResult>
 void transfer(Io& io, S& solve) {
   io(solve.status);
   io(solve.best);

@@ -16,7 +16,9 @@ std::vector<std::string> PlanarDoubleIntegrator::state_names() const {
   return {"x_m", "y_m", "vx_mps", "vy_mps"};
 }
 
-std::vector<std::string> PlanarDoubleIntegrator::control_names() const { return {"ax_mps2", "ay_mps2"}; }
+std::vector<std::string> PlanarDoubleIntegrator::control_names() const {
+  return {"ax_mps2", "ay_mps2"};
+}
 
 Eigen::VectorXd PlanarDoubleIntegrator::control_lower() const {
   return Eigen::VectorXd::Constant(2, -max_acceleration_mps2_);
@@ -26,7 +28,8 @@ Eigen::VectorXd PlanarDoubleIntegrator::control_upper() const {
   return Eigen::VectorXd::Constant(2, max_acceleration_mps2_);
 }
 
-Eigen::Vector3d PlanarDoubleIntegrator::position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const {
+Eigen::Vector3d PlanarDoubleIntegrator::position_m(
+    const Eigen::Ref<const Eigen::VectorXd>& state) const {
   return {state[0], state[1], 0.0};
 }
 

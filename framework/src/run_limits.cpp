@@ -57,7 +57,8 @@ AgentMemory agent_memory(const Agent& agent, double agent_count, int ticks_per_d
   // predictions themselves reach every neighbour unless culling can leave some out
   // (the controller reads less than everyone and the dynamics bound their travel);
   // how many it leaves out is not known before the run, so then none is charged.
-  memory.inbox_words = (agent_count - 1.0) * (static_cast<double>(sizeof(NeighbourWord)) + 16.0 + 1.0);
+  memory.inbox_words =
+      (agent_count - 1.0) * (static_cast<double>(sizeof(NeighbourWord)) + 16.0 + 1.0);
   bool culled = false;
   if (culling && horizon) {
     ControlInput before_any;
@@ -88,8 +89,7 @@ int whole_ratio(double numerator, double denominator, const std::string& what) {
 
 int checked_tick_count(const LoopSettings& settings) {
   if (!std::isfinite(settings.base_period_s) || settings.base_period_s <= 0.0) {
-    throw InputError("base_period_s must be > 0 (got " + number_text(settings.base_period_s) +
-                     ")");
+    throw InputError("base_period_s must be > 0 (got " + number_text(settings.base_period_s) + ")");
   }
   if (!std::isfinite(settings.duration_s) || settings.duration_s <= 0.0) {
     throw InputError("duration_s must be > 0 (got " + number_text(settings.duration_s) + ")");
@@ -116,7 +116,8 @@ void check_memory(const std::vector<Agent>& agents, const std::vector<int>& tick
   double decisions = 0.0;
   int longest_horizon = 0;
   for (std::size_t i = 0; i < agents.size(); ++i) {
-    const AgentMemory memory = agent_memory(agents[i], n, ticks_per_decision[i], tick_count, culling);
+    const AgentMemory memory =
+        agent_memory(agents[i], n, ticks_per_decision[i], tick_count, culling);
     per_tick += memory.per_tick;
     // Added one after the other, as the bound has always been summed.
     inbox += memory.inbox_words;

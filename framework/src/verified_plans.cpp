@@ -55,13 +55,14 @@ VerifiedPlans::VerifiedPlans(const std::vector<Agent>& agents, SafetySettings se
   for (const Agent& agent : agents) {
     const auto horizon = agent.controller->prediction_horizon();
     if (!agent.controller->proposes_plans() || !horizon) {
-      throw InputError("safety: verified covers agents under DMPC alone, but agent '" +
-                       agent.name + "' flies controller '" + agent.controller->name() +
+      throw InputError("safety: verified covers agents under DMPC alone, but agent '" + agent.name +
+                       "' flies controller '" + agent.controller->name() +
                        "', which proposes no plans the scheme can verify (use safety: none)");
     }
-    ticks_per_plan_step_.push_back(whole_ratio(
-        horizon->dt_s, base_period_s, "the horizon's dt_s of agent '" + agent.name + "'"));
-    committed_.push_back(std::make_shared<const CommittedPlan>(starting_plan(agent, base_period_s)));
+    ticks_per_plan_step_.push_back(whole_ratio(horizon->dt_s, base_period_s,
+                                               "the horizon's dt_s of agent '" + agent.name + "'"));
+    committed_.push_back(
+        std::make_shared<const CommittedPlan>(starting_plan(agent, base_period_s)));
   }
   check_safe_start(agents, committed_, settings_, base_period_s);
 }
@@ -95,9 +96,9 @@ void VerifiedPlans::roll_out(int i, const Agent& agent,
     }
   }
   try {
-    rolled = CommittedPlan::build(*agent.dynamics, agent.state, tick, *proposal,
-                                  ticks_per_plan_step_[static_cast<std::size_t>(i)],
-                                  base_period_s_);
+    rolled =
+        CommittedPlan::build(*agent.dynamics, agent.state, tick, *proposal,
+                             ticks_per_plan_step_[static_cast<std::size_t>(i)], base_period_s_);
   } catch (const InputError& error) {
     refusal = error.what();
   }
@@ -109,8 +110,8 @@ void VerifiedPlans::check(int i, const MessageBoard& board, int tick, int period
   refusals_[static_cast<std::size_t>(i)] = why_refused(i, board, tick, period_ticks, agents);
 }
 
-std::string VerifiedPlans::why_refused(int i, const MessageBoard& board, int tick,
-                                       int period_ticks, const std::vector<Agent>& agents) const {
+std::string VerifiedPlans::why_refused(int i, const MessageBoard& board, int tick, int period_ticks,
+                                       const std::vector<Agent>& agents) const {
   const CommittedPlan& proposal = *proposals_[static_cast<std::size_t>(i)];
   const SafetySettings& safety = settings_;
   if (safety.floor_m) {

@@ -29,8 +29,8 @@ class VerifiedPlans {
   VerifiedPlans(const std::vector<Agent>& agents, SafetySettings settings, double base_period_s);
 
   // Every agent that has not dropped out broadcasts its committed plan, once a round.
-  void publish(MessageBoard& board, const std::vector<char>& dropped,
-               const std::vector<int>& modes, int tick) const;
+  void publish(MessageBoard& board, const std::vector<char>& dropped, const std::vector<int>& modes,
+               int tick) const;
   // Agent i's committed plan, as the agents broadcast it.
   const std::shared_ptr<const CommittedPlan>& committed(int i) const {
     return committed_[static_cast<std::size_t>(i)];

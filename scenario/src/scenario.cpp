@@ -8,9 +8,9 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "skein/scenario/common_keys.hpp"
-#include "skein/framework/loop/dmpc_loop.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/loop/dmpc_loop.hpp"
+#include "skein/scenario/common_keys.hpp"
 #include "skein/scenario/plugin.hpp"
 
 namespace skein {
@@ -54,15 +54,17 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
          "boolean", defaults.network.culling ? "true" : "false", "true, false"},
         {"safety", "how plans stay apart: none, verified, or a map of scheme and distances",
          "string or map", defaults.safety.scheme, "none, verified"},
-        {"safety.scheme", "none: solvers' answers fly as they are; verified: only plans checked "
-                          "tick by tick to keep separation_m and floor_m fly",
+        {"safety.scheme",
+         "none: solvers' answers fly as they are; verified: only plans checked "
+         "tick by tick to keep separation_m and floor_m fly",
          "string", defaults.safety.scheme, "none, verified"},
         {"safety.separation_m", "least distance between any two agents at any tick", "real",
          "the problem's", "> 0"},
         {"safety.floor_m", "lowest position (up) any agent may reach at any tick", "real",
          "the problem's, else none", "finite"},
-        {"safety.margin_m", "extra separation the solvers' constraints ask for, so that "
-                            "plans made at the same time pass against each other",
+        {"safety.margin_m",
+         "extra separation the solvers' constraints ask for, so that "
+         "plans made at the same time pass against each other",
          "real", "separation_m", ">= 0"},
         {"costs", "term: W, or term: {weight: W, enabled: false}; dotted or nested names", "map",
          "the plugin's weights", "weights in [0, 1e12]"},

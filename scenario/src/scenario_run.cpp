@@ -3,9 +3,9 @@
 #include <algorithm>
 
 #include "skein/framework/error.hpp"
-#include "skein/framework/mpc/mpc_controller.hpp"
 #include "skein/framework/mpc/constraints/floor_constraint.hpp"
 #include "skein/framework/mpc/constraints/separation_constraint.hpp"
+#include "skein/framework/mpc/mpc_controller.hpp"
 
 namespace skein {
 
@@ -124,9 +124,9 @@ void add_safety_constraints(const SafetySettings& safety, const SafetyDefaults& 
   // step.
   std::shared_ptr<FloorConstraint> floor;
   if (safety.floor_m && defaults.position->size() == 3) {
-    floor = std::make_shared<FloorConstraint>(
-        "safety.floor", PositionSelector{(*defaults.position)[2]},
-        FloorConstraint::Settings{.floor_m = *safety.floor_m});
+    floor =
+        std::make_shared<FloorConstraint>("safety.floor", PositionSelector{(*defaults.position)[2]},
+                                          FloorConstraint::Settings{.floor_m = *safety.floor_m});
   }
   for (AgentSetup& agent : agents) {
     if (!agent.cost) continue;
@@ -141,8 +141,8 @@ namespace {
 
 // One agent from the plugin's set-up: its MPC controller, driven by the scenario's
 // solver, where it has a cost; the plugin's own controller where it has one.
-Agent make_agent(AgentSetup& setup, int id, const Scenario& scenario,
-                 const SolverRegistry& solvers, const ScenarioRun::ObserverFactory& observers) {
+Agent make_agent(AgentSetup& setup, int id, const Scenario& scenario, const SolverRegistry& solvers,
+                 const ScenarioRun::ObserverFactory& observers) {
   Agent agent;
   agent.id = id;
   agent.name = setup.name;
@@ -211,7 +211,8 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   check_constraint_support(scenario, solvers, setups);
   std::vector<Agent> agents;
   for (AgentSetup& setup : setups) {
-    agents.push_back(make_agent(setup, static_cast<int>(agents.size()), scenario, solvers, observers));
+    agents.push_back(
+        make_agent(setup, static_cast<int>(agents.size()), scenario, solvers, observers));
   }
 
   LoopSettings settings;

@@ -257,7 +257,6 @@ class NameCollector {
 
 }  // namespace keys_detail
 
-
 // Lists every key of a struct, nested maps and list entries included.
 class ScenarioKeyDescriber {
  public:

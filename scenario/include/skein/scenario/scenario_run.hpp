@@ -8,10 +8,10 @@
 
 #include "skein/framework/loop/dmpc_loop.hpp"
 #include "skein/framework/mpc/mpc_controller.hpp"
+#include "skein/framework/optimization/solver_registry.hpp"
 #include "skein/scenario/headline_result.hpp"
 #include "skein/scenario/plugin.hpp"
 #include "skein/scenario/scenario.hpp"
-#include "skein/framework/optimization/solver_registry.hpp"
 
 namespace skein {
 
@@ -27,15 +27,15 @@ struct RunOutcome {
   Horizon horizon;
   std::string network;
   std::string transport;  // transport.hpp's describe(): "in-process", "mpi, 2 ranks"
-  std::string safety;  // "none", or "verified: separation 5 m, floor 20 m, margin 5 m"
-  std::string faults = "no faults";  // fault_model.hpp's describe()
+  std::string safety;     // "none", or "verified: separation 5 m, floor 20 m, margin 5 m"
+  std::string faults = "no faults";   // fault_model.hpp's describe()
   std::vector<std::string> warnings;  // ProblemInstance::warnings
   RunRecord record;
   std::vector<Metric> metrics;  // the plugin's
   // Left empty by ScenarioRun::run: the experiment layer's run_headline fills it
   // (skein/experiment/headline.hpp).
   std::vector<HeadlineResult> headline;
-  MetricTable step_metrics;     // the plugin's per-tick metrics (metrics.csv), maybe empty
+  MetricTable step_metrics;  // the plugin's per-tick metrics (metrics.csv), maybe empty
 };
 
 // Builds everything first (so that every input error surfaces before any solve), then
@@ -49,8 +49,7 @@ class ScenarioRun {
   // (transport.hpp): each must build the same ScenarioRun; each decides its own agents,
   // and all return the same outcome.
   ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
-              const SolverRegistry& solvers, int threads = 0,
-              const ObserverFactory& observers = {},
+              const SolverRegistry& solvers, int threads = 0, const ObserverFactory& observers = {},
               std::shared_ptr<Transport> transport = nullptr);
   RunOutcome run(LoopObserver* observer = nullptr);
 

@@ -36,11 +36,11 @@ class VerifiedPlans;  // the safety scheme's state in a run (internal)
 inline constexpr int max_tick_count = 100'000'000;
 
 struct LoopSettings {
-  double base_period_s = 0.1;  // simulation period
-  double duration_s = 10.0;    // simulated time
-  std::uint64_t seed = 0;      // scenario seed
-  int threads = 0;             // agents solved in parallel; 0 = all hardware threads
-  SafetySettings safety;       // none: the solvers' answers fly as they are
+  double base_period_s = 0.1;                // simulation period
+  double duration_s = 10.0;                  // simulated time
+  std::uint64_t seed = 0;                    // scenario seed
+  int threads = 0;                           // agents solved in parallel; 0 = all hardware threads
+  SafetySettings safety;                     // none: the solvers' answers fly as they are
   std::shared_ptr<const FaultModel> faults;  // null: no faults
   // Hand each agent only the neighbour predictions its controller can feel
   // (neighbour_interest.hpp). Exact: the costs, and so the run, are the same either way.
@@ -87,9 +87,9 @@ class DmpcLoop {
   std::unique_ptr<Network> network_;
   LoopSettings settings_;
   std::shared_ptr<Transport> transport_;
-  std::vector<int> owner_;  // per agent: the process that runs its controller
-  int tick_count_ = 0;                   // ticks after t = 0
-  std::vector<int> ticks_per_decision_;  // per agent
+  std::vector<int> owner_;                   // per agent: the process that runs its controller
+  int tick_count_ = 0;                       // ticks after t = 0
+  std::vector<int> ticks_per_decision_;      // per agent
   std::unique_ptr<VerifiedPlans> verified_;  // with the safety scheme on
   bool has_run_ = false;
 };
