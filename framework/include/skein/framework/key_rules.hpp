@@ -162,7 +162,7 @@ struct NameOrReal {
 };
 
 // How a key's value type is written and named in `skein plugins`; how it is read is the
-// scenario layer's (KeyValueReader, skein/scenario/scenario_keys.hpp). Non-template
+// scenario layer's (keys_detail::Reader, skein/scenario/scenario_keys.hpp). Non-template
 // parts live in key_rules.cpp.
 namespace keys_detail {
 
