@@ -483,21 +483,29 @@ TEST(PaperSim2, IpoptBuildsTheFormationWithoutASeparationBelowD) {
 // With it, ipopt's default warm start of the multipliers let 2 of 500 solves (uav4 and
 // uav5 at step 14) end in Infeasible_Problem_Detected although no constraint is near;
 // without the multiplier warm start none does, so that is what this test runs.
-TEST(PaperSim2, ConstrainedCollisionHandlingBuildsTheFormationWithoutASeparationBelowD) {
-  for (const std::string solver :
-       {"{name: nlopt:slsqp}", "{name: ipopt, options: {warm_start_multipliers: false}}"}) {
-    SCOPED_TRACE(solver);
-    const RunOutcome outcome = run_sim2({"solver=" + solver, "problem.collision=constraint"});
-    EXPECT_LT(testing::metric(outcome, "formation_time_s"), 15.0);
-    EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0);
-    EXPECT_LT(testing::metric(outcome, "final_summed_error_m"), 1e-3);
-    for (const auto& d : outcome.record.decisions) {
-      ASSERT_TRUE(d.solve.has_value());
-      EXPECT_TRUE(d.solve->usable()) << "step " << d.step << ": " << d.solve->message;
-      EXPECT_LE(d.solve->constraint_violation, 1e-3) << "step " << d.step;
-    }
+// One test a solver, so that ctest can run the two runs side by side (under the
+// sanitizers each takes minutes).
+class ConstrainedCollisionHandling : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ConstrainedCollisionHandling, BuildsTheFormationWithoutASeparationBelowD) {
+  const std::string solver = GetParam();
+  const RunOutcome outcome = run_sim2({"solver=" + solver, "problem.collision=constraint"});
+  EXPECT_LT(testing::metric(outcome, "formation_time_s"), 15.0);
+  EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0);
+  EXPECT_LT(testing::metric(outcome, "final_summed_error_m"), 1e-3);
+  for (const auto& d : outcome.record.decisions) {
+    ASSERT_TRUE(d.solve.has_value());
+    EXPECT_TRUE(d.solve->usable()) << "step " << d.step << ": " << d.solve->message;
+    EXPECT_LE(d.solve->constraint_violation, 1e-3) << "step " << d.step;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(PaperSim2, ConstrainedCollisionHandling,
+                         ::testing::Values("{name: nlopt:slsqp}",
+                                           "{name: ipopt, options: {warm_start_multipliers: false}}"),
+                         [](const ::testing::TestParamInfo<const char*>& param) {
+                           return std::string(param.index == 0 ? "slsqp" : "ipopt");
+                         });
 
 // problem.leader_holds_altitude: on by default, off in the scenarios that reproduce the
 // paper; the term sits on the leader only and holds its start altitude (or
