@@ -102,6 +102,11 @@ WindowLayout window_layout(const Mailbox& box, const Agent& sender, const Agent&
   return layout;
 }
 
+WindowClock window_clock(const Horizon& horizon, int tick, double base_period_s) {
+  return {horizon, tick, base_period_s,
+          static_cast<int>(std::lround(horizon.dt_s / base_period_s))};
+}
+
 double age_of(const Mailbox& box, int tick, int period_ticks, double base_period_s) {
   return ((tick - 1 - box.published_after_tick) / period_ticks) * period_ticks * base_period_s;
 }

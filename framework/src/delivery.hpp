@@ -29,6 +29,9 @@ struct WindowClock {
   double base_period_s = 0.0;
   int plan_step_ticks = 1;
 };
+// The clock of a receiver with `horizon` at `tick`: its plan step in base periods,
+// rounded (the safety scheme checks it is whole where it must be).
+WindowClock window_clock(const Horizon& horizon, int tick, double base_period_s);
 
 // Which columns of a plain prediction make the window of N + 1 states every dt of the
 // receiver's horizon from `tick`: first, stride, and the count the prediction must reach.

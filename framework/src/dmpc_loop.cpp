@@ -86,9 +86,6 @@ class DmpcLoop::Run {
   void prepare_input(int i, int tick);
   void listen(int i, int tick);
   void deliver(int i, int tick);
-  WindowClock clock_of(const Horizon& horizon, int tick) const {
-    return {horizon, tick, base_, static_cast<int>(std::lround(horizon.dt_s / base_))};
-  }
 
   const std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
   DmpcLoop& loop_;
@@ -187,16 +184,9 @@ void DmpcLoop::Run::hear(int tick) {
     // Each process learns what the others' receivers can feel, then sends them the
     // predictions of its own agents they need and do not hold (transport.hpp).
     share_views(transport_, due_mine_, positions_now_, views_);
-    std::vector<int> plan_step_ticks(static_cast<std::size_t>(n_), 1);
-    for (const int i : due_) {
-      if (const auto horizon = loop_.agents_[i].controller->prediction_horizon()) {
-        plan_step_ticks[i] = clock_of(*horizon, tick).plan_step_ticks;
-      }
-    }
-    send_needed_predictions(
-        transport_,
-        {due_, loop_.owner_, plan_step_ticks, heard_boxes_, views_, loop_.agents_, tick, base_},
-        arrived_);
+    send_needed_predictions(transport_,
+                            {due_, loop_.owner_, heard_boxes_, views_, loop_.agents_, tick, base_},
+                            arrived_);
     for (const int i : due_mine_) {
       if (loop_.agents_[i].controller->prediction_horizon()) deliver(i, tick);
     }
@@ -256,7 +246,7 @@ void DmpcLoop::Run::listen(int i, int tick) {
 void DmpcLoop::Run::deliver(int i, int tick) {
   const Agent& agent = loop_.agents_[i];
   const auto horizon = agent.controller->prediction_horizon();
-  const WindowClock clock = clock_of(*horizon, tick);
+  const WindowClock clock = window_clock(*horizon, tick, base_);
   ControlInput& input = inputs_[i];
   RunRecord& record = record_.record();
   for (const auto& [j, heard] : heard_boxes_[shared_ ? i : 0]) {

@@ -137,8 +137,7 @@ void send_needed_predictions(Transport& transport, const DueReceivers& r,
     const Agent& receiver = r.agents[static_cast<std::size_t>(i)];
     const auto horizon = receiver.controller->prediction_horizon();
     if (!horizon) continue;
-    const WindowClock clock{*horizon, r.tick, r.base_period_s,
-                            r.plan_step_ticks[static_cast<std::size_t>(i)]};
+    const WindowClock clock = window_clock(*horizon, r.tick, r.base_period_s);
     for (const auto& [j, box] : r.heard_boxes[static_cast<std::size_t>(i)]) {
       if (whole_everywhere(*box)) continue;
       std::optional<WindowLayout> layout;

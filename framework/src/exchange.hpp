@@ -36,8 +36,7 @@ bool whole_everywhere(const Mailbox& box);
 // What the due receivers of this tick need to lay out their windows.
 struct DueReceivers {
   const std::vector<int>& due;
-  const std::vector<int>& owner;            // per agent: the process that decides it
-  const std::vector<int>& plan_step_ticks;  // per agent: its horizon's dt in base periods
+  const std::vector<int>& owner;  // per agent: the process that decides it
   const HeardBoxes& heard_boxes;
   const std::vector<ReceiverView>& views;
   const std::vector<Agent>& agents;
