@@ -119,9 +119,10 @@ void check_memory(const std::vector<Agent>& agents, const std::vector<int>& tick
     const AgentMemory memory =
         agent_memory(agents[i], n, ticks_per_decision[i], tick_count, culling);
     per_tick += memory.per_tick;
-    // Added one after the other, as the bound has always been summed.
+    // Added one after the other, as the bound has always been summed (0 where culling
+    // applies).
     inbox += memory.inbox_words;
-    if (memory.inbox_predictions > 0.0) inbox += memory.inbox_predictions;
+    inbox += memory.inbox_predictions;
     decisions += memory.decisions;
     longest_horizon = std::max(longest_horizon, memory.horizon_steps);
   }
