@@ -10,12 +10,12 @@
 #include <map>
 #include <sstream>
 
-#include "skein/framework/error.hpp"
 #include "skein/experiment/headline.hpp"
-#include "skein/experiment/published_figures.hpp"
 #include "skein/experiment/output_directory.hpp"
+#include "skein/experiment/published_figures.hpp"
 #include "skein/experiment/recorder.hpp"
 #include "skein/experiment/report.hpp"
+#include "skein/framework/error.hpp"
 #include "skein/scenario/scenario_run.hpp"
 #include "text_format.hpp"
 
@@ -24,8 +24,6 @@ namespace skein {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string number(double value) { return text::csv_number(value); }
 
 ComparisonRow summarise(const std::string& solver, std::uint64_t seed, const RunOutcome& outcome) {
   ComparisonRow row;
@@ -108,11 +106,12 @@ void write_csv(const fs::path& file, const Comparison& c) {
   out << '\n';
   for (const auto& r : c.rows) {
     out << r.solver << ',' << r.seed << ',' << r.agents << ',' << r.solves << ',' << r.failed << ','
-        << r.fell_back << ',' << number(r.mean_iterations) << ','
-        << number(r.mean_iterations_to_best) << ',' << number(r.step_time_median_s) << ','
-        << number(r.step_time_p95_s) << ',' << number(r.solve_time_median_s) << ','
-        << number(r.run_wall_time_s) << ',' << number(r.min_separation_m);
-    for (const auto& name : metric_names) out << ',' << number(metric_of(r, name));
+        << r.fell_back << ',' << text::csv_number(r.mean_iterations) << ','
+        << text::csv_number(r.mean_iterations_to_best) << ','
+        << text::csv_number(r.step_time_median_s) << ',' << text::csv_number(r.step_time_p95_s)
+        << ',' << text::csv_number(r.solve_time_median_s) << ','
+        << text::csv_number(r.run_wall_time_s) << ',' << text::csv_number(r.min_separation_m);
+    for (const auto& name : metric_names) out << ',' << text::csv_number(metric_of(r, name));
     out << '\n';
   }
   if (!out) throw Error("failed writing " + file.string());
@@ -123,7 +122,7 @@ void write_curves(const fs::path& file, const Comparison& c) {
   out << "solver,step,generation,mean_best_cost\n";
   for (const auto& [solver, curve] : c.curves) {
     for (std::size_t g = 0; g < curve.size(); ++g) {
-      out << solver << ',' << c.curve_step << ',' << g << ',' << number(curve[g]) << '\n';
+      out << solver << ',' << c.curve_step << ',' << g << ',' << text::csv_number(curve[g]) << '\n';
     }
   }
   if (!out) throw Error("failed writing " + file.string());
@@ -353,7 +352,8 @@ void write_iteration_claims(std::ostream& md, const PublishedFigures& published,
     const auto to_best = [](auto& r) { return r.mean_iterations_to_best; };
     const double baseline = mean_over(by.rows[claim.baseline], to_best);
     const double solver = mean_over(by.rows[claim.solver], to_best);
-    md << "\n" << claim.solver << " reaches its best after "
+    md << "\n"
+       << claim.solver << " reaches its best after "
        << fixed(100.0 * (baseline - solver) / baseline, 1) << " % fewer iterations than "
        << claim.baseline << " on average (published: " << claim.claim << ").\n";
   }

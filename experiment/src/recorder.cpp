@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "skein/framework/error.hpp"
 #include "skein/experiment/report.hpp"
+#include "skein/framework/error.hpp"
 #include "text_format.hpp"
 
 namespace skein {
@@ -14,8 +14,6 @@ namespace skein {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string number(double value) { return text::shortest(value); }
 
 // A CSV field: quoted only when it must be.
 std::string field(const std::string& text) {
@@ -37,8 +35,8 @@ void finish(std::ofstream& out, const fs::path& file) {
 }
 
 // Per-agent matrix series (states or controls) as one CSV: one row per agent and tick.
-void write_series(const fs::path& file, const RunRecord& record,
-                  const std::vector<Track>& series, bool states) {
+void write_series(const fs::path& file, const RunRecord& record, const std::vector<Track>& series,
+                  bool states) {
   auto out = open_for_writing(file);
   // Agents may have different dynamics: the header is the union, first agent's order.
   std::vector<std::string> columns;
@@ -56,11 +54,11 @@ void write_series(const fs::path& file, const RunRecord& record,
     for (const auto& agent : record.agents) {
       const auto& names = states ? agent.state_names : agent.control_names;
       const Track::View values = series[agent.id][t];
-      out << number(record.times_s[t]) << ',' << agent.id << ',' << field(agent.name);
+      out << text::shortest(record.times_s[t]) << ',' << agent.id << ',' << field(agent.name);
       for (const auto& column : columns) {
         out << ',';
         for (std::size_t c = 0; c < names.size(); ++c) {
-          if (names[c] == column) out << number(values[static_cast<Eigen::Index>(c)]);
+          if (names[c] == column) out << text::shortest(values[static_cast<Eigen::Index>(c)]);
         }
       }
       out << '\n';
@@ -74,12 +72,13 @@ void write_solver_stats(const fs::path& file, const RunRecord& record) {
   out << "step,time_s,agent,controller,status,cost,iterations,iterations_to_best,evaluations,"
          "wall_time_s,constraint_violation,fell_back,message\n";
   for (const auto& d : record.decisions) {
-    out << d.step << ',' << number(d.time_s) << ',' << d.agent_id << ',' << field(d.controller);
+    out << d.step << ',' << text::shortest(d.time_s) << ',' << d.agent_id << ','
+        << field(d.controller);
     if (d.solve) {
       const SolveResult& s = *d.solve;
-      out << ',' << to_string(s.status) << ',' << number(s.cost) << ',' << s.iterations << ','
-          << s.iterations_to_best << ',' << s.evaluations << ',' << number(s.wall_time_s) << ','
-          << number(s.constraint_violation);
+      out << ',' << to_string(s.status) << ',' << text::shortest(s.cost) << ',' << s.iterations
+          << ',' << s.iterations_to_best << ',' << s.evaluations << ','
+          << text::shortest(s.wall_time_s) << ',' << text::shortest(s.constraint_violation);
     } else {
       out << ",none,,,,,,";
     }
@@ -94,7 +93,7 @@ void write_events(const fs::path& file, const RunRecord& record) {
   out << "time_s,agent,name,event\n";
   for (const auto& d : record.decisions) {
     for (const auto& event : d.events) {
-      out << number(d.time_s) << ',' << d.agent_id << ','
+      out << text::shortest(d.time_s) << ',' << d.agent_id << ','
           << field(record.agents[static_cast<std::size_t>(d.agent_id)].name) << ',' << field(event)
           << '\n';
     }
@@ -108,7 +107,7 @@ void write_metric_table(const fs::path& file, const MetricTable& table) {
     out << (c ? "," : "") << field(table.columns[c]);
   out << '\n';
   for (const auto& row : table.rows) {
-    for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << number(row[c]);
+    for (std::size_t c = 0; c < row.size(); ++c) out << (c ? "," : "") << text::shortest(row[c]);
     out << '\n';
   }
   finish(out, file);
@@ -222,7 +221,8 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   summary["messages"] = {{"delivered", record.messages_delivered}, {"lost", record.messages_lost}};
   // The processes that shared the run (guide.md: runs shared between processes), and
   // the bytes they sent each other.
-  summary["transport"] = {{"processes", outcome.transport}, {"bytes_exchanged", record.bytes_exchanged}};
+  summary["transport"] = {{"processes", outcome.transport},
+                          {"bytes_exchanged", record.bytes_exchanged}};
   summary["agents"] = record.agent_count();
   summary["base_period_s"] = outcome.base_period_s;
   summary["duration_s"] = outcome.duration_s;

@@ -144,7 +144,7 @@ std::string markdown_to_html(const std::string& markdown) {
   return out;
 }
 
-std::string number(const Json& value) {
+std::string json_text(const Json& value) {
   if (value.is_null()) return "n/a";
   if (value.is_number_integer()) return value.dump();  // seeds and counts in full
   if (value.is_number()) return text::shortest(value.get<double>());
@@ -286,46 +286,48 @@ std::string run_page(const fs::path& directory) {
   if (!s.is_object() || !s.contains("scenario")) {
     throw InputError(summary_file.string() + ": not a run summary (no \"scenario\")");
   }
-  const std::string name = number(s["scenario"]);
+  const std::string name = json_text(s["scenario"]);
   std::string body = "<h1>Run: " + escape(name) + "</h1>\n";
   body += "<p class=\"lede\">" +
-          escape(number(s.value("agents", Json())) + " agents, " +
-                 number(s.value("duration_s", Json())) + " s simulated; plugin " +
-                 number(s.value("plugin", Json())) + ", solver " +
-                 number(s.value("solver", Json())) + ", seed " + number(s.value("seed", Json()))) +
+          escape(json_text(s.value("agents", Json())) + " agents, " +
+                 json_text(s.value("duration_s", Json())) + " s simulated; plugin " +
+                 json_text(s.value("plugin", Json())) + ", solver " +
+                 json_text(s.value("solver", Json())) + ", seed " +
+                 json_text(s.value("seed", Json()))) +
           "</p>\n";
   body += results_html(s);
   body += "<h2>Figures</h2>\n" + figures_html(directory);
   body += metrics_html(s);
   body += "<h2>Run</h2>\n<table>\n";
-  body += row("plugin", escape(number(s.value("plugin", Json()))));
-  std::string solver = escape(number(s.value("solver", Json())));
+  body += row("plugin", escape(json_text(s.value("plugin", Json()))));
+  std::string solver = escape(json_text(s.value("solver", Json())));
   if (s.contains("solver_options") && !s["solver_options"].empty()) {
     solver += " <code>" + escape(s["solver_options"].dump()) + "</code>";
   }
   body += row("solver", solver);
-  body += row("seed", escape(number(s.value("seed", Json()))));
-  body += row("agents", escape(number(s.value("agents", Json()))));
+  body += row("seed", escape(json_text(s.value("seed", Json()))));
+  body += row("agents", escape(json_text(s.value("agents", Json()))));
   if (s.contains("horizon") && s["horizon"].is_object()) {
-    body += row("horizon", escape(number(s["horizon"].value("steps", Json())) + " x " +
-                                  number(s["horizon"].value("dt_s", Json())) + " s"));
+    body += row("horizon", escape(json_text(s["horizon"].value("steps", Json())) + " x " +
+                                  json_text(s["horizon"].value("dt_s", Json())) + " s"));
   }
-  body += row("simulated", escape(number(s.value("duration_s", Json())) + " s, base period " +
-                                  number(s.value("base_period_s", Json())) + " s"));
-  body += row("network", escape(number(s.value("network", Json()))));
+  body += row("simulated", escape(json_text(s.value("duration_s", Json())) + " s, base period " +
+                                  json_text(s.value("base_period_s", Json())) + " s"));
+  body += row("network", escape(json_text(s.value("network", Json()))));
   const auto wall = s.value("wall_time_s", Json());
-  body += row("wall time",
-              escape(wall.is_number() ? text::fixed(wall.get<double>(), 2) + " s" : number(wall)));
+  body += row("wall time", escape(wall.is_number() ? text::fixed(wall.get<double>(), 2) + " s"
+                                                   : json_text(wall)));
   body += row("one local solve", escape(spread(s.value("solve_time_per_agent_s", Json()))));
   body += row("decision step", escape(spread(s.value("decision_step_time_s", Json()))));
   if (s.contains("decisions") && s["decisions"].is_object()) {
     const auto& d = s["decisions"];
-    body += row("solves", escape(number(d.value("solves", Json())) + ", failed " +
-                                 number(d.value("failed", Json())) + ", fell back " +
-                                 number(d.value("fell_back", Json()))));
+    body += row("solves", escape(json_text(d.value("solves", Json())) + ", failed " +
+                                 json_text(d.value("failed", Json())) + ", fell back " +
+                                 json_text(d.value("fell_back", Json()))));
   }
   body += "</table>\n";
-  body += "<p>Reproduce with</p>\n<pre>" + escape(number(s.value("command", Json()))) + "</pre>\n";
+  body +=
+      "<p>Reproduce with</p>\n<pre>" + escape(json_text(s.value("command", Json()))) + "</pre>\n";
   body += "<h2>Files</h2>\n" +
           links(directory, {"summary.json", "scenario.yaml", "trajectories.csv", "controls.csv",
                             "metrics.csv", "solver_stats.csv", "step_times.csv", "events.csv"});

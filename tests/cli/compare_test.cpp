@@ -13,7 +13,7 @@ using ::testing::HasSubstr;
 using testing::run_skein;
 
 const std::string kRendezvous = testing::source_path("scenarios/rendezvous-4.yaml");
-const std::string kPaperSim2 = testing::source_path("scenarios/paper-sim2.yaml");
+using testing::kPaperSim2;
 
 TEST(Compare, WritesOneRowAndOneRunDirectoryPerSolverAndSeed) {
   testing::TempDir dir;

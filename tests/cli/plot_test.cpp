@@ -17,7 +17,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::run_skein;
 
-const std::string kPaperSim2 = testing::source_path("scenarios/paper-sim2.yaml");
+using testing::kPaperSim2;
 const std::string kPaperSim3 = testing::source_path("scenarios/paper-sim3.yaml");
 
 // Every file report.html refers to (src= and href=, relative), checked to exist.

@@ -5,12 +5,14 @@
 #
 # Only the `skein` target is built, and without optimisation or debug information: the
 # checks list solvers and read error messages, which no run's speed touches, and an
-# unoptimised build of the tree compiles several times faster. CXX_COMPILER and
+# unoptimised build of the tree compiles several times faster; as a unity build
+# (CMAKE_UNITY_BUILD), each library's sources compile as a few files, which parse the
+# shared headers once each instead of once a source. CXX_COMPILER and
 # CXX_COMPILER_LAUNCHER (e.g. ccache), when given, are passed on.
 file(REMOVE_RECURSE ${WORK_DIR})
 include(${CMAKE_CURRENT_LIST_DIR}/step.cmake)
 set(configure_args -S ${SOURCE_DIR} -B ${WORK_DIR} -DCMAKE_BUILD_TYPE=Debug
-    -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DSKEIN_WITH_NLOPT=OFF -DSKEIN_WITH_IPOPT=OFF
+    -DCMAKE_CXX_FLAGS_DEBUG=-O0 -DCMAKE_UNITY_BUILD=ON -DSKEIN_WITH_NLOPT=OFF -DSKEIN_WITH_IPOPT=OFF
     -DSKEIN_WITH_MPI=OFF -DSKEIN_BUILD_TESTS=OFF -DSKEIN_BUILD_EXAMPLES=OFF
     -DSKEIN_BUILD_BENCHMARKS=OFF -DSKEIN_BUILD_FUZZERS=OFF)
 if(CXX_COMPILER)

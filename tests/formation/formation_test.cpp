@@ -24,7 +24,7 @@ namespace skein::formation {
 namespace {
 
 using ::testing::HasSubstr;
-constexpr double kDeg = std::numbers::pi / 180.0;
+using testing::kDeg;
 
 Eigen::VectorXd state(double x, double y, double h, double v, double chi, double gamma) {
   Eigen::VectorXd s(6);

@@ -21,7 +21,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using testing::kDeg;
 
 TEST(OrbitExit, WindowsRunCounterClockwiseAndMayWrapThroughHalfATurn) {
   const PhaseWindow past_bearing{90.0 * kDeg, 135.0 * kDeg};

@@ -3,11 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "skein/framework/mpc/cost.hpp"
-#include "skein/framework/optimization/dual.hpp"
-#include "skein/framework/mpc/terms/effort_term.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/mpc/cost.hpp"
 #include "skein/framework/mpc/mpc_problem.hpp"
+#include "skein/framework/mpc/terms/effort_term.hpp"
+#include "skein/framework/optimization/dual.hpp"
+#include "term_without_derivatives.hpp"
 #include "test_model.hpp"
 
 namespace skein {
@@ -15,19 +16,12 @@ namespace {
 
 using ::testing::HasSubstr;
 
-class PlainTerm final : public CostTerm {
- public:
-  std::string name() const override { return "test.plain"; }
-  std::string description() const override { return "no derivatives"; }
-  double value(const CostContext& c) const override { return c.controls.squaredNorm(); }
-};
-
 TEST(Derivatives, ACostWithAPlainTermOffersNone) {
   const Horizon horizon{4, 0.5};
   auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, 5.0);
   auto cost = std::make_shared<Cost>();
   cost->add(std::make_shared<EffortTerm>("test.effort"), 1.0);
-  cost->add(std::make_shared<PlainTerm>(), 1.0);
+  cost->add(std::make_shared<testing::TermWithoutDerivatives>(), 1.0);
   const MpcProblem problem(0, 0.0, dynamics, horizon, Eigen::Vector4d(1.0, -2.0, 0.5, 0.0), cost,
                            {});
   EXPECT_FALSE(problem.has_gradient());

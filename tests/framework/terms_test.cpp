@@ -9,22 +9,23 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "skein/framework/metrics/closest_pair.hpp"
-#include "skein/framework/mpc/terms/consistency_term.hpp"
-#include "skein/framework/mpc/differentiable_dynamics.hpp"
-#include "skein/framework/mpc/terms/effort_term.hpp"
+#include "framework_support.hpp"
 #include "skein/framework/error.hpp"
-#include "skein/framework/mpc/constraints/floor_constraint.hpp"
+#include "skein/framework/metrics/closest_pair.hpp"
 #include "skein/framework/metrics/formation_error.hpp"
-#include "skein/framework/mpc/mpc_problem.hpp"
-#include "skein/framework/random.hpp"
-#include "skein/framework/mpc/constraints/separation_constraint.hpp"
-#include "skein/framework/mpc/terms/separation_term.hpp"
 #include "skein/framework/metrics/settled_time.hpp"
-#include "skein/framework/optimization/solver.hpp"
+#include "skein/framework/mpc/constraints/floor_constraint.hpp"
+#include "skein/framework/mpc/constraints/separation_constraint.hpp"
+#include "skein/framework/mpc/differentiable_dynamics.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
+#include "skein/framework/mpc/terms/consistency_term.hpp"
+#include "skein/framework/mpc/terms/effort_term.hpp"
+#include "skein/framework/mpc/terms/separation_term.hpp"
 #include "skein/framework/mpc/terms/terminal_term.hpp"
 #include "skein/framework/mpc/terms/tracking_term.hpp"
-#include "framework_support.hpp"
+#include "skein/framework/optimization/solver.hpp"
+#include "skein/framework/random.hpp"
+#include "term_without_derivatives.hpp"
 
 namespace skein {
 namespace {
@@ -451,14 +452,6 @@ TEST(ConstraintDerivatives, FloorJacobianMatchesCentralDifferences) {
   EXPECT_EQ(problem.constraint_label(3), "floor at k+4 of agent 0 at t = 0 s");
 }
 
-// A plain term, written without derivatives.
-class PlainTerm final : public CostTerm {
- public:
-  std::string name() const override { return "user.plain"; }
-  std::string description() const override { return "no derivatives"; }
-  double value(const CostContext& c) const override { return c.controls.squaredNorm(); }
-};
-
 class NeedsGradient final : public Solver {
  public:
   std::string name() const override { return "needs-gradient"; }
@@ -475,7 +468,7 @@ class NeedsGradient final : public Solver {
 TEST(GradientRefusal, NamesTheTermWithoutDerivatives) {
   auto cost = std::make_shared<Cost>();
   cost->add(std::make_shared<EffortTerm>("user.effort"));
-  cost->add(std::make_shared<PlainTerm>());
+  cost->add(std::make_shared<testing::TermWithoutDerivatives>());
   const MpcProblem problem(2, 0.0, std::make_shared<PointMass>(), {2, 0.5}, Eigen::Vector4d::Zero(),
                            cost, {});
   NeedsGradient solver;
@@ -485,11 +478,11 @@ TEST(GradientRefusal, NamesTheTermWithoutDerivatives) {
   } catch (const InputError& error) {
     const std::string message = error.what();
     EXPECT_THAT(message, HasSubstr("this solver needs gradients and the problem offers none: "
-                                   "cost term 'user.plain' offers no derivatives"));
+                                   "cost term 'test.plain' offers no derivatives"));
     EXPECT_THAT(message, Not(HasSubstr("user.effort")));
   }
   // A switched-off plain term does not count.
-  cost->set_enabled("user.plain", false);
+  cost->set_enabled("test.plain", false);
   const MpcProblem fixed(2, 0.0, std::make_shared<PointMass>(), {2, 0.5}, Eigen::Vector4d::Zero(),
                          cost, {});
   EXPECT_TRUE(fixed.has_gradient());

@@ -25,16 +25,16 @@ FaultModel model(FaultSettings settings, std::uint64_t seed = 7) {
   return FaultModel(std::move(settings), seed, kNames, kRoles);
 }
 
-FaultSettings read(const std::string& text) {
+FaultSettings faults_of(const std::string& text) {
   return read_faults(ScenarioNode::parse_text(text, "f.yaml")["faults"]);
 }
 
-std::string read_error(const std::string& text) {
-  return error_of([&] { read(text); });
+std::string faults_error(const std::string& text) {
+  return error_of([&] { faults_of(text); });
 }
 
 TEST(FaultKeys, AFullFaultsMapIsRead) {
-  const FaultSettings settings = read(
+  const FaultSettings settings = faults_of(
       "faults:\n"
       "  message_loss_probability: 0.3\n"
       "  delay_steps: 1\n"
@@ -55,14 +55,14 @@ TEST(FaultKeys, AFullFaultsMapIsRead) {
 }
 
 TEST(FaultKeys, AnEmptyMapIsNoFault) {
-  const FaultSettings settings = read("faults: {}\n");
+  const FaultSettings settings = faults_of("faults: {}\n");
   EXPECT_FALSE(model(settings).any());
   EXPECT_EQ(describe(settings), "no faults");
-  EXPECT_EQ(read("faults: {dropouts: []}\n").dropouts.size(), 0u);
+  EXPECT_EQ(faults_of("faults: {dropouts: []}\n").dropouts.size(), 0u);
 }
 
 TEST(FaultKeys, AnUnknownAgentInAScenarioNamesItsFileAndLine) {
-  const FaultSettings settings = read(
+  const FaultSettings settings = faults_of(
       "faults:\n"
       "  dropouts:\n"
       "    - {agent: uav2, time_s: 3}\n"
@@ -70,48 +70,48 @@ TEST(FaultKeys, AnUnknownAgentInAScenarioNamesItsFileAndLine) {
   EXPECT_EQ(error_of([&] { model(settings); }),
             "f.yaml:4: key 'faults.dropouts[1].agent': unknown agent 'uav7'; valid: uav1, uav2, "
             "uav3, uav4");
-  const FaultSettings leaderless = read("faults:\n  leader_loss_s: 5\n");
+  const FaultSettings leaderless = faults_of("faults:\n  leader_loss_s: 5\n");
   EXPECT_THAT(error_of([&] { FaultModel(leaderless, 1, {"r1"}, {"robot"}); }),
               HasSubstr("f.yaml:2: key 'faults.leader_loss_s': a leader loss needs exactly one"));
 }
 
 TEST(FaultKeys, OutOfRangeValuesNameFileLineKeyAndRange) {
-  EXPECT_THAT(read_error("faults:\n  message_loss_probability: 1.5\n"),
+  EXPECT_THAT(faults_error("faults:\n  message_loss_probability: 1.5\n"),
               HasSubstr("f.yaml:2: key 'faults.message_loss_probability': must be in [0, 1] "
                         "(got 1.5)"));
-  EXPECT_THAT(read_error("faults:\n  solver_failure_probability: -0.1\n"),
+  EXPECT_THAT(faults_error("faults:\n  solver_failure_probability: -0.1\n"),
               HasSubstr("f.yaml:2: key 'faults.solver_failure_probability': must be in [0, 1] "
                         "(got -0.1)"));
-  EXPECT_THAT(read_error("faults:\n  delay_steps: 21\n"),
+  EXPECT_THAT(faults_error("faults:\n  delay_steps: 21\n"),
               HasSubstr("f.yaml:2: key 'faults.delay_steps': must be in [0, 20] (got 21)"));
-  EXPECT_THAT(read_error("faults:\n  delay_steps: -1\n"),
+  EXPECT_THAT(faults_error("faults:\n  delay_steps: -1\n"),
               HasSubstr("key 'faults.delay_steps': must be in [0, 20] (got -1)"));
-  EXPECT_THAT(read_error("faults:\n  delay_steps: 1.5\n"),
+  EXPECT_THAT(faults_error("faults:\n  delay_steps: 1.5\n"),
               HasSubstr("f.yaml:2: key 'faults.delay_steps': expected an integer"));
-  EXPECT_THAT(read_error("faults:\n  leader_loss_s: -3\n"),
+  EXPECT_THAT(faults_error("faults:\n  leader_loss_s: -3\n"),
               HasSubstr("f.yaml:2: key 'faults.leader_loss_s': must be >= 0 (got -3)"));
-  EXPECT_THAT(read_error("faults:\n  leader_loss_s: .inf\n"),
+  EXPECT_THAT(faults_error("faults:\n  leader_loss_s: .inf\n"),
               HasSubstr("f.yaml:2: key 'faults.leader_loss_s'"));
-  EXPECT_THAT(read_error("faults:\n  dropouts:\n    - {agent: uav1, time_s: -1}\n"),
+  EXPECT_THAT(faults_error("faults:\n  dropouts:\n    - {agent: uav1, time_s: -1}\n"),
               HasSubstr("f.yaml:3: key 'faults.dropouts[0].time_s': must be >= 0 (got -1)"));
-  EXPECT_THAT(read_error("faults:\n  dropouts:\n    - {agent: uav1, time_s: nan}\n"),
+  EXPECT_THAT(faults_error("faults:\n  dropouts:\n    - {agent: uav1, time_s: nan}\n"),
               HasSubstr("f.yaml:3: key 'faults.dropouts[0].time_s'"));
 }
 
 TEST(FaultKeys, MissingAndUnknownKeysAreNamed) {
-  EXPECT_THAT(read_error("faults:\n  dropouts:\n    - {agent: uav1}\n"),
+  EXPECT_THAT(faults_error("faults:\n  dropouts:\n    - {agent: uav1}\n"),
               HasSubstr("key 'faults.dropouts[0]': missing required key 'time_s'"));
-  EXPECT_THAT(read_error("faults:\n  dropouts:\n    - {time_s: 4}\n"),
+  EXPECT_THAT(faults_error("faults:\n  dropouts:\n    - {time_s: 4}\n"),
               HasSubstr("key 'faults.dropouts[0]': missing required key 'agent'"));
-  EXPECT_THAT(read_error("faults:\n  dropouts:\n    - {agent: uav1, time: 4}\n"),
+  EXPECT_THAT(faults_error("faults:\n  dropouts:\n    - {agent: uav1, time: 4}\n"),
               HasSubstr("f.yaml:3: key 'faults.dropouts[0].time': unknown key; valid keys here: "
                         "agent, time_s"));
-  EXPECT_THAT(read_error("faults:\n  loss_probability: 0.3\n"),
+  EXPECT_THAT(faults_error("faults:\n  loss_probability: 0.3\n"),
               HasSubstr("f.yaml:2: key 'faults.loss_probability': unknown key; valid keys here: "
                         "message_loss_probability, delay_steps, dropouts, leader_loss_s, "
                         "solver_failure_probability"));
-  EXPECT_THAT(read_error("faults: 0.3\n"), HasSubstr("key 'faults': expected a map of keys"));
-  EXPECT_THAT(read_error("faults:\n  dropouts: {agent: uav1, time_s: 4}\n"),
+  EXPECT_THAT(faults_error("faults: 0.3\n"), HasSubstr("key 'faults': expected a map of keys"));
+  EXPECT_THAT(faults_error("faults:\n  dropouts: {agent: uav1, time_s: 4}\n"),
               HasSubstr("f.yaml:2: key 'faults.dropouts': expected a list"));
 }
 

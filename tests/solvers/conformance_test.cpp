@@ -11,9 +11,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "framework_support.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
-#include "framework_support.hpp"
 
 namespace skein::solvers {
 namespace {
@@ -41,7 +41,7 @@ FunctionProblem function_named(const std::string& name) {
 }
 
 // Measured worst of seeds 1-10 in the comments.
-const std::vector<Case> kCases = {
+const std::vector<Case> kConformanceCases = {
     // Sphere, 30 x 1000.
     {"de", "sphere", 30, 1000, 1e-15},           // 5.7e-21
     {"pre-dmpc-de", "sphere", 30, 1000, 1e-15},  // no warm start given: as de
@@ -107,7 +107,7 @@ TEST_P(Conformance, ReachesTheDocumentedToleranceWithinTheBudget) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(EverySolver, Conformance, ::testing::ValuesIn(kCases),
+INSTANTIATE_TEST_SUITE_P(EverySolver, Conformance, ::testing::ValuesIn(kConformanceCases),
                          [](const ::testing::TestParamInfo<Case>& param) {
                            std::string name = param.param.solver + "_" + param.param.function;
                            for (char& ch : name) {

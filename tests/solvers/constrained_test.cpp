@@ -7,9 +7,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "framework_support.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
-#include "framework_support.hpp"
 
 namespace skein::solvers {
 namespace {
@@ -26,7 +26,7 @@ struct ConstrainedCase {
 void PrintTo(const ConstrainedCase& c, std::ostream* out) { *out << c.solver; }
 
 // Measured worst over seeds 1-3 (cost error, violation) in the comments.
-const std::vector<ConstrainedCase> kCases = {
+const std::vector<ConstrainedCase> kConstrainedCases = {
     {"ipopt", {}, 1e-6, 1e-6},         // 2e-8, 1.5e-8; 4e-9, 6e-9
     {"nlopt:slsqp", {}, 1e-6, 1e-6},   // 5e-8, 8.2e-8; 1.2e-7, 2.6e-7
     {"nlopt:mma", {}, 0.0, 1e-6},      //               3.4e-8, 6.2e-8
@@ -89,7 +89,7 @@ TEST_P(Constrained, SolvesHs071AndTwoCubicsWithFeasibleAnswers) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, Constrained, ::testing::ValuesIn(kCases),
+INSTANTIATE_TEST_SUITE_P(Backends, Constrained, ::testing::ValuesIn(kConstrainedCases),
                          [](const auto& param_info) {
                            std::string name = param_info.param.solver;
                            for (char& c : name) c = std::isalnum(c) ? c : '_';
@@ -99,7 +99,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, Constrained, ::testing::ValuesIn(kCases),
 TEST(ConstrainedBackends, EveryBackendThatTakesConstraintsHasACase) {
   for (const SolverInfo& info : builtin_solvers().list()) {
     if (!info.capabilities.handles_constraints) continue;
-    const bool covered = std::any_of(kCases.begin(), kCases.end(),
+    const bool covered = std::any_of(kConstrainedCases.begin(), kConstrainedCases.end(),
                                      [&](const auto& c) { return c.solver == info.name; });
     EXPECT_TRUE(covered) << info.name;
   }

@@ -6,10 +6,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "framework_support.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/nlopt_solver.hpp"
-#include "framework_support.hpp"
 
 namespace skein::solvers {
 namespace {
@@ -24,7 +24,7 @@ struct NloptCase {
 
 // Measured (seeds 1-3 for the stochastic ones, the worst) in the comments. Local
 // algorithms start from the middle of the box.
-const std::vector<NloptCase> kCases = {
+const std::vector<NloptCase> kNloptCases = {
     {"slsqp", 1e-12, 1e-12},     // 0, 2.9e-18
     {"lbfgs", 1e-12, 1e-12},     // 0, 4.0e-19
     {"mma", 1e-12, 1e-6},        // 1.2e-20, 1.0e-8
@@ -121,7 +121,7 @@ TEST(NloptBackends, OnlyDirectIgnoresItsStartPoint) {
   EXPECT_TRUE(builtin_solvers().info("nlopt:isres").capabilities.uses_previous_best);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryAlgorithm, Nlopt, ::testing::ValuesIn(kCases),
+INSTANTIATE_TEST_SUITE_P(EveryAlgorithm, Nlopt, ::testing::ValuesIn(kNloptCases),
                          [](const ::testing::TestParamInfo<NloptCase>& param) {
                            return param.param.algorithm;
                          });
@@ -129,7 +129,7 @@ INSTANTIATE_TEST_SUITE_P(EveryAlgorithm, Nlopt, ::testing::ValuesIn(kCases),
 TEST(NloptBackends, EveryListedAlgorithmHasAConformanceCase) {
   ASSERT_TRUE(nlopt_compiled_in());
   for (const auto& algorithm : nlopt_algorithms()) {
-    EXPECT_TRUE(std::any_of(kCases.begin(), kCases.end(), [&](const NloptCase& c) {
+    EXPECT_TRUE(std::any_of(kNloptCases.begin(), kNloptCases.end(), [&](const NloptCase& c) {
       return c.algorithm == algorithm.name;
     })) << algorithm.name;
     EXPECT_TRUE(builtin_solvers().info("nlopt:" + algorithm.name).available);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <string>
@@ -313,5 +314,11 @@ inline CommandResult run_skein(const std::string& arguments, const std::string& 
 inline std::string source_path(const std::string& relative) {
   return std::string(SKEIN_SOURCE_DIR) + "/" + relative;
 }
+
+// The scenario most command-line tests run: the paper's second simulation.
+inline const std::string kPaperSim2 = source_path("scenarios/paper-sim2.yaml");
+
+// Radians in a degree, for angles the tests write in degrees.
+inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 }  // namespace skein::testing
