@@ -106,6 +106,25 @@ void print_results(const RunOutcome& outcome) {
   }
 }
 
+// The loop's own work beside the decision step it serves, and how many senders each
+// decision held: what grows with the neighbours, not with the fleet.
+void print_loop_work(const RunRecord& record, const Spread& per_step) {
+  const Spread own = spread_of(record.loop_wall_times_s);
+  std::vector<double> heard;
+  for (const auto& d : record.decisions) {
+    if (d.solve) heard.push_back(d.neighbours_heard);
+  }
+  const Spread neighbours = spread_of(heard);
+  std::cout << "loop        own work per decision step median " << seconds(own.median);
+  if (per_step.median > 0.0) {
+    std::ostringstream share;
+    share << std::fixed << std::setprecision(1) << 100.0 * own.median / per_step.median;
+    std::cout << " (" << share.str() << " % of the step)";
+  }
+  std::cout << "; neighbours heard per decision median " << neighbours.median << ", max "
+            << neighbours.max << "\n";
+}
+
 // The summary: results only, on stdout. `shared`: the run was shared between processes;
 // `plotted`: out/figures/ was drawn.
 void print_summary(const RunOutcome& outcome, bool shared, const std::string& out, bool plotted) {
@@ -135,6 +154,7 @@ void print_summary(const RunOutcome& outcome, bool shared, const std::string& ou
               << "\n";
   }
   std::cout << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
+  if (!solve_times.empty()) print_loop_work(record, per_step);
   if (shared) {
     const auto steps = record.step_wall_times_s.size();
     std::cout << "processes   " << outcome.transport << "; " << byte_text(record.bytes_exchanged)

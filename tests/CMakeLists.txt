@@ -33,6 +33,7 @@ skein_test(skein_framework_tests
     framework/safety_test.cpp
     framework/neighbour_culling_test.cpp
     framework/transport_test.cpp
+    framework/hearing_test.cpp
   LIBRARIES skein_framework)
 # The framework's own tests also reach its internal headers (spatial_partition.hpp),
 # which are not installed.

@@ -152,6 +152,15 @@ void add_decisions(nlohmann::ordered_json& summary, const RunRecord& record) {
                           {"evaluations", evaluations}};
   summary["solve_time_per_agent_s"] = spread_json(spread_of(solve_times));
   summary["decision_step_time_s"] = spread_json(spread_of(record.step_wall_times_s));
+  // The loop's own work at those steps (outside the solves and the safety check), and the
+  // senders each solving decision held: on a network with a reach these follow the
+  // neighbours, not the fleet.
+  summary["loop_time_per_decision_step_s"] = spread_json(spread_of(record.loop_wall_times_s));
+  std::vector<double> heard;
+  for (const auto& d : record.decisions) {
+    if (d.solve) heard.push_back(d.neighbours_heard);
+  }
+  summary["neighbours_heard_per_decision"] = spread_json(spread_of(heard));
 }
 
 // The headline as the plugin supplied it: value exact (null: not reached), the words

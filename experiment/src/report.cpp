@@ -319,6 +319,8 @@ std::string run_page(const fs::path& directory) {
                                                    : json_text(wall)));
   body += row("one local solve", escape(spread(s.value("solve_time_per_agent_s", Json()))));
   body += row("decision step", escape(spread(s.value("decision_step_time_s", Json()))));
+  body += row("loop's own work a decision step",
+              escape(spread(s.value("loop_time_per_decision_step_s", Json()))));
   if (s.contains("decisions") && s["decisions"].is_object()) {
     const auto& d = s["decisions"];
     body += row("solves", escape(json_text(d.value("solves", Json())) + ", failed " +

@@ -147,8 +147,7 @@ std::vector<std::string> formation_warnings(const Config& config, const RunRecor
     if (h.dropped_s || record.agents[w].role == "leader") continue;
     const int leader = h.final_leader;
     if (leader == w) continue;
-    const bool heard =
-        w < static_cast<int>(record.heard_ever.size()) && record.heard_ever[w][leader] != 0;
+    const bool heard = record.heard(w, leader);
     if (!heard) {
       const double error_m =
           (record.positions_m[w][last] - slot_around(config, record, w, leader, last)).norm();

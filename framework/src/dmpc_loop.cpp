@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -10,6 +11,7 @@
 #include "delivery.hpp"
 #include "exchange.hpp"
 #include "message_board.hpp"
+#include "reach_index.hpp"
 #include "record_builder.hpp"
 #include "run_limits.hpp"
 #include "skein/framework/error.hpp"
@@ -18,6 +20,32 @@
 #include "verified_plans.hpp"
 
 namespace skein {
+
+namespace {
+
+// How many others each agent can hear at the start: everyone, or on a network with a
+// reach those within it.
+std::vector<double> neighbours_at(const Network& network,
+                                  const std::vector<Eigen::Vector3d>& positions_m) {
+  const auto n = static_cast<double>(positions_m.size());
+  std::vector<double> neighbours(positions_m.size(), n - 1.0);
+  const auto reach_m = network.reach_m();
+  if (!reach_m) return neighbours;
+  ReachIndex index(*reach_m);
+  index.rebuild(positions_m);
+  std::vector<int> near;
+  for (std::size_t i = 0; i < positions_m.size(); ++i) {
+    near.clear();
+    index.near(positions_m[i], near);
+    neighbours[i] = static_cast<double>(std::count_if(near.begin(), near.end(), [&](int j) {
+      return j != static_cast<int>(i) &&
+             (positions_m[static_cast<std::size_t>(j)] - positions_m[i]).norm() <= *reach_m;
+    }));
+  }
+  return neighbours;
+}
+
+}  // namespace
 
 DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
                    LoopSettings settings)
@@ -32,12 +60,13 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
     ticks_per_decision_.push_back(whole_ratio(agent.controller->period_s(), settings_.base_period_s,
                                               "controller period of agent '" + agent.name + "'"));
   }
-  check_memory(agents_, ticks_per_decision_, tick_count_, settings_.neighbour_culling);
-  transport_ = settings_.transport ? settings_.transport : std::make_shared<InProcessTransport>();
   std::vector<Eigen::Vector3d> start_positions_m;
   start_positions_m.reserve(agents_.size());
   for (const Agent& agent : agents_)
     start_positions_m.push_back(agent.dynamics->position_m(agent.state));
+  check_memory(agents_, neighbours_at(*network_, start_positions_m), ticks_per_decision_, tick_count_,
+               settings_.neighbour_culling);
+  transport_ = settings_.transport ? settings_.transport : std::make_shared<InProcessTransport>();
   owner_ = spatial_partition(start_positions_m, transport_->process_count());
   if (settings_.safety.on()) {
     verified_ = std::make_unique<VerifiedPlans>(agents_, settings_.safety, settings_.base_period_s);
@@ -49,9 +78,10 @@ DmpcLoop::DmpcLoop(DmpcLoop&&) noexcept = default;
 DmpcLoop& DmpcLoop::operator=(DmpcLoop&&) noexcept = default;
 
 // One run: the board, the record and every per-tick list, and the phases of a tick.
-// Every process follows every pair through the network and the fault model (the board's
-// bookkeeping is cheap and the same everywhere), steps every agent and keeps the whole
-// record; it decides, and delivers to, only its own agents.
+// Every process follows every pair that can hear each other through the network and the
+// fault model (the board's bookkeeping is cheap and the same everywhere; on a network
+// with a reach, the pairs within it, found through a ReachIndex), steps every agent and
+// keeps the whole record; it decides, and delivers to, only its own agents.
 class DmpcLoop::Run {
  public:
   explicit Run(DmpcLoop& loop);
@@ -75,6 +105,8 @@ class DmpcLoop::Run {
   // A tick at which some controller ran an optimiser is a decision step, timed from the
   // start of `decide`; ticks of guidance laws alone (microseconds) would only dilute it.
   void time_decision_step(int tick, std::chrono::steady_clock::time_point decide_start);
+  // At a decision step, the loop's own work is the rest of the tick from `tick_start`.
+  void time_loop_work(std::chrono::steady_clock::time_point tick_start);
   // Record this tick, then advance every agent one base period from the controls every
   // process knows (with the safety scheme, by its committed plan), so all hold the same
   // states.
@@ -85,6 +117,9 @@ class DmpcLoop::Run {
   bool mine(int agent) const { return loop_.owner_[static_cast<std::size_t>(agent)] == here_; }
   void prepare_input(int i, int tick);
   void listen(int i, int tick);
+  // The senders receiver i is asked about this tick, in id order, without itself: all,
+  // or on a network with a reach those near it and those it heard before.
+  void gather_senders(int i);
   void deliver(int i, int tick);
 
   const std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
@@ -110,12 +145,15 @@ class DmpcLoop::Run {
   std::vector<ControlDecision> decisions_;
   std::vector<std::shared_ptr<Mailbox>> posted_;  // this tick's broadcasts
   std::vector<Eigen::Vector3d> positions_now_;
+  std::optional<ReachIndex> reach_;  // on a network with a reach
+  std::vector<int> senders_;         // gather_senders' answer, for one receiver at a time
   // What each due agent heard: for this process's agents every sender; for the others'
   // only the senders this process owns (it may have to send those). In one process a
   // receiver's list is used at once, so one list serves all.
   HeardBoxes heard_boxes_;
   ArrivedPredictions arrived_;
   Eigen::VectorXd next_;
+  std::optional<double> step_wall_s_;  // this tick's decision step, if it was one
 };
 
 DmpcLoop::Run::Run(DmpcLoop& loop)
@@ -140,6 +178,7 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
       posted_(n_),
       positions_now_(n_),
       heard_boxes_(shared_ ? n_ : 1) {
+  if (const auto reach_m = loop.network_->reach_m()) reach_.emplace(*reach_m);
   for (const Agent& agent : loop.agents_) {
     // Every process computes every initial broadcast (from the start states it shares),
     // so these are whole everywhere.
@@ -175,6 +214,7 @@ void DmpcLoop::Run::hear(int tick) {
   for (int j = 0; j < n_; ++j) {
     positions_now_[j] = loop_.agents_[j].dynamics->position_m(loop_.agents_[j].state);
   }
+  if (reach_) reach_->rebuild(positions_now_);
   for (int i = 0; i < n_; ++i) {
     if (tick % loop_.ticks_per_decision_[i] != 0 || dropped_[i]) continue;
     prepare_input(i, tick);
@@ -224,20 +264,35 @@ void DmpcLoop::Run::listen(int i, int tick) {
   ControlInput& input = inputs_[i];
   const int period = loop_.ticks_per_decision_[i];
   const Eigen::Vector3d here = positions_now_[i];
-  for (int j = 0; j < n_; ++j) {
-    if (j == i) continue;
+  gather_senders(i);
+  for (const int j : senders_) {
     const bool carried = loop_.network_->delivers(j, i, positions_now_[j], here);
     const Mailbox* box = board_.hear(i, j, tick, period, carried);
     if (!box) continue;
-    if (own) {
-      record_.record().heard_ever[i][j] = 1;
-      input.heard.push_back({j, box->mode, age_of(*box, tick, period, base_)});
-    }
+    if (own) input.heard.push_back({j, box->mode, age_of(*box, tick, period, base_)});
     if (own || mine(j)) boxes.emplace_back(j, box);
   }
+  if (reach_) board_.out_of_reach(i, tick, period, senders_);
   if (!own) return;
   views_[i] = receiver_view(agent, *horizon, input, here, loop_.settings_.neighbour_culling);
   if (!shared_) deliver(i, tick);
+}
+
+void DmpcLoop::Run::gather_senders(int i) {
+  senders_.clear();
+  if (!reach_) {
+    for (int j = 0; j < n_; ++j) {
+      if (j != i) senders_.push_back(j);
+    }
+    return;
+  }
+  // Those it heard before stay asked, however far they are: it keeps hearing their
+  // last broadcast (which grows older) and would hear their next where it gets through.
+  reach_->near(positions_now_[i], senders_);
+  for (const auto& heard : board_.heard_by(i)) senders_.push_back(heard.sender);
+  std::sort(senders_.begin(), senders_.end());
+  senders_.erase(std::unique(senders_.begin(), senders_.end()), senders_.end());
+  senders_.erase(std::remove(senders_.begin(), senders_.end(), i), senders_.end());
 }
 
 // Hands receiver i (this process's) the predictions it heard and needs. Neighbour
@@ -312,9 +367,17 @@ void DmpcLoop::Run::time_decision_step(int tick,
   const bool solved =
       std::any_of(due_.begin(), due_.end(), [&](int i) { return decisions_[i].solve.has_value(); });
   if (!solved) return;
-  record_.decision_step(
-      tick * base_,
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - decide_start).count());
+  step_wall_s_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - decide_start).count();
+  record_.decision_step(tick * base_, *step_wall_s_);
+}
+
+void DmpcLoop::Run::time_loop_work(std::chrono::steady_clock::time_point tick_start) {
+  if (!step_wall_s_) return;
+  const double tick_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - tick_start).count();
+  record_.loop_work(std::max(0.0, tick_s - *step_wall_s_));
+  step_wall_s_.reset();
 }
 
 void DmpcLoop::Run::adopt_and_publish(int tick) {
@@ -340,7 +403,9 @@ void DmpcLoop::Run::adopt_and_publish(int tick) {
       held_[i] = decision.control;
       board_.publish(i, std::move(posted_[i]));
     }
-    record_.decision(agent, inputs_[i], std::move(decision), refused);
+    // Every process follows every receiver's hearing, so all count the same.
+    const auto heard = static_cast<int>(board_.heard_by(i).size());
+    record_.decision(agent, inputs_[i], std::move(decision), refused, heard);
   }
 }
 
@@ -368,9 +433,14 @@ void DmpcLoop::Run::record_and_advance(int tick) {
 
 RunRecord DmpcLoop::Run::finish() {
   RunRecord& record = record_.record();
+  // Every process follows every receiver's hearing, so each knows who heard whom.
+  record.heard_ever.resize(static_cast<std::size_t>(n_));
+  for (int i = 0; i < n_; ++i) {
+    for (const auto& heard : board_.heard_by(i)) record.heard_ever[i].push_back(heard.sender);
+  }
   record.messages_delivered = board_.delivered();
   record.messages_lost = board_.lost();
-  if (shared_) share_tallies(transport_, loop_.owner_, record);
+  if (shared_) share_tallies(transport_, record);
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   return std::move(record);
@@ -381,6 +451,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   has_run_ = true;
   Run run(*this);
   for (int tick = 0; tick <= tick_count_; ++tick) {
+    const auto tick_start = std::chrono::steady_clock::now();
     run.drop_outs(tick);
     if (run.anyone_due(tick)) {
       run.hear(tick);
@@ -391,6 +462,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
       run.adopt_and_publish(tick);
     }
     run.record_and_advance(tick);
+    run.time_loop_work(tick_start);
     if (observer) observer->on_tick(tick, tick_count_, tick * settings_.base_period_s);
   }
   return run.finish();

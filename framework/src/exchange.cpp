@@ -219,7 +219,7 @@ void share_refusals(Transport& transport, const std::vector<int>& due_mine,
   });
 }
 
-void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecord& record) {
+void share_tallies(Transport& transport, RunRecord& record) {
   wire::Writer out;
   // Every rank stepped every agent itself: the same build on the same kind of machine
   // gives the same bits, and a rank whose arithmetic differs (another CPU or libm) is
@@ -229,11 +229,6 @@ void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecor
   out.put(record.predictions_delivered);
   out.put(record.predictions_culled);
   out.put(transport.bytes_sent());
-  for (std::size_t i = 0; i < owner.size(); ++i) {
-    if (owner[i] != transport.process()) continue;
-    out.put(static_cast<int>(i));
-    out.put(std::string(record.heard_ever[i].begin(), record.heard_ever[i].end()));
-  }
   const auto all = transport.all_gather(out.bytes());
   record.predictions_delivered = 0;
   record.predictions_culled = 0;
@@ -250,11 +245,6 @@ void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecor
     record.predictions_delivered += in.get<long long>();
     record.predictions_culled += in.get<long long>();
     record.bytes_exchanged += in.get<long long>();
-    while (!in.done()) {
-      const auto i = static_cast<std::size_t>(in.get<int>());
-      const std::string row = in.get_string();
-      record.heard_ever[i].assign(row.begin(), row.end());
-    }
   }
 }
 

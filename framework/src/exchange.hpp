@@ -63,6 +63,6 @@ void share_refusals(Transport& transport, const std::vector<int>& due_mine,
 
 // At the end, the tallies each process kept for its own receivers, summed, and the
 // bytes all of them sent; throws Error if another process ended in other states.
-void share_tallies(Transport& transport, const std::vector<int>& owner, RunRecord& record);
+void share_tallies(Transport& transport, RunRecord& record);
 
 }  // namespace skein

@@ -1,5 +1,7 @@
 #include "message_board.hpp"
 
+#include <algorithm>
+
 namespace skein {
 
 void bound_positions(Mailbox& box) {
@@ -14,8 +16,7 @@ MessageBoard::MessageBoard(int agent_count, const FaultModel* faults)
     : faults_(faults),
       delay_steps_(faults ? faults->delay_steps() : 0),
       sent_(static_cast<std::size_t>(agent_count)),
-      known_(static_cast<std::size_t>(agent_count),
-             std::vector<std::shared_ptr<const Mailbox>>(static_cast<std::size_t>(agent_count))) {}
+      known_(static_cast<std::size_t>(agent_count)) {}
 
 void MessageBoard::publish(int sender, std::shared_ptr<const Mailbox> box) {
   auto& sent = sent_[static_cast<std::size_t>(sender)];
@@ -32,35 +33,86 @@ const Mailbox* MessageBoard::newest_arrived(int sender, int tick, int period_tic
   return nullptr;
 }
 
+namespace {
+
+// The first of a receiver's heard senders (by id) not below `sender`.
+template <class Known>
+auto first_not_below(Known& known, int sender) {
+  return std::lower_bound(known.begin(), known.end(), sender,
+                          [](const MessageBoard::Heard& h, int id) { return h.sender < id; });
+}
+
+}  // namespace
+
+const MessageBoard::Heard* MessageBoard::find(int receiver, int sender) const {
+  const auto& known = known_[static_cast<std::size_t>(receiver)];
+  const auto it = first_not_below(known, sender);
+  return it != known.end() && it->sender == sender ? &*it : nullptr;
+}
+
 const Mailbox* MessageBoard::hear(int receiver, int sender, int tick, int period_ticks,
                                   bool carried) {
-  auto& known = known_[static_cast<std::size_t>(receiver)][static_cast<std::size_t>(sender)];
+  auto& known = known_[static_cast<std::size_t>(receiver)];
+  const auto at = first_not_below(known, sender);
+  const bool heard = at != known.end() && at->sender == sender;
+  const Mailbox* was = heard ? at->box.get() : nullptr;
   const Mailbox* arrived = newest_arrived(sender, tick, period_ticks);
-  if (arrived && (!known || arrived->published_after_tick > known->published_after_tick)) {
-    const bool lost =
-        !carried ||
-        (faults_ && faults_->lost(sender, receiver, 2LL * (arrived->published_after_tick + 1)));
-    if (lost) {
-      ++lost_;
-    } else {
-      ++delivered_;
-      for (const auto& box : sent_[static_cast<std::size_t>(sender)]) {
-        if (box.get() == arrived) known = box;
-      }
-    }
+  if (!arrived || (was && arrived->published_after_tick <= was->published_after_tick)) return was;
+  const bool lost =
+      !carried ||
+      (faults_ && faults_->lost(sender, receiver, 2LL * (arrived->published_after_tick + 1)));
+  if (lost) {
+    ++lost_;
+    return was;
   }
-  return known.get();
+  ++delivered_;
+  std::shared_ptr<const Mailbox> box;
+  for (const auto& sent : sent_[static_cast<std::size_t>(sender)]) {
+    if (sent.get() == arrived) box = sent;
+  }
+  if (heard) {
+    at->box = std::move(box);
+  } else {
+    known.insert(at, Heard{sender, std::move(box)});
+  }
+  return arrived;
+}
+
+void MessageBoard::out_of_reach(int receiver, int tick, int period_ticks,
+                                std::span<const int> asked) {
+  long long unheard = arrived_count(tick, period_ticks);
+  if (newest_arrived(receiver, tick, period_ticks)) --unheard;
+  for (const int sender : asked) {
+    if (newest_arrived(sender, tick, period_ticks)) --unheard;
+  }
+  lost_ += unheard;
+}
+
+long long MessageBoard::arrived_count(int tick, int period_ticks) {
+  if (tick != counted_tick_) {
+    counted_tick_ = tick;
+    arrived_counts_.clear();
+  }
+  for (const auto& [period, count] : arrived_counts_) {
+    if (period == period_ticks) return count;
+  }
+  long long count = 0;
+  for (std::size_t sender = 0; sender < sent_.size(); ++sender) {
+    if (newest_arrived(static_cast<int>(sender), tick, period_ticks)) ++count;
+  }
+  arrived_counts_.emplace_back(period_ticks, count);
+  return count;
 }
 
 bool MessageBoard::current(int receiver, int sender, int tick, int period_ticks) const {
-  const auto& known = known_[static_cast<std::size_t>(receiver)][static_cast<std::size_t>(sender)];
-  if (!known || known.get() != newest_arrived(sender, tick, period_ticks)) return false;
+  const Heard* heard = find(receiver, sender);
+  if (!heard || heard->box.get() != newest_arrived(sender, tick, period_ticks)) return false;
   // Where messages can be lost, silence does not tell a sender that dropped out (and
   // flies on its committed plan) from one whose newer broadcast was lost: only this
   // round's broadcast is current word. Where none is ever lost, silence means the
   // sender stopped, and its last broadcast stays current.
   const bool lossy = faults_ && faults_->settings().message_loss_probability > 0.0;
-  return !lossy || known->published_after_tick == tick - 1 - delay_steps_ * period_ticks;
+  return !lossy || heard->box->published_after_tick == tick - 1 - delay_steps_ * period_ticks;
 }
 
 bool MessageBoard::proposal_arrives(int sender, int receiver, int tick) const {

@@ -8,9 +8,14 @@
 // fault model's delay in the receiver's decision periods), unless the network does not
 // carry it (out of range) or the fault model loses it; then it keeps what it heard
 // last, which grows older.
+//
+// What a receiver heard is kept for the senders it heard, in id order, not as a row of
+// the whole fleet: on a network with a reach (network.hpp) that is its neighbours, past
+// and present.
 #include <deque>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -60,16 +65,37 @@ class MessageBoard {
   // second message of a round; the fault model may lose it like any other).
   bool proposal_arrives(int sender, int receiver, int tick) const;
 
+  // Hearing for a receiver asked this tick about the senders in `asked` only (without
+  // itself, every sender it ever heard among them): every other sender is out of the
+  // network's reach, so each of their broadcasts that has arrived is lost to it, counted
+  // as hear(..., carried = false) would count it, without a step per sender.
+  void out_of_reach(int receiver, int tick, int period_ticks, std::span<const int> asked);
+
+  // A receiver's senders it heard some broadcast of, in id order.
+  struct Heard {
+    int sender = 0;
+    std::shared_ptr<const Mailbox> box;  // the newest it heard
+  };
+  const std::vector<Heard>& heard_by(int receiver) const {
+    return known_[static_cast<std::size_t>(receiver)];
+  }
+
   long long delivered() const { return delivered_; }
   long long lost() const { return lost_; }
 
  private:
   const Mailbox* newest_arrived(int sender, int tick, int period_ticks) const;
+  const Heard* find(int receiver, int sender) const;
+  // How many senders have some broadcast arrived at `tick` for a receiver deciding every
+  // `period_ticks` (kept for the tick's periods, which are few).
+  long long arrived_count(int tick, int period_ticks);
 
   const FaultModel* faults_;
   int delay_steps_ = 0;
-  std::vector<std::deque<std::shared_ptr<const Mailbox>>> sent_;        // [sender], oldest first
-  std::vector<std::vector<std::shared_ptr<const Mailbox>>> known_;      // [receiver][sender]
+  std::vector<std::deque<std::shared_ptr<const Mailbox>>> sent_;  // [sender], oldest first
+  std::vector<std::vector<Heard>> known_;  // [receiver], by sender id
+  int counted_tick_ = -1;
+  std::vector<std::pair<int, long long>> arrived_counts_;  // at counted_tick_: period, count
   long long delivered_ = 0;
   long long lost_ = 0;
 };

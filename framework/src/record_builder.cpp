@@ -23,7 +23,6 @@ RecordBuilder::RecordBuilder(const std::vector<Agent>& agents, int tick_count,
     most_decisions += static_cast<std::size_t>((tick_count + period - 1) / period);
   }
   record_.decisions.reserve(most_decisions);
-  record_.heard_ever.assign(n, std::vector<char>(n, 0));
   for (const Agent& agent : agents) {
     record_.agents.push_back({agent.id, agent.name, agent.role, agent.dynamics->state_names(),
                               agent.dynamics->control_names()});
@@ -40,7 +39,7 @@ void RecordBuilder::dropout(const Agent& agent, double time_s, bool leader) {
 }
 
 void RecordBuilder::decision(const Agent& agent, const ControlInput& input,
-                             ControlDecision&& decision, bool refused) {
+                             ControlDecision&& decision, bool refused, int neighbours_heard) {
   DecisionRecord entry;
   entry.step = input.step;
   entry.time_s = input.time_s;
@@ -51,6 +50,7 @@ void RecordBuilder::decision(const Agent& agent, const ControlInput& input,
   entry.refused = refused;
   entry.injected_failure = input.solver_fails;
   entry.events = std::move(decision.events);
+  entry.neighbours_heard = neighbours_heard;
   record_.decisions.push_back(std::move(entry));
 }
 
@@ -58,6 +58,8 @@ void RecordBuilder::decision_step(double time_s, double wall_time_s) {
   record_.step_times_s.push_back(time_s);
   record_.step_wall_times_s.push_back(wall_time_s);
 }
+
+void RecordBuilder::loop_work(double wall_time_s) { record_.loop_wall_times_s.push_back(wall_time_s); }
 
 void RecordBuilder::sample(const Agent& agent, const Eigen::VectorXd& control) {
   const auto i = static_cast<std::size_t>(agent.id);

@@ -44,7 +44,7 @@ struct AgentMemory {
   int horizon_steps = 0;
 };
 
-AgentMemory agent_memory(const Agent& agent, double agent_count, int ticks_per_decision,
+AgentMemory agent_memory(const Agent& agent, double neighbours, int ticks_per_decision,
                          long long tick_count, bool culling) {
   AgentMemory memory;
   const double state = static_cast<double>(agent.dynamics->state_dim());
@@ -53,12 +53,13 @@ AgentMemory agent_memory(const Agent& agent, double agent_count, int ticks_per_d
   const auto horizon = agent.controller->prediction_horizon();
   const double steps = horizon ? static_cast<double>(horizon->steps) : 0.0;
   memory.horizon_steps = horizon ? horizon->steps : 0;
-  // Every pair keeps what it last heard (a pointer), a word and a flag. The
+  // Every pair that hears keeps what it last heard (an id and a pointer), a word and an
+  // entry of who heard whom. The
   // predictions themselves reach every neighbour unless culling can leave some out
   // (the controller reads less than everyone and the dynamics bound their travel);
   // how many it leaves out is not known before the run, so then none is charged.
   memory.inbox_words =
-      (agent_count - 1.0) * (static_cast<double>(sizeof(NeighbourWord)) + 16.0 + 1.0);
+      neighbours * (static_cast<double>(sizeof(NeighbourWord)) + 24.0 + 4.0);
   bool culled = false;
   if (culling && horizon) {
     ControlInput before_any;
@@ -66,7 +67,7 @@ AgentMemory agent_memory(const Agent& agent, double agent_count, int ticks_per_d
     before_any.state = agent.state;
     culled = receiver_view(agent, *horizon, before_any, Eigen::Vector3d::Zero(), true).cull;
   }
-  if (!culled) memory.inbox_predictions = (agent_count - 1.0) * (steps + 1.0) * 8.0 * (state + 3.0);
+  if (!culled) memory.inbox_predictions = neighbours * (steps + 1.0) * 8.0 * (state + 3.0);
   const double decision_count =
       static_cast<double>(tick_count) / static_cast<double>(ticks_per_decision) + 1.0;
   // The entry and its answer (recorded_solve drops the log and population).
@@ -108,7 +109,8 @@ int checked_tick_count(const LoopSettings& settings) {
 
 // Heap overheads and solver work space come on top of the bound, so it is compared with
 // a share of the machine's memory, not all of it.
-void check_memory(const std::vector<Agent>& agents, const std::vector<int>& ticks_per_decision,
+void check_memory(const std::vector<Agent>& agents, const std::vector<double>& neighbours,
+                  const std::vector<int>& ticks_per_decision,
                   long long tick_count, bool culling) {
   const double n = static_cast<double>(agents.size());
   double per_tick = 0.0;
@@ -117,7 +119,7 @@ void check_memory(const std::vector<Agent>& agents, const std::vector<int>& tick
   int longest_horizon = 0;
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const AgentMemory memory =
-        agent_memory(agents[i], n, ticks_per_decision[i], tick_count, culling);
+        agent_memory(agents[i], neighbours[i], ticks_per_decision[i], tick_count, culling);
     per_tick += memory.per_tick;
     // Added one after the other, as the bound has always been summed (0 where culling
     // applies).

@@ -21,8 +21,11 @@ int checked_tick_count(const LoopSettings& settings);
 
 // Throws InputError when a lower bound on what the run holds in memory at its end (the
 // record of every tick, every agent's inbox, one record per decision) exceeds the share
-// of the machine's memory a run may take.
-void check_memory(const std::vector<Agent>& agents, const std::vector<int>& ticks_per_decision,
+// of the machine's memory a run may take. An agent's inbox holds what it heard of its
+// `neighbours[i]` senders: everyone else, or on a network with a reach those within it
+// at the start.
+void check_memory(const std::vector<Agent>& agents, const std::vector<double>& neighbours,
+                  const std::vector<int>& ticks_per_decision,
                   long long tick_count, bool culling);
 
 // "t = 12.5 s", for messages about a tick.

@@ -8,6 +8,12 @@
 
 namespace skein {
 
+bool RunRecord::heard(int receiver, int sender) const {
+  if (receiver < 0 || receiver >= static_cast<int>(heard_ever.size())) return false;
+  const auto& heard = heard_ever[static_cast<std::size_t>(receiver)];
+  return std::binary_search(heard.begin(), heard.end(), sender);
+}
+
 SeparationSummary min_separation(const RunRecord& record) {
   const ClosestApproach closest = closest_pair(record);
   if (closest.tick < 0) return {closest.distance_m, 0.0, -1, -1};  // no pair: +inf, as before

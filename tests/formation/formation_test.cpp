@@ -921,8 +921,8 @@ TEST(LeaderTakeover, WarnsOfWingsThatNeverHeardTheLeader) {
                         "uav4: out of range, or lost): it had no slot to fly to, flew for the "
                         "destination at its expected speed, and ended 116."));
   EXPECT_THAT(outcome.warnings[1], HasSubstr("wing 'uav5' never heard the leader 'uav1'"));
-  EXPECT_FALSE(outcome.record.heard_ever[3][0]);
-  EXPECT_TRUE(outcome.record.heard_ever[1][0]);
+  EXPECT_FALSE(outcome.record.heard(3, 0));
+  EXPECT_TRUE(outcome.record.heard(1, 0));
 }
 
 TEST(LeaderTakeover, ATimeoutShorterThanADmpcPeriodIsRefused) {

@@ -85,6 +85,7 @@ inline std::optional<std::string> decision_difference(const DecisionRecord& x,
   if (x.refused != y.refused || x.injected_failure != y.injected_failure) {
     return "the refusal or injected failure";
   }
+  if (x.neighbours_heard != y.neighbours_heard) return "the neighbours heard";
   if (x.solve.has_value() != y.solve.has_value()) return "whether a solver ran";
   if (!x.solve) return std::nullopt;
   return solve_difference(*x.solve, *y.solve);

@@ -1,7 +1,13 @@
 #pragma once
 // Network: who hears whom. Decides, at each controller step, which of the other
 // agents' broadcasts reach an agent.
+//
+// A network that says how far a broadcast can carry (reach_m) lets the loop follow only
+// the pairs within that distance: it finds them through a spatial index each decision
+// tick, so hearing costs each receiver its neighbours, not the fleet. One that does not
+// is asked about every pair, as the paper's all-to-all network must be.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -15,6 +21,10 @@ class Network {
   // Whether `receiver` hears `sender`'s latest broadcast, given where both are now.
   virtual bool delivers(int sender, int receiver, const Eigen::Vector3d& sender_position_m,
                         const Eigen::Vector3d& receiver_position_m) const = 0;
+  // The farthest apart (Euclidean, 3-D) two agents can be and still hear each other, if
+  // the network bounds it: `delivers` must then be false for every pair farther apart.
+  // None (the default): no bound, and every pair is asked.
+  virtual std::optional<double> reach_m() const { return std::nullopt; }
 };
 
 // Everyone hears everyone (the paper's assumption).
@@ -33,6 +43,7 @@ class RangeLimitedNetwork final : public Network {
   std::string describe() const override;
   bool delivers(int sender, int receiver, const Eigen::Vector3d& sender_position_m,
                 const Eigen::Vector3d& receiver_position_m) const override;
+  std::optional<double> reach_m() const override { return range_m_; }
   double range_m() const { return range_m_; }
 
  private:

@@ -36,6 +36,9 @@ struct DecisionRecord {
   // The fault model failed this solve on purpose; not counted against the solver.
   bool injected_failure = false;
   std::vector<std::string> events;   // the controller's, at this decision
+  // The senders whose broadcasts it held at this decision (ControlInput::heard): on a
+  // network with a reach, its neighbours past and present.
+  int neighbours_heard = 0;
 };
 
 // What a DecisionRecord keeps of a solve: everything but `best_cost_log` and
@@ -57,6 +60,9 @@ struct RunRecord {
   // system's decision step, agents solved in parallel.
   std::vector<double> step_times_s;
   std::vector<double> step_wall_times_s;
+  // At each of those ticks, the wall time of the loop's own work (hearing and delivery,
+  // adopting and publishing, recording and advancing): the tick outside the decision step.
+  std::vector<double> loop_wall_times_s;
   double wall_time_s = 0.0;
   // Broadcasts heard and lost (out of range or by the fault model), over the run.
   long long messages_delivered = 0;
@@ -68,10 +74,13 @@ struct RunRecord {
   // Bytes the processes sharing the run sent each other (transport.hpp), over the run;
   // 0 in one process.
   long long bytes_exchanged = 0;
-  // heard_ever[i][j]: agent i heard some broadcast of agent j during the run (a wing that
-  // never heard its leader had nothing to form on).
-  std::vector<std::vector<char>> heard_ever;
+  // heard_ever[i]: the agents i heard some broadcast of during the run, ascending (a wing
+  // that never heard its leader had nothing to form on). Kept per receiver for the
+  // senders it heard, not as a table of every pair.
+  std::vector<std::vector<int>> heard_ever;
 
+  // Whether `receiver` heard some broadcast of `sender` during the run.
+  bool heard(int receiver, int sender) const;
   int agent_count() const { return static_cast<int>(agents.size()); }
   int tick_count() const { return static_cast<int>(times_s.size()); }
 };
