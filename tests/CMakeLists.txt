@@ -9,6 +9,10 @@ target_link_libraries(skein_test_support INTERFACE GTest::gtest_main nlohmann_js
 
 # A test binary: its sources, and the libraries it links, which are the library it
 # tests and those below it (skein_test_support adds GoogleTest and the helpers).
+# The sanitizer stages of CI build it as a unity build (CMAKE_UNITY_BUILD: several
+# sources compiled as one), so a helper in one file's anonymous namespace must not share
+# its name with another file's of the same binary; shared helpers belong in support/.
+# `cmake -S . -B build-unity -DCMAKE_UNITY_BUILD=ON` and a build finds a clash early.
 function(skein_test name)
   cmake_parse_arguments(PARSE_ARGV 1 test "" "" "SOURCES;LIBRARIES")
   add_executable(${name} ${test_SOURCES})

@@ -63,15 +63,15 @@ class AskEveryPair final : public Network {
   RangeLimitedNetwork range_;
 };
 
-// Drifts on seeded random accelerations and steers a little away from what it hears, so
+// Wanders on seeded random accelerations and steers a little away from what it hears, so
 // that any difference in who heard what changes the flight; records every word heard.
-class Drifter final : public Controller {
+class Wanderer final : public Controller {
  public:
-  Drifter(std::shared_ptr<const Dynamics> dynamics, double period_s)
+  Wanderer(std::shared_ptr<const Dynamics> dynamics, double period_s)
       : dynamics_(std::move(dynamics)), period_s_(period_s) {}
-  std::string name() const override { return "drifter"; }
+  std::string name() const override { return "wanderer"; }
   double period_s() const override { return period_s_; }
-  // Every drifter plans in steps of 0.5 s, whatever its period, so any can read any.
+  // Every wanderer plans in steps of 0.5 s, whatever its period, so any can read any.
   std::optional<Horizon> prediction_horizon() const override { return Horizon{kSteps, kDt_s}; }
   Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override {
     return rollout(state, Eigen::Vector2d::Zero(), time_s, -1);
@@ -116,36 +116,36 @@ class Drifter final : public Controller {
   double period_s_;
 };
 
-struct DrifterRun {
+struct WandererRun {
   RunRecord record;
   std::vector<std::vector<std::vector<NeighbourWord>>> words;  // [agent][decision]
 };
 
-// 60 drifters in a 240 m square at up to 8 m/s, a third deciding every 1 s and the rest
+// 60 wanderers in a 240 m square at up to 8 m/s, a third deciding every 1 s and the rest
 // every 0.5 s, on a 30 m network: pairs come into range, leave it and come back.
-DrifterRun fly_drifters(std::unique_ptr<Network> network, std::uint64_t seed,
+WandererRun fly_wanderers(std::unique_ptr<Network> network, std::uint64_t seed,
                         const FaultSettings& faults) {
   auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(2.0, 8.0);
   std::mt19937_64 random(seed);
   std::uniform_real_distribution<double> where(-120.0, 120.0);
   std::uniform_real_distribution<double> speed(-6.0, 6.0);
   std::vector<Agent> agents;
-  std::vector<Drifter*> drifters;
+  std::vector<Wanderer*> wanderers;
   std::vector<std::string> names;
   for (int i = 0; i < 60; ++i) {
-    auto controller = std::make_unique<Drifter>(dynamics, i % 3 == 0 ? 1.0 : 0.5);
-    drifters.push_back(controller.get());
+    auto controller = std::make_unique<Wanderer>(dynamics, i % 3 == 0 ? 1.0 : 0.5);
+    wanderers.push_back(controller.get());
     names.push_back("d" + std::to_string(i));
     const Eigen::Vector4d start(where(random), where(random), speed(random), speed(random));
-    agents.push_back({i, names.back(), "drifter", dynamics, start, std::move(controller)});
+    agents.push_back({i, names.back(), "wanderer", dynamics, start, std::move(controller)});
   }
   LoopSettings settings = testing::loop_settings(0.1, 12.0, seed, 1);
   settings.faults = std::make_shared<FaultModel>(faults, seed, names,
-                                                 std::vector<std::string>(60, "drifter"));
+                                                 std::vector<std::string>(60, "wanderer"));
   DmpcLoop loop(std::move(agents), std::move(network), settings);
-  DrifterRun run;
+  WandererRun run;
   run.record = loop.run();
-  for (const Drifter* d : drifters) run.words.push_back(d->words);
+  for (const Wanderer* d : wanderers) run.words.push_back(d->words);
   return run;
 }
 
@@ -157,8 +157,8 @@ bool same_words(const std::vector<NeighbourWord>& a, const std::vector<Neighbour
 
 void expect_heard_as_every_pair(const FaultSettings& faults, const std::string& what) {
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    const DrifterRun indexed = fly_drifters(std::make_unique<RangeLimitedNetwork>(30.0), seed, faults);
-    const DrifterRun asked = fly_drifters(std::make_unique<AskEveryPair>(30.0), seed, faults);
+    const WandererRun indexed = fly_wanderers(std::make_unique<RangeLimitedNetwork>(30.0), seed, faults);
+    const WandererRun asked = fly_wanderers(std::make_unique<AskEveryPair>(30.0), seed, faults);
     EXPECT_TRUE(testing::same_run(indexed.record, asked.record)) << what << ", seed " << seed;
     ASSERT_EQ(indexed.words.size(), asked.words.size());
     for (std::size_t i = 0; i < indexed.words.size(); ++i) {
@@ -191,7 +191,7 @@ TEST(Hearing, ThroughTheReachIndexIsExactUnderLossDelayAndDropouts) {
 }
 
 TEST(Hearing, WordsOfSendersOutOfRangeGrowOlder) {
-  const DrifterRun run = fly_drifters(std::make_unique<RangeLimitedNetwork>(30.0), 3, {});
+  const WandererRun run = fly_wanderers(std::make_unique<RangeLimitedNetwork>(30.0), 3, {});
   bool stale = false;
   for (const auto& decisions : run.words) {
     for (const auto& words : decisions) {

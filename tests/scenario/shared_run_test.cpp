@@ -98,6 +98,15 @@ TEST(SharedRun, IsExactForAMissionAndARangeNetwork) {
                            {"duration_s=6", "network={type: range, range_m: 6}"});
 }
 
+// A hundred vehicles on a range network with lost and late messages: every rank finds
+// who can hear whom through its own spatial index (reach_index.hpp), and all must agree
+// with one process about every pair, heard or out of range.
+TEST(SharedRun, IsExactForAFleetOnALossyRangeNetwork) {
+  expect_shared_runs_exact("scenarios/fleet-100.yaml",
+                           {"duration_s=2", "network={type: range, range_m: 400}",
+                            "faults={message_loss_probability: 0.2, delay_steps: 1}"});
+}
+
 // Every rank steps every agent itself, so ranks whose arithmetic differs (another
 // processor or libm; here, another speed limit on rank 1) must fail the run, not
 // write one rank's view of it. Culling is off so that the ranks, disagreeing about
