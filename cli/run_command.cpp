@@ -110,11 +110,7 @@ void print_results(const RunOutcome& outcome) {
 // decision held: what grows with the neighbours, not with the fleet.
 void print_loop_work(const RunRecord& record, const Spread& per_step) {
   const Spread own = spread_of(record.loop_wall_times_s);
-  std::vector<double> heard;
-  for (const auto& d : record.decisions) {
-    if (d.solve) heard.push_back(d.neighbours_heard);
-  }
-  const Spread neighbours = spread_of(heard);
+  const Spread neighbours = neighbours_heard_spread(record);
   std::cout << "loop        own work per decision step median " << seconds(own.median);
   if (per_step.median > 0.0) {
     std::ostringstream share;

@@ -156,11 +156,7 @@ void add_decisions(nlohmann::ordered_json& summary, const RunRecord& record) {
   // senders each solving decision held: on a network with a reach these follow the
   // neighbours, not the fleet.
   summary["loop_time_per_decision_step_s"] = spread_json(spread_of(record.loop_wall_times_s));
-  std::vector<double> heard;
-  for (const auto& d : record.decisions) {
-    if (d.solve) heard.push_back(d.neighbours_heard);
-  }
-  summary["neighbours_heard_per_decision"] = spread_json(spread_of(heard));
+  summary["neighbours_heard_per_decision"] = spread_json(neighbours_heard_spread(record));
 }
 
 // The headline as the plugin supplied it: value exact (null: not reached), the words

@@ -24,7 +24,7 @@ namespace skein {
 namespace {
 
 // How many others each agent can hear at the start: everyone, or on a network with a
-// reach those within it.
+// reach those near it that the network carries.
 std::vector<double> neighbours_at(const Network& network,
                                   const std::vector<Eigen::Vector3d>& positions_m) {
   const auto n = static_cast<double>(positions_m.size());
@@ -37,9 +37,10 @@ std::vector<double> neighbours_at(const Network& network,
   for (std::size_t i = 0; i < positions_m.size(); ++i) {
     near.clear();
     index.near(positions_m[i], near);
+    const int receiver = static_cast<int>(i);
     neighbours[i] = static_cast<double>(std::count_if(near.begin(), near.end(), [&](int j) {
-      return j != static_cast<int>(i) &&
-             (positions_m[static_cast<std::size_t>(j)] - positions_m[i]).norm() <= *reach_m;
+      return j != receiver &&
+             network.delivers(j, receiver, positions_m[static_cast<std::size_t>(j)], positions_m[i]);
     }));
   }
   return neighbours;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "skein/framework/metrics/closest_pair.hpp"
 #include "skein/framework/error.hpp"
@@ -84,6 +85,14 @@ Spread spread_of(std::vector<double> values) {
     return values[std::clamp<std::size_t>(index, 1, values.size()) - 1];
   };
   return {rank(0.5), rank(0.95), values.back()};
+}
+
+Spread neighbours_heard_spread(const RunRecord& record) {
+  std::vector<double> heard;
+  for (const auto& d : record.decisions) {
+    if (d.solve) heard.push_back(d.neighbours_heard);
+  }
+  return spread_of(std::move(heard));
 }
 
 }  // namespace skein

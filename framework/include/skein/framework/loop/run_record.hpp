@@ -119,4 +119,7 @@ struct Spread {
 };
 Spread spread_of(std::vector<double> values);
 
+// The senders each decision that ran an optimiser held (DecisionRecord::neighbours_heard).
+Spread neighbours_heard_spread(const RunRecord& record);
+
 }  // namespace skein
