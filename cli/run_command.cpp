@@ -159,7 +159,7 @@ void print_summary(const RunOutcome& outcome, bool shared, const std::string& ou
       std::cout << ", " << byte_text(record.bytes_exchanged / static_cast<long long>(steps))
                 << " per decision step";
     }
-    std::cout << "\n";
+    std::cout << "; " << record.agents_moved << " agent moves between processes\n";
   }
   for (const auto& warning : outcome.warnings) std::cout << "warning     " << warning << "\n";
   if (outcome.faults != "no faults") {

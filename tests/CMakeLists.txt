@@ -38,6 +38,7 @@ skein_test(skein_framework_tests
     framework/neighbour_culling_test.cpp
     framework/transport_test.cpp
     framework/hearing_test.cpp
+    framework/migration_test.cpp
   LIBRARIES skein_framework)
 # The framework's own tests also reach its internal headers (spatial_partition.hpp),
 # which are not installed.
@@ -189,6 +190,16 @@ if(SKEIN_WITH_MPI)
               ${CMAKE_CURRENT_BINARY_DIR}/mpi/${name} ${PROJECT_SOURCE_DIR}/${scenario} ${words})
     set_tests_properties(mpi.byte_identity.${name} PROPERTIES LABELS mpi TIMEOUT 600)
   endforeach()
+  # Agents moving between 2, 3 and 4 ranks (oversubscribed here) as the partition is
+  # redone every decision, wings taking over the lead after the leader is lost.
+  add_test(NAME mpi.byte_identity.moving_agents
+    COMMAND ${CMAKE_COMMAND} -E env "SHAPES=2x1 3x1 4x1" MOVES=1
+            ${CMAKE_CURRENT_SOURCE_DIR}/mpi/byte_identity.sh $<TARGET_FILE:skein> ${SKEIN_MPIEXEC}
+            ${CMAKE_CURRENT_BINARY_DIR}/mpi/moving_agents ${PROJECT_SOURCE_DIR}/scenarios/table7-10.yaml
+            --solver pre-dmpc-de --set duration_s=10 --set processes.repartition_every_s=0.5
+            --set problem.leader_timeout_s=1
+            --set "faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 1}")
+  set_tests_properties(mpi.byte_identity.moving_agents PROPERTIES LABELS mpi TIMEOUT 600)
   add_test(NAME mpi.failures
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/failures.sh $<TARGET_FILE:skein> ${SKEIN_MPIEXEC}
             ${CMAKE_CURRENT_BINARY_DIR}/mpi/failures ${PROJECT_SOURCE_DIR})

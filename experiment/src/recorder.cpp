@@ -227,7 +227,8 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   // The processes that shared the run (guide.md: runs shared between processes), and
   // the bytes they sent each other.
   summary["transport"] = {{"processes", outcome.transport},
-                          {"bytes_exchanged", record.bytes_exchanged}};
+                          {"bytes_exchanged", record.bytes_exchanged},
+                          {"agents_moved", record.agents_moved}};
   summary["agents"] = record.agent_count();
   summary["base_period_s"] = outcome.base_period_s;
   summary["duration_s"] = outcome.duration_s;

@@ -1,6 +1,7 @@
 #include "skein/formation/circle_controller.hpp"
 
 #include "skein/framework/error.hpp"
+#include "skein/framework/wire.hpp"
 
 namespace skein::formation {
 
@@ -30,5 +31,9 @@ ControlDecision CircleController::decide(const ControlInput& input) {
   decision.broadcast = held(input.state, u, input.time_s);
   return decision;
 }
+
+void CircleController::save_state(wire::Writer& out) const { out.put(orbit_.on_orbit()); }
+
+void CircleController::restore_state(wire::Reader& in) { orbit_.set_on_orbit(in.get<bool>()); }
 
 }  // namespace skein::formation

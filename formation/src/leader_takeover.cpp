@@ -6,6 +6,7 @@
 
 #include "agent_costs.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/wire.hpp"
 
 namespace skein::formation {
 
@@ -102,6 +103,26 @@ NeighbourInterest LeaderTakeover::neighbour_interest(const ControlInput& input) 
   return interest;
 }
 
+void LeaderTakeover::save_state(wire::Writer& out) const {
+  out.put(leader_);
+  out.put(unheard_);
+  mpc_->save_state(out);
+}
+
+void LeaderTakeover::restore_state(wire::Reader& in) {
+  const int leader = in.get<int>();
+  unheard_ = in.get<bool>();
+  if (leader != leader_) follow(leader);
+  mpc_->restore_state(in);
+}
+
+void LeaderTakeover::follow(int leader) {
+  leader_ = leader;
+  auto& cached = cost_by_leader_[leader_];
+  if (!cached) cached = costs_->cost(self_, leader_);
+  mpc_->set_cost(cached);
+}
+
 ControlDecision LeaderTakeover::decide(const ControlInput& input) {
   const Config& config = costs_->config();
   const double timeout_s = config.leader_timeout_s;
@@ -112,11 +133,8 @@ ControlDecision LeaderTakeover::decide(const ControlInput& input) {
   };
   std::vector<std::string> events;
   if (view.leader != leader_) {
-    leader_ = view.leader;
+    follow(view.leader);
     unheard_ = false;
-    auto& cached = cost_by_leader_[leader_];
-    if (!cached) cached = costs_->cost(self_, leader_);
-    mpc_->set_cost(cached);
     events.push_back(std::string(kTakeoverEvent) + name(leader_) + std::string(kTakeoverSuffix));
   }
   if (leader_ != self_) {

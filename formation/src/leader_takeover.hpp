@@ -98,10 +98,18 @@ class LeaderTakeover final : public Controller {
                         double time_s) override {
     mpc_->proposal_refused(state, kept_plan, time_s);
   }
+  // Whom it follows and whether that leader is silent, then the MPC controller's state;
+  // the cost it flies follows from whom it follows.
+  bool migrates() const override { return mpc_->migrates(); }
+  void save_state(wire::Writer& out) const override;
+  void restore_state(wire::Reader& in) override;
 
   int leader() const { return leader_; }
 
  private:
+  // Follows `leader` from now on: its cost (built once per leader) replaces the MPC's.
+  void follow(int leader);
+
   int self_;
   std::shared_ptr<const TakeoverCosts> costs_;
   std::unique_ptr<MpcController> mpc_;

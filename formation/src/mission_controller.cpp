@@ -5,6 +5,7 @@
 
 #include "skein/formation/flight_holds.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/wire.hpp"
 
 namespace skein::formation {
 
@@ -251,6 +252,26 @@ ControlDecision MissionController::decide(const ControlInput& input) {
     }
   }
   return decision;
+}
+
+void MissionController::save_state(wire::Writer& out) const {
+  wire::Put put(out);
+  put(phase_);
+  put(orbit_.on_orbit());
+  put(plan_);
+  put(plan_time_s_);
+  put(stable_since_s_);
+  mpc_->save_state(out);
+}
+
+void MissionController::restore_state(wire::Reader& in) {
+  wire::Get get(in);
+  get(phase_);
+  orbit_.set_on_orbit(in.get<bool>());
+  get(plan_);
+  get(plan_time_s_);
+  get(stable_since_s_);
+  mpc_->restore_state(in);
 }
 
 }  // namespace skein::formation

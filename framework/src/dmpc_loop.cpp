@@ -69,6 +69,14 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
                settings_.neighbour_culling);
   transport_ = settings_.transport ? settings_.transport : std::make_shared<InProcessTransport>();
   owner_ = spatial_partition(start_positions_m, transport_->process_count());
+  if (settings_.repartition_every_s < 0.0 || !std::isfinite(settings_.repartition_every_s)) {
+    throw InputError("repartition_every_s must be >= 0 (0: never; got " +
+                     number_text(settings_.repartition_every_s) + ")");
+  }
+  if (settings_.repartition_every_s > 0.0) {
+    ticks_per_repartition_ =
+        whole_ratio(settings_.repartition_every_s, settings_.base_period_s, "repartition_every_s");
+  }
   if (settings_.safety.on()) {
     verified_ = std::make_unique<VerifiedPlans>(agents_, settings_.safety, settings_.base_period_s);
   }
@@ -91,6 +99,10 @@ class DmpcLoop::Run {
   // committed plan (with the safety scheme) or holds its last control.
   void drop_outs(int tick);
   bool anyone_due(int tick) const;
+  // With several processes, redo the partition from where the agents are now, every
+  // repartition_every_s; an agent whose owner changes takes its controller's state
+  // there (Controller::save_state). Every process computes the same partition.
+  void repartition(int tick);
   // Deliver the previous broadcasts to every agent whose controller is due. With the
   // safety scheme on, every agent first broadcasts its committed plan, once a round.
   void hear(int tick);
@@ -116,6 +128,10 @@ class DmpcLoop::Run {
 
  private:
   bool mine(int agent) const { return loop_.owner_[static_cast<std::size_t>(agent)] == here_; }
+  // Whether this process may have to send the broadcast's contents to another: it
+  // computed them (its owner then; the sender may have moved since), and not every
+  // process holds them.
+  static bool sends(const Mailbox& box) { return !box.contents_elsewhere && !whole_everywhere(box); }
   void prepare_input(int i, int tick);
   void listen(int i, int tick);
   // The senders receiver i is asked about this tick, in id order, without itself: all,
@@ -149,7 +165,7 @@ class DmpcLoop::Run {
   std::optional<ReachIndex> reach_;  // on a network with a reach
   std::vector<int> senders_;         // gather_senders' answer, for one receiver at a time
   // What each due agent heard: for this process's agents every sender; for the others'
-  // only the senders this process owns (it may have to send those). In one process a
+  // only the broadcasts this process may have to send (sends()). In one process a
   // receiver's list is used at once, so one list serves all.
   HeardBoxes heard_boxes_;
   ArrivedPredictions arrived_;
@@ -190,6 +206,26 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
     board_.publish(agent.id, std::move(box));
     held_[agent.id] = agent.dynamics->neutral_control();
   }
+}
+
+void DmpcLoop::Run::repartition(int tick) {
+  const int every = loop_.ticks_per_repartition_;
+  if (!shared_ || every == 0 || tick == 0 || tick % every != 0 || tick == loop_.tick_count_) return;
+  for (int j = 0; j < n_; ++j) {
+    positions_now_[j] = loop_.agents_[j].dynamics->position_m(loop_.agents_[j].state);
+  }
+  std::vector<int> owner = spatial_partition(positions_now_, transport_.process_count());
+  long long moved = 0;
+  for (int i = 0; i < n_; ++i) {
+    int& to = owner[static_cast<std::size_t>(i)];
+    if (!loop_.agents_[i].controller->migrates()) to = loop_.owner_[static_cast<std::size_t>(i)];
+    if (to != loop_.owner_[static_cast<std::size_t>(i)]) ++moved;
+  }
+  // Every process knows every move, so all skip the exchange alike when none is due.
+  if (moved == 0) return;
+  move_controllers(transport_, loop_.owner_, owner, loop_.agents_);
+  loop_.owner_ = std::move(owner);
+  record_.record().agents_moved += moved;
 }
 
 void DmpcLoop::Run::drop_outs(int tick) {
@@ -253,8 +289,8 @@ void DmpcLoop::Run::prepare_input(int i, int tick) {
 }
 
 // What receiver i hears this tick from every sender, through the network and the fault
-// model. Its own process keeps every broadcast it heard; another keeps only those of its
-// own agents, which it may have to send.
+// model. Its own process keeps every broadcast it heard; another keeps only those whose
+// contents it holds, which it may have to send.
 void DmpcLoop::Run::listen(int i, int tick) {
   auto& boxes = heard_boxes_[shared_ ? i : 0];
   boxes.clear();
@@ -271,7 +307,7 @@ void DmpcLoop::Run::listen(int i, int tick) {
     const Mailbox* box = board_.hear(i, j, tick, period, carried);
     if (!box) continue;
     if (own) input.heard.push_back({j, box->mode, age_of(*box, tick, period, base_)});
-    if (own || mine(j)) boxes.emplace_back(j, box);
+    if (own || sends(*box)) boxes.emplace_back(j, box);
   }
   if (reach_) board_.out_of_reach(i, tick, period, senders_);
   if (!own) return;
@@ -453,6 +489,7 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   Run run(*this);
   for (int tick = 0; tick <= tick_count_; ++tick) {
     const auto tick_start = std::chrono::steady_clock::now();
+    run.repartition(tick);
     run.drop_outs(tick);
     if (run.anyone_due(tick)) {
       run.hear(tick);

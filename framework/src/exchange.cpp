@@ -6,7 +6,7 @@
 #include <type_traits>
 
 #include "skein/framework/error.hpp"
-#include "wire.hpp"
+#include "skein/framework/wire.hpp"
 
 namespace skein {
 
@@ -46,6 +46,16 @@ void gather_from_others(Transport& transport, wire::Writer& out, Read read) {
   read_from_others(transport, transport.all_gather(out.bytes()), read);
 }
 
+// Sends out[p] to each process p, then reads what the others sent here as
+// read_from_others does.
+template <class Read>
+void exchange_with_others(Transport& transport, std::vector<wire::Writer>& out, Read read) {
+  std::vector<std::string> outgoing;
+  outgoing.reserve(out.size());
+  for (auto& w : out) outgoing.push_back(std::move(w.bytes()));
+  read_from_others(transport, transport.all_to_all(outgoing), read);
+}
+
 // The codecs: each record's fields, once, for both directions (wire.hpp).
 
 // What culling needs of a receiver's view; where it is here is known everywhere.
@@ -57,14 +67,6 @@ void transfer_view(Io& io, View& view) {
   io(view.interest.axes);
   io(view.interest.always);
   io(view.travel_m);
-}
-
-template <class Io, class P>
-void transfer_prediction(Io& io, P& prediction) {
-  io(prediction.start_time_s);
-  io(prediction.dt_s);
-  io(prediction.mode);
-  io(prediction.states);
 }
 
 // A decision as its record and the safety scheme read it.
@@ -149,20 +151,15 @@ void send_needed_predictions(Transport& transport, const DueReceivers& r,
       wire::Put put(out[to]);
       put(j);
       put(box->published_after_tick);
-      transfer_prediction(put, box->prediction);
-      put(box->prediction.controls.values());
+      put(box->prediction);
     }
   }
-  std::vector<std::string> outgoing;
-  outgoing.reserve(out.size());
-  for (auto& w : out) outgoing.push_back(std::move(w.bytes()));
-  read_from_others(transport, transport.all_to_all(outgoing), [&](wire::Reader& in) {
+  exchange_with_others(transport, out, [&](wire::Reader& in) {
     const auto j = in.get<int>();
     const auto published_after_tick = in.get<int>();
     Prediction prediction;
     wire::Get get(in);
-    transfer_prediction(get, prediction);
-    prediction.controls = ControlSequence(in.get_matrix<Eigen::MatrixXd>());
+    get(prediction);
     // The positions and bounding sphere are computed here as the sender computed
     // them: the same code on the same bits.
     auto box = std::make_shared<Mailbox>(
@@ -216,6 +213,28 @@ void share_refusals(Transport& transport, const std::vector<int>& due_mine,
   gather_from_others(transport, out, [&](wire::Reader& in) {
     const auto i = in.get<int>();
     refusals[static_cast<std::size_t>(i)] = in.get_string();
+  });
+}
+
+void move_controllers(Transport& transport, const std::vector<int>& from,
+                      const std::vector<int>& to, std::vector<Agent>& agents) {
+  std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    if (from[i] != transport.process() || to[i] == from[i]) continue;
+    wire::Writer state;
+    agents[i].controller->save_state(state);
+    out[static_cast<std::size_t>(to[i])].put(static_cast<int>(i));
+    out[static_cast<std::size_t>(to[i])].put(state.bytes());
+  }
+  exchange_with_others(transport, out, [&](wire::Reader& in) {
+    Agent& agent = agents[static_cast<std::size_t>(in.get<int>())];
+    const std::string bytes = in.get_string();
+    wire::Reader state(bytes);
+    agent.controller->restore_state(state);
+    if (!state.done()) {
+      throw Error("the controller '" + agent.controller->name() + "' of agent '" + agent.name +
+                  "' read back less state than it saved (Controller::restore_state)");
+    }
   });
 }
 

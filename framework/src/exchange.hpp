@@ -44,9 +44,9 @@ struct DueReceivers {
   double base_period_s = 0.0;
 };
 
-// Sends each other process the predictions of this process's agents that its due
-// receivers heard and need (culling leaves out the rest), each once; fills `arrived`
-// with those sent here.
+// Sends each other process the predictions whose contents this process holds (those
+// decided here, by the sender's owner at the time) that its due receivers heard and need
+// (culling leaves out the rest), each once; fills `arrived` with those sent here.
 void send_needed_predictions(Transport& transport, const DueReceivers& receivers,
                              ArrivedPredictions& arrived);
 
@@ -60,6 +60,12 @@ void share_decisions(Transport& transport, const std::vector<int>& due_mine,
 // Every process learns why each of the others' proposals was refused (empty: adopted).
 void share_refusals(Transport& transport, const std::vector<int>& due_mine,
                     std::vector<std::string>& refusals);
+
+// Agents whose owner changes from `from` to `to` (per agent: the process) move: each
+// old owner sends its controllers' state (Controller::save_state), and each new owner
+// reads it into its own copy of the controller.
+void move_controllers(Transport& transport, const std::vector<int>& from,
+                      const std::vector<int>& to, std::vector<Agent>& agents);
 
 // At the end, the tallies each process kept for its own receivers, summed, and the
 // bytes all of them sent; throws Error if another process ended in other states.

@@ -1,6 +1,7 @@
 #include "skein/framework/mpc/mpc_controller.hpp"
 
 #include "skein/framework/error.hpp"
+#include "skein/framework/wire.hpp"
 #include "skein/framework/mpc/mpc_problem.hpp"
 
 namespace skein {
@@ -91,6 +92,22 @@ void MpcController::proposal_refused(const Eigen::VectorXd& state, const Eigen::
                                      double time_s) {
   previous_plan_ = kept_plan;
   previous_broadcast_ = broadcast_of(state, kept_plan, time_s);
+}
+
+// The warm start and the last broadcast; the cost is the owner's to set (set_cost), and
+// the solver keeps nothing between solves.
+void MpcController::save_state(wire::Writer& out) const {
+  wire::Put put(out);
+  put(previous_plan_);
+  put(previous_population_);
+  put(previous_broadcast_);
+}
+
+void MpcController::restore_state(wire::Reader& in) {
+  wire::Get get(in);
+  get(previous_plan_);
+  get(previous_population_);
+  get(previous_broadcast_);
 }
 
 }  // namespace skein

@@ -52,6 +52,14 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
          "hand each agent only the neighbour predictions that can change its cost; exact, "
          "so the run is the same either way, only faster",
          "boolean", defaults.network.culling ? "true" : "false", "true, false"},
+        {"processes", "how a run shared by several processes (mpirun) divides its agents",
+         "map", "", ""},
+        {"processes.repartition_every_s",
+         "redo the spatial partition of the agents between processes from where they are, "
+         "this often; an agent moves with its controller's state, and the run is the same "
+         "either way",
+         "real", format_option_value(defaults.processes.repartition_every_s),
+         ">= 0 (0: never), a whole multiple of base_period_s"},
         {"safety", "how plans stay apart: none, verified, or a map of scheme and distances",
          "string or map", defaults.safety.scheme, "none, verified"},
         {"safety.scheme",
@@ -308,6 +316,19 @@ void read_network(const ScenarioNode& network, Scenario& s) {
   }
 }
 
+void read_processes(const ScenarioNode& processes, Scenario& s) {
+  expect_keys(processes, common_scenario_keys(), "processes.");
+  check_scale(processes);
+  if (!processes.has("repartition_every_s")) return;
+  const ScenarioNode every = processes["repartition_every_s"];
+  s.processes.repartition_every_s = processes.nonnegative_double("repartition_every_s");
+  const double ratio = s.processes.repartition_every_s / s.base_period_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+    every.fail("must be a whole multiple of base_period_s (" + number_text(s.base_period_s) +
+               " s), or 0 for never");
+  }
+}
+
 // `safety: scheme` or `safety: {scheme, separation_m, floor_m, margin_m}`.
 void read_safety(const ScenarioNode& safety, Scenario& s) {
   s.safety.node = safety;
@@ -343,6 +364,7 @@ Scenario read_scenario(ScenarioNode root) {
   if (const auto solver = root.find("solver")) read_solver(*solver, s);
   if (const auto network = root.find("network")) read_network(*network, s);
   if (const auto safety = root.find("safety")) read_safety(*safety, s);
+  if (const auto processes = root.find("processes")) read_processes(*processes, s);
   if (const auto costs = root.find("costs")) read_cost_settings(*costs, "", s.costs);
   if (const auto faults = root.find("faults")) {
     check_scale(*faults);

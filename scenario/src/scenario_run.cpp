@@ -222,6 +222,7 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   settings.threads = threads;
   outcome_.transport = transport ? transport->describe() : "in-process";
   settings.transport = std::move(transport);
+  settings.repartition_every_s = scenario.processes.repartition_every_s;
   settings.safety = safety;
   settings.neighbour_culling = scenario.network.culling;
   settings.faults = make_faults(scenario, agents);

@@ -98,18 +98,8 @@ class Wanderer final : public Controller {
   static constexpr double kDt_s = 0.5;
   Prediction rollout(const Eigen::VectorXd& state, const Eigen::Vector2d& control, double time_s,
                      int step) const {
-    Prediction p;
-    p.start_time_s = time_s;
-    p.dt_s = kDt_s;
+    Prediction p = testing::held_acceleration_plan(*dynamics_, state, control, time_s, kSteps, kDt_s);
     p.mode = step;
-    p.states.resize(4, kSteps + 2);
-    p.states.col(0) = state;
-    Eigen::VectorXd next(4);
-    for (int q = 1; q < kSteps + 2; ++q) {
-      dynamics_->step(p.states.col(q - 1), control, kDt_s, next);
-      p.states.col(q) = next;
-    }
-    p.controls = ControlSequence(Eigen::MatrixXd(control.replicate(1, kSteps + 1)));
     return p;
   }
   std::shared_ptr<const Dynamics> dynamics_;

@@ -113,6 +113,24 @@ TEST(Scenario, BadNetworkTypeListsTheValidOnes) {
             "all-to-all, range");
 }
 
+// How often a shared run redoes its partition: 5 s by default, 0 for never, otherwise a
+// whole multiple of the base period.
+TEST(Scenario, ReadsHowOftenTheProcessesRepartition) {
+  testing::TempDir dir;
+  const auto file = dir / "scenario.yaml";
+  testing::write_text(file, kValid);
+  EXPECT_EQ(load_scenario(file).processes.repartition_every_s, 5.0);
+  EXPECT_EQ(load_scenario(file, {"processes.repartition_every_s=0"}).processes.repartition_every_s, 0.0);
+  EXPECT_EQ(load_scenario(file, {"processes.repartition_every_s=1.5"}).processes.repartition_every_s, 1.5);
+  EXPECT_THAT(load_error(replace(kValid, "network:", "processes: {repartition_every_s: 0.25}\nnetwork:")),
+              HasSubstr("key 'processes.repartition_every_s': must be a whole multiple of "
+                        "base_period_s (0.1 s), or 0 for never"));
+  EXPECT_THAT(load_error(replace(kValid, "network:", "processes: {repartition_every_s: -1}\nnetwork:")),
+              HasSubstr("key 'processes.repartition_every_s'"));
+  EXPECT_THAT(load_error(replace(kValid, "network:", "processes: {every_s: 1}\nnetwork:")),
+              HasSubstr("key 'processes.every_s': unknown key; valid keys here: repartition_every_s"));
+}
+
 TEST(Scenario, ReadsTheSafetySchemeAsANameOrAMap) {
   testing::TempDir dir;
   const auto file = dir / "scenario.yaml";

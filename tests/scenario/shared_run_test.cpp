@@ -56,17 +56,55 @@ void expect_same_outcome(const RunOutcome& shared, const RunOutcome& alone, cons
   EXPECT_EQ(alone.record.bytes_exchanged, 0) << what;
 }
 
-void expect_shared_runs_exact(const std::string& file, const std::vector<std::string>& sets) {
+using Shapes = std::vector<std::pair<int, int>>;  // ranks x threads
+
+// Whether agents must move between ranks during the run (the partition is redone).
+enum class Moves { any, some };
+
+void expect_shared_runs_exact(const std::string& file, const std::vector<std::string>& sets,
+                              const Shapes& shapes = {{2, 1}, {3, 2}}, Moves moves = Moves::any) {
   const Scenario scenario = load_scenario(testing::source_path(file), sets);
   const RunOutcome alone =
       ScenarioRun(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2).run();
-  for (const auto& [ranks, threads] : {std::pair{2, 1}, std::pair{3, 2}}) {
+  EXPECT_EQ(alone.record.agents_moved, 0) << "one process moves nothing";
+  for (const auto& [ranks, threads] : shapes) {
     const SharedRun shared = run_shared(scenario, ranks, threads);
     const std::string what = file + " on " + std::to_string(ranks) + " ranks x " +
                              std::to_string(threads) + " threads";
     expect_same_outcome(shared.outcome, alone, what);
     EXPECT_GT(shared.bytes_exchanged, 0) << what;
+    if (moves == Moves::some) {
+      EXPECT_GT(shared.outcome.record.agents_moved, 0) << what;
+    }
   }
+}
+
+// The partition redone every decision period, so that agents move between ranks many
+// times a run, each with its controller's state: warm starts and populations, whom a wing
+// follows after the leader is lost (its cost swapped), a mission's phase and plan, the
+// committed plans of the safety scheme. 2, 3 and 4 ranks; each must be one process's run.
+const Shapes kMovingShapes = {{2, 1}, {3, 1}, {4, 1}};
+
+TEST(SharedRun, IsExactWhileAgentsMoveBetweenRanksUnderFaults) {
+  expect_shared_runs_exact(
+      "scenarios/table7-10.yaml",
+      {"duration_s=10", "solver={name: pre-dmpc-de}", "processes.repartition_every_s=0.5",
+       "problem.leader_timeout_s=1",
+       "faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 1}"},
+      kMovingShapes, Moves::some);
+}
+
+TEST(SharedRun, IsExactWhileAgentsMoveBetweenRanksOnAMission) {
+  expect_shared_runs_exact("scenarios/paper-sim3.yaml",
+                           {"duration_s=45", "processes.repartition_every_s=0.5"}, kMovingShapes,
+                           Moves::some);
+}
+
+TEST(SharedRun, IsExactWhileAgentsMoveBetweenRanksWithTheSafetyScheme) {
+  expect_shared_runs_exact(
+      "scenarios/crossing-wings.yaml",
+      {"duration_s=6", "safety=verified", "processes.repartition_every_s=0.5"},
+      kMovingShapes, Moves::some);
 }
 
 TEST(SharedRun, Table7IsTheSameToTheBitOnTwoAndThreeRanks) {

@@ -20,6 +20,10 @@ class CircleController final : public Controller {
   std::optional<Horizon> prediction_horizon() const override { return std::nullopt; }
   Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override;
   ControlDecision decide(const ControlInput& input) override;
+  // Guidance reads the state alone; only the orbit watch remembers.
+  bool migrates() const override { return true; }
+  void save_state(wire::Writer& out) const override;
+  void restore_state(wire::Reader& in) override;
 
  private:
   Prediction held(const Eigen::VectorXd& state, const Eigen::Vector3d& control,

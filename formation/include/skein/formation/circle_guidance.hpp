@@ -40,6 +40,10 @@ class OrbitWatch {
   // The crossing since the last call, if there was one.
   std::optional<std::string> update(const Eigen::Vector3d& position_m, const Orbit& orbit,
                                     double tolerance);
+  // Whether the vehicle was last seen on the orbit: all it keeps, so all a controller
+  // moving to another process carries of it.
+  bool on_orbit() const { return on_orbit_; }
+  void set_on_orbit(bool on_orbit) { on_orbit_ = on_orbit; }
 
  private:
   bool on_orbit_ = false;

@@ -37,6 +37,11 @@ class MissionController final : public Controller {
   std::optional<Horizon> prediction_horizon() const override { return mpc_->prediction_horizon(); }
   Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override;
   ControlDecision decide(const ControlInput& input) override;
+  // The phase, the orbit watch, the last DMPC plan and the stability clock, then the
+  // MPC controller's state.
+  bool migrates() const override { return mpc_->migrates(); }
+  void save_state(wire::Writer& out) const override;
+  void restore_state(wire::Reader& in) override;
 
   MissionPhase phase() const { return phase_; }
 

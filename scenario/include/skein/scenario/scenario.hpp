@@ -11,6 +11,7 @@
 //   horizon: {steps: 8, dt_s: 0.5}
 //   solver: {name: de, options: {population: 30}}
 //   network: {type: all-to-all}   # or {type: range, range_m: 50}
+//   processes: {repartition_every_s: 5}  # a run shared by mpirun's ranks
 //   costs:                        # reweight or switch off terms by name
 //     rendezvous.effort: 0.5
 //     rendezvous.tracking: {enabled: false}
@@ -41,6 +42,13 @@ struct NetworkSetting {
   double range_m = 0.0;
   // Neighbour culling (LoopSettings::neighbour_culling): exact, so off only to check it.
   bool culling = true;
+};
+
+// `processes:`: how a run shared by several processes (mpirun) divides its agents.
+struct ProcessesSetting {
+  // LoopSettings::repartition_every_s: the partition redone from the positions this
+  // often (0: never); a whole multiple of base_period_s.
+  double repartition_every_s = 5.0;
 };
 
 // `safety:` as written: a scheme name, or a map of the scheme and its distances; unset
@@ -76,6 +84,7 @@ struct Scenario {
   OptionMap solver_options;
   NetworkSetting network;
   SafetySetting safety;
+  ProcessesSetting processes;
   FaultSettings faults;  // faults: (fault_model.hpp); none by default
   std::vector<CostSetting> costs;
   std::optional<ScenarioNode> problem;

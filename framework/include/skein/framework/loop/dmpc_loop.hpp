@@ -15,7 +15,7 @@
 // derive_seed(seed, i, k), and agents share no mutable state, so a run is the same for
 // any thread count, and for any number of processes sharing it (transport.hpp): each
 // process steps every agent and keeps the same records, and only the owner of an agent
-// runs its controller.
+// runs its controller (an agent moving to another owner takes its controller's state).
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -47,8 +47,14 @@ struct LoopSettings {
   bool neighbour_culling = true;
   // How the processes sharing the run exchange what their agents decide (transport.hpp);
   // null: one process decides every agent. Each process owns the agents of one part of
-  // a spatial partition of the start positions (spatial_partition.hpp).
+  // a spatial partition of the start positions (spatial_partition.hpp)...
   std::shared_ptr<Transport> transport;
+  // ...redone from the positions every repartition_every_s (a whole multiple of
+  // base_period_s; 0: never), so that neighbours stay on one process as they fly. An
+  // agent whose owner changes moves there with its controller's state
+  // (Controller::migrates); one whose controller cannot move stays where it started. The
+  // run is the same either way: only where each decision is computed changes.
+  double repartition_every_s = 5.0;
 };
 
 // Told about progress as the loop runs (progress displays, live plots).
@@ -88,6 +94,7 @@ class DmpcLoop {
   LoopSettings settings_;
   std::shared_ptr<Transport> transport_;
   std::vector<int> owner_;                   // per agent: the process that runs its controller
+  int ticks_per_repartition_ = 0;            // 0: the start partition is kept
   int tick_count_ = 0;                       // ticks after t = 0
   std::vector<int> ticks_per_decision_;      // per agent
   std::unique_ptr<VerifiedPlans> verified_;  // with the safety scheme on

@@ -74,6 +74,9 @@ struct RunRecord {
   // Bytes the processes sharing the run sent each other (transport.hpp), over the run;
   // 0 in one process.
   long long bytes_exchanged = 0;
+  // Agents that moved to another process when the run's partition was redone
+  // (LoopSettings::repartition_every_s), over the run; 0 in one process.
+  long long agents_moved = 0;
   // heard_ever[i]: the agents i heard some broadcast of during the run, ascending (a wing
   // that never heard its leader had nothing to form on). Kept per receiver for the
   // senders it heard, not as a table of every pair.

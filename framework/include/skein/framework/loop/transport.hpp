@@ -3,7 +3,8 @@
 //
 // A run's agents may be decided in several processes (MPI ranks, on one machine or
 // many). Every process builds the whole scenario and steps every agent, but runs only
-// the controllers of the agents it owns; after each decision the DMPC loop hands what
+// the controllers of the agents it owns (which agents those are changes as the partition
+// is redone, LoopSettings::repartition_every_s); after each decision the DMPC loop hands what
 // the others must know (each decision's control and record, the metadata of each
 // broadcast, and the predictions a process's own receivers need) to the transport,
 // and receives the others'. The loop does not know how the bytes travel: in one

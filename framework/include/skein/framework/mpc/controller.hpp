@@ -13,6 +13,11 @@
 
 namespace skein {
 
+namespace wire {
+class Writer;
+class Reader;
+}  // namespace wire
+
 struct ControlInput {
   int agent_id = -1;
   int step = 0;                                 // this controller's step index k
@@ -70,6 +75,21 @@ class Controller {
   // `state` at `time_s`). A controller warm-starts its next decision from it.
   virtual void proposal_refused(const Eigen::VectorXd& /*state*/,
                                 const Eigen::VectorXd& /*kept_plan*/, double /*time_s*/) {}
+
+  // Moving the agent to another process of a shared run (transport.hpp). Every process
+  // builds every agent's controller from the same scenario, but only the owner's copy
+  // decides, so only it holds what the controller carries from one decision to the next
+  // (a warm start, a phase, whom it follows). When the run's partition moves the agent,
+  // the owner writes that state and the new owner reads it into its own copy, and the
+  // run goes on exactly as in one process (skein/framework/wire.hpp is the format).
+  //
+  // `migrates()` true promises that save_state() writes everything decide() and
+  // neighbour_interest() read besides their input, and restore_state() reads it back;
+  // a controller that keeps nothing returns true and writes nothing. By default a
+  // controller does not migrate: its agent stays on the process it started on.
+  virtual bool migrates() const { return false; }
+  virtual void save_state(wire::Writer& /*out*/) const {}
+  virtual void restore_state(wire::Reader& /*in*/) {}
 };
 
 }  // namespace skein

@@ -39,6 +39,9 @@ class MpcController final : public Controller {
   bool proposes_plans() const override { return true; }
   void proposal_refused(const Eigen::VectorXd& state, const Eigen::VectorXd& kept_plan,
                         double time_s) override;
+  bool migrates() const override { return true; }
+  void save_state(wire::Writer& out) const override;
+  void restore_state(wire::Reader& in) override;
 
   const Solver& solver() const { return *solver_; }
   // Replaces the cost from the next decision on (a wing taking over the lead); the

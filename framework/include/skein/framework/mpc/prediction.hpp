@@ -1,5 +1,7 @@
 #pragma once
 // Prediction: the states an agent expects over its horizon, as it broadcasts them.
+#include <type_traits>
+
 #include <Eigen/Core>
 
 #include "skein/framework/mpc/control_sequence.hpp"
@@ -22,6 +24,25 @@ struct Prediction {
   // `stride`-th column; throws Error if the prediction does not cover them.
   Eigen::MatrixXd window(double time_s, int count, int stride = 1) const;
 };
+
+// A prediction's fields, once for both directions of the wire codecs
+// (skein/framework/wire.hpp): sent to another process, or carried by a moving
+// controller's state.
+template <class Io, class P>
+requires std::is_same_v<std::remove_const_t<P>, Prediction>
+void transfer(Io& io, P& prediction) {
+  io(prediction.start_time_s);
+  io(prediction.dt_s);
+  io(prediction.mode);
+  io(prediction.states);
+  if constexpr (std::is_const_v<P>) {
+    io(prediction.controls.values());
+  } else {
+    Eigen::MatrixXd controls;
+    io(controls);
+    prediction.controls = ControlSequence(std::move(controls));
+  }
+}
 
 // Roll `controls` out from `initial_state`: controls.steps() + 1 states.
 Prediction rollout(const Dynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& initial_state,

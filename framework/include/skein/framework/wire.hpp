@@ -1,8 +1,9 @@
 #pragma once
-// Wire: the byte format in which the DMPC loop's processes exchange decisions and
-// predictions (transport.hpp). Internal to the loop; both ends are the same build of
-// skein, so values travel as their bytes (doubles bit for bit: a run shared by several
-// processes must give the very numbers one process gives).
+// Wire: the byte format in which the processes of a shared run (transport.hpp) exchange
+// decisions and predictions, and in which a controller carries its state to another
+// process (Controller::save_state). Both ends are the same build of skein, so values
+// travel as their bytes (doubles bit for bit: a run shared by several processes must
+// give the very numbers one process gives); it is not a file format.
 #include <cstdint>
 #include <cstring>
 #include <optional>
