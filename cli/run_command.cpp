@@ -8,6 +8,8 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "command_line.hpp"
 #include "commands.hpp"
@@ -121,6 +123,31 @@ void print_loop_work(const RunRecord& record, const Spread& per_step) {
             << neighbours.max << "\n";
 }
 
+// Each process's share of a shared run, least to most over the processes (a run may
+// have hundreds): the agents it owned at the end, and a decision step's bytes sent and
+// halo predictions received.
+void print_process_shares(const RunRecord& record) {
+  if (record.process_shares.empty()) return;
+  const auto steps = static_cast<double>(std::max<std::size_t>(1, record.step_wall_times_s.size()));
+  std::vector<double> agents;
+  std::vector<double> sent;
+  std::vector<double> halo;
+  for (const auto& share : record.process_shares) {
+    agents.push_back(share.agents_at_end);
+    sent.push_back(static_cast<double>(share.bytes_sent) / steps);
+    halo.push_back(static_cast<double>(share.halo_predictions) / steps);
+  }
+  const auto range = [](std::vector<double> values, auto text) {
+    const auto [least, most] = std::minmax_element(values.begin(), values.end());
+    return text(*least) + (*least == *most ? "" : " to " + text(*most));
+  };
+  const auto whole = [](double v) { return std::to_string(std::llround(v)); };
+  const auto bytes = [](double v) { return byte_text(std::llround(v)); };
+  std::cout << "a process   " << range(agents, whole) << " agents at the end; sends "
+            << range(sent, bytes) << " and receives " << range(halo, whole)
+            << " predictions (its halo) per decision step\n";
+}
+
 // The summary: results only, on stdout. `shared`: the run was shared between processes;
 // `plotted`: out/figures/ was drawn.
 void print_summary(const RunOutcome& outcome, bool shared, const std::string& out, bool plotted) {
@@ -160,6 +187,7 @@ void print_summary(const RunOutcome& outcome, bool shared, const std::string& ou
                 << " per decision step";
     }
     std::cout << "; " << record.agents_moved << " agent moves between processes\n";
+    print_process_shares(record);
   }
   for (const auto& warning : outcome.warnings) std::cout << "warning     " << warning << "\n";
   if (outcome.faults != "no faults") {

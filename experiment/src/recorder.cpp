@@ -226,9 +226,16 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   summary["messages"] = {{"delivered", record.messages_delivered}, {"lost", record.messages_lost}};
   // The processes that shared the run (guide.md: runs shared between processes), and
   // the bytes they sent each other.
+  nlohmann::ordered_json shares = nlohmann::ordered_json::array();
+  for (const auto& share : record.process_shares) {
+    shares.push_back({{"agents_at_end", share.agents_at_end},
+                      {"bytes_sent", share.bytes_sent},
+                      {"halo_predictions", share.halo_predictions}});
+  }
   summary["transport"] = {{"processes", outcome.transport},
                           {"bytes_exchanged", record.bytes_exchanged},
-                          {"agents_moved", record.agents_moved}};
+                          {"agents_moved", record.agents_moved},
+                          {"per_process", std::move(shares)}};
   summary["agents"] = record.agent_count();
   summary["base_period_s"] = outcome.base_period_s;
   summary["duration_s"] = outcome.duration_s;

@@ -169,6 +169,7 @@ class DmpcLoop::Run {
   // receiver's list is used at once, so one list serves all.
   HeardBoxes heard_boxes_;
   ArrivedPredictions arrived_;
+  long long halo_predictions_ = 0;  // predictions sent here by the others, over the run
   Eigen::VectorXd next_;
   std::optional<double> step_wall_s_;  // this tick's decision step, if it was one
 };
@@ -264,6 +265,7 @@ void DmpcLoop::Run::hear(int tick) {
     send_needed_predictions(transport_,
                             {due_, loop_.owner_, heard_boxes_, views_, loop_.agents_, tick, base_},
                             arrived_);
+    halo_predictions_ += static_cast<long long>(arrived_.size());
     for (const int i : due_mine_) {
       if (loop_.agents_[i].controller->prediction_horizon()) deliver(i, tick);
     }
@@ -477,7 +479,12 @@ RunRecord DmpcLoop::Run::finish() {
   }
   record.messages_delivered = board_.delivered();
   record.messages_lost = board_.lost();
-  if (shared_) share_tallies(transport_, record);
+  if (shared_) {
+    RunRecord::ProcessShare mine;
+    mine.agents_at_end = static_cast<int>(std::count(loop_.owner_.begin(), loop_.owner_.end(), here_));
+    mine.halo_predictions = halo_predictions_;
+    share_tallies(transport_, mine, record);
+  }
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   return std::move(record);

@@ -238,7 +238,7 @@ void move_controllers(Transport& transport, const std::vector<int>& from,
   });
 }
 
-void share_tallies(Transport& transport, RunRecord& record) {
+void share_tallies(Transport& transport, RunRecord::ProcessShare mine, RunRecord& record) {
   wire::Writer out;
   // Every rank stepped every agent itself: the same build on the same kind of machine
   // gives the same bits, and a rank whose arithmetic differs (another CPU or libm) is
@@ -247,11 +247,14 @@ void share_tallies(Transport& transport, RunRecord& record) {
   out.put(states_hash);
   out.put(record.predictions_delivered);
   out.put(record.predictions_culled);
+  out.put(mine.agents_at_end);
   out.put(transport.bytes_sent());
+  out.put(mine.halo_predictions);
   const auto all = transport.all_gather(out.bytes());
   record.predictions_delivered = 0;
   record.predictions_culled = 0;
   record.bytes_exchanged = 0;
+  record.process_shares.clear();
   for (std::size_t p = 0; p < all.size(); ++p) {
     wire::Reader in(all[p]);
     if (in.get<std::uint64_t>() != states_hash) {
@@ -263,7 +266,11 @@ void share_tallies(Transport& transport, RunRecord& record) {
     }
     record.predictions_delivered += in.get<long long>();
     record.predictions_culled += in.get<long long>();
-    record.bytes_exchanged += in.get<long long>();
+    RunRecord::ProcessShare& share = record.process_shares.emplace_back();
+    share.agents_at_end = in.get<int>();
+    share.bytes_sent = in.get<long long>();
+    share.halo_predictions = in.get<long long>();
+    record.bytes_exchanged += share.bytes_sent;
   }
 }
 

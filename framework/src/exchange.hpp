@@ -67,8 +67,9 @@ void share_refusals(Transport& transport, const std::vector<int>& due_mine,
 void move_controllers(Transport& transport, const std::vector<int>& from,
                       const std::vector<int>& to, std::vector<Agent>& agents);
 
-// At the end, the tallies each process kept for its own receivers, summed, and the
-// bytes all of them sent; throws Error if another process ended in other states.
-void share_tallies(Transport& transport, RunRecord& record);
+// At the end, the tallies each process kept for its own receivers, summed, and each
+// process's share (`mine`: this one's, but for the bytes, which the transport counts);
+// throws Error if another process ended in other states.
+void share_tallies(Transport& transport, RunRecord::ProcessShare mine, RunRecord& record);
 
 }  // namespace skein

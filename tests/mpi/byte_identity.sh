@@ -25,6 +25,10 @@ for shape in ${SHAPES:-2x1 3x2}; do
     cat "$work/shared-$shape.txt" >&2
     exit 1
   }
+  grep -q "^a process   .* agents at the end; sends " "$work/shared-$shape.txt" || {
+    echo "the $shape run's summary has no line of each process's share" >&2
+    exit 1
+  }
   if [[ ${MOVES:-0} == 1 ]] && grep -q "; 0 agent moves between processes" "$work/shared-$shape.txt"; then
     echo "no agent moved between the $ranks ranks of the $shape run" >&2
     exit 1

@@ -56,27 +56,51 @@ void expect_same_outcome(const RunOutcome& shared, const RunOutcome& alone, cons
   EXPECT_EQ(alone.record.bytes_exchanged, 0) << what;
 }
 
+// Each rank's share (RunRecord::process_shares): one a rank, owning every agent between
+// them at the end, sending the bytes of the run between them. Returns the halo received.
+long long expect_shares_add_up(const RunRecord& record, int ranks, const std::string& what) {
+  EXPECT_EQ(record.process_shares.size(), static_cast<std::size_t>(ranks)) << what;
+  int agents = 0;
+  long long bytes = 0;
+  long long halo = 0;
+  for (const auto& share : record.process_shares) {
+    EXPECT_GT(share.agents_at_end, 0) << what;
+    agents += share.agents_at_end;
+    bytes += share.bytes_sent;
+    halo += share.halo_predictions;
+  }
+  EXPECT_EQ(agents, record.agent_count()) << what;
+  EXPECT_EQ(bytes, record.bytes_exchanged) << what;
+  return halo;
+}
+
 using Shapes = std::vector<std::pair<int, int>>;  // ranks x threads
 
 // Whether agents must move between ranks during the run (the partition is redone).
 enum class Moves { any, some };
 
-void expect_shared_runs_exact(const std::string& file, const std::vector<std::string>& sets,
-                              const Shapes& shapes = {{2, 1}, {3, 2}}, Moves moves = Moves::any) {
+// Returns the halo predictions the ranks received, over the shapes.
+long long expect_shared_runs_exact(const std::string& file, const std::vector<std::string>& sets,
+                                   const Shapes& shapes = {{2, 1}, {3, 2}},
+                                   Moves moves = Moves::any) {
   const Scenario scenario = load_scenario(testing::source_path(file), sets);
   const RunOutcome alone =
       ScenarioRun(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2).run();
   EXPECT_EQ(alone.record.agents_moved, 0) << "one process moves nothing";
+  EXPECT_TRUE(alone.record.process_shares.empty());
+  long long halo = 0;
   for (const auto& [ranks, threads] : shapes) {
     const SharedRun shared = run_shared(scenario, ranks, threads);
     const std::string what = file + " on " + std::to_string(ranks) + " ranks x " +
                              std::to_string(threads) + " threads";
     expect_same_outcome(shared.outcome, alone, what);
     EXPECT_GT(shared.bytes_exchanged, 0) << what;
+    halo += expect_shares_add_up(shared.outcome.record, ranks, what);
     if (moves == Moves::some) {
       EXPECT_GT(shared.outcome.record.agents_moved, 0) << what;
     }
   }
+  return halo;
 }
 
 // The partition redone every decision period, so that agents move between ranks many
@@ -140,9 +164,11 @@ TEST(SharedRun, IsExactForAMissionAndARangeNetwork) {
 // who can hear whom through its own spatial index (reach_index.hpp), and all must agree
 // with one process about every pair, heard or out of range.
 TEST(SharedRun, IsExactForAFleetOnALossyRangeNetwork) {
-  expect_shared_runs_exact("scenarios/fleet-100.yaml",
+  // Wings near a cut read neighbours of another rank: those predictions are its halo.
+  const long long halo = expect_shared_runs_exact("scenarios/fleet-100.yaml",
                            {"duration_s=2", "network={type: range, range_m: 400}",
                             "faults={message_loss_probability: 0.2, delay_steps: 1}"});
+  EXPECT_GT(halo, 0);
 }
 
 // Every rank steps every agent itself, so ranks whose arithmetic differs (another

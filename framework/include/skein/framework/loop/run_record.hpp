@@ -77,6 +77,14 @@ struct RunRecord {
   // Agents that moved to another process when the run's partition was redone
   // (LoopSettings::repartition_every_s), over the run; 0 in one process.
   long long agents_moved = 0;
+  // Each process's share of a shared run, by process (empty in one process).
+  struct ProcessShare {
+    int agents_at_end = 0;           // the agents it owned when the run ended
+    long long bytes_sent = 0;        // to the other processes, over the run
+    long long halo_predictions = 0;  // predictions of other processes' agents its receivers
+                                     // needed, sent to it, over the run
+  };
+  std::vector<ProcessShare> process_shares;
   // heard_ever[i]: the agents i heard some broadcast of during the run, ascending (a wing
   // that never heard its leader had nothing to form on). Kept per receiver for the
   // senders it heard, not as a table of every pair.
