@@ -139,7 +139,9 @@ void print_process_shares(const RunRecord& record) {
   }
   const auto range = [](std::vector<double> values, auto text) {
     const auto [least, most] = std::minmax_element(values.begin(), values.end());
-    return text(*least) + (*least == *most ? "" : " to " + text(*most));
+    const std::string low = text(*least);
+    const std::string high = text(*most);
+    return low == high ? low : low + " to " + high;
   };
   const auto whole = [](double v) { return std::to_string(std::llround(v)); };
   const auto bytes = [](double v) { return byte_text(std::llround(v)); };
