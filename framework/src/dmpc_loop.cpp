@@ -132,6 +132,8 @@ class DmpcLoop::Run {
   // computed them (its owner then; the sender may have moved since), and not every
   // process holds them.
   static bool sends(const Mailbox& box) { return !box.contents_elsewhere && !whole_everywhere(box); }
+  // Every agent's position now, into positions_now_.
+  void locate();
   void prepare_input(int i, int tick);
   void listen(int i, int tick);
   // The senders receiver i is asked about this tick, in id order, without itself: all,
@@ -209,12 +211,16 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
   }
 }
 
-void DmpcLoop::Run::repartition(int tick) {
-  const int every = loop_.ticks_per_repartition_;
-  if (!shared_ || every == 0 || tick == 0 || tick % every != 0 || tick == loop_.tick_count_) return;
+void DmpcLoop::Run::locate() {
   for (int j = 0; j < n_; ++j) {
     positions_now_[j] = loop_.agents_[j].dynamics->position_m(loop_.agents_[j].state);
   }
+}
+
+void DmpcLoop::Run::repartition(int tick) {
+  const int every = loop_.ticks_per_repartition_;
+  if (!shared_ || every == 0 || tick == 0 || tick % every != 0 || tick == loop_.tick_count_) return;
+  locate();
   std::vector<int> owner = spatial_partition(positions_now_, transport_.process_count());
   long long moved = 0;
   for (int i = 0; i < n_; ++i) {
@@ -249,9 +255,7 @@ void DmpcLoop::Run::hear(int tick) {
   if (verified_ && tick > 0) verified_->publish(board_, dropped_, modes_, tick);
   due_.clear();
   due_mine_.clear();
-  for (int j = 0; j < n_; ++j) {
-    positions_now_[j] = loop_.agents_[j].dynamics->position_m(loop_.agents_[j].state);
-  }
+  locate();
   if (reach_) reach_->rebuild(positions_now_);
   for (int i = 0; i < n_; ++i) {
     if (tick % loop_.ticks_per_decision_[i] != 0 || dropped_[i]) continue;
@@ -482,6 +486,7 @@ RunRecord DmpcLoop::Run::finish() {
   if (shared_) {
     RunRecord::ProcessShare mine;
     mine.agents_at_end = static_cast<int>(std::count(loop_.owner_.begin(), loop_.owner_.end(), here_));
+    mine.bytes_sent = transport_.bytes_sent();
     mine.halo_predictions = halo_predictions_;
     share_tallies(transport_, mine, record);
   }

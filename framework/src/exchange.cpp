@@ -238,7 +238,7 @@ void move_controllers(Transport& transport, const std::vector<int>& from,
   });
 }
 
-void share_tallies(Transport& transport, RunRecord::ProcessShare mine, RunRecord& record) {
+void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine, RunRecord& record) {
   wire::Writer out;
   // Every rank stepped every agent itself: the same build on the same kind of machine
   // gives the same bits, and a rank whose arithmetic differs (another CPU or libm) is
@@ -248,7 +248,7 @@ void share_tallies(Transport& transport, RunRecord::ProcessShare mine, RunRecord
   out.put(record.predictions_delivered);
   out.put(record.predictions_culled);
   out.put(mine.agents_at_end);
-  out.put(transport.bytes_sent());
+  out.put(mine.bytes_sent);
   out.put(mine.halo_predictions);
   const auto all = transport.all_gather(out.bytes());
   record.predictions_delivered = 0;

@@ -68,8 +68,8 @@ void move_controllers(Transport& transport, const std::vector<int>& from,
                       const std::vector<int>& to, std::vector<Agent>& agents);
 
 // At the end, the tallies each process kept for its own receivers, summed, and each
-// process's share (`mine`: this one's, but for the bytes, which the transport counts);
-// throws Error if another process ended in other states.
-void share_tallies(Transport& transport, RunRecord::ProcessShare mine, RunRecord& record);
+// process's share (`mine`: this one's); throws Error if another process ended in other
+// states.
+void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine, RunRecord& record);
 
 }  // namespace skein

@@ -253,6 +253,9 @@ void read_plugin_paths(const ScenarioNode& root, Scenario& s) {
 
 // duration_s, base_period_s and the horizon, which must all be whole multiples of the
 // base period and fit the loop's tick count.
+// Whether `ratio` (a time over base_period_s) is whole, to a relative 1e-9.
+bool whole(double ratio) { return std::abs(ratio - std::round(ratio)) <= 1e-9 * ratio; }
+
 void read_timing(const ScenarioNode& root, Scenario& s) {
   for (const char* key : {"duration_s", "base_period_s"}) {
     if (const auto node = root.find(key)) check_scale(*node, limit_for(key));
@@ -270,8 +273,7 @@ void read_timing(const ScenarioNode& root, Scenario& s) {
   }
   s.horizon.steps = static_cast<int>(steps);
   s.horizon.dt_s = horizon.positive_double("dt_s");
-  const double ratio = s.horizon.dt_s / s.base_period_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+  if (!whole(s.horizon.dt_s / s.base_period_s)) {
     horizon["dt_s"].fail("must be a whole multiple of base_period_s (" +
                          number_text(s.base_period_s) + " s)");
   }
@@ -281,7 +283,7 @@ void read_timing(const ScenarioNode& root, Scenario& s) {
                             number_text(s.base_period_s) + " s); a run may take at most " +
                             std::to_string(max_tick_count) + " ticks");
   }
-  if (std::abs(ticks - std::round(ticks)) > 1e-9 * ticks) {
+  if (!whole(ticks)) {
     root["duration_s"].fail("must be a whole multiple of base_period_s (" +
                             number_text(s.base_period_s) + " s)");
   }
@@ -322,8 +324,7 @@ void read_processes(const ScenarioNode& processes, Scenario& s) {
   if (!processes.has("repartition_every_s")) return;
   const ScenarioNode every = processes["repartition_every_s"];
   s.processes.repartition_every_s = processes.nonnegative_double("repartition_every_s");
-  const double ratio = s.processes.repartition_every_s / s.base_period_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+  if (!whole(s.processes.repartition_every_s / s.base_period_s)) {
     every.fail("must be a whole multiple of base_period_s (" + number_text(s.base_period_s) +
                " s), or 0 for never");
   }
