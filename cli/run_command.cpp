@@ -77,6 +77,11 @@ std::string padded(const std::string& text, std::size_t width) {
 }
 
 // The headline in words, then every metric rounded for reading (exact in summary.json).
+// The terminal lists at most this many metrics and warnings; a large fleet has one of
+// each per vehicle (100 000 path lengths), and summary.json and report.html keep them all.
+constexpr std::size_t kMetricLines = 200;
+constexpr std::size_t kWarningLines = 20;
+
 void print_results(const RunOutcome& outcome) {
   std::size_t label_width = 0;
   std::size_t value_width = 0;
@@ -99,12 +104,20 @@ void print_results(const RunOutcome& outcome) {
     }
   }
   if (outcome.metrics.empty()) return;
+  const std::size_t shown = std::min(outcome.metrics.size(), kMetricLines);
   std::size_t name_width = 0;
-  for (const auto& metric : outcome.metrics) name_width = std::max(name_width, metric.name.size());
+  for (std::size_t m = 0; m < shown; ++m) {
+    name_width = std::max(name_width, outcome.metrics[m].name.size());
+  }
   std::cout << "all metrics (rounded; exact in summary.json)\n";
-  for (const auto& metric : outcome.metrics) {
+  for (std::size_t m = 0; m < shown; ++m) {
+    const auto& metric = outcome.metrics[m];
     std::cout << "  " << padded(metric.name, name_width) << "  " << metric_value_text(metric.value)
               << "\n";
+  }
+  if (shown < outcome.metrics.size()) {
+    std::cout << "  ... and " << outcome.metrics.size() - shown
+              << " more (summary.json and report.html list every metric)\n";
   }
 }
 
@@ -191,7 +204,14 @@ void print_summary(const RunOutcome& outcome, bool shared, const std::string& ou
     std::cout << "; " << record.agents_moved << " agent moves between processes\n";
     print_process_shares(record);
   }
-  for (const auto& warning : outcome.warnings) std::cout << "warning     " << warning << "\n";
+  const std::size_t warnings_shown = std::min(outcome.warnings.size(), kWarningLines);
+  for (std::size_t w = 0; w < warnings_shown; ++w) {
+    std::cout << "warning     " << outcome.warnings[w] << "\n";
+  }
+  if (warnings_shown < outcome.warnings.size()) {
+    std::cout << "warning     ... and " << outcome.warnings.size() - warnings_shown
+              << " more (summary.json lists every warning)\n";
+  }
   if (outcome.faults != "no faults") {
     std::cout << "faults      " << outcome.faults << "; " << record.messages_lost << " of "
               << record.messages_lost + record.messages_delivered << " broadcasts not heard\n";

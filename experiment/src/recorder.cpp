@@ -3,6 +3,8 @@
 #include <cmath>
 #include <fstream>
 
+#include <unordered_map>
+
 #include <nlohmann/json.hpp>
 
 #include "skein/experiment/report.hpp"
@@ -178,9 +180,21 @@ nlohmann::ordered_json headline_json(const std::vector<HeadlineResult>& results)
 void add_metrics(nlohmann::ordered_json& summary, const RunOutcome& outcome) {
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
   nlohmann::ordered_json meanings = nlohmann::ordered_json::object();
+  // An ordered object's operator[] scans for the key, so 100 000 per-agent metrics took
+  // minutes: names are found in a hash, and a new one is appended. A repeated name keeps
+  // its first place and takes the last value, as operator[] would give.
+  std::unordered_map<std::string, std::size_t> place_of;
+  auto& metric_members = metrics.get_ref<nlohmann::ordered_json::object_t&>();
+  auto& meaning_members = meanings.get_ref<nlohmann::ordered_json::object_t&>();
   for (const auto& metric : outcome.metrics) {
-    metrics[metric.name] = finite_or_null(metric.value);
-    meanings[metric.name] = metric.meaning;
+    const auto [at, is_new] = place_of.emplace(metric.name, metric_members.size());
+    if (is_new) {
+      metric_members.emplace_back(metric.name, finite_or_null(metric.value));
+      meaning_members.emplace_back(metric.name, metric.meaning);
+    } else {
+      (metric_members.begin() + static_cast<std::ptrdiff_t>(at->second))->second = finite_or_null(metric.value);
+      (meaning_members.begin() + static_cast<std::ptrdiff_t>(at->second))->second = metric.meaning;
+    }
   }
   summary["metrics"] = metrics;
   summary["metric_meanings"] = meanings;

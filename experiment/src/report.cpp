@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -54,12 +55,85 @@ std::string read_text(const fs::path& file) {
   return text.str();
 }
 
-Json read_json(const fs::path& file) {
-  try {
-    return Json::parse(read_text(file));
-  } catch (const nlohmann::json::parse_error& error) {
-    throw InputError(file.string() + ": not valid JSON (" + error.what() + ")");
+// Builds an ordered document from the parser's events, appending each object member in
+// the order read. nlohmann's own builder looks every key up first, and in an ordered
+// object that lookup is a scan: a summary with 100 000 per-agent metrics took minutes.
+// summary.json is skein's own output, whose keys are unique; a repeated key would be
+// kept twice, and lookups find the first.
+class OrderedJsonBuilder {
+ public:
+  using number_integer_t = Json::number_integer_t;
+  using number_unsigned_t = Json::number_unsigned_t;
+  using number_float_t = Json::number_float_t;
+  using string_t = Json::string_t;
+  using binary_t = Json::binary_t;
+
+  bool null() { return add(Json(nullptr)); }
+  bool boolean(bool value) { return add(Json(value)); }
+  bool number_integer(number_integer_t value) { return add(Json(value)); }
+  bool number_unsigned(number_unsigned_t value) { return add(Json(value)); }
+  bool number_float(number_float_t value, const string_t& /*text*/) { return add(Json(value)); }
+  bool string(string_t& value) { return add(Json(std::move(value))); }
+  bool binary(binary_t& value) { return add(Json::binary(std::move(value))); }
+  bool start_object(std::size_t /*elements*/) { return open(Json::object()); }
+  bool start_array(std::size_t /*elements*/) { return open(Json::array()); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(string_t& name) {
+    key_ = std::move(name);
+    return true;
   }
+  bool parse_error(std::size_t /*position*/, const std::string& /*token*/,
+                   const nlohmann::detail::exception& error) {
+    error_ = error.what();
+    return false;
+  }
+
+  Json& document() { return root_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  // Places the value in the innermost open container (or as the document) and returns it.
+  Json* place(Json value) {
+    if (open_.empty()) {
+      root_ = std::move(value);
+      return &root_;
+    }
+    Json& into = *open_.back();
+    if (into.is_array()) {
+      into.push_back(std::move(value));
+      return &into.back();
+    }
+    // Appends without the ordered map's lookup; the open containers stay valid, because
+    // nothing is appended to an object while one of its members is still open.
+    return &into.get_ref<Json::object_t&>().emplace_back(std::move(key_), std::move(value)).second;
+  }
+  bool add(Json value) {
+    place(std::move(value));
+    return true;
+  }
+  bool open(Json container) {
+    open_.push_back(place(std::move(container)));
+    return true;
+  }
+  bool close() {
+    open_.pop_back();
+    return true;
+  }
+
+  Json root_;
+  std::vector<Json*> open_;
+  std::string key_;
+  std::string error_;
+};
+
+Json read_json(const fs::path& file) {
+  const std::string text = read_text(file);
+  OrderedJsonBuilder builder;
+  if (!Json::sax_parse(text, &builder)) {
+    throw InputError(file.string() + ": not valid JSON (" + builder.error() + ")");
+  }
+  return std::move(builder.document());
 }
 
 // `code` and **strong** inside one line of markdown, the rest escaped.
@@ -263,16 +337,20 @@ std::string results_html(const Json& s) {
 // Every metric in the plugin's order, rounded for reading, with its meaning.
 std::string metrics_html(const Json& s) {
   if (!s.contains("metrics") || !s["metrics"].is_object() || s["metrics"].empty()) return "";
-  const Json meanings = s.value("metric_meanings", Json::object());
+  // Looked up by name once: an ordered object's lookup is a scan.
+  std::unordered_map<std::string, std::string> meaning_of;
+  if (s.contains("metric_meanings") && s["metric_meanings"].is_object()) {
+    for (const auto& [name, meaning] : s["metric_meanings"].items()) {
+      if (meaning.is_string()) meaning_of.emplace(name, meaning.get<std::string>());
+    }
+  }
   std::string out =
       "<h2>All metrics</h2>\n<p class=\"note\">In the plugin's order, rounded for reading; "
       "<code>summary.json</code> holds the exact values (<code>null</code> where undefined).</p>\n"
       "<table class=\"metrics\">\n<tr><th>metric</th><th>value</th><th>meaning</th></tr>\n";
   for (const auto& [name, value] : s["metrics"].items()) {
-    const std::string meaning =
-        meanings.is_object() && meanings.contains(name) && meanings[name].is_string()
-            ? meanings[name].get<std::string>()
-            : "";
+    const auto found = meaning_of.find(name);
+    const std::string meaning = found != meaning_of.end() ? found->second : "";
     out += "<tr><th><code>" + escape(name) + "</code></th><td class=\"value\">" +
            escape(metric_value_text(value_or_nan(value))) + "</td><td>" + escape(meaning) +
            "</td></tr>\n";

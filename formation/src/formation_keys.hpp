@@ -249,7 +249,7 @@ struct RandomStartKeys {
   template <class V>
   void visit(V& v) {
     v("count", count, "vehicles, the leader included",
-      KeyRules::in(KeyRange::closed(1, 10000)).as_required());
+      KeyRules::in(KeyRange::closed(1, 100000)).as_required());
     v("leader_start_m", leader_start_m, "[x, y, h] of the leader, heading east");
     v("x_m", x_m, "east range of the wings' starts", KeyRules::required_key());
     v("y_m", y_m, "north range of the wings' starts", KeyRules::required_key());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <numeric>
 #include <utility>
 
 #include "skein/framework/error.hpp"
@@ -328,10 +329,77 @@ std::vector<int> auction_slots(const std::vector<Eigen::Vector3d>& wing_offsets_
   return auction.slot_of();
 }
 
+namespace {
+
+// The axis (0, 1, 2) on which the wings and slots at these indices together spread widest.
+int widest_axis(const std::vector<Eigen::Vector3d>& wings_m, const std::vector<int>& wings,
+                const std::vector<Eigen::Vector3d>& slots_m, const std::vector<int>& slots) {
+  Eigen::Vector3d lowest = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d highest = -lowest;
+  const auto take = [&](const Eigen::Vector3d& p) {
+    lowest = lowest.cwiseMin(p);
+    highest = highest.cwiseMax(p);
+  };
+  for (const int w : wings) take(wings_m[static_cast<std::size_t>(w)]);
+  for (const int s : slots) take(slots_m[static_cast<std::size_t>(s)]);
+  int axis = 0;
+  (highest - lowest).maxCoeff(&axis);
+  return axis;
+}
+
+// Sorts the indices by their points' coordinate on the axis, ties by index.
+void sort_along(std::vector<int>& ids, const std::vector<Eigen::Vector3d>& points_m, int axis) {
+  std::sort(ids.begin(), ids.end(), [&](int a, int b) {
+    const double pa = points_m[static_cast<std::size_t>(a)][axis];
+    const double pb = points_m[static_cast<std::size_t>(b)][axis];
+    return pa < pb || (pa == pb && a < b);
+  });
+}
+
+// Assigns the wings at `wings` to the slots at `slots` (as many of each) into slot_of.
+void bisect(const std::vector<Eigen::Vector3d>& wings_m, std::vector<int> wings,
+            const std::vector<Eigen::Vector3d>& slots_m, std::vector<int> slots,
+            std::size_t part_limit, std::vector<int>& slot_of) {
+  if (wings.size() <= part_limit) {
+    std::vector<Eigen::Vector3d> part_wings_m, part_slots_m;
+    for (const int w : wings) part_wings_m.push_back(wings_m[static_cast<std::size_t>(w)]);
+    for (const int s : slots) part_slots_m.push_back(slots_m[static_cast<std::size_t>(s)]);
+    const auto part = auction_slots(part_wings_m, part_slots_m);
+    for (std::size_t k = 0; k < wings.size(); ++k) {
+      slot_of[static_cast<std::size_t>(wings[k])] = slots[static_cast<std::size_t>(part[k])];
+    }
+    return;
+  }
+  const int axis = widest_axis(wings_m, wings, slots_m, slots);
+  sort_along(wings, wings_m, axis);
+  sort_along(slots, slots_m, axis);
+  const auto half = static_cast<std::ptrdiff_t>(wings.size() / 2);
+  bisect(wings_m, {wings.begin(), wings.begin() + half}, slots_m, {slots.begin(), slots.begin() + half},
+         part_limit, slot_of);
+  bisect(wings_m, {wings.begin() + half, wings.end()}, slots_m, {slots.begin() + half, slots.end()},
+         part_limit, slot_of);
+}
+
+}  // namespace
+
+std::vector<int> bisected_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
+                                const std::vector<Eigen::Vector3d>& slots_m, std::size_t part_limit) {
+  SKEIN_ASSERT(wing_offsets_m.size() == slots_m.size(), "one slot per wing");
+  SKEIN_ASSERT(part_limit >= 1, "parts hold at least one wing");
+  check_finite_costs(wing_offsets_m, slots_m);
+  std::vector<int> ids(slots_m.size());
+  std::iota(ids.begin(), ids.end(), 0);
+  std::vector<int> slot_of(slots_m.size(), -1);
+  bisect(wing_offsets_m, ids, slots_m, ids, part_limit, slot_of);
+  return slot_of;
+}
+
 std::vector<int> assign_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
                               const std::vector<Eigen::Vector3d>& slots_m) {
-  return wing_offsets_m.size() <= kExactAssignmentLimit ? hungarian_slots(wing_offsets_m, slots_m)
-                                                        : auction_slots(wing_offsets_m, slots_m);
+  const std::size_t n = wing_offsets_m.size();
+  if (n <= kExactAssignmentLimit) return hungarian_slots(wing_offsets_m, slots_m);
+  if (n <= kAuctionLimit) return auction_slots(wing_offsets_m, slots_m);
+  return bisected_slots(wing_offsets_m, slots_m);
 }
 
 }  // namespace skein::formation

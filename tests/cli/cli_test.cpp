@@ -54,6 +54,32 @@ TEST(Cli, RunSummarySaysTheSafetySchemeAndTheFaults) {
   EXPECT_GE(summary["min_separation"]["distance_m"].get<double>(), 5.0);
 }
 
+// A fleet has a metric and a warning for each of its vehicles: the terminal lists the
+// first of each and says how many more the files hold; summary.json keeps them all.
+TEST(Cli, ALargeFleetsTerminalSummaryListsTheFirstMetricsAndWarnings) {
+  testing::TempDir dir;
+  const auto out = dir / "run";
+  const auto run = run_skein("run " + testing::source_path("scenarios/fleet-100.yaml") +
+                             " --set problem.random_start.count=300 --set duration_s=0.1" +
+                             " --set 'network={type: range, range_m: 40}' --out " + out.string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto summary = nlohmann::json::parse(testing::read_text(out / "summary.json"));
+  const auto metrics = summary["metrics"].size();
+  const auto warnings = summary["warnings"].size();
+  ASSERT_GT(metrics, 200u);
+  ASSERT_GT(warnings, 20u);
+  EXPECT_THAT(run.out, HasSubstr("  ... and " + std::to_string(metrics - 200) +
+                                 " more (summary.json and report.html list every metric)\n"));
+  EXPECT_THAT(run.out, HasSubstr("warning     ... and " + std::to_string(warnings - 20) +
+                                 " more (summary.json lists every warning)\n"));
+  std::size_t warning_lines = 0;
+  for (std::size_t at = run.out.find("\nwarning     "); at != std::string::npos;
+       at = run.out.find("\nwarning     ", at + 1)) {
+    ++warning_lines;
+  }
+  EXPECT_EQ(warning_lines, 21u);
+}
+
 TEST(Cli, AWingThatNeverHeardItsLeaderIsWarnedOf) {
   testing::TempDir dir;
   const std::string paper_sim2 = testing::source_path("scenarios/paper-sim2.yaml");

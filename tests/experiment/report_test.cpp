@@ -147,6 +147,43 @@ TEST(Report, LeadsWithTheResultsThenEveryMetricInThePluginsOrder) {
   EXPECT_THAT(html, Not(HasSubstr("n/a")));
 }
 
+// A metric a plugin repeats keeps its first place and takes its last value, as a keyed
+// assignment would; summary.json holds each name once.
+TEST(Report, ARepeatedMetricKeepsItsPlaceAndTakesTheLastValue) {
+  testing::TempDir dir;
+  RunOutcome outcome = outcome_with_a_headline();
+  outcome.metrics.push_back({"stable_time_s", 2.5, "restated"});
+  write_run_directory(dir / "run", outcome, "");
+  const auto summary =
+      nlohmann::ordered_json::parse(testing::read_text(dir / "run" / "summary.json"));
+  ASSERT_EQ(summary["metrics"].size(), 4u);
+  EXPECT_EQ(summary["metrics"].begin().key(), "stable_time_s");
+  EXPECT_EQ(summary["metrics"]["stable_time_s"].get<double>(), 2.5);
+  EXPECT_EQ(summary["metric_meanings"]["stable_time_s"], "restated");
+}
+
+// A fleet's per-agent metrics (a path length for each of 100 000 vehicles) are written and
+// read back in a time linear in their number, in the plugin's order: an ordered object's
+// keyed lookup scans, and made this take minutes.
+TEST(Report, PerAgentMetricsOfALargeFleetKeepThePluginsOrder) {
+  testing::TempDir dir;
+  RunOutcome outcome = outcome_with_a_headline();
+  for (int i = 30000; i > 0; --i) {
+    outcome.metrics.push_back({"path_length_m.uav" + std::to_string(i), i * 0.5, "its path"});
+  }
+  write_run_directory(dir / "run", outcome, "");
+  const auto summary =
+      nlohmann::ordered_json::parse(testing::read_text(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["metrics"].size(), 30004u);
+  EXPECT_EQ(summary["metrics"].back().get<double>(), 0.5);
+  const std::string html = testing::read_text(dir / "run" / "report.html");
+  EXPECT_TRUE(testing::appear_in_order(
+      html, {"<code>a_count</code>", "<code>path_length_m.uav30000</code>",
+             "<code>path_length_m.uav2</code>", "<code>path_length_m.uav1</code>"}));
+  EXPECT_THAT(html, HasSubstr("<code>path_length_m.uav1</code></th><td class=\"value\">0.5</td>"
+                              "<td>its path</td>"));
+}
+
 TEST(Report, ASummaryWithoutAHeadlineHasNoResultsSection) {
   testing::TempDir dir;
   RunOutcome outcome = outcome_with_a_headline();

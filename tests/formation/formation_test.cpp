@@ -363,7 +363,7 @@ TEST(FormationScenario, ErrorsNameTheKey) {
     return std::string("no error");
   };
   EXPECT_THAT(random_message("problem.random_start.count=0"),
-              HasSubstr("key 'problem.random_start.count': must be in [1, 10000] (got 0)"));
+              HasSubstr("key 'problem.random_start.count': must be in [1, 100000] (got 0)"));
   EXPECT_THAT(random_message("problem.random_start.x_m=[0, -10]"),
               HasSubstr("key 'problem.random_start.x_m': expected [min, max] with min <= max"));
 }
@@ -391,7 +391,7 @@ TEST(FormationScenario, PluginListsEveryKeyOnceWithDefaultAndRange) {
   EXPECT_EQ(find("mission.exit_heading_tolerance_deg").valid, "in (0, 180]");
   EXPECT_EQ(find("mission.assembly").valid, "circle, line");
   EXPECT_EQ(find("assembly.orbit.altitude_m").default_value, "100");
-  EXPECT_EQ(find("random_start.count").valid, "in [1, 10000]");
+  EXPECT_EQ(find("random_start.count").valid, "in [1, 100000]");
   EXPECT_EQ(find("random_start.h_m").default_value, "[60, 60]");
   EXPECT_EQ(find("assembly.lambda").valid, "adaptive, or a real in (0, pi)");
   // A mission's orbit takes its altitude from mission.altitude_m.

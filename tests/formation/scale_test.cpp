@@ -271,11 +271,52 @@ TEST(AuctionSlots, AssignSlotsIsExactUpToTheLimit) {
   EXPECT_EQ(assign_slots(offsets, slots), hungarian_slots(offsets, slots));
 }
 
+// Bisection with small parts, so that the test is quick: one-to-one, deterministic,
+// within 3 % of the auction's sum on the whole set, and what assign_slots gives above
+// kAuctionLimit. Every part is assigned on its own, so a split that pairs the halves
+// badly would show here as a sum far above the auction's.
+TEST(BisectedSlots, OneToOneAndCloseToTheAuctionsSum) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    for (const int wings : {1, 2, 7, 300, 1200}) {
+      for (const Shape shape : {Shape::gable, Shape::block, Shape::line_abreast}) {
+        RandomStartBox box;
+        const double side = std::sqrt(std::max(wings, 40) / 40.0);
+        box.x_m = {-900.0 * side, -50.0};
+        box.y_m = {-1000.0 * side, 1000.0 * side};
+        const auto poses = random_starts(wings, box, {{0.0, 0.0, 60.0}}, seed);
+        std::vector<Eigen::Vector3d> offsets;
+        for (const auto& p : poses) offsets.push_back(p.position_m - Eigen::Vector3d(0, 0, 60));
+        const auto slots = make_slots(shape, wings, 50.0);
+        const auto bisected = bisected_slots(offsets, slots, 100);
+        expect_permutation(bisected, slots.size());
+        EXPECT_EQ(bisected, bisected_slots(offsets, slots, 100));
+        const double auction = assignment_cost(offsets, slots, auction_slots(offsets, slots));
+        // Measured: at most 1.9 % above for gables, under 1 % for blocks and lines abreast.
+        EXPECT_LE(assignment_cost(offsets, slots, bisected), 1.03 * auction + 1e-9)
+            << "seed " << seed << " wings " << wings << " shape " << static_cast<int>(shape);
+      }
+    }
+  }
+}
+
+TEST(BisectedSlots, AssignSlotsBisectsAboveTheAuctionLimit) {
+  const int wings = static_cast<int>(kAuctionLimit) + 1;
+  RandomStartBox box;
+  box.x_m = {-9000.0, -50.0};
+  box.y_m = {-8000.0, 8000.0};
+  const auto poses = random_starts(wings, box, {{0.0, 0.0, 60.0}}, 3);
+  std::vector<Eigen::Vector3d> offsets;
+  for (const auto& p : poses) offsets.push_back(p.position_m);
+  const auto slots = make_slots(Shape::block, wings, 50.0);
+  EXPECT_EQ(assign_slots(offsets, slots), bisected_slots(offsets, slots));
+}
+
 TEST(AuctionSlots, RefusesNonFiniteCosts) {
   const std::vector<Eigen::Vector3d> wings{{1e300, 0.0, 0.0}, {0.0, 0.0, 0.0}};
   const std::vector<Eigen::Vector3d> slots{{-1e300, 0.0, 0.0}, {0.0, 1.0, 0.0}};
   EXPECT_THROW((void)auction_slots(wings, slots), InputError);
   EXPECT_THROW((void)hungarian_slots(wings, slots), InputError);
+  EXPECT_THROW((void)bisected_slots(wings, slots), InputError);
 }
 
 // Every shape but circle keeps neighbours at least the spacing apart, and clear of the

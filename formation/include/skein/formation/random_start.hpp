@@ -34,8 +34,14 @@ std::vector<StartPose> random_starts(int count, const RandomStartBox& box,
 // its slot. Squares keep any one wing from being left far from its slot. Returns the
 // slot index of each wing. Up to kExactAssignmentLimit wings it is the exact least sum
 // (hungarian_slots); beyond, the Hungarian method's O(n^3) (1e12 steps at 10 000 wings)
-// gives way to auction_slots.
+// gives way to auction_slots, and beyond kAuctionLimit wings, where the auction's O(n^2)
+// row scans grow too slow (about 30 s at 10 000 wings, 20 min projected at 100 000), to
+// bisected_slots.
 inline constexpr std::size_t kExactAssignmentLimit = 1000;
+inline constexpr std::size_t kAuctionLimit = 4000;
+// bisected_slots' parts: 1000 wings auction in about 0.15 s each (100 000 wings in about
+// 10 s); at 8000 wings the whole sum was 0.002 % above the auction's.
+inline constexpr std::size_t kBisectedPartLimit = 1000;
 std::vector<int> assign_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
                               const std::vector<Eigen::Vector3d>& slots_m);
 
@@ -50,5 +56,16 @@ std::vector<int> hungarian_slots(const std::vector<Eigen::Vector3d>& wing_offset
 // value seen). Deterministic.
 std::vector<int> auction_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
                                const std::vector<Eigen::Vector3d>& slots_m);
+
+// Recursive bisection into parts of at most part_limit wings, each assigned by
+// auction_slots: the wings and the slots are both sorted along the axis on which the two
+// sets together spread widest, and the lower half of the wings takes the lower half of
+// the slots (in one dimension that pairing is the least sum). O(n log n) to split plus
+// the parts' auctions; not the least sum: with parts of 100 wings it came within 2 % of
+// the auction's over gables, blocks and lines abreast (scale_test), and with the default
+// parts 0.002 % above it at 8000 wings into a block. Deterministic: ties in a coordinate go by index.
+std::vector<int> bisected_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
+                                const std::vector<Eigen::Vector3d>& slots_m,
+                                std::size_t part_limit = kBisectedPartLimit);
 
 }  // namespace skein::formation
