@@ -347,9 +347,12 @@ int widest_axis(const std::vector<Eigen::Vector3d>& wings_m, const std::vector<i
   return axis;
 }
 
-// Sorts the indices by their points' coordinate on the axis, ties by index.
-void sort_along(std::vector<int>& ids, const std::vector<Eigen::Vector3d>& points_m, int axis) {
-  std::sort(ids.begin(), ids.end(), [&](int a, int b) {
+// Puts the `lower` indices whose points come first on the axis (ties by index) before
+// the rest, in no particular order within each side.
+void split_along(std::vector<int>& ids, std::size_t lower, const std::vector<Eigen::Vector3d>& points_m,
+                 int axis) {
+  const auto lower_end = ids.begin() + static_cast<std::ptrdiff_t>(lower);
+  std::nth_element(ids.begin(), lower_end, ids.end(), [&](int a, int b) {
     const double pa = points_m[static_cast<std::size_t>(a)][axis];
     const double pb = points_m[static_cast<std::size_t>(b)][axis];
     return pa < pb || (pa == pb && a < b);
@@ -361,6 +364,9 @@ void bisect(const std::vector<Eigen::Vector3d>& wings_m, std::vector<int> wings,
             const std::vector<Eigen::Vector3d>& slots_m, std::vector<int> slots,
             std::size_t part_limit, std::vector<int>& slot_of) {
   if (wings.size() <= part_limit) {
+    // In id order, so that a part's auction does not depend on how the splits left it.
+    std::sort(wings.begin(), wings.end());
+    std::sort(slots.begin(), slots.end());
     std::vector<Eigen::Vector3d> part_wings_m, part_slots_m;
     for (const int w : wings) part_wings_m.push_back(wings_m[static_cast<std::size_t>(w)]);
     for (const int s : slots) part_slots_m.push_back(slots_m[static_cast<std::size_t>(s)]);
@@ -371,8 +377,8 @@ void bisect(const std::vector<Eigen::Vector3d>& wings_m, std::vector<int> wings,
     return;
   }
   const int axis = widest_axis(wings_m, wings, slots_m, slots);
-  sort_along(wings, wings_m, axis);
-  sort_along(slots, slots_m, axis);
+  split_along(wings, wings.size() / 2, wings_m, axis);
+  split_along(slots, slots.size() / 2, slots_m, axis);
   const auto half = static_cast<std::ptrdiff_t>(wings.size() / 2);
   bisect(wings_m, {wings.begin(), wings.begin() + half}, slots_m, {slots.begin(), slots.begin() + half},
          part_limit, slot_of);
