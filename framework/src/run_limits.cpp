@@ -76,6 +76,20 @@ AgentMemory agent_memory(const Agent& agent, double neighbours, int ticks_per_de
   return memory;
 }
 
+// Where the inboxes are most of the bound, the network is the lever: on an all-to-all
+// network every agent keeps word of every other, which a network with a reach keeps to
+// those near it.
+std::string inbox_advice(double inbox, double needed, const std::vector<double>& neighbours) {
+  if (!(inbox > 0.5 * needed)) return "";
+  const double everyone = static_cast<double>(neighbours.size()) - 1.0;
+  const bool all_to_all =
+      std::all_of(neighbours.begin(), neighbours.end(), [&](double k) { return k == everyone; });
+  return "; " + gibibytes(inbox) + " of it is what each agent keeps of those it hears" +
+         (all_to_all ? ", which on an all-to-all network is every other agent: a network with "
+                       "a reach (the range-limited network) keeps it to those near each agent"
+                     : ": a shorter network range keeps it to fewer");
+}
+
 }  // namespace
 
 int whole_ratio(double numerator, double denominator, const std::string& what) {
@@ -137,7 +151,8 @@ void check_memory(const std::vector<Agent>& agents, const std::vector<double>& n
                      " agents, horizon up to " + std::to_string(longest_horizon) +
                      " steps), more than the " + gibibytes(available) +
                      " this machine allows a run; shorten duration_s, lengthen base_period_s, "
-                     "or use fewer agents or a shorter horizon");
+                     "or use fewer agents or a shorter horizon" +
+                     inbox_advice(inbox, needed, neighbours));
   }
 }
 

@@ -437,6 +437,11 @@ TEST(DmpcLoop, RefusesARunLargerThanTheMachineBeforeAllocating) {
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("in memory"));
     EXPECT_THAT(error.what(), HasSubstr("1000 agents"));
+    // The inboxes are the bound, and the network is the lever.
+    EXPECT_THAT(error.what(), HasSubstr("of it is what each agent keeps of those it hears, which "
+                                        "on an all-to-all network is every other agent: a network "
+                                        "with a reach (the range-limited network) keeps it to "
+                                        "those near each agent"));
   }
   // A long run of a few agents: the record of 1e8 ticks.
   EXPECT_THROW(DmpcLoop(hold_agents(100, 0.1, 3), nullptr, testing::loop_settings(0.1, 1e7, 1, 1)), InputError);
