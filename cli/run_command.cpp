@@ -76,12 +76,12 @@ std::string padded(const std::string& text, std::size_t width) {
   return text + std::string(width > length ? width - length : 0, ' ');
 }
 
-// The headline in words, then every metric rounded for reading (exact in summary.json).
 // The terminal lists at most this many metrics and warnings; a large fleet has one of
 // each per vehicle (100 000 path lengths), and summary.json and report.html keep them all.
 constexpr std::size_t kMetricLines = 200;
 constexpr std::size_t kWarningLines = 20;
 
+// The headline in words, then the metrics rounded for reading (exact in summary.json).
 void print_results(const RunOutcome& outcome) {
   std::size_t label_width = 0;
   std::size_t value_width = 0;

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <fstream>
-
 #include <unordered_map>
 
 #include <nlohmann/json.hpp>
@@ -192,7 +191,8 @@ void add_metrics(nlohmann::ordered_json& summary, const RunOutcome& outcome) {
       metric_members.emplace_back(metric.name, finite_or_null(metric.value));
       meaning_members.emplace_back(metric.name, metric.meaning);
     } else {
-      (metric_members.begin() + static_cast<std::ptrdiff_t>(at->second))->second = finite_or_null(metric.value);
+      (metric_members.begin() + static_cast<std::ptrdiff_t>(at->second))->second =
+          finite_or_null(metric.value);
       (meaning_members.begin() + static_cast<std::ptrdiff_t>(at->second))->second = metric.meaning;
     }
   }

@@ -349,8 +349,8 @@ int widest_axis(const std::vector<Eigen::Vector3d>& wings_m, const std::vector<i
 
 // Puts the `lower` indices whose points come first on the axis (ties by index) before
 // the rest, in no particular order within each side.
-void split_along(std::vector<int>& ids, std::size_t lower, const std::vector<Eigen::Vector3d>& points_m,
-                 int axis) {
+void split_along(std::vector<int>& ids, std::size_t lower,
+                 const std::vector<Eigen::Vector3d>& points_m, int axis) {
   const auto lower_end = ids.begin() + static_cast<std::ptrdiff_t>(lower);
   std::nth_element(ids.begin(), lower_end, ids.end(), [&](int a, int b) {
     const double pa = points_m[static_cast<std::size_t>(a)][axis];
@@ -380,8 +380,8 @@ void bisect(const std::vector<Eigen::Vector3d>& wings_m, std::vector<int> wings,
   split_along(wings, wings.size() / 2, wings_m, axis);
   split_along(slots, slots.size() / 2, slots_m, axis);
   const auto half = static_cast<std::ptrdiff_t>(wings.size() / 2);
-  bisect(wings_m, {wings.begin(), wings.begin() + half}, slots_m, {slots.begin(), slots.begin() + half},
-         part_limit, slot_of);
+  bisect(wings_m, {wings.begin(), wings.begin() + half}, slots_m,
+         {slots.begin(), slots.begin() + half}, part_limit, slot_of);
   bisect(wings_m, {wings.begin() + half, wings.end()}, slots_m, {slots.begin() + half, slots.end()},
          part_limit, slot_of);
 }
@@ -389,7 +389,8 @@ void bisect(const std::vector<Eigen::Vector3d>& wings_m, std::vector<int> wings,
 }  // namespace
 
 std::vector<int> bisected_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
-                                const std::vector<Eigen::Vector3d>& slots_m, std::size_t part_limit) {
+                                const std::vector<Eigen::Vector3d>& slots_m,
+                                std::size_t part_limit) {
   SKEIN_ASSERT(wing_offsets_m.size() == slots_m.size(), "one slot per wing");
   SKEIN_ASSERT(part_limit >= 1, "parts hold at least one wing");
   check_finite_costs(wing_offsets_m, slots_m);

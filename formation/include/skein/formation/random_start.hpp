@@ -58,12 +58,13 @@ std::vector<int> auction_slots(const std::vector<Eigen::Vector3d>& wing_offsets_
                                const std::vector<Eigen::Vector3d>& slots_m);
 
 // Recursive bisection into parts of at most part_limit wings, each assigned by
-// auction_slots: the wings and the slots are both sorted along the axis on which the two
+// auction_slots: the wings and the slots are both split along the axis on which the two
 // sets together spread widest, and the lower half of the wings takes the lower half of
-// the slots (in one dimension that pairing is the least sum). O(n log n) to split plus
-// the parts' auctions; not the least sum: with parts of 100 wings it came within 2 % of
+// the slots (in one dimension that pairing is the least sum). O(n log n) to split, plus
+// the parts' auctions. Not the least sum: with parts of 100 wings it came within 2 % of
 // the auction's over gables, blocks and lines abreast (scale_test), and with the default
-// parts 0.002 % above it at 8000 wings into a block. Deterministic: ties in a coordinate go by index.
+// parts 0.002 % above it at 8000 wings into a block. Deterministic: coordinate ties go by
+// index, and each part is auctioned in id order.
 std::vector<int> bisected_slots(const std::vector<Eigen::Vector3d>& wing_offsets_m,
                                 const std::vector<Eigen::Vector3d>& slots_m,
                                 std::size_t part_limit = kBisectedPartLimit);
