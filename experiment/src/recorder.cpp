@@ -179,9 +179,9 @@ nlohmann::ordered_json headline_json(const std::vector<HeadlineResult>& results)
 void add_metrics(nlohmann::ordered_json& summary, const RunOutcome& outcome) {
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
   nlohmann::ordered_json meanings = nlohmann::ordered_json::object();
-  // An ordered object's operator[] scans for the key, so 100 000 per-agent metrics took
-  // minutes: names are found in a hash, and a new one is appended. A repeated name keeps
-  // its first place and takes the last value, as operator[] would give.
+  // An ordered object's operator[] scans for the key: 100 000 per-agent metrics took
+  // about 10 s an object. Names are found in a hash, and a new one is appended. A repeated
+  // name keeps its first place and takes the last value, as operator[] would give.
   std::unordered_map<std::string, std::size_t> place_of;
   auto& metric_members = metrics.get_ref<nlohmann::ordered_json::object_t&>();
   auto& meaning_members = meanings.get_ref<nlohmann::ordered_json::object_t&>();

@@ -57,7 +57,7 @@ std::string read_text(const fs::path& file) {
 
 // Builds an ordered document from the parser's events, appending each object member in
 // the order read. nlohmann's own builder looks every key up first, and in an ordered
-// object that lookup is a scan: a summary with 100 000 per-agent metrics took minutes.
+// object that lookup is a scan: 100 000 per-agent metrics took about 9 s an object.
 // summary.json is skein's own output, whose keys are unique; a repeated key would be
 // kept twice, and lookups find the first.
 class OrderedJsonBuilder {
