@@ -137,8 +137,8 @@ void print_loop_work(const RunRecord& record, const Spread& per_step) {
 }
 
 // Each process's share of a shared run, least to most over the processes (a run may
-// have hundreds): the agents it owned at the end, and a decision step's bytes sent and
-// halo predictions received.
+// have hundreds): the agents it owned at the end, and a decision step's bytes sent
+// (without the decision records gathered at the end) and halo predictions received.
 void print_process_shares(const RunRecord& record) {
   if (record.process_shares.empty()) return;
   const auto steps = static_cast<double>(std::max<std::size_t>(1, record.step_wall_times_s.size()));
@@ -147,7 +147,7 @@ void print_process_shares(const RunRecord& record) {
   std::vector<double> halo;
   for (const auto& share : record.process_shares) {
     agents.push_back(share.agents_at_end);
-    sent.push_back(static_cast<double>(share.bytes_sent) / steps);
+    sent.push_back(static_cast<double>(share.bytes_sent - share.record_bytes_sent) / steps);
     halo.push_back(static_cast<double>(share.halo_predictions) / steps);
   }
   const auto range = [](std::vector<double> values, auto text) {
@@ -194,14 +194,17 @@ void print_summary(const RunOutcome& outcome, bool shared, const std::string& ou
   std::cout << "solves      " << solve_times.size() << ", fell back " << fallbacks << "\n";
   if (!solve_times.empty()) print_loop_work(record, per_step);
   if (shared) {
-    const auto steps = record.step_wall_times_s.size();
+    const auto steps = static_cast<long long>(record.step_wall_times_s.size());
+    long long records = 0;  // the decision records gathered on process 0 at the end
+    for (const auto& share : record.process_shares) records += share.record_bytes_sent;
     std::cout << "processes   " << outcome.transport << "; " << byte_text(record.bytes_exchanged)
               << " exchanged";
     if (steps > 0) {
-      std::cout << ", " << byte_text(record.bytes_exchanged / static_cast<long long>(steps))
+      std::cout << ", " << byte_text((record.bytes_exchanged - records) / steps)
                 << " per decision step";
     }
-    std::cout << "; " << record.agents_moved << " agent moves between processes\n";
+    std::cout << ", " << byte_text(records) << " of decision records at the end; "
+              << record.agents_moved << " agent moves between processes\n";
     print_process_shares(record);
   }
   const std::size_t warnings_shown = std::min(outcome.warnings.size(), kWarningLines);
@@ -252,7 +255,9 @@ int run(const RunArguments& a) {
   {
     ProgressDisplay progress(scenario.name, a.output.show_progress() && ranks.speaks());
     outcome = run.run(&progress);
-    outcome.headline = run_headline(run.instance(), outcome.record, outcome.metrics);
+    // Only process 0 holds every decision (RunRecord::holds_every_decision).
+    if (ranks.speaks())
+      outcome.headline = run_headline(run.instance(), outcome.record, outcome.metrics);
   }
   if (!ranks.speaks()) return exit_ok;
   const auto seed = a.seed.empty() ? std::nullopt : std::optional<std::uint64_t>(scenario.seed);

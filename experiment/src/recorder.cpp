@@ -244,6 +244,7 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   for (const auto& share : record.process_shares) {
     shares.push_back({{"agents_at_end", share.agents_at_end},
                       {"bytes_sent", share.bytes_sent},
+                      {"record_bytes_sent", share.record_bytes_sent},
                       {"halo_predictions", share.halo_predictions}});
   }
   summary["transport"] = {{"processes", outcome.transport},

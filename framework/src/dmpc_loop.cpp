@@ -89,8 +89,9 @@ DmpcLoop& DmpcLoop::operator=(DmpcLoop&&) noexcept = default;
 // One run: the board, the record and every per-tick list, and the phases of a tick.
 // Every process follows every pair that can hear each other through the network and the
 // fault model (the board's bookkeeping is cheap and the same everywhere; on a network
-// with a reach, the pairs within it, found through a ReachIndex), steps every agent and
-// keeps the whole record; it decides, and delivers to, only its own agents.
+// with a reach, the pairs within it, found through a ReachIndex) and steps every agent;
+// it decides, delivers to and records the decisions of only its own agents, and process
+// 0 gathers the others' decisions at the end.
 class DmpcLoop::Run {
  public:
   explicit Run(DmpcLoop& loop);
@@ -162,6 +163,7 @@ class DmpcLoop::Run {
   std::vector<ControlInput> inputs_;
   std::vector<ReceiverView> views_;
   std::vector<ControlDecision> decisions_;
+  std::vector<char> solved_;  // per due agent: whether an optimiser ran at this decision
   std::vector<std::shared_ptr<Mailbox>> posted_;  // this tick's broadcasts
   std::vector<Eigen::Vector3d> positions_now_;
   std::optional<ReachIndex> reach_;  // on a network with a reach
@@ -185,7 +187,8 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
       transport_(*loop.transport_),
       shared_(loop.transport_->process_count() > 1),
       here_(loop.transport_->process()),
-      record_(loop.agents_, loop.tick_count_, loop.ticks_per_decision_),
+      record_(loop.agents_, loop.tick_count_, loop.ticks_per_decision_,
+              loop.transport_->process_count()),
       board_(n_, faults_),
       held_(n_),
       modes_(n_, 0),
@@ -195,6 +198,7 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
       inputs_(n_),
       views_(n_),
       decisions_(n_),
+      solved_(n_, 0),
       posted_(n_),
       positions_now_(n_),
       heard_boxes_(shared_ ? n_ : 1) {
@@ -240,7 +244,7 @@ void DmpcLoop::Run::drop_outs(int tick) {
   for (int i = 0; faults_ && i < n_; ++i) {
     if (!dropped_[i] && faults_->dropped(i, time_s)) {
       dropped_[i] = 1;
-      record_.dropout(loop_.agents_[i], time_s, faults_->leader() == i);
+      if (mine(i)) record_.dropout(loop_.agents_[i], tick, time_s, faults_->leader() == i);
     }
   }
 }
@@ -371,6 +375,7 @@ void DmpcLoop::Run::decide(int tick) {
       const Agent& agent = loop_.agents_[i];
       decisions_[i] = agent.controller->decide(inputs_[i]);
       decisions_[i].solve = recorded_solve(std::move(decisions_[i].solve));
+      solved_[i] = decisions_[i].solve.has_value() ? 1 : 0;
       if (!verified_) {
         posted_[i] =
             std::make_shared<Mailbox>(post(*agent.dynamics, std::move(decisions_[i].broadcast)));
@@ -378,10 +383,12 @@ void DmpcLoop::Run::decide(int tick) {
       }
     });
   });
-  // Every process learns every decision: the control each agent flies, its record,
-  // and its proposal (with the safety scheme) or what culling reads of its broadcast.
+  // Every process learns every decision's control each agent flies, and its proposal
+  // (with the safety scheme) or what culling reads of its broadcast; its record stays
+  // here.
   if (shared_ && !due_.empty()) {
-    share_decisions(transport_, due_mine_, decisions_, posted_, tick, verified_ != nullptr);
+    share_decisions(transport_, due_mine_, decisions_, solved_, posted_, tick,
+                    verified_ != nullptr);
   }
 }
 
@@ -407,8 +414,7 @@ void DmpcLoop::Run::verify(int tick) {
 
 void DmpcLoop::Run::time_decision_step(int tick,
                                        std::chrono::steady_clock::time_point decide_start) {
-  const bool solved =
-      std::any_of(due_.begin(), due_.end(), [&](int i) { return decisions_[i].solve.has_value(); });
+  const bool solved = std::any_of(due_.begin(), due_.end(), [&](int i) { return solved_[i]; });
   if (!solved) return;
   step_wall_s_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - decide_start).count();
@@ -439,16 +445,16 @@ void DmpcLoop::Run::adopt_and_publish(int tick) {
         }
         if (decision.proposal) {
           refused = true;
-          decision.events.push_back("safety_fallback: " + verified_->refusal(i));
+          if (mine(i)) decision.events.push_back("safety_fallback: " + verified_->refusal(i));
         }
       }
     } else {
       held_[i] = decision.control;
       board_.publish(i, std::move(posted_[i]));
     }
-    // Every process follows every receiver's hearing, so all count the same.
+    if (!mine(i)) continue;
     const auto heard = static_cast<int>(board_.heard_by(i).size());
-    record_.decision(agent, inputs_[i], std::move(decision), refused, heard);
+    record_.decision(agent, tick, inputs_[i], std::move(decision), refused, heard);
   }
 }
 
@@ -485,9 +491,13 @@ RunRecord DmpcLoop::Run::finish() {
   record.messages_lost = board_.lost();
   if (shared_) {
     RunRecord::ProcessShare mine;
-    mine.agents_at_end = static_cast<int>(std::count(loop_.owner_.begin(), loop_.owner_.end(), here_));
-    mine.bytes_sent = transport_.bytes_sent();
+    mine.agents_at_end =
+        static_cast<int>(std::count(loop_.owner_.begin(), loop_.owner_.end(), here_));
     mine.halo_predictions = halo_predictions_;
+    const long long before_records = transport_.bytes_sent();
+    gather_decisions(transport_, record_.decision_order(), record);
+    mine.bytes_sent = transport_.bytes_sent();
+    mine.record_bytes_sent = mine.bytes_sent - before_records;
     share_tallies(transport_, mine, record);
   }
   record.wall_time_s =

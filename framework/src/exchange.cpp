@@ -5,6 +5,7 @@
 #include <string>
 #include <type_traits>
 
+#include "record_builder.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/framework/wire.hpp"
 
@@ -69,14 +70,26 @@ void transfer_view(Io& io, View& view) {
   io(view.travel_m);
 }
 
-// A decision as its record and the safety scheme read it.
+// A decision as the other processes step and check by.
 template <class Io, class D>
 void transfer_decision(Io& io, D& decision, bool safety_on) {
   io(decision.control);
-  io(decision.fell_back);
-  io(decision.events);
   if (safety_on) io(decision.proposal);  // only the safety scheme reads a proposal
-  io(decision.solve);
+}
+
+// A decision's record, as process 0 gathers it at the end.
+template <class Io, class R>
+void transfer_record(Io& io, R& record) {
+  io(record.step);
+  io(record.time_s);
+  io(record.agent_id);
+  io(record.controller);
+  io(record.solve);
+  io(record.fell_back);
+  io(record.refused);
+  io(record.injected_failure);
+  io(record.events);
+  io(record.neighbours_heard);
 }
 
 // What culling reads of a broadcast: its times, column count and bounding sphere.
@@ -170,13 +183,14 @@ void send_needed_predictions(Transport& transport, const DueReceivers& r,
 }
 
 void share_decisions(Transport& transport, const std::vector<int>& due_mine,
-                     std::vector<ControlDecision>& decisions,
+                     std::vector<ControlDecision>& decisions, std::vector<char>& solved,
                      std::vector<std::shared_ptr<Mailbox>>& posted, int tick, bool safety_on) {
   wire::Writer out;
   wire::Put put(out);
   for (const int i : due_mine) {
     const ControlDecision& d = decisions[static_cast<std::size_t>(i)];
     put(i);
+    put(solved[static_cast<std::size_t>(i)]);
     transfer_decision(put, d, safety_on);
     if (safety_on) {
       put(d.broadcast.mode);
@@ -186,6 +200,7 @@ void share_decisions(Transport& transport, const std::vector<int>& due_mine,
   }
   gather_from_others(transport, out, [&](wire::Reader& in) {
     const auto i = static_cast<std::size_t>(in.get<int>());
+    solved[i] = in.get<char>();
     wire::Get get(in);
     ControlDecision d;
     transfer_decision(get, d, safety_on);
@@ -201,6 +216,31 @@ void share_decisions(Transport& transport, const std::vector<int>& due_mine,
     }
     decisions[i] = std::move(d);
   });
+}
+
+void gather_decisions(Transport& transport, const std::vector<long long>& order,
+                      RunRecord& record) {
+  std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
+  if (transport.process() != 0) {
+    wire::Put put(out[0]);
+    for (std::size_t k = 0; k < record.decisions.size(); ++k) {
+      put(order[k]);
+      transfer_record(put, record.decisions[k]);
+    }
+  }
+  std::vector<DecisionPart> parts(2);  // this process's, and the others' as they arrive
+  exchange_with_others(transport, out, [&](wire::Reader& in) {
+    wire::Get get(in);
+    get(parts[1].order.emplace_back());
+    transfer_record(get, parts[1].decisions.emplace_back());
+  });
+  if (transport.process() != 0) {
+    record.holds_every_decision = false;
+    return;
+  }
+  parts[0].decisions = std::move(record.decisions);
+  parts[0].order = order;
+  record.decisions = merge_decisions(parts);
 }
 
 void share_refusals(Transport& transport, const std::vector<int>& due_mine,
@@ -249,6 +289,7 @@ void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine, Ru
   out.put(record.predictions_culled);
   out.put(mine.agents_at_end);
   out.put(mine.bytes_sent);
+  out.put(mine.record_bytes_sent);
   out.put(mine.halo_predictions);
   const auto all = transport.all_gather(out.bytes());
   record.predictions_delivered = 0;
@@ -269,6 +310,7 @@ void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine, Ru
     RunRecord::ProcessShare& share = record.process_shares.emplace_back();
     share.agents_at_end = in.get<int>();
     share.bytes_sent = in.get<long long>();
+    share.record_bytes_sent = in.get<long long>();
     share.halo_predictions = in.get<long long>();
     record.bytes_exchanged += share.bytes_sent;
   }

@@ -50,12 +50,21 @@ struct DueReceivers {
 void send_needed_predictions(Transport& transport, const DueReceivers& receivers,
                              ArrivedPredictions& arrived);
 
-// Every process learns every decision of this tick: the control and the record of
-// each, with the safety scheme its proposal, and without it what culling reads of each
-// new broadcast; a broadcast decided elsewhere is kept here as that alone.
+// Every process learns what it steps and checks by of every decision of this tick: the
+// control, whether an optimiser ran (`solved`, per agent), with the safety scheme the
+// proposal, and without it what culling reads of the new broadcast; a broadcast decided
+// elsewhere is kept here as that alone. The decision's record (the solver's answer and
+// statistics, the events) stays with the process that decided it, until
+// gather_decisions.
 void share_decisions(Transport& transport, const std::vector<int>& due_mine,
-                     std::vector<ControlDecision>& decisions,
+                     std::vector<ControlDecision>& decisions, std::vector<char>& solved,
                      std::vector<std::shared_ptr<Mailbox>>& posted, int tick, bool safety_on);
+
+// At the end, process 0 gathers the decisions and dropouts the others recorded (each its
+// own agents', with their places in the record's order: RecordBuilder::decision_order)
+// and merges them with its own into the order one process records; the others keep
+// their own and say so (RunRecord::holds_every_decision).
+void gather_decisions(Transport& transport, const std::vector<long long>& order, RunRecord& record);
 
 // Every process learns why each of the others' proposals was refused (empty: adopted).
 void share_refusals(Transport& transport, const std::vector<int>& due_mine,

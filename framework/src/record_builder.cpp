@@ -1,9 +1,11 @@
 #include "record_builder.hpp"
 
+#include <algorithm>
+
 namespace skein {
 
 RecordBuilder::RecordBuilder(const std::vector<Agent>& agents, int tick_count,
-                             const std::vector<int>& ticks_per_decision) {
+                             const std::vector<int>& ticks_per_decision, int processes) {
   const std::size_t n = agents.size();
   // Each series is one block sized for the whole run (tick_count + 1 ticks).
   record_.states.resize(n);
@@ -16,29 +18,33 @@ RecordBuilder::RecordBuilder(const std::vector<Agent>& agents, int tick_count,
   }
   // At most one decision per agent at each of its controller's ticks before the last,
   // and one dropout each: grown by doubling, the list could hold twice that, and thrice
-  // while it moves.
+  // while it moves. A process of a shared run records its own agents' (which agents
+  // move between processes, so their list may still grow).
   std::size_t most_decisions = n;
   for (std::size_t i = 0; i < n; ++i) {
     const int period = ticks_per_decision[i];
     most_decisions += static_cast<std::size_t>((tick_count + period - 1) / period);
   }
+  most_decisions /= static_cast<std::size_t>(std::max(processes, 1));
   record_.decisions.reserve(most_decisions);
+  order_.reserve(most_decisions);
   for (const Agent& agent : agents) {
     record_.agents.push_back({agent.id, agent.name, agent.role, agent.dynamics->state_names(),
                               agent.dynamics->control_names()});
   }
 }
 
-void RecordBuilder::dropout(const Agent& agent, double time_s, bool leader) {
+void RecordBuilder::dropout(const Agent& agent, int tick, double time_s, bool leader) {
   DecisionRecord entry;
   entry.time_s = time_s;
   entry.agent_id = agent.id;
   entry.controller = agent.controller->name();
   entry.events.push_back(leader ? "leader_lost" : "dropout");
   record_.decisions.push_back(std::move(entry));
+  order_.push_back(place(tick, false, agent.id));
 }
 
-void RecordBuilder::decision(const Agent& agent, const ControlInput& input,
+void RecordBuilder::decision(const Agent& agent, int tick, const ControlInput& input,
                              ControlDecision&& decision, bool refused, int neighbours_heard) {
   DecisionRecord entry;
   entry.step = input.step;
@@ -52,6 +58,7 @@ void RecordBuilder::decision(const Agent& agent, const ControlInput& input,
   entry.events = std::move(decision.events);
   entry.neighbours_heard = neighbours_heard;
   record_.decisions.push_back(std::move(entry));
+  order_.push_back(place(tick, true, agent.id));
 }
 
 void RecordBuilder::decision_step(double time_s, double wall_time_s) {
@@ -66,6 +73,27 @@ void RecordBuilder::sample(const Agent& agent, const Eigen::VectorXd& control) {
   record_.states[i].push_back(agent.state);
   record_.controls[i].push_back(control);
   record_.positions_m[i].push_back(agent.dynamics->position_m(agent.state));
+}
+
+std::vector<DecisionRecord> merge_decisions(std::vector<DecisionPart>& parts) {
+  struct Entry {
+    long long place;
+    DecisionRecord* decision;
+  };
+  std::vector<Entry> entries;
+  for (DecisionPart& part : parts) {
+    for (std::size_t k = 0; k < part.decisions.size(); ++k) {
+      entries.push_back({part.order[k], &part.decisions[k]});
+    }
+  }
+  // Every place is one agent's at one tick and phase, so no two are equal.
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& a, const Entry& b) { return a.place < b.place; });
+  std::vector<DecisionRecord> merged;
+  merged.reserve(entries.size());
+  for (const Entry& entry : entries) merged.push_back(std::move(*entry.decision));
+  parts.clear();
+  return merged;
 }
 
 }  // namespace skein

@@ -2,6 +2,10 @@
 // The run's record as the DMPC loop builds it, tick by tick (run_record.hpp). Internal to
 // the DMPC loop (dmpc_loop.cpp): every series is sized for the whole run before it
 // starts, so recording a tick never moves what was recorded before.
+//
+// Each decision and dropout is kept with its place in the record's (tick, agent) order,
+// so that the parts recorded by the processes of a shared run, each its own agents',
+// merge into the order one process records (merge_decisions).
 #include <string>
 #include <vector>
 
@@ -15,14 +19,16 @@ namespace skein {
 
 class RecordBuilder {
  public:
+  // `processes`: how many share the run; with several, each records the decisions of
+  // about its share of the agents, so their list is not sized for everyone's.
   RecordBuilder(const std::vector<Agent>& agents, int tick_count,
-                const std::vector<int>& ticks_per_decision);
+                const std::vector<int>& ticks_per_decision, int processes);
 
-  // Agent i's dropout (or the leader's loss) at `time_s`.
-  void dropout(const Agent& agent, double time_s, bool leader);
-  // Agent i's decision at its controller step, whether the safety scheme refused its
-  // proposal, and how many senders' broadcasts it held.
-  void decision(const Agent& agent, const ControlInput& input, ControlDecision&& decision,
+  // Agent i's dropout (or the leader's loss) at `tick` (at `time_s`).
+  void dropout(const Agent& agent, int tick, double time_s, bool leader);
+  // Agent i's decision at `tick`, its controller step, whether the safety scheme refused
+  // its proposal, and how many senders' broadcasts it held.
+  void decision(const Agent& agent, int tick, const ControlInput& input, ControlDecision&& decision,
                 bool refused, int neighbours_heard);
   // A tick at which some controller ran an optimiser, with its wall time, then the wall
   // time of the loop's own work at that tick.
@@ -33,9 +39,27 @@ class RecordBuilder {
   void sample(const Agent& agent, const Eigen::VectorXd& control);
 
   RunRecord& record() { return record_; }
+  // Each of record().decisions' place in the record's order: dropouts at a tick before
+  // decisions, each in agent order. Ascending.
+  const std::vector<long long>& decision_order() const { return order_; }
 
  private:
+  long long place(int tick, bool decision, int agent) const {
+    return (2LL * tick + (decision ? 1 : 0)) * static_cast<long long>(record_.agents.size()) +
+           agent;
+  }
+
   RunRecord record_;
+  std::vector<long long> order_;
 };
+
+// The decisions recorded by the processes of a shared run, each with its place
+// (RecordBuilder::decision_order), merged into one list in that order; `parts` are
+// emptied.
+struct DecisionPart {
+  std::vector<DecisionRecord> decisions;
+  std::vector<long long> order;
+};
+std::vector<DecisionRecord> merge_decisions(std::vector<DecisionPart>& parts);
 
 }  // namespace skein

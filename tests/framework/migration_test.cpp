@@ -3,6 +3,7 @@
 // agents move is still one process's run to the bit; an agent whose controller cannot
 // move stays where it started; a controller that reads back less than it saved fails
 // the run, naming itself.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <thread>
@@ -111,8 +112,11 @@ SharedFlight fly_shared(int ranks, Carry carry) {
     });
   }
   for (auto& worker : workers) worker.join();
-  for (int r = 1; r < ranks; ++r) {
-    EXPECT_TRUE(testing::same_run(records[0], records[static_cast<std::size_t>(r)])) << "rank " << r;
+  const bool failed = std::any_of(flight.errors.begin(), flight.errors.end(),
+                                  [](const std::string& e) { return !e.empty(); });
+  for (int r = 1; r < ranks && !failed; ++r) {
+    EXPECT_TRUE(testing::part_of_run(records[0], records[static_cast<std::size_t>(r)]))
+        << "rank " << r;
   }
   flight.record = std::move(records[0]);
   return flight;

@@ -1,9 +1,11 @@
 // Whole shipped scenarios (ScenarioRun) shared by 2 or 3 ranks (threads here; MPI
-// ranks in tests/mpi): each records exactly what one process records, with faults and
-// the safety scheme too, and ranks that step differently fail the run.
+// ranks in tests/mpi): rank 0 records exactly what one process records, with faults and
+// the safety scheme too, the others their own agents' decisions of it, and ranks that
+// step differently fail the run.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,8 +23,21 @@ struct SharedRun {
   long long bytes_exchanged = 0;
 };
 
+// Rank r's record (r > 0) against rank 0's: its part of the run (part_of_run), with
+// no metrics. `others` collects the places (agent, time) of the decisions the ranks
+// other than 0 recorded, which no two may share.
+void expect_part_of_run(const RunOutcome& rank0, const RunOutcome& part, int r,
+                        std::set<std::pair<int, double>>& others) {
+  const std::string what = "rank " + std::to_string(r) + " against rank 0";
+  EXPECT_TRUE(testing::part_of_run(rank0.record, part.record)) << what;
+  EXPECT_TRUE(part.metrics.empty()) << what;
+  for (const DecisionRecord& d : part.record.decisions) {
+    EXPECT_TRUE(others.insert({d.agent_id, d.time_s}).second) << what;
+  }
+}
+
 // The scenario run by `ranks` threads, each a rank of one shared run with `threads`
-// solver threads; every rank's outcome must be the same, and rank 0's is returned.
+// solver threads; rank 0's outcome is returned, and the others hold their parts of it.
 SharedRun run_shared(const Scenario& scenario, int ranks, int threads) {
   const PluginRegistry plugins = plugins::builtin_plugins();
   const SolverRegistry solvers = solvers::builtin_solvers();
@@ -36,10 +51,12 @@ SharedRun run_shared(const Scenario& scenario, int ranks, int threads) {
     });
   }
   for (auto& worker : workers) worker.join();
+  std::set<std::pair<int, double>> others;
   for (int r = 1; r < ranks; ++r) {
-    EXPECT_TRUE(testing::same_run(outcomes[0].record, outcomes[static_cast<std::size_t>(r)].record))
-        << "rank " << r << " against rank 0";
+    expect_part_of_run(outcomes[0], outcomes[static_cast<std::size_t>(r)], r, others);
   }
+  // Rank 0 decided some agents too, and recorded their decisions alone.
+  EXPECT_LT(others.size(), outcomes[0].record.decisions.size());
   return {outcomes[0], outcomes[0].record.bytes_exchanged};
 }
 
@@ -57,14 +74,24 @@ void expect_same_outcome(const RunOutcome& shared, const RunOutcome& alone, cons
 }
 
 // Each rank's share (RunRecord::process_shares): one a rank, owning every agent between
-// them at the end, sending the bytes of the run between them. Returns the halo received.
+// them at the end, sending the bytes of the run between them, the decision records at
+// the end among them. Returns the halo received.
 long long expect_shares_add_up(const RunRecord& record, int ranks, const std::string& what) {
   EXPECT_EQ(record.process_shares.size(), static_cast<std::size_t>(ranks)) << what;
   int agents = 0;
   long long bytes = 0;
   long long halo = 0;
-  for (const auto& share : record.process_shares) {
+  for (std::size_t r = 0; r < record.process_shares.size(); ++r) {
+    const auto& share = record.process_shares[r];
     EXPECT_GT(share.agents_at_end, 0) << what;
+    // Each rank but 0 sends rank 0 its agents' decision records at the end, as part of
+    // what it sends.
+    if (r == 0) {
+      EXPECT_EQ(share.record_bytes_sent, 0) << what;
+    } else {
+      EXPECT_GT(share.record_bytes_sent, 0) << what << ", rank " << r;
+      EXPECT_LT(share.record_bytes_sent, share.bytes_sent) << what << ", rank " << r;
+    }
     agents += share.agents_at_end;
     bytes += share.bytes_sent;
     halo += share.halo_predictions;

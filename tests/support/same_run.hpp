@@ -128,4 +128,26 @@ inline ::testing::AssertionResult same_run(const RunRecord& a, const RunRecord& 
   return ::testing::AssertionSuccess();
 }
 
+// Whether `part`, the record of a process of a shared run other than 0, is its part of
+// `whole`, process 0's: the same tracks and tallies, and of the decisions some of
+// whole's (its own agents'), in the same order.
+inline ::testing::AssertionResult part_of_run(const RunRecord& whole, const RunRecord& part) {
+  if (!whole.holds_every_decision) return ::testing::AssertionFailure() << "the whole is a part";
+  if (part.holds_every_decision) return ::testing::AssertionFailure() << "the part is whole";
+  RunRecord rest = part;
+  rest.decisions = whole.decisions;
+  rest.holds_every_decision = true;
+  if (auto same = same_run(whole, rest); !same) return same;
+  std::size_t k = 0;
+  for (const DecisionRecord& d : part.decisions) {
+    while (k < whole.decisions.size() && detail::decision_difference(whole.decisions[k], d)) ++k;
+    if (k == whole.decisions.size()) {
+      return ::testing::AssertionFailure() << "agent " << d.agent_id << "'s decision at "
+                                           << d.time_s << " s is not the whole's, in order";
+    }
+    ++k;
+  }
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace skein::testing

@@ -46,8 +46,10 @@ class ScenarioRun {
   // agent id) to see the local problems the run solves.
   using ObserverFactory = std::function<MpcController::ProblemObserver(int agent_id)>;
   // `transport`, if given, shares the run between the processes it joins
-  // (transport.hpp): each must build the same ScenarioRun; each decides its own agents,
-  // and all return the same outcome.
+  // (transport.hpp): each must build the same ScenarioRun; each decides its own agents.
+  // Process 0 returns the outcome one process would; the others return the same tracks
+  // and tallies, with only their own agents' decisions and no metrics
+  // (RunRecord::holds_every_decision).
   ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
               const SolverRegistry& solvers, int threads = 0, const ObserverFactory& observers = {},
               std::shared_ptr<Transport> transport = nullptr);
