@@ -65,8 +65,8 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
   start_positions_m.reserve(agents_.size());
   for (const Agent& agent : agents_)
     start_positions_m.push_back(agent.dynamics->position_m(agent.state));
-  check_memory(agents_, neighbours_at(*network_, start_positions_m), ticks_per_decision_, tick_count_,
-               settings_.neighbour_culling);
+  check_memory(agents_, neighbours_at(*network_, start_positions_m), ticks_per_decision_,
+               tick_count_);
   transport_ = settings_.transport ? settings_.transport : std::make_shared<InProcessTransport>();
   owner_ = spatial_partition(start_positions_m, transport_->process_count());
   if (settings_.repartition_every_s < 0.0 || !std::isfinite(settings_.repartition_every_s)) {
@@ -141,6 +141,8 @@ class DmpcLoop::Run {
   // or on a network with a reach those near it and those it heard before.
   void gather_senders(int i);
   void deliver(int i, int tick);
+  // Cuts receiver i's windows of what deliver() planned, into its input.
+  void hand_windows(int i, int tick);
 
   const std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
   DmpcLoop& loop_;
@@ -172,7 +174,22 @@ class DmpcLoop::Run {
   // only the broadcasts this process may have to send (sends()). In one process a
   // receiver's list is used at once, so one list serves all.
   HeardBoxes heard_boxes_;
-  ArrivedPredictions arrived_;
+  ArrivedPredictions arrived_;  // kept until the decisions that read them are made
+  // One prediction a receiver is handed this tick, as deliver() planned it: the sender,
+  // the broadcast (its contents here) and the window's layout where culling worked it
+  // out, or the window itself where cutting it steps the sender's dynamics (a
+  // prediction too short, extended). The others' windows are cut in decide(), in the
+  // receiver's own task, and dropped once it has decided, so that a tick holds the
+  // windows of the receivers being decided rather than every receiver's at once.
+  struct Delivery {
+    int sender = 0;
+    const Mailbox* box = nullptr;
+    std::optional<WindowLayout> layout;
+    int extended = -1;  // index into extended_, or -1
+  };
+  std::vector<Delivery> deliveries_;                  // this tick's, receiver by receiver
+  std::vector<std::pair<int, int>> delivery_ranges_;  // [receiver]: first and end
+  std::vector<NeighbourPrediction> extended_;
   long long halo_predictions_ = 0;  // predictions sent here by the others, over the run
   Eigen::VectorXd next_;
   std::optional<double> step_wall_s_;  // this tick's decision step, if it was one
@@ -201,7 +218,8 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
       solved_(n_, 0),
       posted_(n_),
       positions_now_(n_),
-      heard_boxes_(shared_ ? n_ : 1) {
+      heard_boxes_(shared_ ? n_ : 1),
+      delivery_ranges_(n_) {
   if (const auto reach_m = loop.network_->reach_m()) reach_.emplace(*reach_m);
   for (const Agent& agent : loop.agents_) {
     // Every process computes every initial broadcast (from the start states it shares),
@@ -259,6 +277,9 @@ void DmpcLoop::Run::hear(int tick) {
   if (verified_ && tick > 0) verified_->publish(board_, dropped_, modes_, tick);
   due_.clear();
   due_mine_.clear();
+  arrived_.clear();
+  deliveries_.clear();
+  extended_.clear();
   locate();
   if (reach_) reach_->rebuild(positions_now_);
   for (int i = 0; i < n_; ++i) {
@@ -278,7 +299,6 @@ void DmpcLoop::Run::hear(int tick) {
       if (loop_.agents_[i].controller->prediction_horizon()) deliver(i, tick);
     }
   }
-  arrived_.clear();
 }
 
 void DmpcLoop::Run::prepare_input(int i, int tick) {
@@ -296,6 +316,7 @@ void DmpcLoop::Run::prepare_input(int i, int tick) {
   }
   input.neighbours.clear();
   input.heard.clear();
+  delivery_ranges_[i] = {0, 0};
 }
 
 // What receiver i hears this tick from every sender, through the network and the fault
@@ -342,15 +363,17 @@ void DmpcLoop::Run::gather_senders(int i) {
   senders_.erase(std::remove(senders_.begin(), senders_.end(), i), senders_.end());
 }
 
-// Hands receiver i (this process's) the predictions it heard and needs. Neighbour
-// culling (neighbour_interest.hpp) leaves out those no plan of it can feel; the costs
-// are exactly what they would be with them.
+// Plans what receiver i (this process's) is handed of the predictions it heard and
+// needs. Neighbour culling (neighbour_interest.hpp) leaves out those no plan of it can
+// feel; the costs are exactly what they would be with them. Every layout is worked out
+// here, in receiver order, so that a bad one fails the run with the same error
+// whatever the threads.
 void DmpcLoop::Run::deliver(int i, int tick) {
   const Agent& agent = loop_.agents_[i];
   const auto horizon = agent.controller->prediction_horizon();
   const WindowClock clock = window_clock(*horizon, tick, base_);
-  ControlInput& input = inputs_[i];
   RunRecord& record = record_.record();
+  const auto first = static_cast<int>(deliveries_.size());
   for (const auto& [j, heard] : heard_boxes_[shared_ ? i : 0]) {
     std::optional<WindowLayout> layout;
     if (views_[i].culls(*heard, loop_.agents_[j], agent, clock, j, layout)) {
@@ -363,9 +386,34 @@ void DmpcLoop::Run::deliver(int i, int tick) {
       SKEIN_ASSERT(found != arrived_.end(), "a needed prediction was not sent");
       box = found->second.get();
     }
-    input.neighbours.push_back(heard_window(*box, loop_.agents_[j], agent, clock, layout));
+    Delivery& delivery = deliveries_.emplace_back(Delivery{j, box, layout});
+    if (box->plan) continue;
+    if (!delivery.layout) delivery.layout = window_layout(*box, loop_.agents_[j], agent, clock);
+    if (delivery.layout->needed > box->prediction.count()) {
+      delivery.extended = static_cast<int>(extended_.size());
+      extended_.push_back(heard_window(*box, loop_.agents_[j], agent, clock, delivery.layout));
+    }
   }
-  record.predictions_delivered += static_cast<long long>(input.neighbours.size());
+  delivery_ranges_[i] = {first, static_cast<int>(deliveries_.size())};
+  record.predictions_delivered += delivery_ranges_[i].second - first;
+}
+
+void DmpcLoop::Run::hand_windows(int i, int tick) {
+  const auto [first, end] = delivery_ranges_[i];
+  if (first == end) return;
+  const Agent& agent = loop_.agents_[i];
+  const auto horizon = agent.controller->prediction_horizon();  // the clock refers to it
+  const WindowClock clock = window_clock(*horizon, tick, base_);
+  auto& neighbours = inputs_[i].neighbours;
+  neighbours.reserve(static_cast<std::size_t>(end - first));
+  for (int k = first; k < end; ++k) {
+    Delivery& d = deliveries_[static_cast<std::size_t>(k)];
+    if (d.extended >= 0) {
+      neighbours.push_back(std::move(extended_[static_cast<std::size_t>(d.extended)]));
+    } else {
+      neighbours.push_back(heard_window(*d.box, loop_.agents_[d.sender], agent, clock, d.layout));
+    }
+  }
 }
 
 void DmpcLoop::Run::decide(int tick) {
@@ -373,7 +421,10 @@ void DmpcLoop::Run::decide(int tick) {
     tbb::parallel_for(std::size_t{0}, due_mine_.size(), [&](std::size_t slot) {
       const int i = due_mine_[slot];
       const Agent& agent = loop_.agents_[i];
+      hand_windows(i, tick);
       decisions_[i] = agent.controller->decide(inputs_[i]);
+      // Its windows are read by nothing else: they go, with their memory.
+      std::vector<NeighbourPrediction>().swap(inputs_[i].neighbours);
       decisions_[i].solve = recorded_solve(std::move(decisions_[i].solve));
       solved_[i] = decisions_[i].solve.has_value() ? 1 : 0;
       if (!verified_) {

@@ -15,20 +15,24 @@ void bound_positions(Mailbox& box) {
 MessageBoard::MessageBoard(int agent_count, const FaultModel* faults)
     : faults_(faults),
       delay_steps_(faults ? faults->delay_steps() : 0),
-      sent_(static_cast<std::size_t>(agent_count)),
+      depth_(delay_steps_ + 2),
+      sent_(static_cast<std::size_t>(agent_count) * static_cast<std::size_t>(depth_)),
+      published_(static_cast<std::size_t>(agent_count), 0),
       known_(static_cast<std::size_t>(agent_count)) {}
 
 void MessageBoard::publish(int sender, std::shared_ptr<const Mailbox> box) {
-  auto& sent = sent_[static_cast<std::size_t>(sender)];
-  sent.push_back(std::move(box));
-  // The newest arrived broadcast is at most delay + 1 publications back.
-  while (sent.size() > static_cast<std::size_t>(delay_steps_) + 2) sent.pop_front();
+  int& count = published_[static_cast<std::size_t>(sender)];
+  sent_[static_cast<std::size_t>(sender) * depth_ + count % depth_] = std::move(box);
+  ++count;
 }
 
-const Mailbox* MessageBoard::newest_arrived(int sender, int tick, int period_ticks) const {
-  const auto& sent = sent_[static_cast<std::size_t>(sender)];
-  for (auto it = sent.rbegin(); it != sent.rend(); ++it) {
-    if ((*it)->published_after_tick + delay_steps_ * period_ticks < tick) return it->get();
+const std::shared_ptr<const Mailbox>* MessageBoard::newest_arrived_slot(int sender, int tick,
+                                                                        int period_ticks) const {
+  const int count = published_[static_cast<std::size_t>(sender)];
+  const std::size_t base = static_cast<std::size_t>(sender) * depth_;
+  for (int k = count - 1; k >= 0 && k >= count - depth_; --k) {
+    const auto& box = sent_[base + static_cast<std::size_t>(k % depth_)];
+    if (box->published_after_tick + delay_steps_ * period_ticks < tick) return &box;
   }
   return nullptr;
 }
@@ -56,7 +60,8 @@ const Mailbox* MessageBoard::hear(int receiver, int sender, int tick, int period
   const auto at = first_not_below(known, sender);
   const bool heard = at != known.end() && at->sender == sender;
   const Mailbox* was = heard ? at->box.get() : nullptr;
-  const Mailbox* arrived = newest_arrived(sender, tick, period_ticks);
+  const auto* arrived_slot = newest_arrived_slot(sender, tick, period_ticks);
+  const Mailbox* arrived = arrived_slot ? arrived_slot->get() : nullptr;
   if (!arrived || (was && arrived->published_after_tick <= was->published_after_tick)) return was;
   const bool lost =
       !carried ||
@@ -66,14 +71,10 @@ const Mailbox* MessageBoard::hear(int receiver, int sender, int tick, int period
     return was;
   }
   ++delivered_;
-  std::shared_ptr<const Mailbox> box;
-  for (const auto& sent : sent_[static_cast<std::size_t>(sender)]) {
-    if (sent.get() == arrived) box = sent;
-  }
   if (heard) {
-    at->box = std::move(box);
+    at->box = *arrived_slot;
   } else {
-    known.insert(at, Heard{sender, std::move(box)});
+    known.insert(at, Heard{sender, *arrived_slot});
   }
   return arrived;
 }
@@ -97,7 +98,7 @@ long long MessageBoard::arrived_count(int tick, int period_ticks) {
     if (period == period_ticks) return count;
   }
   long long count = 0;
-  for (std::size_t sender = 0; sender < sent_.size(); ++sender) {
+  for (std::size_t sender = 0; sender < published_.size(); ++sender) {
     if (newest_arrived(static_cast<int>(sender), tick, period_ticks)) ++count;
   }
   arrived_counts_.emplace_back(period_ticks, count);

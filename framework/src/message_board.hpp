@@ -12,7 +12,6 @@
 // What a receiver heard is kept for the senders it heard, in id order, not as a row of
 // the whole fleet: on a network with a reach (network.hpp) that is its neighbours, past
 // and present.
-#include <deque>
 #include <memory>
 #include <optional>
 #include <span>
@@ -84,7 +83,14 @@ class MessageBoard {
   long long lost() const { return lost_; }
 
  private:
-  const Mailbox* newest_arrived(int sender, int tick, int period_ticks) const;
+  // The newest of the sender's broadcasts that has arrived at `tick` for a receiver
+  // deciding every `period_ticks`, or null.
+  const std::shared_ptr<const Mailbox>* newest_arrived_slot(int sender, int tick,
+                                                            int period_ticks) const;
+  const Mailbox* newest_arrived(int sender, int tick, int period_ticks) const {
+    const auto* slot = newest_arrived_slot(sender, tick, period_ticks);
+    return slot ? slot->get() : nullptr;
+  }
   const Heard* find(int receiver, int sender) const;
   // How many senders have some broadcast arrived at `tick` for a receiver deciding every
   // `period_ticks` (kept for the tick's periods, which are few).
@@ -92,7 +98,12 @@ class MessageBoard {
 
   const FaultModel* faults_;
   int delay_steps_ = 0;
-  std::vector<std::deque<std::shared_ptr<const Mailbox>>> sent_;  // [sender], oldest first
+  // The newest arrived broadcast is at most delay + 1 publications back, so each sender
+  // keeps its last delay + 2, in a ring of its own: [sender * depth_ + publication %
+  // depth_] (a deque a sender would cost a block of half a kilobyte, fleet-wide).
+  int depth_ = 2;
+  std::vector<std::shared_ptr<const Mailbox>> sent_;
+  std::vector<int> published_;             // [sender]: how many broadcasts it published
   std::vector<std::vector<Heard>> known_;  // [receiver], by sender id
   int counted_tick_ = -1;
   std::vector<std::pair<int, long long>> arrived_counts_;  // at counted_tick_: period, count

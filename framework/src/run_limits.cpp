@@ -9,8 +9,8 @@
 
 #include <unistd.h>
 
-#include "delivery.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/mpc/controller.hpp"
 
 namespace skein {
 
@@ -38,14 +38,14 @@ std::string gibibytes(double bytes) {
 // What one agent adds to the run's memory: per tick, in its inbox, in its decisions.
 struct AgentMemory {
   double per_tick = 0.0;
-  double inbox_words = 0.0;        // what every pair keeps of the last broadcast heard
-  double inbox_predictions = 0.0;  // the predictions themselves, where culling cannot apply
+  double inbox_words = 0.0;  // what every pair keeps of the last broadcast heard
+  double broadcast = 0.0;    // its newest broadcast, kept for those who hear it
   double decisions = 0.0;
   int horizon_steps = 0;
 };
 
 AgentMemory agent_memory(const Agent& agent, double neighbours, int ticks_per_decision,
-                         long long tick_count, bool culling) {
+                         long long tick_count) {
   AgentMemory memory;
   const double state = static_cast<double>(agent.dynamics->state_dim());
   const double control = static_cast<double>(agent.dynamics->control_dim());
@@ -54,20 +54,13 @@ AgentMemory agent_memory(const Agent& agent, double neighbours, int ticks_per_de
   const double steps = horizon ? static_cast<double>(horizon->steps) : 0.0;
   memory.horizon_steps = horizon ? horizon->steps : 0;
   // Every pair that hears keeps what it last heard (an id and a pointer), a word and an
-  // entry of who heard whom. The
-  // predictions themselves reach every neighbour unless culling can leave some out
-  // (the controller reads less than everyone and the dynamics bound their travel);
-  // how many it leaves out is not known before the run, so then none is charged.
+  // entry of who heard whom. The broadcast itself is kept once, however many hear it
+  // (N + 2 states and their positions); the windows cut from it for a receiver live
+  // only while that receiver decides (dmpc_loop.cpp), so a tick holds those of the
+  // receivers being decided, which this lower bound leaves out.
   memory.inbox_words =
       neighbours * (static_cast<double>(sizeof(NeighbourWord)) + 24.0 + 4.0);
-  bool culled = false;
-  if (culling && horizon) {
-    ControlInput before_any;
-    before_any.agent_id = agent.id;
-    before_any.state = agent.state;
-    culled = receiver_view(agent, *horizon, before_any, Eigen::Vector3d::Zero(), true).cull;
-  }
-  if (!culled) memory.inbox_predictions = neighbours * (steps + 1.0) * 8.0 * (state + 3.0);
+  if (horizon) memory.broadcast = (steps + 2.0) * 8.0 * (state + 3.0);
   const double decision_count =
       static_cast<double>(tick_count) / static_cast<double>(ticks_per_decision) + 1.0;
   // The entry and its answer (recorded_solve drops the log and population).
@@ -124,8 +117,7 @@ int checked_tick_count(const LoopSettings& settings) {
 // Heap overheads and solver work space come on top of the bound, so it is compared with
 // a share of the machine's memory, not all of it.
 void check_memory(const std::vector<Agent>& agents, const std::vector<double>& neighbours,
-                  const std::vector<int>& ticks_per_decision,
-                  long long tick_count, bool culling) {
+                  const std::vector<int>& ticks_per_decision, long long tick_count) {
   const double n = static_cast<double>(agents.size());
   double per_tick = 0.0;
   double inbox = 0.0;
@@ -133,13 +125,10 @@ void check_memory(const std::vector<Agent>& agents, const std::vector<double>& n
   int longest_horizon = 0;
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const AgentMemory memory =
-        agent_memory(agents[i], neighbours[i], ticks_per_decision[i], tick_count, culling);
+        agent_memory(agents[i], neighbours[i], ticks_per_decision[i], tick_count);
     per_tick += memory.per_tick;
-    // Added one after the other, as the bound has always been summed (0 where culling
-    // applies).
     inbox += memory.inbox_words;
-    inbox += memory.inbox_predictions;
-    decisions += memory.decisions;
+    decisions += memory.decisions + memory.broadcast;
     longest_horizon = std::max(longest_horizon, memory.horizon_steps);
   }
   const double needed = static_cast<double>(tick_count + 1) * per_tick + inbox + decisions;

@@ -20,13 +20,13 @@ int whole_ratio(double numerator, double denominator, const std::string& what);
 int checked_tick_count(const LoopSettings& settings);
 
 // Throws InputError when a lower bound on what the run holds in memory at its end (the
-// record of every tick, every agent's inbox, one record per decision) exceeds the share
+// record of every tick, every agent's inbox and newest broadcast, one record per
+// decision) exceeds the share
 // of the machine's memory a run may take. An agent's inbox holds what it heard of its
 // `neighbours[i]` senders: everyone else, or on a network with a reach those within it
 // at the start.
 void check_memory(const std::vector<Agent>& agents, const std::vector<double>& neighbours,
-                  const std::vector<int>& ticks_per_decision,
-                  long long tick_count, bool culling);
+                  const std::vector<int>& ticks_per_decision, long long tick_count);
 
 // "t = 12.5 s", for messages about a tick.
 std::string at_time(int tick, double base_period_s);

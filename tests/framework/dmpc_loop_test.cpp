@@ -429,14 +429,14 @@ TEST(DmpcLoop, RefusesMoreTicksThanItCanCount) {
 }
 
 TEST(DmpcLoop, RefusesARunLargerThanTheMachineBeforeAllocating) {
-  // 1000 agents hearing each other over a 1000-step horizon: the inboxes alone are
-  // about 70 GiB.
+  // 60 000 agents hearing each other: what every pair keeps of the last broadcast heard
+  // is about 150 GiB.
   try {
-    DmpcLoop loop(hold_agents(1000, 0.5, 1000), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
+    DmpcLoop loop(hold_agents(60000, 0.5, 1), nullptr, testing::loop_settings(0.1, 1.0, 1, 1));
     FAIL() << "expected an InputError";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("in memory"));
-    EXPECT_THAT(error.what(), HasSubstr("1000 agents"));
+    EXPECT_THAT(error.what(), HasSubstr("60000 agents"));
     // The inboxes are the bound, and the network is the lever.
     EXPECT_THAT(error.what(), HasSubstr("of it is what each agent keeps of those it hears, which "
                                         "on an all-to-all network is every other agent: a network "
@@ -445,8 +445,11 @@ TEST(DmpcLoop, RefusesARunLargerThanTheMachineBeforeAllocating) {
   }
   // A long run of a few agents: the record of 1e8 ticks.
   EXPECT_THROW(DmpcLoop(hold_agents(100, 0.1, 3), nullptr, testing::loop_settings(0.1, 1e7, 1, 1)), InputError);
-  // Small runs pass.
+  // Small runs pass, and so do long horizons: a broadcast is kept once, not once a
+  // receiver (1000 agents over 1000 steps were refused for about 70 GiB of windows).
   EXPECT_NO_THROW(DmpcLoop(hold_agents(10, 0.5, 10), nullptr, testing::loop_settings(0.1, 10.0, 1, 1)));
+  EXPECT_NO_THROW(
+      DmpcLoop(hold_agents(1000, 0.5, 1000), nullptr, testing::loop_settings(0.1, 1.0, 1, 1)));
 }
 
 // A state that overflows stops the run with an Error (the tool's exit 1), instead of
