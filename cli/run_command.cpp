@@ -138,7 +138,7 @@ void print_loop_work(const RunRecord& record, const Spread& per_step) {
 
 // Each process's share of a shared run, least to most over the processes (a run may
 // have hundreds): the agents it owned at the end, and a decision step's bytes sent
-// (without the decision records gathered at the end) and halo predictions received.
+// (without the records gathered at the end) and halo predictions received.
 void print_process_shares(const RunRecord& record) {
   if (record.process_shares.empty()) return;
   const auto steps = static_cast<double>(std::max<std::size_t>(1, record.step_wall_times_s.size()));
@@ -195,7 +195,7 @@ void print_summary(const RunOutcome& outcome, bool shared, const std::string& ou
   if (!solve_times.empty()) print_loop_work(record, per_step);
   if (shared) {
     const auto steps = static_cast<long long>(record.step_wall_times_s.size());
-    long long records = 0;  // the decision records gathered on process 0 at the end
+    long long records = 0;  // the records (decisions and tracks) gathered on process 0 at the end
     for (const auto& share : record.process_shares) records += share.record_bytes_sent;
     std::cout << "processes   " << outcome.transport << "; " << byte_text(record.bytes_exchanged)
               << " exchanged";
@@ -203,8 +203,8 @@ void print_summary(const RunOutcome& outcome, bool shared, const std::string& ou
       std::cout << ", " << byte_text((record.bytes_exchanged - records) / steps)
                 << " per decision step";
     }
-    std::cout << ", " << byte_text(records) << " of decision records at the end; "
-              << record.agents_moved << " agent moves between processes\n";
+    std::cout << ", " << byte_text(records) << " of records at the end; " << record.agents_moved
+              << " agent moves between processes\n";
     print_process_shares(record);
   }
   const std::size_t warnings_shown = std::min(outcome.warnings.size(), kWarningLines);
@@ -255,7 +255,7 @@ int run(const RunArguments& a) {
   {
     ProgressDisplay progress(scenario.name, a.output.show_progress() && ranks.speaks());
     outcome = run.run(&progress);
-    // Only process 0 holds every decision (RunRecord::holds_every_decision).
+    // Only process 0 holds the whole record (RunRecord::holds_whole_run).
     if (ranks.speaks())
       outcome.headline = run_headline(run.instance(), outcome.record, outcome.metrics);
   }

@@ -90,8 +90,8 @@ DmpcLoop& DmpcLoop::operator=(DmpcLoop&&) noexcept = default;
 // Every process follows every pair that can hear each other through the network and the
 // fault model (the board's bookkeeping is cheap and the same everywhere; on a network
 // with a reach, the pairs within it, found through a ReachIndex) and steps every agent;
-// it decides, delivers to and records the decisions of only its own agents, and process
-// 0 gathers the others' decisions at the end.
+// it decides, delivers to and records (decisions and tracks) only its own agents, and
+// process 0 gathers the others' records at the end.
 class DmpcLoop::Run {
  public:
   explicit Run(DmpcLoop& loop);
@@ -121,9 +121,9 @@ class DmpcLoop::Run {
   void time_decision_step(int tick, std::chrono::steady_clock::time_point decide_start);
   // At a decision step, the loop's own work is the rest of the tick from `tick_start`.
   void time_loop_work(std::chrono::steady_clock::time_point tick_start);
-  // Record this tick, then advance every agent one base period from the controls every
-  // process knows (with the safety scheme, by its committed plan), so all hold the same
-  // states.
+  // Record this tick (this process's agents), then advance every agent one base period
+  // from the controls every process knows (with the safety scheme, by its committed
+  // plan), so all hold the same states.
   void record_and_advance(int tick);
   RunRecord finish();
 
@@ -205,7 +205,7 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
       shared_(loop.transport_->process_count() > 1),
       here_(loop.transport_->process()),
       record_(loop.agents_, loop.tick_count_, loop.ticks_per_decision_,
-              loop.transport_->process_count()),
+              loop.transport_->process_count(), loop.owner_, here_),
       board_(n_, faults_),
       held_(n_),
       modes_(n_, 0),
@@ -516,7 +516,7 @@ void DmpcLoop::Run::record_and_advance(int tick) {
   for (int i = 0; i < n_; ++i) {
     Agent& agent = loop_.agents_[i];
     if (verified_) held_[i] = verified_->control_at(i, agent, tick);
-    record_.sample(agent, held_[i]);
+    if (!shared_ || mine(i)) record_.sample(agent, held_[i]);
     if (last) continue;
     next_.resize(agent.state.size());
     agent.dynamics->step(agent.state, held_[i], base_, next_);
@@ -546,10 +546,11 @@ RunRecord DmpcLoop::Run::finish() {
         static_cast<int>(std::count(loop_.owner_.begin(), loop_.owner_.end(), here_));
     mine.halo_predictions = halo_predictions_;
     const long long before_records = transport_.bytes_sent();
+    gather_tracks(transport_, record_.tick_runs(), record);
     gather_decisions(transport_, record_.decision_order(), record);
     mine.bytes_sent = transport_.bytes_sent();
     mine.record_bytes_sent = mine.bytes_sent - before_records;
-    share_tallies(transport_, mine, record);
+    share_tallies(transport_, mine, loop_.agents_, record);
   }
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();

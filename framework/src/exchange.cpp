@@ -1,5 +1,6 @@
 #include "exchange.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <set>
 #include <string>
@@ -103,19 +104,34 @@ void transfer_stub(Io& io, B& box) {
   io(box.bound_radius_m);
 }
 
-// FNV-1a's constants, over the final states a 64-bit word at a time.
-std::uint64_t final_states_hash(const RunRecord& record) {
+// FNV-1a's constants, over the agents' states a 64-bit word at a time.
+std::uint64_t states_hash(const std::vector<Agent>& agents) {
   std::uint64_t hash = 1469598103934665603ULL;
-  for (const Track& track : record.states) {
-    const auto last = track.back();
-    for (Eigen::Index k = 0; k < last.size(); ++k) {
+  for (const Agent& agent : agents) {
+    for (Eigen::Index k = 0; k < agent.state.size(); ++k) {
       std::uint64_t bits = 0;
-      const double value = last[k];
+      const double value = agent.state[k];
       std::memcpy(&bits, &value, sizeof bits);
       hash = (hash ^ bits) * 1099511628211ULL;
     }
   }
   return hash;
+}
+
+// One agent's ticks [first, first + count) of its three series, where they lie: in this
+// process's tracks or in a message another sent.
+struct TrackPiece {
+  int first = 0;
+  int count = 0;
+  const void* states = nullptr;
+  const void* controls = nullptr;
+  const void* positions_m = nullptr;
+};
+
+// Bytes one tick of agent i's three series takes.
+std::size_t tick_bytes(const RunRecord& record, std::size_t i) {
+  return sizeof(double) *
+         static_cast<std::size_t>(record.states[i].dim() + record.controls[i].dim() + 3);
 }
 
 }  // namespace
@@ -218,29 +234,143 @@ void share_decisions(Transport& transport, const std::vector<int>& due_mine,
   });
 }
 
-void gather_decisions(Transport& transport, const std::vector<long long>& order,
-                      RunRecord& record) {
-  std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
+void gather_decisions(Transport& transport, const std::vector<long long>& order, RunRecord& record,
+                      std::size_t round_bytes) {
+  // The records go in messages of about round_bytes, so that a long run of a large fleet
+  // stays within what one exchange carries (MPI counts bytes in int) and the copies a
+  // transport makes of a message stay small.
+  std::vector<std::string> messages;
   if (transport.process() != 0) {
-    wire::Put put(out[0]);
+    wire::Writer message;
+    wire::Put put(message);
     for (std::size_t k = 0; k < record.decisions.size(); ++k) {
       put(order[k]);
       transfer_record(put, record.decisions[k]);
+      if (message.bytes().size() >= round_bytes || k + 1 == record.decisions.size()) {
+        messages.push_back(std::move(message.bytes()));
+        message.bytes().clear();
+      }
     }
   }
+  // Every process learns how many rounds the process with the most records needs.
+  std::size_t rounds = 0;
+  wire::Writer count;
+  count.put(static_cast<std::uint64_t>(messages.size()));
+  for (const std::string& theirs : transport.all_gather(count.bytes())) {
+    rounds = std::max<std::size_t>(rounds, wire::Reader(theirs).get<std::uint64_t>());
+  }
   std::vector<DecisionPart> parts(2);  // this process's, and the others' as they arrive
-  exchange_with_others(transport, out, [&](wire::Reader& in) {
-    wire::Get get(in);
-    get(parts[1].order.emplace_back());
-    transfer_record(get, parts[1].decisions.emplace_back());
-  });
+  for (std::size_t round = 0; round < rounds; ++round) {
+    std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
+    if (round < messages.size()) out[0].bytes() = std::move(messages[round]);
+    exchange_with_others(transport, out, [&](wire::Reader& in) {
+      wire::Get get(in);
+      get(parts[1].order.emplace_back());
+      transfer_record(get, parts[1].decisions.emplace_back());
+    });
+  }
   if (transport.process() != 0) {
-    record.holds_every_decision = false;
+    record.holds_whole_run = false;
     return;
   }
   parts[0].decisions = std::move(record.decisions);
   parts[0].order = order;
   record.decisions = merge_decisions(parts);
+}
+
+void gather_tracks(Transport& transport, const std::vector<std::vector<TickRun>>& runs,
+                   RunRecord& record, std::size_t round_bytes) {
+  const std::size_t n = record.states.size();
+  const int ticks = record.tick_count();
+  const bool gathers = transport.process() == 0;
+  std::vector<std::vector<TrackPiece>> pieces;
+  for (std::size_t first = 0; first < n;) {
+    // This round's agents: [first, end), by the same rule everywhere.
+    std::size_t end = first;
+    std::size_t taken = 0;
+    do {
+      taken += tick_bytes(record, end) * static_cast<std::size_t>(ticks);
+      ++end;
+    } while (end < n &&
+             taken + tick_bytes(record, end) * static_cast<std::size_t>(ticks) <= round_bytes);
+    std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
+    pieces.assign(end - first, {});
+    for (std::size_t i = first; i < end; ++i) {
+      int held = 0;  // ticks before this run in the tracks here
+      for (const TickRun& run : runs[i]) {
+        const TrackPiece piece{run.first, run.count, record.states[i].data_from(held),
+                               record.controls[i].data_from(held),
+                               record.positions_m[i].data_from(held)};
+        held += run.count;
+        if (gathers) {
+          pieces[i - first].push_back(piece);
+          continue;
+        }
+        wire::Writer& to = out[0];
+        to.put(static_cast<int>(i));
+        to.put(run.first);
+        to.put(run.count);
+        to.put_raw(piece.states, sizeof(double) * record.states[i].dim() * run.count);
+        to.put_raw(piece.controls, sizeof(double) * record.controls[i].dim() * run.count);
+        to.put_raw(piece.positions_m, sizeof(double) * 3 * run.count);
+      }
+    }
+    if (!gathers) {
+      // In the message: this process's part of these tracks goes, with its memory.
+      for (std::size_t i = first; i < end; ++i) {
+        record.states[i] = Track(record.states[i].dim());
+        record.controls[i] = Track(record.controls[i].dim());
+        record.positions_m[i] = PositionTrack();
+      }
+    }
+    std::vector<std::string> outgoing;
+    for (auto& w : out) outgoing.push_back(std::move(w.bytes()));
+    const std::vector<std::string> messages = transport.all_to_all(outgoing);
+    if (!gathers) {
+      first = end;
+      continue;
+    }
+    for (std::size_t p = 1; p < messages.size(); ++p) {
+      wire::Reader in(messages[p]);
+      while (!in.done()) {
+        const auto i = static_cast<std::size_t>(in.get<int>());
+        TrackPiece piece;
+        piece.first = in.get<int>();
+        piece.count = in.get<int>();
+        piece.states = in.get_raw(sizeof(double) * record.states[i].dim() * piece.count);
+        piece.controls = in.get_raw(sizeof(double) * record.controls[i].dim() * piece.count);
+        piece.positions_m = in.get_raw(sizeof(double) * 3 * piece.count);
+        pieces[i - first].push_back(piece);
+      }
+    }
+    for (std::size_t i = first; i < end; ++i) {
+      auto& parts = pieces[i - first];
+      // An agent this process owned throughout (most, where few move) is whole here.
+      if (record.states[i].size() == ticks) continue;
+      std::sort(parts.begin(), parts.end(),
+                [](const TrackPiece& a, const TrackPiece& b) { return a.first < b.first; });
+      Track states(record.states[i].dim());
+      Track controls(record.controls[i].dim());
+      PositionTrack positions_m;
+      states.reserve(ticks);
+      controls.reserve(ticks);
+      positions_m.reserve(ticks);
+      int filled = 0;
+      for (const TrackPiece& piece : parts) {
+        // Each tick had exactly one owner, who sampled it.
+        SKEIN_ASSERT(piece.first == filled, "the parts of a track meet end to end");
+        states.append_raw(piece.states, piece.count);
+        controls.append_raw(piece.controls, piece.count);
+        positions_m.append_raw(piece.positions_m, piece.count);
+        filled += piece.count;
+      }
+      SKEIN_ASSERT(filled == ticks, "the parts of a track cover the run");
+      record.states[i] = std::move(states);
+      record.controls[i] = std::move(controls);
+      record.positions_m[i] = std::move(positions_m);
+    }
+    first = end;
+  }
 }
 
 void share_refusals(Transport& transport, const std::vector<int>& due_mine,
@@ -278,13 +408,14 @@ void move_controllers(Transport& transport, const std::vector<int>& from,
   });
 }
 
-void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine, RunRecord& record) {
+void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine,
+                   const std::vector<Agent>& agents, RunRecord& record) {
   wire::Writer out;
   // Every rank stepped every agent itself: the same build on the same kind of machine
   // gives the same bits, and a rank whose arithmetic differs (another CPU or libm) is
   // caught here rather than writing a run that is not the one-process run.
-  const std::uint64_t states_hash = final_states_hash(record);
-  out.put(states_hash);
+  const std::uint64_t final_states_hash = states_hash(agents);
+  out.put(final_states_hash);
   out.put(record.predictions_delivered);
   out.put(record.predictions_culled);
   out.put(mine.agents_at_end);
@@ -298,7 +429,7 @@ void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine, Ru
   record.process_shares.clear();
   for (std::size_t p = 0; p < all.size(); ++p) {
     wire::Reader in(all[p]);
-    if (in.get<std::uint64_t>() != states_hash) {
+    if (in.get<std::uint64_t>() != final_states_hash) {
       throw Error("process " + std::to_string(p) + " of " + std::to_string(all.size()) +
                   " ended the run in other states than process " +
                   std::to_string(transport.process()) +

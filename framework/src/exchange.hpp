@@ -12,6 +12,7 @@
 
 #include "delivery.hpp"
 #include "message_board.hpp"
+#include "record_builder.hpp"
 #include "skein/framework/loop/agent.hpp"
 #include "skein/framework/loop/run_record.hpp"
 #include "skein/framework/loop/transport.hpp"
@@ -60,11 +61,26 @@ void share_decisions(Transport& transport, const std::vector<int>& due_mine,
                      std::vector<ControlDecision>& decisions, std::vector<char>& solved,
                      std::vector<std::shared_ptr<Mailbox>>& posted, int tick, bool safety_on);
 
+// What the end of a shared run sends process 0 in one exchange, at most (or one agent's
+// samples, if they are more; a decision's record, which is far less): the messages in
+// flight, which a transport may copy again, then add little to a process's peak, and a
+// round of 8 MiB is a few milliseconds of exchange (10 000 vehicles over a minute take
+// about 70 rounds of samples).
+inline constexpr std::size_t gather_round_bytes = std::size_t{8} << 20;
+
 // At the end, process 0 gathers the decisions and dropouts the others recorded (each its
 // own agents', with their places in the record's order: RecordBuilder::decision_order)
 // and merges them with its own into the order one process records; the others keep
-// their own and say so (RunRecord::holds_every_decision).
-void gather_decisions(Transport& transport, const std::vector<long long>& order, RunRecord& record);
+// their own and say so (RunRecord::holds_whole_run). In rounds of about `round_bytes`.
+void gather_decisions(Transport& transport, const std::vector<long long>& order, RunRecord& record,
+                      std::size_t round_bytes = gather_round_bytes);
+
+// At the end, process 0 gathers the tracks the others sampled (each its own agents', at
+// the ticks `runs` lists: RecordBuilder::tick_runs) and lays each agent's parts end to
+// end into its whole track; the others' tracks are left empty. The agents go in rounds
+// of at most `round_bytes` of samples.
+void gather_tracks(Transport& transport, const std::vector<std::vector<TickRun>>& runs,
+                   RunRecord& record, std::size_t round_bytes = gather_round_bytes);
 
 // Every process learns why each of the others' proposals was refused (empty: adopted).
 void share_refusals(Transport& transport, const std::vector<int>& due_mine,
@@ -77,8 +93,9 @@ void move_controllers(Transport& transport, const std::vector<int>& from,
                       const std::vector<int>& to, std::vector<Agent>& agents);
 
 // At the end, the tallies each process kept for its own receivers, summed, and each
-// process's share (`mine`: this one's); throws Error if another process ended in other
-// states.
-void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine, RunRecord& record);
+// process's share (`mine`: this one's); throws Error if another process ended with its
+// agents in other states.
+void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine,
+                   const std::vector<Agent>& agents, RunRecord& record);
 
 }  // namespace skein

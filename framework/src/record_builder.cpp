@@ -5,17 +5,24 @@
 namespace skein {
 
 RecordBuilder::RecordBuilder(const std::vector<Agent>& agents, int tick_count,
-                             const std::vector<int>& ticks_per_decision, int processes) {
+                             const std::vector<int>& ticks_per_decision, int processes,
+                             const std::vector<int>& owner, int here) {
   const std::size_t n = agents.size();
-  // Each series is one block sized for the whole run (tick_count + 1 ticks).
-  record_.states.resize(n);
-  record_.controls.resize(n);
+  const bool shared = processes > 1;
+  // Each series is one block sized for the whole run (tick_count + 1 ticks); in a shared
+  // run, only for the agents this process owns at the start.
+  record_.states.reserve(n);
+  record_.controls.reserve(n);
   record_.positions_m.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
+    record_.states.emplace_back(agents[i].dynamics->state_dim());
+    record_.controls.emplace_back(agents[i].dynamics->control_dim());
+    if (shared && owner[i] != here) continue;
     record_.states[i].reserve(tick_count + 1);
     record_.controls[i].reserve(tick_count + 1);
     record_.positions_m[i].reserve(tick_count + 1);
   }
+  if (shared) tick_runs_.resize(n);
   // At most one decision per agent at each of its controller's ticks before the last,
   // and one dropout each: grown by doubling, the list could hold twice that, and thrice
   // while it moves. A process of a shared run records its own agents' (which agents
@@ -73,6 +80,14 @@ void RecordBuilder::sample(const Agent& agent, const Eigen::VectorXd& control) {
   record_.states[i].push_back(agent.state);
   record_.controls[i].push_back(control);
   record_.positions_m[i].push_back(agent.dynamics->position_m(agent.state));
+  if (tick_runs_.empty()) return;
+  const int tick = record_.tick_count() - 1;
+  auto& runs = tick_runs_[i];
+  if (!runs.empty() && runs.back().first + runs.back().count == tick) {
+    ++runs.back().count;
+  } else {
+    runs.push_back({tick, 1});
+  }
 }
 
 std::vector<DecisionRecord> merge_decisions(std::vector<DecisionPart>& parts) {

@@ -256,9 +256,9 @@ void ScenarioRun::describe_scenario(const Scenario& scenario) {
 RunOutcome ScenarioRun::run(LoopObserver* observer) {
   RunOutcome outcome = outcome_;
   outcome.record = loop_->run(observer);
-  // A process of a shared run other than 0 holds only its own agents' decisions, from
-  // which no metric would be the run's.
-  if (!outcome.record.holds_every_decision) return outcome;
+  // A process of a shared run other than 0 holds only its own agents' decisions and no
+  // tracks, from which no metric would be the run's.
+  if (!outcome.record.holds_whole_run) return outcome;
   outcome.metrics = instance_->metrics(outcome.record);
   outcome.step_metrics = instance_->step_metrics(outcome.record);
   outcome.warnings = instance_->warnings(outcome.record);

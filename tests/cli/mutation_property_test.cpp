@@ -1,7 +1,8 @@
 // A property test over generated inputs: every numeric scalar of every shipped scenario
 // (scenarios/*.yaml, numbers inside lists included) is replaced, one at a time, by a
 // hostile value (NaN, infinities, 0, its negation, +-1e308, a word, a map, a list, an
-// empty string, null) and `skein run` is started on the result with a short duration.
+// empty string, null) and `skein run` is started on the result with a short duration
+// (and at most 100 random starts, unless their count is the key mutated).
 // Whatever the input, the run must:
 //   - exit 0 or 2: never a signal, never another status, never run past a wall-clock bound;
 //   - on exit 2, print exactly one line on stderr, starting with "skein: error:" and
@@ -77,6 +78,11 @@ constexpr const char* kShortDuration = "2";
 // A generation cap for scenarios that leave the solver's at its default (300), to keep
 // each run well under a second; scenarios that set it themselves keep theirs.
 constexpr const char* kGenerationCap = "30";
+// Random starts for scenarios that draw more than kMostStarts (fleet-10000), to keep
+// each run of those under a few seconds too; a mutation of the count itself keeps it.
+constexpr long kMostStarts = 1000;
+constexpr const char* kStartsCap = "100";
+constexpr const char* kStartsKey = "problem.random_start.count";
 // No quantity of a shipped scenario run for a few seconds comes near this (positions are
 // kilometres, costs below 1e9, counts below 1e7); a larger number in summary.json means
 // an absurd input was accepted and carried into the answer.
@@ -183,6 +189,7 @@ struct Scenario {
   std::vector<NumericKey> keys;
   bool has_solver = false;        // a DMPC run: it has a solver key
   bool caps_generations = false;  // a solver without its own max_generations
+  bool caps_starts = false;       // more than kMostStarts random starts
 };
 
 struct Case {
@@ -218,6 +225,11 @@ Scenario load(const fs::path& file) {
   const YAML::Node solver = root["solver"];
   s.has_solver = solver && solver.IsMap();
   s.caps_generations = s.has_solver && !(solver["options"] && solver["options"]["max_generations"]);
+  const YAML::Node problem = root["problem"];
+  const YAML::Node count = problem && problem.IsMap() && problem["random_start"]
+                               ? problem["random_start"]["count"]
+                               : YAML::Node();
+  s.caps_starts = count && count.IsScalar() && count.as<long>() > kMostStarts;
   return s;
 }
 
@@ -308,6 +320,8 @@ Invocation prepare(const Case& c, const fs::path& work) {
   // Shortened after the mutation, so that --set of the mutated key comes first and a
   // mutation of duration_s itself is left alone.
   if (c.key->path != "duration_s") sets.push_back(std::string("duration_s=") + kShortDuration);
+  if (s.caps_starts && c.key->path != kStartsKey)
+    sets.push_back(std::string(kStartsKey) + "=" + kStartsCap);
   const std::string solver = env_or("SKEIN_MUTATION_SOLVER", "");
   if (s.caps_generations && solver.empty()) {
     sets.push_back(std::string("solver.options.max_generations=") + kGenerationCap);

@@ -74,8 +74,8 @@ void expect_same_outcome(const RunOutcome& shared, const RunOutcome& alone, cons
 }
 
 // Each rank's share (RunRecord::process_shares): one a rank, owning every agent between
-// them at the end, sending the bytes of the run between them, the decision records at
-// the end among them. Returns the halo received.
+// them at the end, sending the bytes of the run between them, the records (decisions and
+// samples) at the end among them. Returns the halo received.
 long long expect_shares_add_up(const RunRecord& record, int ranks, const std::string& what) {
   EXPECT_EQ(record.process_shares.size(), static_cast<std::size_t>(ranks)) << what;
   int agents = 0;
@@ -84,10 +84,11 @@ long long expect_shares_add_up(const RunRecord& record, int ranks, const std::st
   for (std::size_t r = 0; r < record.process_shares.size(); ++r) {
     const auto& share = record.process_shares[r];
     EXPECT_GT(share.agents_at_end, 0) << what;
-    // Each rank but 0 sends rank 0 its agents' decision records at the end, as part of
-    // what it sends.
+    // Each rank but 0 sends rank 0 its agents' decisions and samples at the end, as part
+    // of what it sends; rank 0 sends the others only how many rounds of decisions it has
+    // (none: one 8-byte count to each).
     if (r == 0) {
-      EXPECT_EQ(share.record_bytes_sent, 0) << what;
+      EXPECT_EQ(share.record_bytes_sent, 8LL * (ranks - 1)) << what;
     } else {
       EXPECT_GT(share.record_bytes_sent, 0) << what << ", rank " << r;
       EXPECT_LT(share.record_bytes_sent, share.bytes_sent) << what << ", rank " << r;

@@ -4,6 +4,7 @@
 // processes of a shared run sent each other (0 in one process: the transport tests
 // check them apart). A solve is compared as a record keeps it (recorded_solve), so
 // its log and final population, which records drop, are not.
+#include <algorithm>
 #include <optional>
 #include <string>
 
@@ -129,14 +130,24 @@ inline ::testing::AssertionResult same_run(const RunRecord& a, const RunRecord& 
 }
 
 // Whether `part`, the record of a process of a shared run other than 0, is its part of
-// `whole`, process 0's: the same tracks and tallies, and of the decisions some of
-// whole's (its own agents'), in the same order.
+// `whole`, process 0's: the same agents, tick times and tallies, no samples (it sent
+// them to process 0), and of the decisions some of whole's (its own agents'), in the
+// same order.
 inline ::testing::AssertionResult part_of_run(const RunRecord& whole, const RunRecord& part) {
-  if (!whole.holds_every_decision) return ::testing::AssertionFailure() << "the whole is a part";
-  if (part.holds_every_decision) return ::testing::AssertionFailure() << "the part is whole";
+  if (!whole.holds_whole_run) return ::testing::AssertionFailure() << "the whole is a part";
+  if (part.holds_whole_run) return ::testing::AssertionFailure() << "the part is whole";
+  const auto none = [](const auto& tracks) {
+    return std::all_of(tracks.begin(), tracks.end(), [](const auto& t) { return t.empty(); });
+  };
+  if (!none(part.states) || !none(part.controls) || !none(part.positions_m)) {
+    return ::testing::AssertionFailure() << "the part kept samples it sent to process 0";
+  }
   RunRecord rest = part;
   rest.decisions = whole.decisions;
-  rest.holds_every_decision = true;
+  rest.states = whole.states;
+  rest.controls = whole.controls;
+  rest.positions_m = whole.positions_m;
+  rest.holds_whole_run = true;
   if (auto same = same_run(whole, rest); !same) return same;
   std::size_t k = 0;
   for (const DecisionRecord& d : part.decisions) {

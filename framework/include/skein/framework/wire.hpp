@@ -38,6 +38,10 @@ class Writer {
                     sizeof(double) * static_cast<std::size_t>(matrix.size()));
     }
   }
+  // `size` bytes from `data` as they are, without their size (the reader knows it).
+  void put_raw(const void* data, std::size_t size) {
+    bytes_.append(static_cast<const char*>(data), size);
+  }
   void put_strings(const std::vector<std::string>& texts) {
     put(static_cast<std::uint64_t>(texts.size()));
     for (const auto& text : texts) put(text);
@@ -78,6 +82,9 @@ class Reader {
     for (auto& text : texts) text = get_string();
     return texts;
   }
+  // The next `size` bytes, where they are in the message (aligned or not: copy them out
+  // with memcpy); valid while the message is.
+  const char* get_raw(std::size_t size) { return take(size); }
   bool done() const { return position_ == bytes_.size(); }
 
  private:

@@ -47,9 +47,9 @@ class ScenarioRun {
   using ObserverFactory = std::function<MpcController::ProblemObserver(int agent_id)>;
   // `transport`, if given, shares the run between the processes it joins
   // (transport.hpp): each must build the same ScenarioRun; each decides its own agents.
-  // Process 0 returns the outcome one process would; the others return the same tracks
-  // and tallies, with only their own agents' decisions and no metrics
-  // (RunRecord::holds_every_decision).
+  // Process 0 returns the outcome one process would; the others return the same tick
+  // times and tallies, with only their own agents' decisions, no tracks and no metrics
+  // (RunRecord::holds_whole_run).
   ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins,
               const SolverRegistry& solvers, int threads = 0, const ObserverFactory& observers = {},
               std::shared_ptr<Transport> transport = nullptr);

@@ -14,10 +14,10 @@
 // Determinism: the stream of agent i at its controller step k is seeded with
 // derive_seed(seed, i, k), and agents share no mutable state, so a run is the same for
 // any thread count, and for any number of processes sharing it (transport.hpp): each
-// process steps every agent and keeps the same tracks, and only the owner of an agent
-// runs its controller (an agent moving to another owner takes its controller's state)
-// and records its decisions; process 0 gathers them at the end, so its record is the one
-// process's (RunRecord::holds_every_decision).
+// process steps every agent, and only the owner of an agent runs its controller (an
+// agent moving to another owner takes its controller's state) and records its decisions
+// and samples; process 0 gathers them at the end, so its record is the one process's
+// (RunRecord::holds_whole_run).
 #include <cstdint>
 #include <memory>
 #include <vector>

@@ -58,9 +58,10 @@ struct RunRecord {
   std::vector<DecisionRecord> decisions;                  // in (time, agent) order
   // False on the processes of a shared run (transport.hpp) other than process 0: there
   // `decisions` holds only the decisions and dropouts of the agents that process owned
-  // when they happened, and plugins compute no metrics from it. Process 0 gathers the
-  // others' at the end and holds every one, as one process does.
-  bool holds_every_decision = true;
+  // when they happened, the tracks are empty (it sent its agents' samples to process 0)
+  // and plugins compute no metrics from it. Process 0 gathers the others' decisions and
+  // samples at the end and holds the whole record, as one process does.
+  bool holds_whole_run = true;
   // Wall time of each tick at which some controller ran an optimiser: the whole
   // system's decision step, agents solved in parallel.
   std::vector<double> step_times_s;
@@ -86,8 +87,9 @@ struct RunRecord {
   struct ProcessShare {
     int agents_at_end = 0;           // the agents it owned when the run ended
     long long bytes_sent = 0;        // to the other processes, over the run
-    // Of bytes_sent, the records of its agents' decisions, sent to process 0 at the end
-    // (RunRecord::holds_every_decision); the rest went during the decision steps.
+    // Of bytes_sent, the records of its agents (their decisions and samples), sent to
+    // process 0 at the end (RunRecord::holds_whole_run); the rest went during the
+    // decision steps.
     long long record_bytes_sent = 0;
     long long halo_predictions = 0;  // predictions of other processes' agents its receivers
                                      // needed, sent to it, over the run

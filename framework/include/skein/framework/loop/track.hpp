@@ -9,6 +9,7 @@
 // (arithmetic, norms, element access, `head<2>()`); passed to a function taking a
 // `const Eigen::VectorXd&` it converts to a copy.
 #include <cstddef>
+#include <cstring>
 #include <initializer_list>
 #include <vector>
 
@@ -67,6 +68,26 @@ class BasicTrack {
       return;
     }
     data_.insert(data_.end(), value.data(), value.data() + dim_);
+  }
+
+  // The values of the ticks from `first` on, tick after tick: a part of the track to
+  // send whole (a process of a shared run sends its agents' ticks to process 0).
+  const double* data_from(int first) const {
+    SKEIN_ASSERT(first >= 0 && first <= size(), "a track's tick index is in range");
+    return data_.data() + offset(first);
+  }
+  // Appends `ticks` ticks from values laid out as data_from gives them, copied byte for
+  // byte: they may sit anywhere in a message, aligned or not. The track's size must have
+  // been fixed at construction (a track of zero-size vectors counts the ticks).
+  void append_raw(const void* values, int ticks) {
+    SKEIN_ASSERT(ticks >= 0, "a track appends a non-negative number of ticks");
+    if (dim_ == 0) {
+      count_ += ticks;
+      return;
+    }
+    const std::size_t old_size = data_.size();
+    data_.resize(old_size + offset(ticks));
+    if (ticks > 0) std::memcpy(data_.data() + old_size, values, offset(ticks) * sizeof(double));
   }
 
   View operator[](int tick) const {
