@@ -3,8 +3,9 @@
 //   mpirun -np 2 build/bin/example_shared_run scenarios/table7-10.yaml
 //
 // Every rank builds the same run and decides its own share of the agents; rank 0 ends
-// with the whole record (the others with their own agents' decisions of it). Rank 0 then
-// runs the scenario again alone and checks that the two records are the same to the bit.
+// with the whole record (the others with only their own agents' decisions, and no
+// tracks). Rank 0 then runs the scenario again alone and checks that the two records
+// are the same to the bit.
 #include <cstdio>
 
 #include "skein/scenario/scenario_run.hpp"

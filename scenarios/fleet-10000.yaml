@@ -5,14 +5,16 @@
 # (about 18 at this density), so the loop, the network and a run shared between MPI
 # ranks grow with each vehicle's neighbours, not with the fleet (docs/performance.md).
 # The heartbeat is relayed from vehicle to vehicle, but the leader's predictions reach
-# only the wings within its range: the others have no slot to fly to, and cruise on
-# their heading and speed terms. Like fleet-1000 it is a timing and scale scenario, not
-# one that forms; 10 s is 20 decision steps, about 7 minutes on 2 threads here.
+# only the wings within its range: the others have no slot to fly to and cruise on their
+# heading and speed terms. Their altitude is then free (eq. 3-10 has no altitude term),
+# so collisions are constraints here: every plan keeps the floor (min_altitude_m) and
+# 2D from the neighbours it hears. Like fleet-1000 it is a timing and scale scenario,
+# not one that forms; 5 s is 10 decision steps, about 8 minutes on 2 threads here.
 name: fleet-10000
 description: 10 000 UAVs from random starts on a 500 m network
 plugin: formation
 seed: 1
-duration_s: 10
+duration_s: 5
 base_period_s: 0.1
 horizon: {steps: 5, dt_s: 0.5}
 solver: {name: pre-dmpc-de}
@@ -25,6 +27,7 @@ costs:                       # Table 5: alpha, beta, r, h
 problem:
   destination_m: [100000, 0]    # far enough that no run reaches it (eq. 3-10 has no arrival behaviour)
   collision_radius_m: 5
+  collision: constraint         # formation.separation and formation.floor as constraints
   leader_holds_altitude: false  # eq. 3-10: altitude free, as the paper computed it
   formation_threshold_m: 74992.5      # 7.5 m per wing, as table7-* and fleet-1000
   vehicle_defaults: {expected_speed_mps: 80, max_speed_mps: 90}

@@ -128,6 +128,32 @@ struct TrackPiece {
   const void* positions_m = nullptr;
 };
 
+// Agent i's three tracks, from its pieces (every tick of the run in one of them).
+void lay_end_to_end(std::vector<TrackPiece>& pieces, std::size_t i, RunRecord& record) {
+  const int ticks = record.tick_count();
+  std::sort(pieces.begin(), pieces.end(),
+            [](const TrackPiece& a, const TrackPiece& b) { return a.first < b.first; });
+  Track states(record.states[i].dim());
+  Track controls(record.controls[i].dim());
+  PositionTrack positions_m;
+  states.reserve(ticks);
+  controls.reserve(ticks);
+  positions_m.reserve(ticks);
+  int filled = 0;
+  for (const TrackPiece& piece : pieces) {
+    // Each tick had exactly one owner, who sampled it.
+    SKEIN_ASSERT(piece.first == filled, "the parts of a track meet end to end");
+    states.append_raw(piece.states, piece.count);
+    controls.append_raw(piece.controls, piece.count);
+    positions_m.append_raw(piece.positions_m, piece.count);
+    filled += piece.count;
+  }
+  SKEIN_ASSERT(filled == ticks, "the parts of a track cover the run");
+  record.states[i] = std::move(states);
+  record.controls[i] = std::move(controls);
+  record.positions_m[i] = std::move(positions_m);
+}
+
 // Bytes one tick of agent i's three series takes.
 std::size_t tick_bytes(const RunRecord& record, std::size_t i) {
   return sizeof(double) *
@@ -252,30 +278,39 @@ void gather_decisions(Transport& transport, const std::vector<long long>& order,
       }
     }
   }
-  // Every process learns how many rounds the process with the most records needs.
+  // Every process learns how many rounds the process with the most records needs, and
+  // process 0 how many records come, so that its list grows once.
   std::size_t rounds = 0;
-  wire::Writer count;
-  count.put(static_cast<std::uint64_t>(messages.size()));
-  for (const std::string& theirs : transport.all_gather(count.bytes())) {
-    rounds = std::max<std::size_t>(rounds, wire::Reader(theirs).get<std::uint64_t>());
+  std::size_t total = record.decisions.size();
+  wire::Writer counts;
+  counts.put(static_cast<std::uint64_t>(messages.size()));
+  counts.put(static_cast<std::uint64_t>(record.decisions.size()));
+  const auto all = transport.all_gather(counts.bytes());
+  for (std::size_t p = 0; p < all.size(); ++p) {
+    wire::Reader in(all[p]);
+    rounds = std::max<std::size_t>(rounds, in.get<std::uint64_t>());
+    if (p != static_cast<std::size_t>(transport.process())) total += in.get<std::uint64_t>();
   }
-  std::vector<DecisionPart> parts(2);  // this process's, and the others' as they arrive
+  std::vector<long long> places;
+  if (transport.process() == 0) {
+    places.reserve(total);
+    places.assign(order.begin(), order.end());
+    record.decisions.reserve(total);
+  }
   for (std::size_t round = 0; round < rounds; ++round) {
     std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
     if (round < messages.size()) out[0].bytes() = std::move(messages[round]);
     exchange_with_others(transport, out, [&](wire::Reader& in) {
       wire::Get get(in);
-      get(parts[1].order.emplace_back());
-      transfer_record(get, parts[1].decisions.emplace_back());
+      get(places.emplace_back());
+      transfer_record(get, record.decisions.emplace_back());
     });
   }
   if (transport.process() != 0) {
     record.holds_whole_run = false;
     return;
   }
-  parts[0].decisions = std::move(record.decisions);
-  parts[0].order = order;
-  record.decisions = merge_decisions(parts);
+  order_decisions(record.decisions, places);
 }
 
 void gather_tracks(Transport& transport, const std::vector<std::vector<TickRun>>& runs,
@@ -344,30 +379,8 @@ void gather_tracks(Transport& transport, const std::vector<std::vector<TickRun>>
       }
     }
     for (std::size_t i = first; i < end; ++i) {
-      auto& parts = pieces[i - first];
       // An agent this process owned throughout (most, where few move) is whole here.
-      if (record.states[i].size() == ticks) continue;
-      std::sort(parts.begin(), parts.end(),
-                [](const TrackPiece& a, const TrackPiece& b) { return a.first < b.first; });
-      Track states(record.states[i].dim());
-      Track controls(record.controls[i].dim());
-      PositionTrack positions_m;
-      states.reserve(ticks);
-      controls.reserve(ticks);
-      positions_m.reserve(ticks);
-      int filled = 0;
-      for (const TrackPiece& piece : parts) {
-        // Each tick had exactly one owner, who sampled it.
-        SKEIN_ASSERT(piece.first == filled, "the parts of a track meet end to end");
-        states.append_raw(piece.states, piece.count);
-        controls.append_raw(piece.controls, piece.count);
-        positions_m.append_raw(piece.positions_m, piece.count);
-        filled += piece.count;
-      }
-      SKEIN_ASSERT(filled == ticks, "the parts of a track cover the run");
-      record.states[i] = std::move(states);
-      record.controls[i] = std::move(controls);
-      record.positions_m[i] = std::move(positions_m);
+      if (record.states[i].size() != ticks) lay_end_to_end(pieces[i - first], i, record);
     }
     first = end;
   }

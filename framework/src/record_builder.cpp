@@ -1,6 +1,9 @@
 #include "record_builder.hpp"
 
 #include <algorithm>
+#include <numeric>
+
+#include "skein/framework/error.hpp"
 
 namespace skein {
 
@@ -90,25 +93,33 @@ void RecordBuilder::sample(const Agent& agent, const Eigen::VectorXd& control) {
   }
 }
 
-std::vector<DecisionRecord> merge_decisions(std::vector<DecisionPart>& parts) {
-  struct Entry {
-    long long place;
-    DecisionRecord* decision;
-  };
-  std::vector<Entry> entries;
-  for (DecisionPart& part : parts) {
-    for (std::size_t k = 0; k < part.decisions.size(); ++k) {
-      entries.push_back({part.order[k], &part.decisions[k]});
+void order_decisions(std::vector<DecisionRecord>& decisions, std::vector<long long>& places) {
+  SKEIN_ASSERT(decisions.size() == places.size(), "every decision has its place");
+  const std::size_t n = decisions.size();
+  // from[k]: the record that belongs at k. Every place is one agent's at one tick and
+  // phase, so no two are equal.
+  std::vector<std::size_t> from(n);
+  std::iota(from.begin(), from.end(), std::size_t{0});
+  std::sort(from.begin(), from.end(),
+            [&](std::size_t a, std::size_t b) { return places[a] < places[b]; });
+  // Each cycle of the permutation: the record at its start is held aside while the
+  // others move up, one each.
+  for (std::size_t start = 0; start < n; ++start) {
+    if (from[start] == start) continue;
+    DecisionRecord held = std::move(decisions[start]);
+    const long long held_place = places[start];
+    std::size_t k = start;
+    while (from[k] != start) {
+      const std::size_t next = from[k];
+      decisions[k] = std::move(decisions[next]);
+      places[k] = places[next];
+      from[k] = k;
+      k = next;
     }
+    decisions[k] = std::move(held);
+    places[k] = held_place;
+    from[k] = k;
   }
-  // Every place is one agent's at one tick and phase, so no two are equal.
-  std::sort(entries.begin(), entries.end(),
-            [](const Entry& a, const Entry& b) { return a.place < b.place; });
-  std::vector<DecisionRecord> merged;
-  merged.reserve(entries.size());
-  for (const Entry& entry : entries) merged.push_back(std::move(*entry.decision));
-  parts.clear();
-  return merged;
 }
 
 }  // namespace skein

@@ -5,7 +5,7 @@
 //
 // Each decision and dropout is kept with its place in the record's (tick, agent) order,
 // so that the parts recorded by the processes of a shared run, each its own agents',
-// merge into the order one process records (merge_decisions). Likewise a process of a
+// merge into the order one process records (order_decisions). Likewise a process of a
 // shared run samples only its own agents, at the ticks it owns them, and keeps which
 // ticks those were (tick_runs), so that process 0 can lay the parts end to end
 // (gather_tracks).
@@ -70,13 +70,9 @@ class RecordBuilder {
   std::vector<std::vector<TickRun>> tick_runs_;
 };
 
-// The decisions recorded by the processes of a shared run, each with its place
-// (RecordBuilder::decision_order), merged into one list in that order; `parts` are
-// emptied.
-struct DecisionPart {
-  std::vector<DecisionRecord> decisions;
-  std::vector<long long> order;
-};
-std::vector<DecisionRecord> merge_decisions(std::vector<DecisionPart>& parts);
+// The decisions recorded by the processes of a shared run, one after another, each with
+// its place (RecordBuilder::decision_order, `places[k]` for decisions[k]), put in that
+// order in place: each record moves once, and no second list of them is built.
+void order_decisions(std::vector<DecisionRecord>& decisions, std::vector<long long>& places);
 
 }  // namespace skein

@@ -85,10 +85,10 @@ long long expect_shares_add_up(const RunRecord& record, int ranks, const std::st
     const auto& share = record.process_shares[r];
     EXPECT_GT(share.agents_at_end, 0) << what;
     // Each rank but 0 sends rank 0 its agents' decisions and samples at the end, as part
-    // of what it sends; rank 0 sends the others only how many rounds of decisions it has
-    // (none: one 8-byte count to each).
+    // of what it sends; rank 0 sends the others only how many rounds and records of
+    // decisions it has to send (two 8-byte counts to each).
     if (r == 0) {
-      EXPECT_EQ(share.record_bytes_sent, 8LL * (ranks - 1)) << what;
+      EXPECT_EQ(share.record_bytes_sent, 16LL * (ranks - 1)) << what;
     } else {
       EXPECT_GT(share.record_bytes_sent, 0) << what << ", rank " << r;
       EXPECT_LT(share.record_bytes_sent, share.bytes_sent) << what << ", rank " << r;
