@@ -4,9 +4,10 @@
 # 43 600 m^2 a wing: 15 761 m x 27 828 m). Each vehicle hears only those within 500 m
 # (about 18 at this density), so the loop, the network and a run shared between MPI
 # ranks grow with each vehicle's neighbours, not with the fleet (docs/performance.md).
-# The heartbeat is relayed from vehicle to vehicle, but the leader's predictions reach
-# only the wings within its range: the others have no slot to fly to and cruise on their
-# heading and speed terms. Their altitude is then free (eq. 3-10 has no altitude term),
+# The heartbeat is relayed from vehicle to vehicle (groups cut off from every path to the
+# leader take one of their own), but the leader's predictions reach only the wings
+# within its range: the others have no slot to fly to and cruise on their heading and
+# speed terms. Their altitude is then free (eq. 3-10 has no altitude term),
 # so collisions are constraints here: every plan keeps the floor (min_altitude_m) and
 # 2D from the neighbours it hears. Like fleet-1000 it is a timing and scale scenario,
 # not one that forms; 5 s is 10 decision steps, about 8 minutes on 2 threads here.
