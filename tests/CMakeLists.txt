@@ -192,15 +192,21 @@ if(SKEIN_WITH_MPI)
     set_tests_properties(mpi.byte_identity.${name} PROPERTIES LABELS mpi TIMEOUT 600)
   endforeach()
   # Agents moving between 2, 3 and 4 ranks (oversubscribed here) as the partition is
-  # redone every decision, wings taking over the lead after the leader is lost.
-  add_test(NAME mpi.byte_identity.moving_agents
-    COMMAND ${CMAKE_COMMAND} -E env "SHAPES=2x1 3x1 4x1" MOVES=1
-            ${CMAKE_CURRENT_SOURCE_DIR}/mpi/byte_identity.sh $<TARGET_FILE:skein> ${SKEIN_MPIEXEC}
-            ${CMAKE_CURRENT_BINARY_DIR}/mpi/moving_agents ${PROJECT_SOURCE_DIR}/scenarios/table7-10.yaml
-            --solver pre-dmpc-de --set duration_s=10 --set processes.repartition_every_s=0.5
-            --set problem.leader_timeout_s=1
-            --set "faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 1}")
-  set_tests_properties(mpi.byte_identity.moving_agents PROPERTIES LABELS mpi TIMEOUT 600)
+  # redone every decision: wings taking over the lead after the leader is lost, and two
+  # groups swapping sides on a range network, where each rank steps and hears for its
+  # own agents alone (a local run).
+  set(skein_mpi_moving_runs
+    "moving_agents|scenarios/table7-10.yaml|--solver|pre-dmpc-de|--set|duration_s=10|--set|processes.repartition_every_s=0.5|--set|problem.leader_timeout_s=1|--set|faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 1}"
+    "local_moving_agents|scenarios/group-swap.yaml|--set|safety=none|--set|duration_s=12|--set|network={type: range, range_m: 120}|--set|processes.repartition_every_s=0.5|--set|problem.leader_timeout_s=1|--set|faults={message_loss_probability: 0.2, delay_steps: 1, leader_loss_s: 1}")
+  foreach(run IN LISTS skein_mpi_moving_runs)
+    string(REPLACE "|" ";" words "${run}")
+    list(POP_FRONT words name scenario)
+    add_test(NAME mpi.byte_identity.${name}
+      COMMAND ${CMAKE_COMMAND} -E env "SHAPES=2x1 3x1 4x1" MOVES=1
+              ${CMAKE_CURRENT_SOURCE_DIR}/mpi/byte_identity.sh $<TARGET_FILE:skein> ${SKEIN_MPIEXEC}
+              ${CMAKE_CURRENT_BINARY_DIR}/mpi/${name} ${PROJECT_SOURCE_DIR}/${scenario} ${words})
+    set_tests_properties(mpi.byte_identity.${name} PROPERTIES LABELS mpi TIMEOUT 600)
+  endforeach()
   add_test(NAME mpi.failures
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/failures.sh $<TARGET_FILE:skein> ${SKEIN_MPIEXEC}
             ${CMAKE_CURRENT_BINARY_DIR}/mpi/failures ${PROJECT_SOURCE_DIR})

@@ -87,11 +87,17 @@ DmpcLoop::DmpcLoop(DmpcLoop&&) noexcept = default;
 DmpcLoop& DmpcLoop::operator=(DmpcLoop&&) noexcept = default;
 
 // One run: the board, the record and every per-tick list, and the phases of a tick.
-// Every process follows every pair that can hear each other through the network and the
-// fault model (the board's bookkeeping is cheap and the same everywhere; on a network
-// with a reach, the pairs within it, found through a ReachIndex) and steps every agent;
-// it decides, delivers to and records (decisions and tracks) only its own agents, and
-// process 0 gathers the others' records at the end.
+// Each process decides, delivers to and records (decisions and tracks) only its own
+// agents, and process 0 gathers the others' records at the end. How much of the others'
+// agents a process follows depends on the network:
+// - On a network with a reach and without the safety scheme (a local run), each
+//   process steps and hears for its own agents alone. At each decision tick it learns
+//   the states and broadcasts of the others' agents within the network's reach of its
+//   own, its halo (share_halo), which is all that any receiver of its can hear; of
+//   the rest it knows only when they published.
+// - Otherwise every process follows every pair that can hear each other through the
+//   network and the fault model (on a network with a reach, the pairs within it, found
+//   through a ReachIndex) and steps every agent from the controls every process learns.
 class DmpcLoop::Run {
  public:
   explicit Run(DmpcLoop& loop);
@@ -133,8 +139,11 @@ class DmpcLoop::Run {
   // computed them (its owner then; the sender may have moved since), and not every
   // process holds them.
   static bool sends(const Mailbox& box) { return !box.contents_elsewhere && !whole_everywhere(box); }
-  // Every agent's position now, into positions_now_.
+  // The position now of every agent this process knows the state of, into positions_now_.
   void locate();
+  // Whether this process knows where agent j is now: everywhere, but in a local run
+  // only its own agents and its halo.
+  bool known(int j) const { return !local_ || known_[static_cast<std::size_t>(j)]; }
   void prepare_input(int i, int tick);
   void listen(int i, int tick);
   // The senders receiver i is asked about this tick, in id order, without itself: all,
@@ -152,6 +161,7 @@ class DmpcLoop::Run {
   VerifiedPlans* verified_;
   Transport& transport_;
   const bool shared_;
+  const bool local_;  // shared, on a network with a reach, without the safety scheme
   const int here_;
   RecordBuilder record_;
   MessageBoard board_;
@@ -169,6 +179,9 @@ class DmpcLoop::Run {
   std::vector<std::shared_ptr<Mailbox>> posted_;  // this tick's broadcasts
   std::vector<Eigen::Vector3d> positions_now_;
   std::optional<ReachIndex> reach_;  // on a network with a reach
+  std::optional<Halo> halo_;         // in a local run
+  std::vector<char> known_;          // in a local run: known(j)
+  bool solved_anywhere_ = false;     // in a local run, at this decision: by some process
   std::vector<int> senders_;         // gather_senders' answer, for one receiver at a time
   // What each due agent heard: for this process's agents every sender; for the others'
   // only the broadcasts this process may have to send (sends()). In one process a
@@ -203,6 +216,7 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
       verified_(loop.verified_.get()),
       transport_(*loop.transport_),
       shared_(loop.transport_->process_count() > 1),
+      local_(shared_ && loop.network_->reach_m() && !loop.verified_),
       here_(loop.transport_->process()),
       record_(loop.agents_, loop.tick_count_, loop.ticks_per_decision_,
               loop.transport_->process_count(), loop.owner_, here_),
@@ -221,6 +235,10 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
       heard_boxes_(shared_ ? n_ : 1),
       delivery_ranges_(n_) {
   if (const auto reach_m = loop.network_->reach_m()) reach_.emplace(*reach_m);
+  if (local_) {
+    halo_.emplace(n_, loop.owner_, here_, transport_.process_count());
+    known_.assign(static_cast<std::size_t>(n_), 1);
+  }
   for (const Agent& agent : loop.agents_) {
     // Every process computes every initial broadcast (from the start states it shares),
     // so these are whole everywhere.
@@ -235,7 +253,7 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
 
 void DmpcLoop::Run::locate() {
   for (int j = 0; j < n_; ++j) {
-    positions_now_[j] = loop_.agents_[j].dynamics->position_m(loop_.agents_[j].state);
+    if (known(j)) positions_now_[j] = loop_.agents_[j].dynamics->position_m(loop_.agents_[j].state);
   }
 }
 
@@ -243,6 +261,7 @@ void DmpcLoop::Run::repartition(int tick) {
   const int every = loop_.ticks_per_repartition_;
   if (!shared_ || every == 0 || tick == 0 || tick % every != 0 || tick == loop_.tick_count_) return;
   locate();
+  if (local_) share_positions(transport_, loop_.owner_, positions_now_);
   std::vector<int> owner = spatial_partition(positions_now_, transport_.process_count());
   long long moved = 0;
   for (int i = 0; i < n_; ++i) {
@@ -252,7 +271,9 @@ void DmpcLoop::Run::repartition(int tick) {
   }
   // Every process knows every move, so all skip the exchange alike when none is due.
   if (moved == 0) return;
-  move_controllers(transport_, loop_.owner_, owner, loop_.agents_);
+  std::optional<LocalAgents> books;
+  if (local_) books.emplace(LocalAgents{board_, held_, *halo_});
+  move_controllers(transport_, loop_.owner_, owner, loop_.agents_, books ? &*books : nullptr);
   loop_.owner_ = std::move(owner);
   record_.record().agents_moved += moved;
 }
@@ -280,14 +301,26 @@ void DmpcLoop::Run::hear(int tick) {
   arrived_.clear();
   deliveries_.clear();
   extended_.clear();
-  locate();
-  if (reach_) reach_->rebuild(positions_now_);
+  if (local_) {
+    // Its own agents' positions, for the others' halos; then where its halo is.
+    for (int j = 0; j < n_; ++j) known_[static_cast<std::size_t>(j)] = mine(j) ? 1 : 0;
+    locate();
+    share_halo(transport_, loop_.owner_, *loop_.network_->reach_m(), positions_now_, loop_.agents_,
+               board_, *halo_);
+    for (const int j : halo_->here) {
+      known_[static_cast<std::size_t>(j)] = 1;
+      positions_now_[j] = loop_.agents_[j].dynamics->position_m(loop_.agents_[j].state);
+    }
+  } else {
+    locate();
+  }
+  if (reach_) reach_->rebuild(positions_now_, local_ ? &known_ : nullptr);
   for (int i = 0; i < n_; ++i) {
     if (tick % loop_.ticks_per_decision_[i] != 0 || dropped_[i]) continue;
     prepare_input(i, tick);
-    listen(i, tick);
+    if (!local_ || mine(i)) listen(i, tick);
   }
-  if (shared_ && !due_.empty()) {
+  if (shared_ && !local_ && !due_.empty()) {
     // Each process learns what the others' receivers can feel, then sends them the
     // predictions of its own agents they need and do not hold (transport.hpp).
     share_views(transport_, due_mine_, positions_now_, views_);
@@ -334,7 +367,8 @@ void DmpcLoop::Run::listen(int i, int tick) {
   const Eigen::Vector3d here = positions_now_[i];
   gather_senders(i);
   for (const int j : senders_) {
-    const bool carried = loop_.network_->delivers(j, i, positions_now_[j], here);
+    // One this process does not know the state of is beyond the network's reach.
+    const bool carried = known(j) && loop_.network_->delivers(j, i, positions_now_[j], here);
     const Mailbox* box = board_.hear(i, j, tick, period, carried);
     if (!box) continue;
     if (own) input.heard.push_back({j, box->mode, age_of(*box, tick, period, base_)});
@@ -343,7 +377,7 @@ void DmpcLoop::Run::listen(int i, int tick) {
   if (reach_) board_.out_of_reach(i, tick, period, senders_);
   if (!own) return;
   views_[i] = receiver_view(agent, *horizon, input, here, loop_.settings_.neighbour_culling);
-  if (!shared_) deliver(i, tick);
+  if (!shared_ || local_) deliver(i, tick);
 }
 
 void DmpcLoop::Run::gather_senders(int i) {
@@ -434,10 +468,14 @@ void DmpcLoop::Run::decide(int tick) {
       }
     });
   });
-  // Every process learns every decision's control each agent flies, and its proposal
-  // (with the safety scheme) or what culling reads of its broadcast; its record stays
-  // here.
-  if (shared_ && !due_.empty()) {
+  // In a local run, every process learns only whether some optimiser ran, to time the
+  // step alike. Otherwise every process learns every decision's control each agent
+  // flies, and its proposal (with the safety scheme) or what culling reads of its
+  // broadcast. The record stays here.
+  if (local_ && !due_.empty()) {
+    solved_anywhere_ = any_process(transport_, std::any_of(due_mine_.begin(), due_mine_.end(),
+                                                           [&](int i) { return solved_[i]; }));
+  } else if (shared_ && !due_.empty()) {
     share_decisions(transport_, due_mine_, decisions_, solved_, posted_, tick,
                     verified_ != nullptr);
   }
@@ -465,7 +503,9 @@ void DmpcLoop::Run::verify(int tick) {
 
 void DmpcLoop::Run::time_decision_step(int tick,
                                        std::chrono::steady_clock::time_point decide_start) {
-  const bool solved = std::any_of(due_.begin(), due_.end(), [&](int i) { return solved_[i]; });
+  const bool solved =
+      local_ ? solved_anywhere_
+             : std::any_of(due_.begin(), due_.end(), [&](int i) { return solved_[i]; });
   if (!solved) return;
   step_wall_s_ =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - decide_start).count();
@@ -482,6 +522,10 @@ void DmpcLoop::Run::time_loop_work(std::chrono::steady_clock::time_point tick_st
 
 void DmpcLoop::Run::adopt_and_publish(int tick) {
   for (const int i : due_) {
+    if (local_ && !mine(i)) {
+      board_.publish_unseen(i, tick);  // its contents reach the halos that need them
+      continue;
+    }
     ControlDecision& decision = decisions_[i];
     Agent& agent = loop_.agents_[i];
     bool refused = false;
@@ -517,7 +561,7 @@ void DmpcLoop::Run::record_and_advance(int tick) {
     Agent& agent = loop_.agents_[i];
     if (verified_) held_[i] = verified_->control_at(i, agent, tick);
     if (!shared_ || mine(i)) record_.sample(agent, held_[i]);
-    if (last) continue;
+    if (last || (local_ && !mine(i))) continue;
     next_.resize(agent.state.size());
     agent.dynamics->step(agent.state, held_[i], base_, next_);
     // A state that overflowed would make every later cost, metric and file nonsense;
@@ -533,10 +577,15 @@ void DmpcLoop::Run::record_and_advance(int tick) {
 
 RunRecord DmpcLoop::Run::finish() {
   RunRecord& record = record_.record();
-  // Every process follows every receiver's hearing, so each knows who heard whom.
-  record.heard_ever.resize(static_cast<std::size_t>(n_));
-  for (int i = 0; i < n_; ++i) {
-    for (const auto& heard : board_.heard_by(i)) record.heard_ever[i].push_back(heard.sender);
+  if (local_) {
+    // Each process followed its own receivers' hearing.
+    gather_heard(transport_, loop_.owner_, board_, record);
+  } else {
+    // Every process followed every receiver's hearing, so each knows who heard whom.
+    record.heard_ever.resize(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      for (const auto& heard : board_.heard_by(i)) record.heard_ever[i].push_back(heard.sender);
+    }
   }
   record.messages_delivered = board_.delivered();
   record.messages_lost = board_.lost();
@@ -544,13 +593,13 @@ RunRecord DmpcLoop::Run::finish() {
     RunRecord::ProcessShare mine;
     mine.agents_at_end =
         static_cast<int>(std::count(loop_.owner_.begin(), loop_.owner_.end(), here_));
-    mine.halo_predictions = halo_predictions_;
+    mine.halo_predictions = local_ ? halo_->broadcasts_received : halo_predictions_;
     const long long before_records = transport_.bytes_sent();
     gather_tracks(transport_, record_.tick_runs(), record);
     gather_decisions(transport_, record_.decision_order(), record);
     mine.bytes_sent = transport_.bytes_sent();
     mine.record_bytes_sent = mine.bytes_sent - before_records;
-    share_tallies(transport_, mine, loop_.agents_, record);
+    share_tallies(transport_, mine, loop_.agents_, local_, record);
   }
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();

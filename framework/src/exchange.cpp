@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <iterator>
+#include <limits>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -102,6 +104,25 @@ void transfer_stub(Io& io, B& box) {
   io.columns(box.prediction.states);
   for (int a = 0; a < 3; ++a) io(box.bound_center_m[a]);
   io(box.bound_radius_m);
+}
+
+// A broadcast whole, as a process that holds its contents sends it: its time and
+// prediction.
+void put_box(wire::Put& put, const Mailbox& box) {
+  put(box.published_after_tick);
+  put(box.prediction);
+}
+
+// The broadcast put_box sent, of an agent with `dynamics`: its positions and bounding
+// sphere are computed here as the sender computed them, the same code on the same bits.
+std::shared_ptr<const Mailbox> get_box(wire::Reader& in, const Dynamics& dynamics) {
+  const auto published_after_tick = in.get<int>();
+  Prediction prediction;
+  wire::Get get(in);
+  get(prediction);
+  auto box = std::make_shared<Mailbox>(post(dynamics, std::move(prediction)));
+  box->published_after_tick = published_after_tick;
+  return box;
 }
 
 // FNV-1a's constants, over the agents' states a 64-bit word at a time.
@@ -205,22 +226,13 @@ void send_needed_predictions(Transport& transport, const DueReceivers& r,
       if (!sent[to].insert({j, box->published_after_tick}).second) continue;
       wire::Put put(out[to]);
       put(j);
-      put(box->published_after_tick);
-      put(box->prediction);
+      put_box(put, *box);
     }
   }
   exchange_with_others(transport, out, [&](wire::Reader& in) {
     const auto j = in.get<int>();
-    const auto published_after_tick = in.get<int>();
-    Prediction prediction;
-    wire::Get get(in);
-    get(prediction);
-    // The positions and bounding sphere are computed here as the sender computed
-    // them: the same code on the same bits.
-    auto box = std::make_shared<Mailbox>(
-        post(*r.agents[static_cast<std::size_t>(j)].dynamics, std::move(prediction)));
-    box->published_after_tick = published_after_tick;
-    arrived[{j, published_after_tick}] = std::move(box);
+    auto box = get_box(in, *r.agents[static_cast<std::size_t>(j)].dynamics);
+    arrived[{j, box->published_after_tick}] = std::move(box);
   });
 }
 
@@ -400,17 +412,38 @@ void share_refusals(Transport& transport, const std::vector<int>& due_mine,
 }
 
 void move_controllers(Transport& transport, const std::vector<int>& from,
-                      const std::vector<int>& to, std::vector<Agent>& agents) {
+                      const std::vector<int>& to, std::vector<Agent>& agents, LocalAgents* local) {
   std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
   for (std::size_t i = 0; i < agents.size(); ++i) {
     if (from[i] != transport.process() || to[i] == from[i]) continue;
     wire::Writer state;
     agents[i].controller->save_state(state);
-    out[static_cast<std::size_t>(to[i])].put(static_cast<int>(i));
-    out[static_cast<std::size_t>(to[i])].put(state.bytes());
+    wire::Writer& w = out[static_cast<std::size_t>(to[i])];
+    w.put(static_cast<int>(i));
+    w.put(state.bytes());
+    if (!local) continue;
+    wire::Put put(w);
+    put(agents[i].state);
+    put(local->held[i]);
+    // Its broadcasts, which the owner holds whole, and the row of what it heard.
+    const auto kept = local->board.kept(static_cast<int>(i));
+    put(kept.size());
+    for (const auto& box : kept) put_box(put, *box);
+    const auto row = local->board.take_row(static_cast<int>(i));
+    put(row.size());
+    for (const auto& heard : row) {
+      put(heard.sender);
+      put_box(put, *heard.box);
+    }
+    for (const auto& held_there : local->halo.sent) put(held_there[i]);
+    // This process keeps its broadcasts, as those of an agent in its halo.
+    auto& here = local->halo.here;
+    here.insert(std::lower_bound(here.begin(), here.end(), static_cast<int>(i)),
+                static_cast<int>(i));
   }
   exchange_with_others(transport, out, [&](wire::Reader& in) {
-    Agent& agent = agents[static_cast<std::size_t>(in.get<int>())];
+    const auto i = in.get<int>();
+    Agent& agent = agents[static_cast<std::size_t>(i)];
     const std::string bytes = in.get_string();
     wire::Reader state(bytes);
     agent.controller->restore_state(state);
@@ -418,19 +451,177 @@ void move_controllers(Transport& transport, const std::vector<int>& from,
       throw Error("the controller '" + agent.controller->name() + "' of agent '" + agent.name +
                   "' read back less state than it saved (Controller::restore_state)");
     }
+    if (!local) return;
+    wire::Get get(in);
+    get(agent.state);
+    get(local->held[static_cast<std::size_t>(i)]);
+    for (auto k = in.get<std::size_t>(); k > 0; --k)
+      local->board.fill(i, get_box(in, *agent.dynamics));
+    std::vector<MessageBoard::Heard> row(in.get<std::size_t>());
+    for (auto& heard : row) {
+      heard.sender = in.get<int>();
+      heard.box = get_box(in, *agents[static_cast<std::size_t>(heard.sender)].dynamics);
+    }
+    local->board.set_row(i, std::move(row));
+    auto& sent = local->halo.sent;
+    for (std::size_t p = 0; p < sent.size(); ++p)
+      sent[p][static_cast<std::size_t>(i)] = in.get<int>();
+    sent[static_cast<std::size_t>(from[static_cast<std::size_t>(i)])][static_cast<std::size_t>(i)] =
+        local->board.kept(i).back()->published_after_tick;
+    auto& here = local->halo.here;
+    const auto at = std::lower_bound(here.begin(), here.end(), i);
+    if (at != here.end() && *at == i) here.erase(at);
+  });
+}
+
+Halo::Halo(int agent_count, const std::vector<int>& owner, int process, int process_count)
+    : sent(static_cast<std::size_t>(process_count),
+           std::vector<int>(static_cast<std::size_t>(agent_count), -1)) {
+  for (int j = 0; j < agent_count; ++j) {
+    if (owner[static_cast<std::size_t>(j)] != process) here.push_back(j);
+  }
+}
+
+namespace {
+
+// The box around a process's agents: low above high where it has none.
+struct Region {
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d high = -low;
+  // Whether p lies within reach_m of the box. The margin keeps every agent the network
+  // could carry to one inside it whatever the rounding of either distance.
+  bool within(const Eigen::Vector3d& p, double reach_m) const {
+    if ((low.array() > high.array()).any()) return false;
+    const Eigen::Vector3d outside = (low - p).cwiseMax(p - high).cwiseMax(0.0);
+    const double margin_m = reach_m * 1e-9 + 1e-9;
+    return outside.norm() <= reach_m + margin_m;
+  }
+};
+
+}  // namespace
+
+void share_halo(Transport& transport, const std::vector<int>& owner, double reach_m,
+                const std::vector<Eigen::Vector3d>& positions_m, std::vector<Agent>& agents,
+                MessageBoard& board, Halo& halo) {
+  const int me = transport.process();
+  const int n = static_cast<int>(agents.size());
+  Region mine;
+  for (int j = 0; j < n; ++j) {
+    if (owner[static_cast<std::size_t>(j)] != me) continue;
+    mine.low = mine.low.cwiseMin(positions_m[static_cast<std::size_t>(j)]);
+    mine.high = mine.high.cwiseMax(positions_m[static_cast<std::size_t>(j)]);
+  }
+  wire::Writer region;
+  for (int a = 0; a < 3; ++a) region.put(mine.low[a]);
+  for (int a = 0; a < 3; ++a) region.put(mine.high[a]);
+  std::vector<Region> regions;
+  for (const std::string& bytes : transport.all_gather(region.bytes())) {
+    wire::Reader in(bytes);
+    Region& r = regions.emplace_back();
+    for (int a = 0; a < 3; ++a) r.low[a] = in.get<double>();
+    for (int a = 0; a < 3; ++a) r.high[a] = in.get<double>();
+  }
+  std::vector<wire::Writer> out(regions.size());
+  for (int j = 0; j < n; ++j) {
+    if (owner[static_cast<std::size_t>(j)] != me) continue;
+    std::vector<std::shared_ptr<const Mailbox>> kept;
+    for (std::size_t p = 0; p < regions.size(); ++p) {
+      if (static_cast<int>(p) == me) continue;
+      int& held_after_tick = halo.sent[p][static_cast<std::size_t>(j)];
+      if (!regions[p].within(positions_m[static_cast<std::size_t>(j)], reach_m)) {
+        held_after_tick = Halo::nothing;
+        continue;
+      }
+      if (kept.empty()) kept = board.kept(j);
+      wire::Put put(out[p]);
+      put(j);
+      put(agents[static_cast<std::size_t>(j)].state);
+      const auto first_new = std::find_if(kept.begin(), kept.end(), [&](const auto& box) {
+        return box->published_after_tick > held_after_tick;
+      });
+      put(static_cast<std::size_t>(kept.end() - first_new));
+      for (auto it = first_new; it != kept.end(); ++it) {
+        SKEIN_ASSERT(*it, "an agent's owner holds its broadcasts whole");
+        put_box(put, **it);
+        held_after_tick = (*it)->published_after_tick;
+      }
+    }
+  }
+  std::vector<int> was_here = std::move(halo.here);
+  halo.here.clear();
+  exchange_with_others(transport, out, [&](wire::Reader& in) {
+    const auto j = in.get<int>();
+    Agent& agent = agents[static_cast<std::size_t>(j)];
+    wire::Get get(in);
+    get(agent.state);
+    halo.here.push_back(j);
+    for (auto k = in.get<std::size_t>(); k > 0; --k) {
+      board.fill(j, get_box(in, *agent.dynamics));
+      ++halo.broadcasts_received;
+    }
+  });
+  std::sort(halo.here.begin(), halo.here.end());
+  // An agent that left the halo cannot be heard here: its broadcasts go (what a receiver
+  // here heard of them stays with it).
+  std::vector<int> left;
+  std::set_difference(was_here.begin(), was_here.end(), halo.here.begin(), halo.here.end(),
+                      std::back_inserter(left));
+  for (const int j : left) board.forget_contents(j);
+}
+
+void share_positions(Transport& transport, const std::vector<int>& owner,
+                     std::vector<Eigen::Vector3d>& positions_m) {
+  wire::Writer out;
+  for (std::size_t j = 0; j < owner.size(); ++j) {
+    if (owner[j] != transport.process()) continue;
+    out.put(static_cast<int>(j));
+    for (int a = 0; a < 3; ++a) out.put(positions_m[j][a]);
+  }
+  gather_from_others(transport, out, [&](wire::Reader& in) {
+    auto& p = positions_m[static_cast<std::size_t>(in.get<int>())];
+    for (int a = 0; a < 3; ++a) p[a] = in.get<double>();
+  });
+}
+
+bool any_process(Transport& transport, bool mine) {
+  const auto all = transport.all_gather(std::string(1, mine ? '1' : '0'));
+  return std::any_of(all.begin(), all.end(), [](const std::string& flag) { return flag == "1"; });
+}
+
+void gather_heard(Transport& transport, const std::vector<int>& owner, const MessageBoard& board,
+                  RunRecord& record) {
+  const std::size_t n = owner.size();
+  record.heard_ever.assign(n, {});
+  std::vector<wire::Writer> out(static_cast<std::size_t>(transport.process_count()));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (owner[i] != transport.process()) continue;
+    auto& senders = record.heard_ever[i];
+    for (const auto& heard : board.heard_by(static_cast<int>(i))) senders.push_back(heard.sender);
+    if (transport.process() == 0) continue;
+    wire::Put put(out[0]);
+    put(static_cast<int>(i));
+    put(senders);
+  }
+  exchange_with_others(transport, out, [&](wire::Reader& in) {
+    const auto i = static_cast<std::size_t>(in.get<int>());
+    wire::Get get(in);
+    get(record.heard_ever[i]);
   });
 }
 
 void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine,
-                   const std::vector<Agent>& agents, RunRecord& record) {
+                   const std::vector<Agent>& agents, bool local, RunRecord& record) {
   wire::Writer out;
-  // Every rank stepped every agent itself: the same build on the same kind of machine
-  // gives the same bits, and a rank whose arithmetic differs (another CPU or libm) is
-  // caught here rather than writing a run that is not the one-process run.
-  const std::uint64_t final_states_hash = states_hash(agents);
+  // Where every rank stepped every agent itself, the same build on the same kind of
+  // machine gives the same bits, and a rank whose arithmetic differs (another CPU or
+  // libm) is caught here rather than writing a run that is not the one-process run. In a
+  // local run each rank holds only its own agents' states.
+  const std::uint64_t final_states_hash = local ? 0 : states_hash(agents);
   out.put(final_states_hash);
   out.put(record.predictions_delivered);
   out.put(record.predictions_culled);
+  out.put(record.messages_delivered);
+  out.put(record.messages_lost);
   out.put(mine.agents_at_end);
   out.put(mine.bytes_sent);
   out.put(mine.record_bytes_sent);
@@ -438,6 +629,10 @@ void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine,
   const auto all = transport.all_gather(out.bytes());
   record.predictions_delivered = 0;
   record.predictions_culled = 0;
+  if (local) {
+    record.messages_delivered = 0;
+    record.messages_lost = 0;
+  }
   record.bytes_exchanged = 0;
   record.process_shares.clear();
   for (std::size_t p = 0; p < all.size(); ++p) {
@@ -446,11 +641,17 @@ void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine,
       throw Error("process " + std::to_string(p) + " of " + std::to_string(all.size()) +
                   " ended the run in other states than process " +
                   std::to_string(transport.process()) +
-                  ": every process steps every agent, so all must run the same build of "
+                  ": every process steps every agent here, so all must run the same build of "
                   "skein on the same kind of processor, with the same libraries");
     }
     record.predictions_delivered += in.get<long long>();
     record.predictions_culled += in.get<long long>();
+    const auto delivered = in.get<long long>();
+    const auto lost = in.get<long long>();
+    if (local) {
+      record.messages_delivered += delivered;
+      record.messages_lost += lost;
+    }
     RunRecord::ProcessShare& share = record.process_shares.emplace_back();
     share.agents_at_end = in.get<int>();
     share.bytes_sent = in.get<long long>();

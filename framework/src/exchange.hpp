@@ -86,16 +86,68 @@ void gather_tracks(Transport& transport, const std::vector<std::vector<TickRun>>
 void share_refusals(Transport& transport, const std::vector<int>& due_mine,
                     std::vector<std::string>& refusals);
 
+// A local run (dmpc_loop.cpp): on a network with a reach, each process steps and hears
+// for its own agents alone, and keeps of the others' only those within the network's
+// reach of its own (its halo).
+//
+// What a process tells the others of its agents at each decision tick, and knows of
+// theirs.
+struct Halo {
+  static constexpr int nothing = -2;  // no broadcast of the agent held there
+  // [process][agent], for this process's agents: the publication time of the newest of
+  // its broadcasts that process holds, or `nothing` (out of its halo at the last
+  // exchange).
+  std::vector<std::vector<int>> sent;
+  std::vector<int> here;              // the others' agents in this process's halo, in id order
+  long long broadcasts_received = 0;  // over the run
+  // At the start every process holds every initial broadcast (it computed them), and
+  // every other agent counts as in its halo until the first exchange says otherwise.
+  Halo(int agent_count, const std::vector<int>& owner, int process, int process_count);
+};
+
+// Each process sends every other the states of its agents within `reach_m` of that
+// process's agents (the box around them), with the broadcasts of theirs it does not
+// hold yet; each learns its halo's states (into `agents`) and broadcasts (into the
+// board), and forgets the broadcasts of agents that left it.
+void share_halo(Transport& transport, const std::vector<int>& owner, double reach_m,
+                const std::vector<Eigen::Vector3d>& positions_m, std::vector<Agent>& agents,
+                MessageBoard& board, Halo& halo);
+
+// Every process learns where every agent is, from its owner (to redo the partition).
+void share_positions(Transport& transport, const std::vector<int>& owner,
+                     std::vector<Eigen::Vector3d>& positions_m);
+
+// Whether some process's flag is set.
+bool any_process(Transport& transport, bool mine);
+
+// What a moving agent takes along in a local run besides its controller's state: its
+// state, the control it holds, its broadcasts and what it heard as a receiver.
+// What each process holds of its broadcasts goes with it too (Halo::sent), so the new
+// owner sends each only what it lacks; the old owner holds them all, as a halo agent.
+struct LocalAgents {
+  MessageBoard& board;
+  std::vector<Eigen::VectorXd>& held;
+  Halo& halo;
+};
+
 // Agents whose owner changes from `from` to `to` (per agent: the process) move: each
 // old owner sends its controllers' state (Controller::save_state), and each new owner
-// reads it into its own copy of the controller.
+// reads it into its own copy of the controller. In a local run (`local`), the rest of
+// the agent goes too.
 void move_controllers(Transport& transport, const std::vector<int>& from,
-                      const std::vector<int>& to, std::vector<Agent>& agents);
+                      const std::vector<int>& to, std::vector<Agent>& agents,
+                      LocalAgents* local = nullptr);
+
+// In a local run, process 0 learns whom each receiver heard (RunRecord::heard_ever)
+// from the process that owns it at the end.
+void gather_heard(Transport& transport, const std::vector<int>& owner, const MessageBoard& board,
+                  RunRecord& record);
 
 // At the end, the tallies each process kept for its own receivers, summed, and each
-// process's share (`mine`: this one's); throws Error if another process ended with its
-// agents in other states.
+// process's share (`mine`: this one's). Where every process stepped every agent
+// (`local` false) it throws Error if another ended with its agents in other states; in
+// a local run the messages delivered and lost are summed too.
 void share_tallies(Transport& transport, const RunRecord::ProcessShare& mine,
-                   const std::vector<Agent>& agents, RunRecord& record);
+                   const std::vector<Agent>& agents, bool local, RunRecord& record);
 
 }  // namespace skein

@@ -1,6 +1,9 @@
 #include "message_board.hpp"
 
 #include <algorithm>
+#include <utility>
+
+#include "skein/framework/error.hpp"
 
 namespace skein {
 
@@ -17,24 +20,70 @@ MessageBoard::MessageBoard(int agent_count, const FaultModel* faults)
       delay_steps_(faults ? faults->delay_steps() : 0),
       depth_(delay_steps_ + 2),
       sent_(static_cast<std::size_t>(agent_count) * static_cast<std::size_t>(depth_)),
+      sent_after_tick_(sent_.size(), -1),
       published_(static_cast<std::size_t>(agent_count), 0),
       known_(static_cast<std::size_t>(agent_count)) {}
 
 void MessageBoard::publish(int sender, std::shared_ptr<const Mailbox> box) {
+  const int after_tick = box->published_after_tick;
+  publish_unseen(sender, after_tick);
   int& count = published_[static_cast<std::size_t>(sender)];
-  sent_[static_cast<std::size_t>(sender) * depth_ + count % depth_] = std::move(box);
+  sent_[static_cast<std::size_t>(sender) * depth_ + (count - 1) % depth_] = std::move(box);
+}
+
+void MessageBoard::publish_unseen(int sender, int after_tick) {
+  int& count = published_[static_cast<std::size_t>(sender)];
+  const std::size_t slot = static_cast<std::size_t>(sender) * depth_ + count % depth_;
+  sent_[slot].reset();
+  sent_after_tick_[slot] = after_tick;
   ++count;
 }
 
-const std::shared_ptr<const Mailbox>* MessageBoard::newest_arrived_slot(int sender, int tick,
-                                                                        int period_ticks) const {
+void MessageBoard::fill(int sender, std::shared_ptr<const Mailbox> box) {
   const int count = published_[static_cast<std::size_t>(sender)];
   const std::size_t base = static_cast<std::size_t>(sender) * depth_;
-  for (int k = count - 1; k >= 0 && k >= count - depth_; --k) {
-    const auto& box = sent_[base + static_cast<std::size_t>(k % depth_)];
-    if (box->published_after_tick + delay_steps_ * period_ticks < tick) return &box;
+  for (int k = std::max(0, count - depth_); k < count; ++k) {
+    const std::size_t slot = base + static_cast<std::size_t>(k % depth_);
+    if (sent_after_tick_[slot] == box->published_after_tick) {
+      sent_[slot] = std::move(box);
+      return;
+    }
   }
-  return nullptr;
+}
+
+void MessageBoard::forget_contents(int sender) {
+  const std::size_t base = static_cast<std::size_t>(sender) * depth_;
+  for (std::size_t k = base; k < base + static_cast<std::size_t>(depth_); ++k) sent_[k].reset();
+}
+
+std::vector<std::shared_ptr<const Mailbox>> MessageBoard::kept(int sender) const {
+  const int count = published_[static_cast<std::size_t>(sender)];
+  const std::size_t base = static_cast<std::size_t>(sender) * depth_;
+  std::vector<std::shared_ptr<const Mailbox>> boxes;
+  for (int k = std::max(0, count - depth_); k < count; ++k) {
+    boxes.push_back(sent_[base + static_cast<std::size_t>(k % depth_)]);
+  }
+  return boxes;
+}
+
+std::vector<MessageBoard::Heard> MessageBoard::take_row(int receiver) {
+  return std::exchange(known_[static_cast<std::size_t>(receiver)], {});
+}
+
+void MessageBoard::set_row(int receiver, std::vector<Heard> row) {
+  known_[static_cast<std::size_t>(receiver)] = std::move(row);
+}
+
+std::ptrdiff_t MessageBoard::newest_arrived_slot(int sender, int tick, int period_ticks) const {
+  const int count = published_[static_cast<std::size_t>(sender)];
+  const auto base = static_cast<std::ptrdiff_t>(sender) * depth_;
+  for (int k = count - 1; k >= 0 && k >= count - depth_; --k) {
+    const std::ptrdiff_t slot = base + k % depth_;
+    if (sent_after_tick_[static_cast<std::size_t>(slot)] + delay_steps_ * period_ticks < tick) {
+      return slot;
+    }
+  }
+  return -1;
 }
 
 namespace {
@@ -60,31 +109,33 @@ const Mailbox* MessageBoard::hear(int receiver, int sender, int tick, int period
   const auto at = first_not_below(known, sender);
   const bool heard = at != known.end() && at->sender == sender;
   const Mailbox* was = heard ? at->box.get() : nullptr;
-  const auto* arrived_slot = newest_arrived_slot(sender, tick, period_ticks);
-  const Mailbox* arrived = arrived_slot ? arrived_slot->get() : nullptr;
-  if (!arrived || (was && arrived->published_after_tick <= was->published_after_tick)) return was;
+  const std::ptrdiff_t slot = newest_arrived_slot(sender, tick, period_ticks);
+  if (slot < 0) return was;
+  const int arrived_after_tick = sent_after_tick_[static_cast<std::size_t>(slot)];
+  if (was && arrived_after_tick <= was->published_after_tick) return was;
   const bool lost =
-      !carried ||
-      (faults_ && faults_->lost(sender, receiver, 2LL * (arrived->published_after_tick + 1)));
+      !carried || (faults_ && faults_->lost(sender, receiver, 2LL * (arrived_after_tick + 1)));
   if (lost) {
     ++lost_;
     return was;
   }
+  const std::shared_ptr<const Mailbox>& arrived = sent_[static_cast<std::size_t>(slot)];
+  SKEIN_ASSERT(arrived, "a broadcast a receiver here can hear has its contents here");
   ++delivered_;
   if (heard) {
-    at->box = *arrived_slot;
+    at->box = arrived;
   } else {
-    known.insert(at, Heard{sender, *arrived_slot});
+    known.insert(at, Heard{sender, arrived});
   }
-  return arrived;
+  return arrived.get();
 }
 
 void MessageBoard::out_of_reach(int receiver, int tick, int period_ticks,
                                 std::span<const int> asked) {
   long long unheard = arrived_count(tick, period_ticks);
-  if (newest_arrived(receiver, tick, period_ticks)) --unheard;
+  if (arrived(receiver, tick, period_ticks)) --unheard;
   for (const int sender : asked) {
-    if (newest_arrived(sender, tick, period_ticks)) --unheard;
+    if (arrived(sender, tick, period_ticks)) --unheard;
   }
   lost_ += unheard;
 }
@@ -99,7 +150,7 @@ long long MessageBoard::arrived_count(int tick, int period_ticks) {
   }
   long long count = 0;
   for (std::size_t sender = 0; sender < published_.size(); ++sender) {
-    if (newest_arrived(static_cast<int>(sender), tick, period_ticks)) ++count;
+    if (arrived(static_cast<int>(sender), tick, period_ticks)) ++count;
   }
   arrived_counts_.emplace_back(period_ticks, count);
   return count;
@@ -107,7 +158,8 @@ long long MessageBoard::arrived_count(int tick, int period_ticks) {
 
 bool MessageBoard::current(int receiver, int sender, int tick, int period_ticks) const {
   const Heard* heard = find(receiver, sender);
-  if (!heard || heard->box.get() != newest_arrived(sender, tick, period_ticks)) return false;
+  const std::ptrdiff_t slot = newest_arrived_slot(sender, tick, period_ticks);
+  if (!heard || slot < 0 || heard->box != sent_[static_cast<std::size_t>(slot)]) return false;
   // Where messages can be lost, silence does not tell a sender that dropped out (and
   // flies on its committed plan) from one whose newer broadcast was lost: only this
   // round's broadcast is current word. Where none is ever lost, silence means the

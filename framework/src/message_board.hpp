@@ -12,6 +12,7 @@
 // What a receiver heard is kept for the senders it heard, in id order, not as a row of
 // the whole fleet: on a network with a reach (network.hpp) that is its neighbours, past
 // and present.
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <span>
@@ -53,6 +54,19 @@ class MessageBoard {
   MessageBoard(int agent_count, const FaultModel* faults);
 
   void publish(int sender, std::shared_ptr<const Mailbox> box);
+  // A broadcast published at `after_tick` whose contents this board does not hold (a
+  // sender far from every receiver here, in a run whose processes keep only what their
+  // own receivers can hear): its time still counts, for the messages it makes lost.
+  void publish_unseen(int sender, int after_tick);
+  // The contents of one of the sender's broadcasts that publish_unseen announced, now
+  // that some receiver here may hear it; a broadcast no longer among the last it keeps
+  // is not needed and is dropped.
+  void fill(int sender, std::shared_ptr<const Mailbox> box);
+  // Forgets the contents of the sender's broadcasts (their times stay): no receiver here
+  // can hear them. What a receiver heard already stays with it.
+  void forget_contents(int sender);
+  // The sender's broadcasts this board keeps, oldest first (null: contents not held).
+  std::vector<std::shared_ptr<const Mailbox>> kept(int sender) const;
   // What `receiver`, deciding at `tick` every `period_ticks`, knows of `sender` after
   // this tick's delivery (null if it never heard it); `carried` is the network's word
   // on whether the pair can hear each other now.
@@ -78,18 +92,19 @@ class MessageBoard {
   const std::vector<Heard>& heard_by(int receiver) const {
     return known_[static_cast<std::size_t>(receiver)];
   }
+  // A receiver's row, for the process it moves to: taken whole from here, set there.
+  std::vector<Heard> take_row(int receiver);
+  void set_row(int receiver, std::vector<Heard> row);
 
   long long delivered() const { return delivered_; }
   long long lost() const { return lost_; }
 
  private:
-  // The newest of the sender's broadcasts that has arrived at `tick` for a receiver
-  // deciding every `period_ticks`, or null.
-  const std::shared_ptr<const Mailbox>* newest_arrived_slot(int sender, int tick,
-                                                            int period_ticks) const;
-  const Mailbox* newest_arrived(int sender, int tick, int period_ticks) const {
-    const auto* slot = newest_arrived_slot(sender, tick, period_ticks);
-    return slot ? slot->get() : nullptr;
+  // The slot of the newest of the sender's broadcasts that has arrived at `tick` for a
+  // receiver deciding every `period_ticks` (its contents may be held elsewhere), or -1.
+  std::ptrdiff_t newest_arrived_slot(int sender, int tick, int period_ticks) const;
+  bool arrived(int sender, int tick, int period_ticks) const {
+    return newest_arrived_slot(sender, tick, period_ticks) >= 0;
   }
   const Heard* find(int receiver, int sender) const;
   // How many senders have some broadcast arrived at `tick` for a receiver deciding every
@@ -103,6 +118,7 @@ class MessageBoard {
   // depth_] (a deque a sender would cost a block of half a kilobyte, fleet-wide).
   int depth_ = 2;
   std::vector<std::shared_ptr<const Mailbox>> sent_;
+  std::vector<int> sent_after_tick_;       // each slot's publication time, held or not
   std::vector<int> published_;             // [sender]: how many broadcasts it published
   std::vector<std::vector<Heard>> known_;  // [receiver], by sender id
   int counted_tick_ = -1;

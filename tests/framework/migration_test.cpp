@@ -72,9 +72,15 @@ class Rememberer final : public Controller {
   long long words_ = 0;
 };
 
+// How the files hear each other: everyone, or within a range under lost and late
+// messages and a dropout, where each rank steps and hears for its own agents alone (a
+// local run, dmpc_loop.cpp).
+enum class Hearing { everyone, within_range };
+
 // Two files of 12 fly through each other along x, so that the partition's halves trade
 // agents as they cross; the partition is redone every decision.
-DmpcLoop crossing_files(Carry carry, std::shared_ptr<Transport> transport) {
+DmpcLoop crossing_files(Carry carry, std::shared_ptr<Transport> transport,
+                        Hearing hearing = Hearing::everyone) {
   auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(2.0, 9.0);
   std::vector<Agent> agents;
   for (int i = 0; i < 24; ++i) {
@@ -86,7 +92,19 @@ DmpcLoop crossing_files(Carry carry, std::shared_ptr<Transport> transport) {
   LoopSettings settings = testing::loop_settings(0.1, 12.0, 5, 1);
   settings.transport = std::move(transport);
   settings.repartition_every_s = 0.5;
-  return DmpcLoop(std::move(agents), nullptr, settings);
+  std::unique_ptr<Network> network;
+  if (hearing == Hearing::within_range) {
+    network = std::make_unique<RangeLimitedNetwork>(15.0);
+    FaultSettings faults;
+    faults.message_loss_probability = 0.2;
+    faults.delay_steps = 1;
+    faults.dropouts.push_back({"r5", 4.0, ""});
+    std::vector<std::string> names;
+    for (const Agent& agent : agents) names.push_back(agent.name);
+    settings.faults = std::make_shared<FaultModel>(faults, 3, names,
+                                                   std::vector<std::string>(agents.size(), "wing"));
+  }
+  return DmpcLoop(std::move(agents), std::move(network), settings);
 }
 
 // The run on `ranks` thread ranks; every rank's record must be the same, and rank 0's
@@ -96,7 +114,7 @@ struct SharedFlight {
   std::vector<std::string> errors;
 };
 
-SharedFlight fly_shared(int ranks, Carry carry) {
+SharedFlight fly_shared(int ranks, Carry carry, Hearing hearing = Hearing::everyone) {
   testing::ThreadRanks group(ranks);
   std::vector<RunRecord> records(static_cast<std::size_t>(ranks));
   SharedFlight flight;
@@ -105,7 +123,8 @@ SharedFlight fly_shared(int ranks, Carry carry) {
   for (int r = 0; r < ranks; ++r) {
     workers.emplace_back([&, r] {
       try {
-        records[static_cast<std::size_t>(r)] = crossing_files(carry, group.transport(r)).run();
+        records[static_cast<std::size_t>(r)] =
+            crossing_files(carry, group.transport(r), hearing).run();
       } catch (const Error& error) {
         flight.errors[static_cast<std::size_t>(r)] = error.what();
       }
@@ -129,6 +148,19 @@ TEST(Migration, AgentsTakeTheirControllersStateToTheirNewRank) {
     const SharedFlight shared = fly_shared(ranks, Carry::everything);
     EXPECT_TRUE(testing::same_run(shared.record, alone)) << ranks << " ranks";
     // The files cross: a good share of the fleet changes rank, some more than once.
+    EXPECT_GE(shared.record.agents_moved, 12) << ranks << " ranks";
+  }
+}
+
+// In a local run a moving agent also takes its state, the control it holds, its
+// broadcasts and what it heard; the ranks it leaves and joins then learn of it as of
+// any agent of their halo.
+TEST(Migration, AgentsOfALocalRunTakeWhatTheyHeardToTheirNewRank) {
+  const RunRecord alone = crossing_files(Carry::everything, nullptr, Hearing::within_range).run();
+  EXPECT_GT(alone.messages_lost, 0);
+  for (const int ranks : {2, 3, 4}) {
+    const SharedFlight shared = fly_shared(ranks, Carry::everything, Hearing::within_range);
+    EXPECT_TRUE(testing::same_run(shared.record, alone)) << ranks << " ranks";
     EXPECT_GE(shared.record.agents_moved, 12) << ranks << " ranks";
   }
 }

@@ -199,6 +199,43 @@ TEST(SharedRun, IsExactForAFleetOnALossyRangeNetwork) {
   EXPECT_GT(halo, 0);
 }
 
+// A local run (dmpc_loop.cpp): on a range network each rank steps and hears for its own
+// wings alone and learns only the wings within range of its own, its halo. Here the
+// wings move between ranks (two groups swap sides) with their controllers, their
+// broadcasts and what they heard, under lost and late messages and the leader lost;
+// on 2, 3 and 4 ranks it is one process's run.
+TEST(SharedRun, IsExactWhileAgentsMoveBetweenRanksOfALocalRun) {
+  const long long halo = expect_shared_runs_exact(
+      "scenarios/group-swap.yaml",
+      {"duration_s=12", "safety=none", "network={type: range, range_m: 120}",
+       "processes.repartition_every_s=0.5", "problem.leader_timeout_s=1",
+       "faults={message_loss_probability: 0.2, delay_steps: 1, leader_loss_s: 1}"},
+      kMovingShapes, Moves::some);
+  EXPECT_GT(halo, 0);
+}
+
+// In a fleet spread wider than the network's range, each rank learns the broadcasts of
+// the others' wings near its own only: fewer than half of what it would learn of all.
+TEST(SharedRun, ALocalRunLearnsTheBroadcastsOfItsHaloOnly) {
+  const Scenario scenario =
+      load_scenario(testing::source_path("scenarios/fleet-100.yaml"),
+                    {"duration_s=2", "network={type: range, range_m: 120}",
+                     "faults={message_loss_probability: 0.2, delay_steps: 1}"});
+  const RunOutcome alone =
+      ScenarioRun(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2).run();
+  // Every decision publishes a broadcast.
+  const auto published = static_cast<long long>(alone.record.decisions.size());
+  for (const int ranks : {2, 4}) {
+    const SharedRun shared = run_shared(scenario, ranks, 1);
+    const std::string what = "fleet-100 on " + std::to_string(ranks) + " ranks";
+    expect_same_outcome(shared.outcome, alone, what);
+    for (const auto& share : shared.outcome.record.process_shares) {
+      EXPECT_GT(share.halo_predictions, 0) << what;
+      EXPECT_LT(share.halo_predictions, published / 2) << what;
+    }
+  }
+}
+
 // Every rank steps every agent itself, so ranks whose arithmetic differs (another
 // processor or libm; here, another speed limit on rank 1) must fail the run, not
 // write one rank's view of it. Culling is off so that the ranks, disagreeing about

@@ -142,7 +142,17 @@ inline ::testing::AssertionResult part_of_run(const RunRecord& whole, const RunR
   if (!none(part.states) || !none(part.controls) || !none(part.positions_m)) {
     return ::testing::AssertionFailure() << "the part kept samples it sent to process 0";
   }
+  // In a local run a part holds only the rows of whom its own receivers heard.
+  if (part.heard_ever.size() != whole.heard_ever.size()) {
+    return ::testing::AssertionFailure() << "who heard whom has another size";
+  }
+  for (std::size_t i = 0; i < part.heard_ever.size(); ++i) {
+    if (!part.heard_ever[i].empty() && part.heard_ever[i] != whole.heard_ever[i]) {
+      return ::testing::AssertionFailure() << "whom agent " << i << " heard differs";
+    }
+  }
   RunRecord rest = part;
+  rest.heard_ever = whole.heard_ever;
   rest.decisions = whole.decisions;
   rest.states = whole.states;
   rest.controls = whole.controls;

@@ -13,11 +13,12 @@
 //
 // Determinism: the stream of agent i at its controller step k is seeded with
 // derive_seed(seed, i, k), and agents share no mutable state, so a run is the same for
-// any thread count, and for any number of processes sharing it (transport.hpp): each
-// process steps every agent, and only the owner of an agent runs its controller (an
-// agent moving to another owner takes its controller's state) and records its decisions
-// and samples; process 0 gathers them at the end, so its record is the one process's
-// (RunRecord::holds_whole_run).
+// any thread count, and for any number of processes sharing it (transport.hpp): only the
+// owner of an agent runs its controller (an agent moving to another owner takes its
+// controller's state) and records its decisions and samples; process 0 gathers them at
+// the end, so its record is the one process's (RunRecord::holds_whole_run). On a
+// network with a reach (without the safety scheme) the owner alone steps the agent and
+// follows what it hears; otherwise every process steps every agent.
 #include <cstdint>
 #include <memory>
 #include <vector>

@@ -91,13 +91,16 @@ struct RunRecord {
     // process 0 at the end (RunRecord::holds_whole_run); the rest went during the
     // decision steps.
     long long record_bytes_sent = 0;
-    long long halo_predictions = 0;  // predictions of other processes' agents its receivers
-                                     // needed, sent to it, over the run
+    // Predictions of other processes' agents sent to it over the run: those its receivers
+    // needed, or on a network with a reach (without the safety scheme) the new
+    // broadcasts of the agents within reach of its own, its halo.
+    long long halo_predictions = 0;
   };
   std::vector<ProcessShare> process_shares;
   // heard_ever[i]: the agents i heard some broadcast of during the run, ascending (a wing
   // that never heard its leader had nothing to form on). Kept per receiver for the
-  // senders it heard, not as a table of every pair.
+  // senders it heard, not as a table of every pair. Where a run was shared on a network
+  // with a reach, the processes other than 0 hold only the rows of their own agents.
   std::vector<std::vector<int>> heard_ever;
 
   // Whether `receiver` heard some broadcast of `sender` during the run.

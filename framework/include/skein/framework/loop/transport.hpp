@@ -2,13 +2,19 @@
 // Transport: how the processes of one run share what their agents decide.
 //
 // A run's agents may be decided in several processes (MPI ranks, on one machine or
-// many). Every process builds the whole scenario and steps every agent, but runs only
-// the controllers of the agents it owns (which agents those are changes as the partition
-// is redone, LoopSettings::repartition_every_s); after each decision the DMPC loop hands what
-// the others must know (each decision's control and record, the metadata of each
-// broadcast, and the predictions a process's own receivers need) to the transport,
-// and receives the others'. The loop does not know how the bytes travel: in one
-// process (the default) there is nobody to send to, and nothing is serialised.
+// many). Every process builds the whole scenario, but runs only the controllers of the
+// agents it owns (which agents those are changes as the partition is redone,
+// LoopSettings::repartition_every_s). At each decision the DMPC loop hands the transport
+// what the others must know and receives theirs:
+// - on a network with a reach, without the safety scheme (a local run), each process
+//   steps and hears for its own agents alone, and sends each other process the states
+//   and new broadcasts of its agents within the network's reach of that process's
+//   agents (its halo);
+// - otherwise every process steps every agent, from each decision's control and the
+//   metadata of each broadcast that every process learns, and is sent the predictions
+//   its own receivers need.
+// The loop does not know how the bytes travel: in one process (the default) there is
+// nobody to send to, and nothing is serialised.
 //
 // Both exchanges are collective: every process calls them in the same order, as the
 // loop does (the same run, the same ticks, the same phases).
