@@ -173,36 +173,31 @@ add_test(NAME install.plugin_unicycle
           -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_plugin.cmake)
 set_tests_properties(install.plugin_unicycle PROPERTIES TIMEOUT 300)
 
-# Runs shared between MPI ranks (tests/mpi): 2 and 3 ranks on this machine, each run
-# byte-identical to one process's, and the ways a shared run ends early. Select them
-# with `ctest -L mpi`.
+# Runs shared between MPI ranks (tests/mpi): each run byte-identical to one process's
+# on 2 and 3 ranks, or ("moving") on 2, 3 and 4 ranks (oversubscribed here) with the
+# partition redone every decision so that agents move between them, and the ways a
+# shared run ends early. Select them with `ctest -L mpi`.
 if(SKEIN_WITH_MPI)
+  # The moving runs: wings taking over the lead after the leader is lost, and two groups
+  # swapping sides on a range network, where each rank steps and hears for its own
+  # agents alone (a local run).
   set(skein_mpi_runs
-    "table7_10|scenarios/table7-10.yaml|--set|duration_s=15"
-    "faults|scenarios/table7-10.yaml|--solver|de|--set|duration_s=10|--set|faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 2, solver_failure_probability: 0.2}"
-    "safety|scenarios/crossing-wings.yaml|--set|safety=verified|--set|duration_s=20"
-    "mission|scenarios/paper-sim3.yaml"
-    "range_network|scenarios/rendezvous-4.yaml|--set|network={type: range, range_m: 6}")
+    "same|table7_10|scenarios/table7-10.yaml|--set|duration_s=15"
+    "same|faults|scenarios/table7-10.yaml|--solver|de|--set|duration_s=10|--set|faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 2, solver_failure_probability: 0.2}"
+    "same|safety|scenarios/crossing-wings.yaml|--set|safety=verified|--set|duration_s=20"
+    "same|mission|scenarios/paper-sim3.yaml"
+    "same|range_network|scenarios/rendezvous-4.yaml|--set|network={type: range, range_m: 6}"
+    "moving|moving_agents|scenarios/table7-10.yaml|--solver|pre-dmpc-de|--set|duration_s=10|--set|processes.repartition_every_s=0.5|--set|problem.leader_timeout_s=1|--set|faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 1}"
+    "moving|local_moving_agents|scenarios/group-swap.yaml|--set|safety=none|--set|duration_s=12|--set|network={type: range, range_m: 120}|--set|processes.repartition_every_s=0.5|--set|problem.leader_timeout_s=1|--set|faults={message_loss_probability: 0.2, delay_steps: 1, leader_loss_s: 1}")
   foreach(run IN LISTS skein_mpi_runs)
     string(REPLACE "|" ";" words "${run}")
-    list(POP_FRONT words name scenario)
+    list(POP_FRONT words kind name scenario)
+    set(moving)
+    if(kind STREQUAL "moving")
+      set(moving "SHAPES=2x1 3x1 4x1" MOVES=1)
+    endif()
     add_test(NAME mpi.byte_identity.${name}
-      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/byte_identity.sh $<TARGET_FILE:skein> ${SKEIN_MPIEXEC}
-              ${CMAKE_CURRENT_BINARY_DIR}/mpi/${name} ${PROJECT_SOURCE_DIR}/${scenario} ${words})
-    set_tests_properties(mpi.byte_identity.${name} PROPERTIES LABELS mpi TIMEOUT 600)
-  endforeach()
-  # Agents moving between 2, 3 and 4 ranks (oversubscribed here) as the partition is
-  # redone every decision: wings taking over the lead after the leader is lost, and two
-  # groups swapping sides on a range network, where each rank steps and hears for its
-  # own agents alone (a local run).
-  set(skein_mpi_moving_runs
-    "moving_agents|scenarios/table7-10.yaml|--solver|pre-dmpc-de|--set|duration_s=10|--set|processes.repartition_every_s=0.5|--set|problem.leader_timeout_s=1|--set|faults={message_loss_probability: 0.3, delay_steps: 1, leader_loss_s: 1}"
-    "local_moving_agents|scenarios/group-swap.yaml|--set|safety=none|--set|duration_s=12|--set|network={type: range, range_m: 120}|--set|processes.repartition_every_s=0.5|--set|problem.leader_timeout_s=1|--set|faults={message_loss_probability: 0.2, delay_steps: 1, leader_loss_s: 1}")
-  foreach(run IN LISTS skein_mpi_moving_runs)
-    string(REPLACE "|" ";" words "${run}")
-    list(POP_FRONT words name scenario)
-    add_test(NAME mpi.byte_identity.${name}
-      COMMAND ${CMAKE_COMMAND} -E env "SHAPES=2x1 3x1 4x1" MOVES=1
+      COMMAND ${CMAKE_COMMAND} -E env ${moving}
               ${CMAKE_CURRENT_SOURCE_DIR}/mpi/byte_identity.sh $<TARGET_FILE:skein> ${SKEIN_MPIEXEC}
               ${CMAKE_CURRENT_BINARY_DIR}/mpi/${name} ${PROJECT_SOURCE_DIR}/${scenario} ${words})
     set_tests_properties(mpi.byte_identity.${name} PROPERTIES LABELS mpi TIMEOUT 600)

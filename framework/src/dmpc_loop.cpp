@@ -577,10 +577,7 @@ void DmpcLoop::Run::record_and_advance(int tick) {
 
 RunRecord DmpcLoop::Run::finish() {
   RunRecord& record = record_.record();
-  if (local_) {
-    // Each process followed its own receivers' hearing.
-    gather_heard(transport_, loop_.owner_, board_, record);
-  } else {
+  if (!local_) {
     // Every process followed every receiver's hearing, so each knows who heard whom.
     record.heard_ever.resize(static_cast<std::size_t>(n_));
     for (int i = 0; i < n_; ++i) {
@@ -595,6 +592,8 @@ RunRecord DmpcLoop::Run::finish() {
         static_cast<int>(std::count(loop_.owner_.begin(), loop_.owner_.end(), here_));
     mine.halo_predictions = local_ ? halo_->broadcasts_received : halo_predictions_;
     const long long before_records = transport_.bytes_sent();
+    // In a local run each process followed its own receivers' hearing.
+    if (local_) gather_heard(transport_, loop_.owner_, board_, record);
     gather_tracks(transport_, record_.tick_runs(), record);
     gather_decisions(transport_, record_.decision_order(), record);
     mine.bytes_sent = transport_.bytes_sent();

@@ -236,10 +236,10 @@ TEST(SharedRun, ALocalRunLearnsTheBroadcastsOfItsHaloOnly) {
   }
 }
 
-// Every rank steps every agent itself, so ranks whose arithmetic differs (another
-// processor or libm; here, another speed limit on rank 1) must fail the run, not
-// write one rank's view of it. Culling is off so that the ranks, disagreeing about
-// where the agents are, still agree about which predictions to send.
+// On an all-to-all network every rank steps every agent itself, so ranks whose
+// arithmetic differs (another processor or libm; here, another speed limit on rank 1)
+// must fail the run, not write one rank's view of it. Culling is off so that the ranks, disagreeing
+// about where the agents are, still agree about which predictions to send.
 TEST(SharedRun, RanksThatStepDifferentlyFailTheRun) {
   const std::vector<std::string> sets = {"duration_s=4", "network.culling=false"};
   std::vector<std::string> slower = sets;

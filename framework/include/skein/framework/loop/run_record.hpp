@@ -87,7 +87,8 @@ struct RunRecord {
   struct ProcessShare {
     int agents_at_end = 0;           // the agents it owned when the run ended
     long long bytes_sent = 0;        // to the other processes, over the run
-    // Of bytes_sent, the records of its agents (their decisions and samples), sent to
+    // Of bytes_sent, the records of its agents (their decisions and samples, and in a
+    // run on a network with a reach whom they heard), sent to
     // process 0 at the end (RunRecord::holds_whole_run); the rest went during the
     // decision steps.
     long long record_bytes_sent = 0;
