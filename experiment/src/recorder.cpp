@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <unordered_map>
 
 #include <nlohmann/json.hpp>
@@ -42,7 +43,7 @@ void write_series(const fs::path& file, const RunRecord& record, const std::vect
   // Agents may have different dynamics: the header is the union, first agent's order.
   std::vector<std::string> columns;
   for (const auto& agent : record.agents) {
-    for (const auto& name : states ? agent.state_names : agent.control_names) {
+    for (const auto& name : *(states ? agent.state_names : agent.control_names)) {
       bool seen = false;
       for (const auto& existing : columns) seen = seen || existing == name;
       if (!seen) columns.push_back(name);
@@ -53,7 +54,7 @@ void write_series(const fs::path& file, const RunRecord& record, const std::vect
   out << '\n';
   for (int t = 0; t < record.tick_count(); ++t) {
     for (const auto& agent : record.agents) {
-      const auto& names = states ? agent.state_names : agent.control_names;
+      const auto& names = *(states ? agent.state_names : agent.control_names);
       const Track::View values = series[agent.id][t];
       out << text::shortest(record.times_s[t]) << ',' << agent.id << ',' << field(agent.name);
       for (const auto& column : columns) {
@@ -206,8 +207,9 @@ nlohmann::ordered_json final_states_json(const RunRecord& record) {
     nlohmann::ordered_json state = nlohmann::ordered_json::object();
     if (record.tick_count() > 0) {
       const Track::View x = record.states[agent.id].back();
-      for (std::size_t c = 0; c < agent.state_names.size(); ++c) {
-        state[agent.state_names[c]] = x[static_cast<Eigen::Index>(c)];
+      const std::vector<std::string>& names = *agent.state_names;
+      for (std::size_t c = 0; c < names.size(); ++c) {
+        state[names[c]] = x[static_cast<Eigen::Index>(c)];
       }
     }
     final_states.push_back(
@@ -222,7 +224,10 @@ void check_run_directory_target(const fs::path& directory) {
   check_output_directory(directory, "summary.json");
 }
 
-std::string summary_json(const RunOutcome& outcome, const std::string& command_line) {
+namespace {
+
+nlohmann::ordered_json summary_document(const RunOutcome& outcome,
+                                        const std::string& command_line) {
   const RunRecord& record = outcome.record;
   // Ordered: the metrics stay in the plugin's order, as report.html lists them.
   nlohmann::ordered_json summary;
@@ -266,7 +271,13 @@ std::string summary_json(const RunOutcome& outcome, const std::string& command_l
   summary["headline"] = headline_json(outcome.headline);
   add_metrics(summary, outcome);
   summary["final_states"] = final_states_json(record);
-  return summary.dump(2) + "\n";
+  return summary;
+}
+
+}  // namespace
+
+std::string summary_json(const RunOutcome& outcome, const std::string& command_line) {
+  return summary_document(outcome, command_line).dump(2) + "\n";
 }
 
 void write_run_files(const fs::path& directory, const RunOutcome& outcome,
@@ -287,7 +298,14 @@ void write_run_files(const fs::path& directory, const RunOutcome& outcome,
   }
   write_metric_table(directory / "step_times.csv", step_times);
   write_text_file(directory / "scenario.yaml", outcome.scenario_yaml);
-  write_text_file(directory / "summary.json", summary_json(outcome, command_line));
+  {
+    // Streamed, as summary_json() has it: at 100 000 vehicles the text is 66 MB, and
+    // building it whole would hold it twice while it grows.
+    const fs::path file = directory / "summary.json";
+    auto out = open_for_writing(file);
+    out << std::setw(2) << summary_document(outcome, command_line) << '\n';
+    finish(out, file);
+  }
   write_report(directory);
 }
 

@@ -15,33 +15,35 @@ namespace {
 
 class FormationInstance final : public ProblemInstance, public HeadlineSource {
  public:
-  explicit FormationInstance(Config config) : config_(std::move(config)) {
-    if (const MissionSettings* mission = config_.mission()) {
+  explicit FormationInstance(Config config)
+      : config_(std::make_shared<const Config>(std::move(config))) {
+    if (const MissionSettings* mission = config_->mission()) {
       mission_ = std::make_shared<const MissionSettings>(*mission);
     }
   }
 
   std::vector<AgentSetup> agents() const override { return make_agents(config_, mission_); }
   std::vector<Metric> metrics(const RunRecord& record) const override {
-    return formation_metrics(config_, record);
+    return formation_metrics(*config_, record);
   }
   MetricTable step_metrics(const RunRecord& record) const override {
-    return formation_step_metrics(config_, record);
+    return formation_step_metrics(*config_, record);
   }
   std::vector<std::string> warnings(const RunRecord& record) const override {
-    return formation_warnings(config_, record);
+    return formation_warnings(*config_, record);
   }
   std::vector<HeadlineResult> headline(const RunRecord& record,
                                        const std::vector<Metric>& metrics) const override {
-    return formation_headline(config_, record, metrics);
+    return formation_headline(*config_, record, metrics);
   }
   // D is the collision radius (the metrics' "ticks below D"); the floor min_altitude_m.
   SafetyDefaults safety_defaults() const override {
-    return {config_.collision_radius_m, config_.min_altitude_m, PositionSelector{0, 1, 2}};
+    return {config_->collision_radius_m, config_->min_altitude_m, PositionSelector{0, 1, 2}};
   }
 
  private:
-  Config config_;
+  // Shared with the takeover's costs (one copy: 17 MB at 100 000 vehicles).
+  std::shared_ptr<const Config> config_;
   // Shared by every vehicle's mission controller.
   std::shared_ptr<const MissionSettings> mission_;
 };

@@ -205,14 +205,15 @@ std::vector<Vehicle> read_vehicles(const FormationKeys& keys, const ScenarioNode
   return out;
 }
 
-std::vector<AgentSetup> make_agents(const Config& config,
+std::vector<AgentSetup> make_agents(const std::shared_ptr<const Config>& shared_config,
                                     const std::shared_ptr<const MissionSettings>& mission) {
+  const Config& config = *shared_config;
   SKEIN_ASSERT(std::holds_alternative<Mission>(config.phase) == (mission != nullptr),
                "a mission's settings exactly with a mission");
   // Filled with each agent's cost as the scenario leaves it, when its controller is made.
   std::shared_ptr<TakeoverCosts> takeover;
   if (std::holds_alternative<NoPhase>(config.phase)) {
-    takeover = std::make_shared<TakeoverCosts>(std::make_shared<const Config>(config));
+    takeover = std::make_shared<TakeoverCosts>(shared_config);
   }
   std::vector<AgentSetup> out;
   for (std::size_t i = 0; i < config.vehicles.size(); ++i) {

@@ -27,7 +27,7 @@ std::vector<Vehicle> read_vehicles(const FormationKeys& keys, const ScenarioNode
 // One AgentSetup per vehicle; a mission's controllers share `mission`, which is given
 // exactly when the phase is a Mission. Without a phase, every vehicle's MPC controller
 // flies inside a LeaderTakeover.
-std::vector<AgentSetup> make_agents(const Config& config,
+std::vector<AgentSetup> make_agents(const std::shared_ptr<const Config>& shared_config,
                                     const std::shared_ptr<const MissionSettings>& mission);
 
 }  // namespace skein::formation

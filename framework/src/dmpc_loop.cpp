@@ -5,6 +5,10 @@
 #include <cmath>
 #include <optional>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -45,6 +49,15 @@ std::vector<double> neighbours_at(const Network& network,
   }
   return neighbours;
 }
+
+// What a process keeps of a run once its ticks are over: the record of its own agents,
+// and what merging the processes' parts needs (DmpcLoop::run).
+struct OwnPart {
+  RecordBuilder record;
+  bool local = false;                  // the run was local (DmpcLoop::Run)
+  RunRecord::ProcessShare share;       // this process's, but for the bytes it sent
+  long long bytes_before_records = 0;  // sent before the record's parts
+};
 
 }  // namespace
 
@@ -131,7 +144,9 @@ class DmpcLoop::Run {
   // from the controls every process knows (with the safety scheme, by its committed
   // plan), so all hold the same states.
   void record_and_advance(int tick);
-  RunRecord finish();
+  // The messages' tallies and whom each receiver heard, then this process's part of the
+  // record; in a local run process 0 learns here whom the others' receivers heard.
+  OwnPart finish();
 
  private:
   bool mine(int agent) const { return loop_.owner_[static_cast<std::size_t>(agent)] == here_; }
@@ -152,8 +167,15 @@ class DmpcLoop::Run {
   void deliver(int i, int tick);
   // Cuts receiver i's windows of what deliver() planned, into its input.
   void hand_windows(int i, int tick);
+  // Where each agent's input, view and decision are kept: in a run that follows every
+  // agent, at its id (the exchanges read them so); in a local run only this process's
+  // own agents have them, so that a process keeps no decision's room (about 400 B) for
+  // each of the others'. Redone when agents move.
+  void assign_slots();
+  ControlInput& input_of(int i) { return inputs_[static_cast<std::size_t>(slot_[i])]; }
+  ReceiverView& view_of(int i) { return views_[static_cast<std::size_t>(slot_[i])]; }
+  ControlDecision& decision_of(int i) { return decisions_[static_cast<std::size_t>(slot_[i])]; }
 
-  const std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
   DmpcLoop& loop_;
   const int n_;
   const double base_;
@@ -172,6 +194,9 @@ class DmpcLoop::Run {
   // This tick's: every agent deciding, in id order, and those this process decides.
   std::vector<int> due_;
   std::vector<int> due_mine_;
+  // Per agent: where its input, view and decision of this tick are kept (assign_slots),
+  // or -1.
+  std::vector<int> slot_;
   std::vector<ControlInput> inputs_;
   std::vector<ReceiverView> views_;
   std::vector<ControlDecision> decisions_;
@@ -226,9 +251,7 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
       dropped_(n_, 0),
       arena_(loop.settings_.threads > 0 ? loop.settings_.threads
                                         : tbb::this_task_arena::max_concurrency()),
-      inputs_(n_),
-      views_(n_),
-      decisions_(n_),
+      slot_(n_),
       solved_(n_, 0),
       posted_(n_),
       positions_now_(n_),
@@ -239,6 +262,7 @@ DmpcLoop::Run::Run(DmpcLoop& loop)
     halo_.emplace(n_, loop.owner_, here_, transport_.process_count());
     known_.assign(static_cast<std::size_t>(n_), 1);
   }
+  assign_slots();
   for (const Agent& agent : loop.agents_) {
     // Every process computes every initial broadcast (from the start states it shares),
     // so these are whole everywhere.
@@ -275,7 +299,16 @@ void DmpcLoop::Run::repartition(int tick) {
   if (local_) books.emplace(LocalAgents{board_, held_, *halo_});
   move_controllers(transport_, loop_.owner_, owner, loop_.agents_, books ? &*books : nullptr);
   loop_.owner_ = std::move(owner);
+  if (local_) assign_slots();
   record_.record().agents_moved += moved;
+}
+
+void DmpcLoop::Run::assign_slots() {
+  int count = 0;
+  for (int i = 0; i < n_; ++i) slot_[i] = !local_ || mine(i) ? count++ : -1;
+  inputs_.resize(static_cast<std::size_t>(count));
+  views_.resize(static_cast<std::size_t>(count));
+  decisions_.resize(static_cast<std::size_t>(count));
 }
 
 void DmpcLoop::Run::drop_outs(int tick) {
@@ -336,7 +369,9 @@ void DmpcLoop::Run::hear(int tick) {
 
 void DmpcLoop::Run::prepare_input(int i, int tick) {
   due_.push_back(i);
-  ControlInput& input = inputs_[i];
+  delivery_ranges_[i] = {0, 0};
+  if (slot_[i] < 0) return;  // another process's agent, in a local run
+  ControlInput& input = input_of(i);
   input.agent_id = i;
   input.step = tick / loop_.ticks_per_decision_[i];
   input.time_s = tick * base_;
@@ -349,7 +384,6 @@ void DmpcLoop::Run::prepare_input(int i, int tick) {
   }
   input.neighbours.clear();
   input.heard.clear();
-  delivery_ranges_[i] = {0, 0};
 }
 
 // What receiver i hears this tick from every sender, through the network and the fault
@@ -362,7 +396,7 @@ void DmpcLoop::Run::listen(int i, int tick) {
   const auto horizon = agent.controller->prediction_horizon();
   if (!horizon) return;
   const bool own = mine(i);
-  ControlInput& input = inputs_[i];
+  ControlInput& input = input_of(i);
   const int period = loop_.ticks_per_decision_[i];
   const Eigen::Vector3d here = positions_now_[i];
   gather_senders(i);
@@ -376,7 +410,7 @@ void DmpcLoop::Run::listen(int i, int tick) {
   }
   if (reach_) board_.out_of_reach(i, tick, period, senders_);
   if (!own) return;
-  views_[i] = receiver_view(agent, *horizon, input, here, loop_.settings_.neighbour_culling);
+  view_of(i) = receiver_view(agent, *horizon, input, here, loop_.settings_.neighbour_culling);
   if (!shared_ || local_) deliver(i, tick);
 }
 
@@ -410,7 +444,7 @@ void DmpcLoop::Run::deliver(int i, int tick) {
   const auto first = static_cast<int>(deliveries_.size());
   for (const auto& [j, heard] : heard_boxes_[shared_ ? i : 0]) {
     std::optional<WindowLayout> layout;
-    if (views_[i].culls(*heard, loop_.agents_[j], agent, clock, j, layout)) {
+    if (view_of(i).culls(*heard, loop_.agents_[j], agent, clock, j, layout)) {
       ++record.predictions_culled;
       continue;
     }
@@ -438,7 +472,7 @@ void DmpcLoop::Run::hand_windows(int i, int tick) {
   const Agent& agent = loop_.agents_[i];
   const auto horizon = agent.controller->prediction_horizon();  // the clock refers to it
   const WindowClock clock = window_clock(*horizon, tick, base_);
-  auto& neighbours = inputs_[i].neighbours;
+  auto& neighbours = input_of(i).neighbours;
   neighbours.reserve(static_cast<std::size_t>(end - first));
   for (int k = first; k < end; ++k) {
     Delivery& d = deliveries_[static_cast<std::size_t>(k)];
@@ -456,14 +490,15 @@ void DmpcLoop::Run::decide(int tick) {
       const int i = due_mine_[slot];
       const Agent& agent = loop_.agents_[i];
       hand_windows(i, tick);
-      decisions_[i] = agent.controller->decide(inputs_[i]);
+      ControlDecision& decision = decision_of(i);
+      decision = agent.controller->decide(input_of(i));
       // Its windows are read by nothing else: they go, with their memory.
-      std::vector<NeighbourPrediction>().swap(inputs_[i].neighbours);
-      decisions_[i].solve = recorded_solve(std::move(decisions_[i].solve));
-      solved_[i] = decisions_[i].solve.has_value() ? 1 : 0;
+      std::vector<NeighbourPrediction>().swap(input_of(i).neighbours);
+      decision.solve = recorded_solve(std::move(decision.solve));
+      solved_[i] = decision.solve.has_value() ? 1 : 0;
       if (!verified_) {
         posted_[i] =
-            std::make_shared<Mailbox>(post(*agent.dynamics, std::move(decisions_[i].broadcast)));
+            std::make_shared<Mailbox>(post(*agent.dynamics, std::move(decision.broadcast)));
         posted_[i]->published_after_tick = tick;
       }
     });
@@ -490,7 +525,7 @@ void DmpcLoop::Run::verify(int tick) {
   arena_.execute([&] {
     tbb::parallel_for(std::size_t{0}, due_.size(), [&](std::size_t slot) {
       const int i = due_[slot];
-      verified_->roll_out(i, loop_.agents_[i], decisions_[i].proposal, inputs_[i].step, tick,
+      verified_->roll_out(i, loop_.agents_[i], decision_of(i).proposal, input_of(i).step, tick,
                           delay);
     });
     tbb::parallel_for(std::size_t{0}, due_mine_.size(), [&](std::size_t slot) {
@@ -526,7 +561,7 @@ void DmpcLoop::Run::adopt_and_publish(int tick) {
       board_.publish_unseen(i, tick);  // its contents reach the halos that need them
       continue;
     }
-    ControlDecision& decision = decisions_[i];
+    ControlDecision& decision = decision_of(i);
     Agent& agent = loop_.agents_[i];
     bool refused = false;
     if (verified_) {
@@ -549,7 +584,7 @@ void DmpcLoop::Run::adopt_and_publish(int tick) {
     }
     if (!mine(i)) continue;
     const auto heard = static_cast<int>(board_.heard_by(i).size());
-    record_.decision(agent, tick, inputs_[i], std::move(decision), refused, heard);
+    record_.decision(agent, tick, input_of(i), std::move(decision), refused, heard);
   }
 }
 
@@ -575,7 +610,7 @@ void DmpcLoop::Run::record_and_advance(int tick) {
   }
 }
 
-RunRecord DmpcLoop::Run::finish() {
+OwnPart DmpcLoop::Run::finish() {
   RunRecord& record = record_.record();
   if (!local_) {
     // Every process followed every receiver's hearing, so each knows who heard whom.
@@ -586,46 +621,75 @@ RunRecord DmpcLoop::Run::finish() {
   }
   record.messages_delivered = board_.delivered();
   record.messages_lost = board_.lost();
+  RunRecord::ProcessShare mine;
+  long long before_records = 0;
   if (shared_) {
-    RunRecord::ProcessShare mine;
     mine.agents_at_end =
         static_cast<int>(std::count(loop_.owner_.begin(), loop_.owner_.end(), here_));
     mine.halo_predictions = local_ ? halo_->broadcasts_received : halo_predictions_;
-    const long long before_records = transport_.bytes_sent();
+    before_records = transport_.bytes_sent();
     // In a local run each process followed its own receivers' hearing.
     if (local_) gather_heard(transport_, loop_.owner_, board_, record);
-    gather_tracks(transport_, record_.tick_runs(), record);
-    gather_decisions(transport_, record_.decision_order(), record);
-    mine.bytes_sent = transport_.bytes_sent();
-    mine.record_bytes_sent = mine.bytes_sent - before_records;
-    share_tallies(transport_, mine, loop_.agents_, local_, record);
   }
-  record.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  return {std::move(record_), local_, mine, before_records};
+}
+
+namespace {
+
+// Process 0 gathers the others' parts of the record into the whole (the others keep
+// theirs), and every process learns the tallies and each one's share.
+RunRecord merge_parts(Transport& transport, const std::vector<Agent>& agents, OwnPart part) {
+  RunRecord& record = part.record.record();
+  if (transport.process_count() == 1) return std::move(record);
+  gather_tracks(transport, part.record.tick_runs(), record);
+  gather_decisions(transport, part.record.decision_order(), record);
+  part.share.bytes_sent = transport.bytes_sent();
+  part.share.record_bytes_sent = part.share.bytes_sent - part.bytes_before_records;
+  share_tallies(transport, part.share, agents, part.local, record);
   return std::move(record);
 }
+
+}  // namespace
 
 RunRecord DmpcLoop::run(LoopObserver* observer) {
   if (has_run_) throw Error("DmpcLoop::run was already called; build a new loop for another run");
   has_run_ = true;
-  Run run(*this);
-  for (int tick = 0; tick <= tick_count_; ++tick) {
-    const auto tick_start = std::chrono::steady_clock::now();
-    run.repartition(tick);
-    run.drop_outs(tick);
-    if (run.anyone_due(tick)) {
-      run.hear(tick);
-      const auto decide_start = std::chrono::steady_clock::now();
-      run.decide(tick);
-      run.verify(tick);
-      run.time_decision_step(tick, decide_start);
-      run.adopt_and_publish(tick);
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::optional<OwnPart> part;
+  {
+    Run run(*this);
+    for (int tick = 0; tick <= tick_count_; ++tick) {
+      const auto tick_start = std::chrono::steady_clock::now();
+      run.repartition(tick);
+      run.drop_outs(tick);
+      if (run.anyone_due(tick)) {
+        run.hear(tick);
+        const auto decide_start = std::chrono::steady_clock::now();
+        run.decide(tick);
+        run.verify(tick);
+        run.time_decision_step(tick, decide_start);
+        run.adopt_and_publish(tick);
+      }
+      run.record_and_advance(tick);
+      run.time_loop_work(tick_start);
+      if (observer) observer->on_tick(tick, tick_count_, tick * settings_.base_period_s);
     }
-    run.record_and_advance(tick);
-    run.time_loop_work(tick_start);
-    if (observer) observer->on_tick(tick, tick_count_, tick * settings_.base_period_s);
+    part.emplace(run.finish());
   }
-  return run.finish();
+  // The run's boards, broadcasts and scratch are gone, and without keep_controllers the
+  // controllers go too, before process 0 gathers the whole record into their room.
+  if (!settings_.keep_controllers) {
+    for (Agent& agent : agents_) agent.controller.reset();
+  }
+#ifdef __GLIBC__
+  // glibc keeps what was freed for reuse, spread over the heap in small pieces; the
+  // record's larger blocks would take fresh pages beside it.
+  if (transport_->process_count() > 1) malloc_trim(0);
+#endif
+  RunRecord record = merge_parts(*transport_, agents_, std::move(*part));
+  record.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return record;
 }
 
 }  // namespace skein

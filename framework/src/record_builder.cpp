@@ -38,9 +38,18 @@ RecordBuilder::RecordBuilder(const std::vector<Agent>& agents, int tick_count,
   most_decisions /= static_cast<std::size_t>(std::max(processes, 1));
   record_.decisions.reserve(most_decisions);
   order_.reserve(most_decisions);
+  // A fleet's dynamics name their states and controls in a few ways at most.
+  std::vector<NameList> distinct;
+  const auto one_list = [&](std::vector<std::string> names) {
+    for (const auto& known : distinct) {
+      if (*known == names) return known;
+    }
+    return distinct.emplace_back(name_list(std::move(names)));
+  };
   for (const Agent& agent : agents) {
-    record_.agents.push_back({agent.id, agent.name, agent.role, agent.dynamics->state_names(),
-                              agent.dynamics->control_names()});
+    record_.agents.push_back({agent.id, agent.name, agent.role,
+                              one_list(agent.dynamics->state_names()),
+                              one_list(agent.dynamics->control_names())});
   }
 }
 

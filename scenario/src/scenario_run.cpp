@@ -225,6 +225,8 @@ ScenarioRun::ScenarioRun(const Scenario& scenario, const PluginRegistry& plugins
   settings.repartition_every_s = scenario.processes.repartition_every_s;
   settings.safety = safety;
   settings.neighbour_culling = scenario.network.culling;
+  // Nothing reads a controller after the run here; the record takes their room.
+  settings.keep_controllers = false;
   settings.faults = make_faults(scenario, agents);
   if (settings.faults) outcome_.faults = describe(scenario.faults);
   auto network = make_network(scenario.network);

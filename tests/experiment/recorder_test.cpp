@@ -66,6 +66,8 @@ TEST(Recorder, FilesParseBackToWhatWasRecorded) {
   EXPECT_EQ(summary["decisions"]["solves"], 1);
   EXPECT_EQ(summary["final_states"][1]["name"], "b, the second");
   EXPECT_EQ(testing::read_text(run / "scenario.yaml"), "name: tiny\n");
+  // The file is streamed; it is the text summary_json() gives, byte for byte.
+  EXPECT_EQ(testing::read_text(run / "summary.json"), summary_json(outcome, "skein run tiny.yaml"));
 }
 
 TEST(Recorder, QuotesNamesThatContainCommas) {

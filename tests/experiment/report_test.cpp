@@ -57,7 +57,8 @@ TEST(ResultText, MetricValuesReadWithoutBinaryNoise) {
 
 RunRecord two_agents_closest_at(double distance_m, double time_s) {
   RunRecord r;
-  r.agents = {{0, "a", "leader", {"x_m"}, {"u"}}, {1, "b", "wing", {"x_m"}, {"u"}}};
+  r.agents = {{0, "a", "leader", name_list({"x_m"}), name_list({"u"})},
+              {1, "b", "wing", name_list({"x_m"}), name_list({"u"})}};
   r.times_s = {0.0, time_s};
   r.states = {{Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)},
               {Eigen::VectorXd::Zero(1), Eigen::VectorXd::Zero(1)}};

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "framework_support.hpp"
+#include "same_run.hpp"
 
 #include <limits>
 #include <mutex>
@@ -157,6 +158,39 @@ TEST(DmpcLoop, TheRecordHoldsLittleMoreThanItsRawDoubles) {
   // agent; the list was reserved for those and a dropout each.
   EXPECT_EQ(record.decisions.size(), std::size_t{agents} * 60);
   EXPECT_LE(record.decisions.capacity(), record.decisions.size() + agents);
+}
+
+// Agents of the same dynamics share one list of state names and one of control names.
+TEST(DmpcLoop, TheRecordNamesEveryAgentsStatesOnce) {
+  std::vector<MarkerController*> controllers;
+  DmpcLoop loop(marker_agents(3, 0.5, controllers), nullptr,
+                testing::loop_settings(0.1, 0.5, 1, 1));
+  const RunRecord record = loop.run();
+  ASSERT_EQ(record.agents.size(), 3u);
+  EXPECT_EQ(*record.agents[0].state_names,
+            testing::PlanarDoubleIntegrator(1.0, 10.0).state_names());
+  for (const AgentRecordInfo& agent : record.agents) {
+    EXPECT_EQ(agent.state_names.get(), record.agents[0].state_names.get());
+    EXPECT_EQ(agent.control_names.get(), record.agents[0].control_names.get());
+  }
+}
+
+// Without keep_controllers the loop lets the controllers go once the ticks are over, and
+// records the same run.
+TEST(DmpcLoop, ReleasesTheControllersAfterTheRunWhenAskedAndRecordsTheSame) {
+  std::vector<MarkerController*> kept_controllers;
+  std::vector<MarkerController*> released_controllers;
+  DmpcLoop kept(marker_agents(3, 0.5, kept_controllers), nullptr,
+                testing::loop_settings(0.1, 2.0, 1, 1));
+  LoopSettings settings = testing::loop_settings(0.1, 2.0, 1, 1);
+  settings.keep_controllers = false;
+  DmpcLoop released(marker_agents(3, 0.5, released_controllers), nullptr, settings);
+  const RunRecord a = kept.run();
+  const RunRecord b = released.run();
+  EXPECT_TRUE(testing::same_run(a, b));
+  for (const Agent& agent : kept.agents()) EXPECT_NE(agent.controller, nullptr);
+  for (const Agent& agent : released.agents()) EXPECT_EQ(agent.controller, nullptr);
+  ASSERT_EQ(kept_controllers[0]->heard.size(), 4u);  // still there to read
 }
 
 TEST(DmpcLoop, ControlsAreHeldBetweenDecisions) {

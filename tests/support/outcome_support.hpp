@@ -36,8 +36,8 @@ inline RunOutcome small_outcome() {
   outcome.horizon = {2, 0.1};
   outcome.network = "all-to-all";
   RunRecord& r = outcome.record;
-  r.agents = {{0, "a", "leader", {"x_m", "v_mps"}, {"a_mps2"}},
-              {1, "b, the second", "wing", {"x_m", "v_mps"}, {"a_mps2"}}};
+  r.agents = {{0, "a", "leader", name_list({"x_m", "v_mps"}), name_list({"a_mps2"})},
+              {1, "b, the second", "wing", name_list({"x_m", "v_mps"}), name_list({"a_mps2"})}};
   r.times_s = {0.0, 0.1};
   r.states = {{Eigen::Vector2d(0.1, 1.0 / 3.0), Eigen::Vector2d(0.2, 2.0 / 3.0)},
               {Eigen::Vector2d(5.0, -1e-17), Eigen::Vector2d(5.5, 1e300)}};

@@ -46,8 +46,8 @@ inline std::optional<std::string> agent_difference(const RunRecord& a, const Run
   for (int i = 0; i < a.agent_count(); ++i) {
     const AgentRecordInfo& x = a.agents[i];
     const AgentRecordInfo& y = b.agents[i];
-    if (x.id != y.id || x.name != y.name || x.role != y.role || x.state_names != y.state_names ||
-        x.control_names != y.control_names) {
+    if (x.id != y.id || x.name != y.name || x.role != y.role || *x.state_names != *y.state_names ||
+        *x.control_names != *y.control_names) {
       return "the description of agent " + std::to_string(i);
     }
     const std::string at = " of agent " + std::to_string(i) + " at tick ";

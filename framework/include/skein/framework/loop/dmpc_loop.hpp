@@ -58,6 +58,11 @@ struct LoopSettings {
   // (Controller::migrates); one whose controller cannot move stays where it started. The
   // run is the same either way: only where each decision is computed changes.
   double repartition_every_s = 5.0;
+  // Keep the controllers after run(), to read what they hold. False releases them once
+  // the ticks are over, before process 0 gathers the whole record: a large run's solvers
+  // keep buffers for every agent (about a sixth of its memory at 100 000 vehicles), and
+  // the record then takes their room instead of adding to it.
+  bool keep_controllers = true;
 };
 
 // Told about progress as the loop runs (progress displays, live plots).
@@ -81,8 +86,9 @@ class DmpcLoop {
   DmpcLoop(DmpcLoop&&) noexcept;
   DmpcLoop& operator=(DmpcLoop&&) noexcept;
 
-  // Runs the whole simulation once; the agents end in their final states, so a second
-  // call is an error (build a new loop).
+  // Runs the whole simulation once; the agents end in their final states (without their
+  // controllers unless LoopSettings::keep_controllers), so a second call is an error
+  // (build a new loop).
   RunRecord run(LoopObserver* observer = nullptr);
 
   int tick_count() const { return tick_count_; }

@@ -1,6 +1,7 @@
 #pragma once
 // RunRecord: everything a run produced, in memory; the Recorder writes it to a run
 // directory and plugins compute their metrics from it.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,12 +13,21 @@
 
 namespace skein {
 
+using NameList = std::shared_ptr<const std::vector<std::string>>;
+
+// A NameList, for a record built by hand (a test of a plugin's metrics).
+inline NameList name_list(std::vector<std::string> names) {
+  return std::make_shared<const std::vector<std::string>>(std::move(names));
+}
+
 struct AgentRecordInfo {
   int id = -1;
   std::string name;
   std::string role;
-  std::vector<std::string> state_names;
-  std::vector<std::string> control_names;
+  // Shared by every agent whose dynamics name them alike: one list, not one a vehicle
+  // (33 MB at 100 000 fixed wings).
+  NameList state_names;
+  NameList control_names;
 };
 
 // One controller decision of one agent.
