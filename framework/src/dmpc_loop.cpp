@@ -615,9 +615,7 @@ OwnPart DmpcLoop::Run::finish() {
   if (!local_) {
     // Every process followed every receiver's hearing, so each knows who heard whom.
     record.heard_ever.resize(static_cast<std::size_t>(n_));
-    for (int i = 0; i < n_; ++i) {
-      for (const auto& heard : board_.heard_by(i)) record.heard_ever[i].push_back(heard.sender);
-    }
+    for (int i = 0; i < n_; ++i) record.heard_ever[i] = board_.senders_heard(i);
   }
   record.messages_delivered = board_.delivered();
   record.messages_lost = board_.lost();

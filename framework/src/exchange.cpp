@@ -596,7 +596,7 @@ void gather_heard(Transport& transport, const std::vector<int>& owner, const Mes
   for (std::size_t i = 0; i < n; ++i) {
     if (owner[i] != transport.process()) continue;
     auto& senders = record.heard_ever[i];
-    for (const auto& heard : board.heard_by(static_cast<int>(i))) senders.push_back(heard.sender);
+    senders = board.senders_heard(static_cast<int>(i));
     if (transport.process() == 0) continue;
     wire::Put put(out[0]);
     put(static_cast<int>(i));

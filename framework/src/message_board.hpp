@@ -92,6 +92,13 @@ class MessageBoard {
   const std::vector<Heard>& heard_by(int receiver) const {
     return known_[static_cast<std::size_t>(receiver)];
   }
+  // The same senders, ids alone (RunRecord::heard_ever).
+  std::vector<int> senders_heard(int receiver) const {
+    std::vector<int> senders;
+    senders.reserve(heard_by(receiver).size());
+    for (const Heard& heard : heard_by(receiver)) senders.push_back(heard.sender);
+    return senders;
+  }
   // A receiver's row, for the process it moves to: taken whole from here, set there.
   std::vector<Heard> take_row(int receiver);
   void set_row(int receiver, std::vector<Heard> row);
