@@ -5,8 +5,13 @@
 #include <cmath>
 #include <optional>
 
-#ifdef __GLIBC__
+// glibc's malloc_trim, where glibc's allocator is the process's: a sanitizer's or a
+// preloaded allocator (jemalloc, tcmalloc) leaves glibc's arenas unused, and trimming
+// them then reads memory that was never set up.
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #include <malloc.h>
+extern "C" void* __libc_malloc(std::size_t size);
+#define SKEIN_TRIM_GLIBC_HEAP 1
 #endif
 
 #include <tbb/parallel_for.h>
@@ -52,6 +57,13 @@ std::vector<double> neighbours_at(const Network& network,
 
 // What a process keeps of a run once its ticks are over: the record of its own agents,
 // and what merging the processes' parts needs (DmpcLoop::run).
+void return_freed_memory() {
+#ifdef SKEIN_TRIM_GLIBC_HEAP
+  void* (*const in_use)(std::size_t) = &::malloc;
+  if (in_use == &__libc_malloc) malloc_trim(0);
+#endif
+}
+
 struct OwnPart {
   RecordBuilder record;
   bool local = false;                  // the run was local (DmpcLoop::Run)
@@ -169,7 +181,7 @@ class DmpcLoop::Run {
   void hand_windows(int i, int tick);
   // Where each agent's input, view and decision are kept: in a run that follows every
   // agent, at its id (the exchanges read them so); in a local run only this process's
-  // own agents have them, so that a process keeps no decision's room (about 400 B) for
+  // own agents have them, so that a process keeps no decision's room (about 480 B) for
   // each of the others'. Redone when agents move.
   void assign_slots();
   ControlInput& input_of(int i) { return inputs_[static_cast<std::size_t>(slot_[i])]; }
@@ -679,11 +691,9 @@ RunRecord DmpcLoop::run(LoopObserver* observer) {
   if (!settings_.keep_controllers) {
     for (Agent& agent : agents_) agent.controller.reset();
   }
-#ifdef __GLIBC__
   // glibc keeps what was freed for reuse, spread over the heap in small pieces; the
   // record's larger blocks would take fresh pages beside it.
-  if (transport_->process_count() > 1) malloc_trim(0);
-#endif
+  if (transport_->process_count() > 1) return_freed_memory();
   RunRecord record = merge_parts(*transport_, agents_, std::move(*part));
   record.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
