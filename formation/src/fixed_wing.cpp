@@ -72,4 +72,11 @@ std::optional<double> FixedWing::travel_bound_m(const Eigen::Ref<const Eigen::Ve
   return dt_s * (first_mps + (steps - 1) * limits_.max_speed_mps);
 }
 
+std::optional<ReachBound> FixedWing::reach_bound() const {
+  const double turn_radps =
+      std::hypot(limits_.max_heading_rate_radps, limits_.max_flight_path_rate_radps);
+  return ReachBound{limits_.max_speed_mps,
+                    limits_.max_acceleration_mps2 + limits_.max_speed_mps * turn_radps};
+}
+
 }  // namespace skein::formation

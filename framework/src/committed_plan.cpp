@@ -7,6 +7,15 @@
 
 namespace skein {
 
+BoundingSphere bounding_sphere(const Eigen::Matrix3Xd& positions_m) {
+  if (positions_m.cols() == 0) return {};
+  const Eigen::Vector3d low = positions_m.rowwise().minCoeff();
+  const Eigen::Vector3d high = positions_m.rowwise().maxCoeff();
+  BoundingSphere out{0.5 * (low + high), 0.0};
+  out.radius_m = (positions_m.colwise() - out.center_m).colwise().norm().maxCoeff();
+  return out;
+}
+
 CommittedPlan CommittedPlan::build(const Dynamics& dynamics, const Eigen::VectorXd& state,
                                    int start_tick, const Eigen::VectorXd& plan, int ticks_per_step,
                                    double base_period_s) {
@@ -49,6 +58,7 @@ CommittedPlan CommittedPlan::build(const Dynamics& dynamics, const Eigen::Vector
     out.states_.col(q) = states[q];
     out.positions_m_.col(q) = dynamics.position_m(states[q]);
   }
+  out.bound_ = bounding_sphere(out.positions_m_);
   out.controls_.resize(m, count - 1);
   for (Eigen::Index q = 0; q + 1 < count; ++q) out.controls_.col(q) = controls[q];
   return out;

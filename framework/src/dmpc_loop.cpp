@@ -55,8 +55,7 @@ std::vector<double> neighbours_at(const Network& network,
   return neighbours;
 }
 
-// What a process keeps of a run once its ticks are over: the record of its own agents,
-// and what merging the processes' parts needs (DmpcLoop::run).
+// Hands the heap's freed pages back to the system, where glibc's allocator is in use.
 void return_freed_memory() {
 #ifdef SKEIN_TRIM_GLIBC_HEAP
   void* (*const in_use)(std::size_t) = &::malloc;
@@ -64,6 +63,8 @@ void return_freed_memory() {
 #endif
 }
 
+// What a process keeps of a run once its ticks are over: the record of its own agents,
+// and what merging the processes' parts needs (DmpcLoop::run).
 struct OwnPart {
   RecordBuilder record;
   bool local = false;                  // the run was local (DmpcLoop::Run)
@@ -103,7 +104,14 @@ DmpcLoop::DmpcLoop(std::vector<Agent> agents, std::unique_ptr<Network> network,
         whole_ratio(settings_.repartition_every_s, settings_.base_period_s, "repartition_every_s");
   }
   if (settings_.safety.on()) {
-    verified_ = std::make_unique<VerifiedPlans>(agents_, settings_.safety, settings_.base_period_s);
+    const FaultModel* faults = settings_.faults.get();
+    VerifiedPlans::Delivery delivery;
+    delivery.delay_rounds = faults ? faults->delay_steps() : 0;
+    delivery.silence_means_stopped =
+        network_->delivers_everything() &&
+        (!faults || faults->settings().message_loss_probability == 0.0);
+    verified_ = std::make_unique<VerifiedPlans>(agents_, settings_.safety, settings_.base_period_s,
+                                                ticks_per_decision_, settings_.seed, delivery);
   }
 }
 
@@ -144,6 +152,11 @@ class DmpcLoop::Run {
   // The safety scheme: roll every proposal out to rest, then refuse those that break the
   // separation or the floor (safety.hpp).
   void verify(int tick);
+  // Whether the proposal `sender` makes at `tick` reaches `receiver` at once: the round's
+  // second message, which the network carries only within its reach and the fault model
+  // may lose like any other (its draw apart from the broadcasts'); a late one arrives
+  // after the round.
+  bool proposal_heard(int sender, int receiver, int tick) const;
   // Adopt or keep each plan, and publish this round's broadcasts, only after everyone
   // decided; record the decisions.
   void adopt_and_publish(int tick);
@@ -533,19 +546,28 @@ void DmpcLoop::Run::decide(int tick) {
 // agents are checked in parallel.
 void DmpcLoop::Run::verify(int tick) {
   if (!verified_) return;
-  const int delay = faults_ ? faults_->delay_steps() : 0;
   arena_.execute([&] {
     tbb::parallel_for(std::size_t{0}, due_.size(), [&](std::size_t slot) {
       const int i = due_[slot];
-      verified_->roll_out(i, loop_.agents_[i], decision_of(i).proposal, input_of(i).step, tick,
-                          delay);
+      verified_->roll_out(i, loop_.agents_[i], decision_of(i).proposal, tick);
     });
     tbb::parallel_for(std::size_t{0}, due_mine_.size(), [&](std::size_t slot) {
       const int i = due_mine_[slot];
-      verified_->check(i, board_, tick, loop_.ticks_per_decision_[i], loop_.agents_);
+      verified_->check(i, board_, tick, loop_.agents_,
+                       [&](int j) { return proposal_heard(j, i, tick); });
     });
   });
-  if (shared_ && !due_.empty()) share_refusals(transport_, due_mine_, verified_->refusals());
+  if (shared_ && !due_.empty()) {
+    share_refusals(transport_, due_mine_, verified_->refusals(), verified_->shares());
+  }
+}
+
+bool DmpcLoop::Run::proposal_heard(int sender, int receiver, int tick) const {
+  if (faults_ && (faults_->delay_steps() > 0 || faults_->lost(sender, receiver, 2LL * tick + 1))) {
+    return false;
+  }
+  return loop_.network_->delivers(sender, receiver, positions_now_[sender],
+                                  positions_now_[receiver]);
 }
 
 void DmpcLoop::Run::time_decision_step(int tick,
@@ -578,14 +600,21 @@ void DmpcLoop::Run::adopt_and_publish(int tick) {
     bool refused = false;
     if (verified_) {
       modes_[i] = decision.broadcast.mode;
-      if (!verified_->adopt(i)) {
-        // Kept: the committed plan flies on, and the controller warm-starts from it.
+      using Adoption = VerifiedPlans::Adoption;
+      const Adoption adopted = verified_->adopt(i, agent, tick);
+      if (adopted != Adoption::whole) {
+        // Kept, or a part adopted: the committed plan flies on, and the controller
+        // warm-starts from it.
         if (mine(i)) {
           const auto horizon = agent.controller->prediction_horizon();
           agent.controller->proposal_refused(
               agent.state, verified_->plan_from(i, tick, horizon->steps), tick * base_);
         }
-        if (decision.proposal) {
+        if (decision.proposal && mine(i) && adopted == Adoption::part) {
+          decision.events.push_back("safety_partial: adopted " +
+                                    number_text(100.0 * verified_->shares()[i]) +
+                                    " % of the way to a proposal that " + verified_->refusal(i));
+        } else if (decision.proposal) {
           refused = true;
           if (mine(i)) decision.events.push_back("safety_fallback: " + verified_->refusal(i));
         }

@@ -25,4 +25,6 @@ std::optional<double> Dynamics::travel_bound_m(const Eigen::Ref<const Eigen::Vec
   return std::nullopt;
 }
 
+std::optional<ReachBound> Dynamics::reach_bound() const { return std::nullopt; }
+
 }  // namespace skein

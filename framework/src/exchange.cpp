@@ -399,15 +399,17 @@ void gather_tracks(Transport& transport, const std::vector<std::vector<TickRun>>
 }
 
 void share_refusals(Transport& transport, const std::vector<int>& due_mine,
-                    std::vector<std::string>& refusals) {
+                    std::vector<std::string>& refusals, std::vector<double>& shares) {
   wire::Writer out;
   for (const int i : due_mine) {
     out.put(i);
     out.put(refusals[static_cast<std::size_t>(i)]);
+    out.put(shares[static_cast<std::size_t>(i)]);
   }
   gather_from_others(transport, out, [&](wire::Reader& in) {
     const auto i = in.get<int>();
     refusals[static_cast<std::size_t>(i)] = in.get_string();
+    shares[static_cast<std::size_t>(i)] = in.get<double>();
   });
 }
 

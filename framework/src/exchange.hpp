@@ -82,9 +82,10 @@ void gather_decisions(Transport& transport, const std::vector<long long>& order,
 void gather_tracks(Transport& transport, const std::vector<std::vector<TickRun>>& runs,
                    RunRecord& record, std::size_t round_bytes = gather_round_bytes);
 
-// Every process learns why each of the others' proposals was refused (empty: adopted).
+// Every process learns why each of the others' proposals was refused (empty: adopted),
+// and the share of it that passed the check (VerifiedPlans::shares).
 void share_refusals(Transport& transport, const std::vector<int>& due_mine,
-                    std::vector<std::string>& refusals);
+                    std::vector<std::string>& refusals, std::vector<double>& shares);
 
 // A local run (dmpc_loop.cpp): on a network with a reach, each process steps and hears
 // for its own agents alone, and keeps of the others' only those within the network's

@@ -9,10 +9,9 @@ namespace skein {
 
 void bound_positions(Mailbox& box) {
   if (box.positions_m.cols() == 0) return;
-  const Eigen::Vector3d low = box.positions_m.rowwise().minCoeff();
-  const Eigen::Vector3d high = box.positions_m.rowwise().maxCoeff();
-  box.bound_center_m = 0.5 * (low + high);
-  box.bound_radius_m = (box.positions_m.colwise() - box.bound_center_m).colwise().norm().maxCoeff();
+  const BoundingSphere sphere = bounding_sphere(box.positions_m);
+  box.bound_center_m = sphere.center_m;
+  box.bound_radius_m = sphere.radius_m;
 }
 
 MessageBoard::MessageBoard(int agent_count, const FaultModel* faults)
@@ -154,22 +153,6 @@ long long MessageBoard::arrived_count(int tick, int period_ticks) {
   }
   arrived_counts_.emplace_back(period_ticks, count);
   return count;
-}
-
-bool MessageBoard::current(int receiver, int sender, int tick, int period_ticks) const {
-  const Heard* heard = find(receiver, sender);
-  const std::ptrdiff_t slot = newest_arrived_slot(sender, tick, period_ticks);
-  if (!heard || slot < 0 || heard->box != sent_[static_cast<std::size_t>(slot)]) return false;
-  // Where messages can be lost, silence does not tell a sender that dropped out (and
-  // flies on its committed plan) from one whose newer broadcast was lost: only this
-  // round's broadcast is current word. Where none is ever lost, silence means the
-  // sender stopped, and its last broadcast stays current.
-  const bool lossy = faults_ && faults_->settings().message_loss_probability > 0.0;
-  return !lossy || heard->box->published_after_tick == tick - 1 - delay_steps_ * period_ticks;
-}
-
-bool MessageBoard::proposal_arrives(int sender, int receiver, int tick) const {
-  return !faults_ || !faults_->lost(sender, receiver, 2LL * tick + 1);
 }
 
 }  // namespace skein

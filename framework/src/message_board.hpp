@@ -71,12 +71,12 @@ class MessageBoard {
   // this tick's delivery (null if it never heard it); `carried` is the network's word
   // on whether the pair can hear each other now.
   const Mailbox* hear(int receiver, int sender, int tick, int period_ticks, bool carried);
-  // Whether what `receiver` knows of `sender` is the newest broadcast it could know at
-  // `tick`: the safety scheme adopts a plan only on current word from everyone.
-  bool current(int receiver, int sender, int tick, int period_ticks) const;
-  // Whether the proposal `sender` makes at `tick` reaches `receiver` (the scheme's
-  // second message of a round; the fault model may lose it like any other).
-  bool proposal_arrives(int sender, int receiver, int tick) const;
+  // What `receiver` heard last of `sender` (null if it never heard it): all that the
+  // safety scheme's check of the receiver's proposal reads of the sender.
+  const Mailbox* heard(int receiver, int sender) const {
+    const Heard* found = find(receiver, sender);
+    return found ? found->box.get() : nullptr;
+  }
 
   // Hearing for a receiver asked this tick about the senders in `asked` only (without
   // itself, every sender it ever heard among them): every other sender is out of the

@@ -1,7 +1,11 @@
 #include "verified_plans.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "run_limits.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/random.hpp"
 
 namespace skein {
 
@@ -43,14 +47,30 @@ void check_safe_start(const std::vector<Agent>& agents,
   }
 }
 
+// How far apart the bounding spheres of two plans are (negative where they overlap).
+double sphere_gap_m(const CommittedPlan& a, const CommittedPlan& b) {
+  return (a.bound().center_m - b.bound().center_m).norm() - a.bound().radius_m - b.bound().radius_m;
+}
+
+// The shares of a refused proposal tried, in turn, as parts (check()).
+constexpr double part_shares[] = {0.5, 0.25, 0.125};
+
 }  // namespace
 
 VerifiedPlans::VerifiedPlans(const std::vector<Agent>& agents, SafetySettings settings,
-                             double base_period_s)
+                             double base_period_s, std::vector<int> ticks_per_decision,
+                             std::uint64_t seed, Delivery delivery)
     : settings_(std::move(settings)),
       base_period_s_(base_period_s),
+      seed_(seed),
+      delivery_(delivery),
+      ticks_per_decision_(std::move(ticks_per_decision)),
+      raw_(agents.size()),
       proposals_(agents.size()),
-      refusals_(agents.size()) {
+      refusals_(agents.size()),
+      parts_(agents.size()),
+      shares_(agents.size(), 0.0),
+      parts_of_(agents.size()) {
   settings_.validate();
   for (const Agent& agent : agents) {
     const auto horizon = agent.controller->prediction_horizon();
@@ -59,11 +79,31 @@ VerifiedPlans::VerifiedPlans(const std::vector<Agent>& agents, SafetySettings se
                        "' flies controller '" + agent.controller->name() +
                        "', which proposes no plans the scheme can verify (use safety: none)");
     }
+    const auto reach = agent.dynamics->reach_bound();
+    if (!reach) {
+      throw InputError(
+          "safety: verified needs a reach bound of every agent's dynamics "
+          "(Dynamics::reach_bound), and agent '" +
+          agent.name +
+          "' has none: the scheme could not bound how far its plan may have "
+          "moved since others last heard it");
+    }
+    // A revision may re-plan the horizon as freely as the model can move in it (the
+    // reach bound's divergence over the horizon), and its tail by as much.
+    const double horizon_s = horizon->steps * horizon->dt_s;
+    const double revision_m = settings_.revision_m.value_or(reach->divergence_m(horizon_s));
+    if (!(revision_m > 0.0) || !std::isfinite(revision_m)) {
+      throw InputError("safety: verified: agent '" + agent.name + "' may revise its plan by " +
+                       number_text(revision_m) + " m (its reach bound's divergence over its " +
+                       number_text(horizon_s) + " s horizon); set safety.revision_m > 0");
+    }
+    reach_.push_back(*reach);
+    revision_m_.push_back(revision_m);
     ticks_per_plan_step_.push_back(whole_ratio(horizon->dt_s, base_period_s,
                                                "the horizon's dt_s of agent '" + agent.name + "'"));
-    committed_.push_back(
-        std::make_shared<const CommittedPlan>(starting_plan(agent, base_period_s)));
+    start_.push_back(std::make_shared<const CommittedPlan>(starting_plan(agent, base_period_s)));
   }
+  committed_ = start_;
   check_safe_start(agents, committed_, settings_, base_period_s);
 }
 
@@ -80,21 +120,16 @@ void VerifiedPlans::publish(MessageBoard& board, const std::vector<char>& droppe
 }
 
 void VerifiedPlans::roll_out(int i, const Agent& agent,
-                             const std::optional<Eigen::VectorXd>& proposal, int round, int tick,
-                             int delay_rounds) {
+                             const std::optional<Eigen::VectorXd>& proposal, int tick) {
   auto& rolled = proposals_[static_cast<std::size_t>(i)];
   std::string& refusal = refusals_[static_cast<std::size_t>(i)];
   rolled.reset();
   refusal.clear();
+  shares_[static_cast<std::size_t>(i)] = 0.0;
+  parts_[static_cast<std::size_t>(i)].reset();
+  parts_of_[static_cast<std::size_t>(i)] = std::make_unique<Parts>();
   if (!proposal) return;
-  const int n = static_cast<int>(committed_.size());
-  if (delay_rounds > 0) {
-    if (round % (delay_rounds + 1) != 0 || (round / (delay_rounds + 1)) % n != i) {
-      refusal = "waits for its turn to adopt (messages arrive " + std::to_string(delay_rounds) +
-                " rounds late)";
-      return;
-    }
-  }
+  raw_[static_cast<std::size_t>(i)] = *proposal;
   try {
     rolled =
         CommittedPlan::build(*agent.dynamics, agent.state, tick, *proposal,
@@ -104,15 +139,64 @@ void VerifiedPlans::roll_out(int i, const Agent& agent,
   }
 }
 
-void VerifiedPlans::check(int i, const MessageBoard& board, int tick, int period_ticks,
-                          const std::vector<Agent>& agents) {
-  if (!proposals_[static_cast<std::size_t>(i)]) return;
-  refusals_[static_cast<std::size_t>(i)] = why_refused(i, board, tick, period_ticks, agents);
+void VerifiedPlans::check_with(int i, const MessageBoard& board, int tick,
+                               const std::vector<Agent>& agents,
+                               const ProposalHeardFn& proposal_heard) {
+  const auto k = static_cast<std::size_t>(i);
+  if (!proposals_[k]) return;
+  refusals_[k] = why_refused(*proposals_[k], i, board, tick, agents, proposal_heard);
+  if (refusals_[k].empty()) {
+    shares_[k] = 1.0;
+    return;
+  }
+  for (const double share : part_shares) {
+    CommittedPlan part = part_of(i, *committed_[k], agents[k], tick, share);
+    if (why_refused(part, i, board, tick, agents, proposal_heard).empty()) {
+      parts_[k] = std::move(part);
+      shares_[k] = share;
+      return;
+    }
+  }
 }
 
-std::string VerifiedPlans::why_refused(int i, const MessageBoard& board, int tick, int period_ticks,
-                                       const std::vector<Agent>& agents) const {
-  const CommittedPlan& proposal = *proposals_[static_cast<std::size_t>(i)];
+std::vector<const CommittedPlan*> VerifiedPlans::outcomes_of(int j, const Agent& agent,
+                                                             int tick) const {
+  const auto k = static_cast<std::size_t>(j);
+  const CommittedPlan& committed = *committed_[k];
+  Parts& parts = *parts_of_[k];
+  std::call_once(parts.built, [&] {
+    for (const double share : part_shares) {
+      parts.plans.push_back(part_of(j, committed, agent, tick, share));
+    }
+  });
+  std::vector<const CommittedPlan*> outcomes{&committed, &*proposals_[k]};
+  for (const CommittedPlan& part : parts.plans) outcomes.push_back(&part);
+  return outcomes;
+}
+
+CommittedPlan VerifiedPlans::part_of(int i, const CommittedPlan& committed, const Agent& agent,
+                                     int tick, double share) const {
+  const auto k = static_cast<std::size_t>(i);
+  const Eigen::VectorXd& proposal = raw_[k];
+  const int steps = static_cast<int>(proposal.size() / agent.dynamics->control_dim());
+  const Eigen::VectorXd kept = committed.plan_from(tick, steps, ticks_per_plan_step_[k]);
+  // Both lie in the control box, and so does every point between them.
+  const Eigen::VectorXd part = kept + share * (proposal - kept);
+  return CommittedPlan::build(*agent.dynamics, agent.state, tick, part, ticks_per_plan_step_[k],
+                              base_period_s_);
+}
+
+bool VerifiedPlans::goes_first(int i, int j, int tick) const {
+  const auto t = static_cast<std::uint64_t>(tick);
+  const std::uint64_t mine = derive_seed(seed_, static_cast<std::uint64_t>(i), t);
+  const std::uint64_t theirs = derive_seed(seed_, static_cast<std::uint64_t>(j), t);
+  return mine != theirs ? mine > theirs : i < j;
+}
+
+std::string VerifiedPlans::why_refused(const CommittedPlan& proposal, int i,
+                                       const MessageBoard& board, int tick,
+                                       const std::vector<Agent>& agents,
+                                       const ProposalHeardFn& proposal_heard) const {
   const SafetySettings& safety = settings_;
   if (safety.floor_m) {
     if (const auto low = first_floor_breach(proposal, tick, *safety.floor_m)) {
@@ -120,41 +204,100 @@ std::string VerifiedPlans::why_refused(int i, const MessageBoard& board, int tic
              number_text(*safety.floor_m) + " m, at " + at_time(low->tick, base_period_s_);
     }
   }
-  const auto too_close = [&](const Conflict& c, int j, const char* whose) {
-    return "would come within " + number_text(c.distance_m) + " m of " + agents[j].name + "'s " +
-           whose + " at " + at_time(c.tick, base_period_s_) + " (separation " +
-           number_text(safety.separation_m) + " m)";
-  };
+  const double revision = revision_m_[static_cast<std::size_t>(i)];
+  if (const auto stray = first_revision_breach(proposal, *committed_[static_cast<std::size_t>(i)],
+                                               tick, revision)) {
+    return "would move its plan " + number_text(stray->distance_m) +
+           " m from its committed plan at " + at_time(stray->tick, base_period_s_) +
+           ", more than the " + number_text(revision) + " m a revision may (safety.revision_m)";
+  }
   const int n = static_cast<int>(agents.size());
   for (int j = 0; j < n; ++j) {
     if (j == i) continue;
-    if (!board.current(i, j, tick, period_ticks)) {
-      return "has no current word from " + agents[j].name +
-             " (out of range, lost, late or silent), so cannot check against its plan";
-    }
-    if (const auto c = first_conflict(proposal, *committed_[j], tick, safety.separation_m)) {
-      return too_close(*c, j, "committed plan");
-    }
-    if (j < i && proposals_[j]) {
-      if (!board.proposal_arrives(j, i, tick)) {
-        return "missed " + agents[j].name + "'s proposal of this round";
+    const auto k = static_cast<std::size_t>(j);
+    const int period = ticks_per_decision_[k];
+    const bool deciding = tick % period == 0;
+    const bool together = deciding && !goes_first(i, j, tick);
+    const auto too_close = [&](const Conflict& c, const std::string& whose) {
+      return "would come within " + number_text(c.distance_m) + " m of " + agents[j].name + "'s " +
+             whose + " at " + at_time(c.tick, base_period_s_) + " (separation " +
+             number_text(safety.separation_m) + " m)";
+    };
+    // j's proposal of this tick heard: it carries j's committed plan, so i knows that
+    // exactly, and, where j goes first, what j may adopt: its committed plan, its
+    // proposal, or a part of it.
+    if (deciding && proposals_[k] && proposal_heard(j)) {
+      const CommittedPlan& now = *committed_[k];
+      // What j adopts is its committed plan or within revision_m of it.
+      const double reach_m = together ? revision_m_[k] : 0.0;
+      if (sphere_gap_m(proposal, now) > safety.separation_m + reach_m + safety_slack_m) continue;
+      const std::vector<const CommittedPlan*> outcomes =
+          together ? outcomes_of(j, agents[k], tick) : std::vector<const CommittedPlan*>{&now};
+      for (const CommittedPlan* outcome : outcomes) {
+        if (const auto c = first_conflict(proposal, *outcome, tick, safety.separation_m)) {
+          return too_close(*c, outcome == &now ? "committed plan" : "proposal (or a part of it)");
+        }
       }
-      if (const auto c = first_conflict(proposal, *proposals_[j], tick, safety.separation_m)) {
-        return too_close(*c, j, "proposal");
-      }
+      continue;
+    }
+    // Else what i last heard of j, its plan and when it was published (if nothing, j's
+    // plan at the start, which every agent knows), in j's tube.
+    const Mailbox* heard = board.heard(i, j);
+    const bool known = heard && heard->plan;
+    const CommittedPlan& plan = known ? *heard->plan : *start_[k];
+    const int after_tick = known ? heard->published_after_tick : -1;
+    // Where nothing is lost, a sender not heard when it would have been has stopped, and
+    // revises nothing more.
+    const bool stopped = delivery_.silence_means_stopped && after_tick < newest_stamp(i, tick);
+    const RevisionTube tube = stopped
+                                  ? RevisionTube()
+                                  : RevisionTube(reach_[k], revision_m_[k], base_period_s_,
+                                                 after_tick, together ? tick : tick - 1, period);
+    // Plans whose spheres stay farther apart than the separation and the tube at its
+    // widest cannot meet.
+    if (sphere_gap_m(proposal, plan) > safety.separation_m + tube.widest_m() + safety_slack_m) {
+      continue;
+    }
+    if (const auto c = first_conflict(proposal, plan, tube, tick, safety.separation_m)) {
+      const double age_s = (tick - 1 - after_tick) * base_period_s_;
+      return too_close(
+          *c, "plan as last heard (" +
+                  (known ? number_text(age_s) + " s old" : std::string("its start; never heard")) +
+                  ", which it may have revised by " + number_text(tube.radius_m(c->tick)) +
+                  " m there)");
     }
   }
   return {};
 }
 
-bool VerifiedPlans::adopt(int i) {
-  auto& proposal = proposals_[static_cast<std::size_t>(i)];
-  const bool adopted = proposal && refusals_[static_cast<std::size_t>(i)].empty();
-  if (adopted) {
-    committed_[static_cast<std::size_t>(i)] =
-        std::make_shared<const CommittedPlan>(std::move(*proposal));
+int VerifiedPlans::newest_stamp(int i, int tick) const {
+  // Every agent publishes after each tick at which some agent decides (the loop's hear
+  // phase, from tick 1 on), stamped with the tick before; the one at the start is
+  // stamped -1. A broadcast reaches a receiver delay_rounds of its periods later.
+  const int latest =
+      tick - delivery_.delay_rounds * ticks_per_decision_[static_cast<std::size_t>(i)];
+  int published = 0;  // the start's
+  for (const int every : ticks_per_decision_) {
+    if (latest >= every) published = std::max(published, latest / every * every);
   }
-  proposal.reset();
+  return published - 1;
+}
+
+VerifiedPlans::Adoption VerifiedPlans::adopt(int i, const Agent& agent, int tick) {
+  const auto k = static_cast<std::size_t>(i);
+  const double share = shares_[k];
+  Adoption adopted = Adoption::none;
+  if (proposals_[k] && share >= 1.0) {
+    committed_[k] = std::make_shared<const CommittedPlan>(std::move(*proposals_[k]));
+    adopted = Adoption::whole;
+  } else if (proposals_[k] && share > 0.0) {
+    // Another process checked it and shared the share; the part is rebuilt here alike.
+    if (!parts_[k]) parts_[k] = part_of(i, *committed_[k], agent, tick, share);
+    committed_[k] = std::make_shared<const CommittedPlan>(std::move(*parts_[k]));
+    adopted = Adoption::part;
+  }
+  proposals_[k].reset();
+  parts_[k].reset();
   return adopted;
 }
 

@@ -52,8 +52,8 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
          "hand each agent only the neighbour predictions that can change its cost; exact, "
          "so the run is the same either way, only faster",
          "boolean", defaults.network.culling ? "true" : "false", "true, false"},
-        {"processes", "how a run shared by several processes (mpirun) divides its agents",
-         "map", "", ""},
+        {"processes", "how a run shared by several processes (mpirun) divides its agents", "map",
+         "", ""},
         {"processes.repartition_every_s",
          "redo the spatial partition of the agents between processes from where they are, "
          "this often; an agent moves with its controller's state, and the run is the same "
@@ -74,6 +74,10 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
          "extra separation the solvers' constraints ask for, so that "
          "plans made at the same time pass against each other",
          "real", "separation_m", ">= 0"},
+        {"safety.revision_m",
+         "how far an adopted plan may move from the committed plan it replaces, at any "
+         "tick; what a neighbour may have revised unheard",
+         "real", "each agent's reach bound's divergence over its horizon", "> 0"},
         {"costs", "term: W, or term: {weight: W, enabled: false}; dotted or nested names", "map",
          "the plugin's weights", "weights in [0, 1e12]"},
         {"problem", "the plugin's keys, listed below", "map", "", ""},
@@ -330,7 +334,7 @@ void read_processes(const ScenarioNode& processes, Scenario& s) {
   }
 }
 
-// `safety: scheme` or `safety: {scheme, separation_m, floor_m, margin_m}`.
+// `safety: scheme` or `safety: {scheme, separation_m, floor_m, margin_m, revision_m}`.
 void read_safety(const ScenarioNode& safety, Scenario& s) {
   s.safety.node = safety;
   const auto scheme_of = [](const ScenarioNode& node) {
@@ -349,6 +353,7 @@ void read_safety(const ScenarioNode& safety, Scenario& s) {
   if (safety.has("separation_m")) s.safety.separation_m = safety.positive_double("separation_m");
   if (safety.has("floor_m")) s.safety.floor_m = safety["floor_m"].as_double();
   if (safety.has("margin_m")) s.safety.margin_m = safety.nonnegative_double("margin_m");
+  if (safety.has("revision_m")) s.safety.revision_m = safety.positive_double("revision_m");
 }
 
 }  // namespace

@@ -101,6 +101,7 @@ SafetySettings resolve_safety(const Scenario& scenario, const SafetyDefaults& de
   out.separation_m = *separation;
   out.floor_m = setting.floor_m ? setting.floor_m : defaults.floor_m;
   out.margin_m = setting.margin_m.value_or(out.separation_m);
+  out.revision_m = setting.revision_m;
   try {
     out.validate();
   } catch (const InputError& error) {

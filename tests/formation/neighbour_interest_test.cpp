@@ -29,5 +29,15 @@ TEST(TravelBound, HoldsForTheFixedWingWhateverTheControls) {
   });
 }
 
+TEST(ReachBound, HoldsForTheFixedWingWhateverTheControls) {
+  const FixedWing wing(VehicleLimits{});
+  testing::expect_divergence_within_reach_bound(wing, [](Random& random) {
+    Eigen::VectorXd s(6);
+    s << random.uniform(-1e4, 1e4), random.uniform(-1e4, 1e4), random.uniform(0, 500),
+        random.uniform(0, 80), random.uniform(-3.2, 3.2), random.uniform(-0.8, 0.8);
+    return s;
+  });
+}
+
 }  // namespace
 }  // namespace skein::formation

@@ -56,5 +56,15 @@ TEST(TravelBound, HoldsForThePlanarDoubleIntegratorWhateverTheControls) {
   });
 }
 
+TEST(ReachBound, HoldsForThePlanarDoubleIntegratorWhateverTheControls) {
+  const testing::PlanarDoubleIntegrator cart(2.0, 4.0);
+  testing::expect_divergence_within_reach_bound(cart, [](Random& random) {
+    Eigen::VectorXd s(4);
+    s << random.uniform(-100, 100), random.uniform(-100, 100), random.uniform(-2.8, 2.8),
+        random.uniform(-2.8, 2.8);
+    return s;
+  });
+}
+
 }  // namespace
 }  // namespace skein

@@ -3,12 +3,14 @@
 
 #include <random>
 
+#include "../../framework/src/message_board.hpp"
+#include "../../framework/src/verified_plans.hpp"
+#include "skein/framework/error.hpp"
 #include "skein/framework/loop/committed_plan.hpp"
 #include "skein/framework/loop/dmpc_loop.hpp"
-#include "skein/framework/error.hpp"
 #include "skein/framework/loop/safety.hpp"
+#include "skein/framework/random.hpp"
 #include "test_model.hpp"
-#include "../../framework/src/message_board.hpp"
 
 namespace skein {
 namespace {
@@ -102,6 +104,83 @@ TEST(SafetyCheck, CatchesACrossingBetweenTicks) {
   EXPECT_TRUE(first_conflict(d, e, 0, 6.5).has_value());
 }
 
+TEST(RevisionTube, CountsEachRevisionSinceThePlanWasHeardOnce) {
+  const ReachBound reach{10.0, 2.0};
+  // Heard after tick 7, deciding every 5 ticks, checked through tick 20: revisions at
+  // ticks 10, 15 and 20.
+  const RevisionTube tube(reach, 3.0, kBase, 7, 20, 5);
+  EXPECT_EQ(tube.revisions(), 3);
+  EXPECT_DOUBLE_EQ(tube.widest_m(), 9.0);
+  EXPECT_DOUBLE_EQ(tube.radius_m(9), 0.0) << "before the first revision";
+  EXPECT_DOUBLE_EQ(tube.radius_m(10), 0.0) << "a revision leaves from where the plan is";
+  // At tick 14 only the revision of tick 10 can have moved the plan: 2 * 0.4^2 m.
+  EXPECT_NEAR(tube.radius_m(14), 2.0 * 0.4 * 0.4, 1e-12);
+  // At tick 30: tick 10's is 2 s old (8 m, held to 3), tick 15's 1.5 s (4.5, held to 3),
+  // tick 20's 1 s (2 m).
+  EXPECT_NEAR(tube.radius_m(30), 3.0 + 3.0 + 2.0, 1e-12);
+  // Widest once tick 20's revision may have moved 3 m: sqrt(3 / 2) s later, 13 ticks.
+  EXPECT_EQ(tube.widest_from_tick(), 33);
+  EXPECT_DOUBLE_EQ(tube.radius_m(33), 9.0);
+  EXPECT_DOUBLE_EQ(tube.radius_m(1000), 9.0);
+  // Never heard (the plan at the start) and checked through tick 0: the revision at 0.
+  EXPECT_EQ(RevisionTube(reach, 3.0, kBase, -1, 0, 5).revisions(), 1);
+  EXPECT_EQ(RevisionTube(reach, 3.0, kBase, -1, -1, 5).revisions(), 0);
+  EXPECT_EQ(RevisionTube(reach, 3.0, kBase, 9, 9, 5).revisions(), 0);
+}
+
+// The lemma the scheme rests on (docs/reliability.md): an agent that adopts only
+// bounded revisions flies, after any number of them, within the tube around any
+// earlier plan of it, counted from that plan's time. Random revisions of a double
+// integrator, many seeds.
+TEST(RevisionTube, HoldsThePlanAfterAnyBoundedRevisions) {
+  const PlanarDoubleIntegrator dynamics(2.0, 6.0);
+  const ReachBound reach = *dynamics.reach_bound();
+  constexpr int period = 5;  // ticks per decision
+  constexpr double revision = 2.0;
+  int adopted = 0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    Random random(seed);
+    Eigen::VectorXd state = robot(0, 0, random.uniform(-3, 3), random.uniform(-3, 3));
+    auto heard = CommittedPlan::build(dynamics, state, 0, {}, period, kBase);
+    CommittedPlan committed = heard;
+    int heard_after = -1;
+    for (int tick = 0; tick <= 200; ++tick) {
+      if (tick % period == 0) {
+        // The committed plan's next four steps, each control moved at random (at times to
+        // the box's corners); adopted only if a bounded revision.
+        Eigen::VectorXd plan = committed.plan_from(tick, 4, period);
+        const double spread = random.uniform() < 0.3 ? 4.0 : 0.5;
+        for (Eigen::Index k = 0; k < 8; ++k) {
+          plan[k] = std::clamp(plan[k] + random.uniform(-spread, spread), -2.0, 2.0);
+        }
+        auto proposal = CommittedPlan::build(dynamics, state, tick, plan, period, kBase);
+        if (!first_revision_breach(proposal, committed, tick, revision)) {
+          committed = std::move(proposal);
+          ++adopted;
+        }
+        // What a receiver holds: now and then the newest, else older and older.
+        const RevisionTube tube(reach, revision, kBase, heard_after, tick, period);
+        for (int later = tick; later <= committed.rest_tick() + 50; ++later) {
+          const double apart_m = (committed.position_at(later) - heard.position_at(later)).norm();
+          ASSERT_LE(apart_m, tube.radius_m(later) + 1e-9)
+              << "seed " << seed << ", tick " << tick << ", later " << later;
+        }
+        if (random.uniform() < 0.2) {
+          heard = committed;
+          heard_after = tick;
+        }
+      }
+      // Fly the committed plan.
+      Eigen::VectorXd next(4);
+      const auto control = committed.control_at(tick);
+      dynamics.step(state, control ? *control : *dynamics.stopping_control(state, kBase), kBase,
+                    next);
+      state = next;
+    }
+  }
+  EXPECT_GT(adopted, 1000) << "the revisions must not all have been refused";
+}
+
 TEST(SafetySettings, DescribesAndValidates) {
   SafetySettings s;
   EXPECT_EQ(s.describe(), "none");
@@ -110,6 +189,11 @@ TEST(SafetySettings, DescribesAndValidates) {
   s.floor_m = 20.0;
   s.margin_m = 5.0;
   EXPECT_EQ(s.describe(), "verified: separation 5 m, floor 20 m, margin 5 m");
+  s.revision_m = 45.0;
+  EXPECT_EQ(s.describe(), "verified: separation 5 m, floor 20 m, margin 5 m, revision 45 m");
+  s.revision_m = 0.0;
+  EXPECT_THROW(s.validate(), InputError);
+  s.revision_m.reset();
   s.separation_m = 0.0;
   EXPECT_THROW(s.validate(), InputError);
 }
@@ -184,6 +268,14 @@ LoopSettings verified(double separation_m, double duration_s, std::uint64_t seed
   return s;
 }
 
+LoopSettings with_faults(LoopSettings s, const FaultSettings& f, const std::vector<Agent>& agents) {
+  std::vector<std::string> names;
+  std::vector<std::string> roles;
+  for (const auto& a : agents) names.push_back(a.name), roles.push_back(a.role);
+  s.faults = std::make_shared<const FaultModel>(f, s.seed, names, roles);
+  return s;
+}
+
 TEST(SafetyScheme, KeepsRammingAgentsApartOverSeeds) {
   // 20 seeds of 6 robots that each aim at its nearest neighbour at full thrust.
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
@@ -212,11 +304,7 @@ TEST(SafetyScheme, KeepsApartUnderLossDelayAndDropout) {
   for (const FaultSettings& f : {lossy, late, dropout}) {
     for (std::uint64_t seed = 1; seed <= 5; ++seed) {
       auto agents = rammers(6, seed, 12.0);
-      std::vector<std::string> names;
-      std::vector<std::string> roles;
-      for (const auto& a : agents) names.push_back(a.name), roles.push_back(a.role);
-      LoopSettings s = verified(5.0, 15.0, seed);
-      s.faults = std::make_shared<const FaultModel>(f, seed, names, roles);
+      const LoopSettings s = with_faults(verified(5.0, 15.0, seed), f, agents);
       DmpcLoop loop(std::move(agents), nullptr, s);
       EXPECT_EQ(ticks_closer_than(loop.run(), 5.0), 0) << describe(f) << ", seed " << seed;
     }
@@ -224,8 +312,8 @@ TEST(SafetyScheme, KeepsApartUnderLossDelayAndDropout) {
 }
 
 // Proposes to dash 20 m toward its neighbour and stop: alone, each plan stops 10 m
-// short of where the other rests; both at once would meet. Only the check of a
-// same-round proposal (the lower id's) keeps them apart.
+// short of where the other rests; both at once would meet. The one that goes second at
+// that tick checks against what the other may adopt, and is refused.
 class DashController final : public Controller {
  public:
   explicit DashController(std::shared_ptr<const PlanarDoubleIntegrator> dynamics)
@@ -267,11 +355,122 @@ TEST(SafetyScheme, TwoPlansSafeAloneButNotTogetherAreNotBothAdopted) {
   DmpcLoop loop(std::move(agents), nullptr, verified(5.0, 5.0, 1));
   const RunRecord record = loop.run();
   EXPECT_GE(min_separation(record).min_distance_m, 5.0);
-  // robot1 (the lower id) dashes; robot2's dash is refused against robot1's proposal.
+  // One dashes; the other's dash is refused against the first's proposal (it may still
+  // adopt a part of it that keeps clear).
   ASSERT_GE(record.decisions.size(), 2u);
-  EXPECT_FALSE(record.decisions[0].refused);
-  EXPECT_TRUE(record.decisions[1].refused);
-  EXPECT_THAT(record.decisions[1].events.at(0), HasSubstr("of robot1's proposal"));
+  const auto safety_events = [](const auto& decision) {
+    return std::count_if(decision.events.begin(), decision.events.end(),
+                         [](const std::string& e) { return e.starts_with("safety_"); });
+  };
+  EXPECT_NE(safety_events(record.decisions[0]), safety_events(record.decisions[1]));
+  const bool first_kept = safety_events(record.decisions[0]) > 0;
+  const auto& second = record.decisions[first_kept ? 0 : 1];
+  const std::string first_name = first_kept ? "robot2" : "robot1";
+  EXPECT_THAT(second.events.at(0), HasSubstr("of " + first_name + "'s proposal"));
+}
+
+// Flies east, speeding up gently to 2.5 m/s: robots side by side never conflict, so
+// every refusal is the scheme's price, not a conflict's.
+class CruiseController final : public Controller {
+ public:
+  explicit CruiseController(std::shared_ptr<const PlanarDoubleIntegrator> dynamics)
+      : dynamics_(std::move(dynamics)) {}
+  std::string name() const override { return "cruise"; }
+  double period_s() const override { return 0.5; }
+  std::optional<Horizon> prediction_horizon() const override { return Horizon{4, 0.5}; }
+  Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override {
+    return rollout(*dynamics_, state, ControlSequence(2, 4), 0.5, time_s);
+  }
+  bool proposes_plans() const override { return true; }
+  ControlDecision decide(const ControlInput& input) override {
+    ControlDecision decision;
+    Eigen::VectorXd plan = Eigen::VectorXd::Zero(8);
+    for (int q = 0; q < 4; ++q) plan[2 * q] = input.state[2] < 2.5 ? 0.25 : 0.0;
+    decision.proposal = plan;
+    decision.control = plan.head<2>();
+    decision.broadcast = initial_broadcast(input.state, input.time_s);
+    return decision;
+  }
+
+ private:
+  std::shared_ptr<const PlanarDoubleIntegrator> dynamics_;
+};
+
+std::vector<Agent> cruisers(int count) {
+  auto dynamics = std::make_shared<const PlanarDoubleIntegrator>(1.0, 4.0);
+  std::vector<Agent> agents;
+  for (int i = 0; i < count; ++i) {
+    Agent a;
+    a.id = i;
+    a.name = "robot" + std::to_string(i + 1);
+    a.role = "robot";
+    a.dynamics = dynamics;
+    a.state = robot(0, 30.0 * i, 0, 0);  // side by side, 30 m apart
+    a.controller = std::make_unique<CruiseController>(dynamics);
+    agents.push_back(std::move(a));
+  }
+  return agents;
+}
+
+// Silence widens a tube instead of vetoing: ten robots side by side keep adopting under
+// 30 % and 50 % loss and a 3-round delay, where a rule that needs current word from
+// every other agent adopts almost nothing (0.7^9, 4 % of rounds, at 30 %).
+TEST(SafetyScheme, KeepsAdoptingUnderLossAndDelay) {
+  FaultSettings lossy;
+  lossy.message_loss_probability = 0.3;
+  FaultSettings very_lossy;
+  very_lossy.message_loss_probability = 0.5;
+  FaultSettings late;
+  late.delay_steps = 3;
+  for (const FaultSettings& f : {FaultSettings{}, lossy, very_lossy, late}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      auto agents = cruisers(10);
+      const LoopSettings s = with_faults(verified(5.0, 20.0, seed), f, agents);
+      DmpcLoop loop(std::move(agents), nullptr, s);
+      const RunRecord record = loop.run();
+      int refused = 0;
+      for (const auto& d : record.decisions) refused += d.refused ? 1 : 0;
+      const auto decisions = static_cast<int>(record.decisions.size());
+      EXPECT_LT(refused, decisions / 10) << describe(f) << ", seed " << seed;
+      EXPECT_EQ(ticks_closer_than(record, 5.0), 0) << describe(f) << ", seed " << seed;
+    }
+  }
+}
+
+// Every rule of the check reads only what the receiver heard, with its time: whether the
+// sender published a broadcast that was lost to it, published a different one, or
+// published nothing, the receiver's verdict is the same.
+TEST(SafetyScheme, ReadsOnlyWhatTheReceiverHeard) {
+  auto agents = rammers(2, 1, 12.0);
+  const LoopSettings s = verified(5.0, 5.0, 1);
+  const std::vector<int> every_five = {5, 5};
+  FaultSettings f;
+  f.message_loss_probability = 1.0;
+  const FaultModel all_lost(f, 1, {"robot1", "robot2"}, {"robot", "robot"});
+  const auto verdict = [&](int published) {
+    VerifiedPlans plans(agents, s.safety, kBase, every_five, 1, {});
+    MessageBoard board(2, &all_lost);
+    plans.publish(board, {0, 0}, {0, 0}, 0);
+    // robot2 publishes `published` more broadcasts, each a different plan; all are lost.
+    for (int k = 1; k <= published; ++k) {
+      auto box = std::make_shared<Mailbox>();
+      box->published_after_tick = k - 1;
+      box->plan = std::make_shared<const CommittedPlan>(CommittedPlan::build(
+          *agents[1].dynamics, robot(-3.0 * k, 0, -1, 0), k - 1, {}, 5, kBase));
+      board.publish(1, std::move(box));
+    }
+    board.hear(0, 1, 5, 5, true);
+    // robot1 proposes to head for where robot2 started.
+    Eigen::VectorXd plan(8);
+    plan << 1, 0, 1, 0, 0, 0, 0, 0;
+    plans.roll_out(0, agents[0], plan, 5);
+    plans.check(0, board, 5, agents, [](int) { return false; });
+    return plans.refusal(0);
+  };
+  const std::string silent = verdict(0);
+  EXPECT_FALSE(silent.empty()) << "the proposal must be refused, for the test to mean anything";
+  EXPECT_EQ(verdict(1), silent);
+  EXPECT_EQ(verdict(3), silent);
 }
 
 TEST(SafetyScheme, RefusesAStartThatIsNotSafeAlready) {
@@ -299,14 +498,16 @@ TEST(MessageBoard, KeepsTheLastBroadcastHeardWhenANewerOneIsLost) {
   MessageBoard clear(2, nullptr);
   clear.publish(0, first);
   EXPECT_EQ(clear.hear(1, 0, 0, 5, true), first.get());
-  EXPECT_TRUE(clear.current(1, 0, 0, 5));
+  EXPECT_EQ(clear.heard(1, 0), first.get());
   auto second = std::make_shared<Mailbox>();
   second->published_after_tick = 4;
   clear.publish(0, second);
-  EXPECT_FALSE(clear.current(1, 0, 5, 5)) << "a newer broadcast has arrived but is not heard yet";
+  EXPECT_EQ(clear.heard(1, 0), first.get()) << "a newer broadcast has arrived but is not heard yet";
   EXPECT_EQ(clear.hear(1, 0, 5, 5, false), first.get()) << "out of range: the old one stays";
+  EXPECT_EQ(clear.heard(1, 0), first.get());
   EXPECT_EQ(clear.hear(1, 0, 5, 5, true), second.get());
-  EXPECT_TRUE(clear.current(1, 0, 5, 5));
+  EXPECT_EQ(clear.heard(1, 0), second.get());
+  EXPECT_EQ(clear.heard(0, 1), nullptr) << "never heard";
 }
 
 TEST(MessageBoard, DeliversLateByTheDelay) {

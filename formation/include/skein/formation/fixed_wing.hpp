@@ -70,6 +70,10 @@ class FixedWing final : public DifferentiableDynamics<FixedWing> {
   // step's start: V(k) first, then at most V_max (the clamp), whatever the controls.
   std::optional<double> travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>& state, int steps,
                                        double dt_s) const override;
+  // The velocity V (cos gamma cos chi, cos gamma sin chi, sin gamma) changes a second by
+  // at most |a| in length and V_max |(chi_dot cos gamma, gamma_dot)| in direction; the
+  // clamps on V and gamma only shorten a change.
+  std::optional<ReachBound> reach_bound() const override;
   const VehicleLimits& limits() const { return limits_; }
 
   // One step on any scalar (DifferentiableDynamics makes step() and step_dual() of it).

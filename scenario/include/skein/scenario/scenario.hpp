@@ -58,6 +58,7 @@ struct SafetySetting {
   std::optional<double> separation_m;
   std::optional<double> floor_m;
   std::optional<double> margin_m;
+  std::optional<double> revision_m;
   std::optional<ScenarioNode> node;  // for errors
 };
 

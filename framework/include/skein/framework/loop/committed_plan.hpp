@@ -20,6 +20,14 @@ namespace skein {
 // period) is refused rather than held in memory.
 inline constexpr int max_stop_ticks = 100'000;
 
+// A sphere that holds a set of positions: the centre of their bounding box, and the
+// largest distance from it (none: the origin, radius 0).
+struct BoundingSphere {
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+};
+BoundingSphere bounding_sphere(const Eigen::Matrix3Xd& positions_m);
+
 class CommittedPlan {
  public:
   CommittedPlan() = default;
@@ -39,6 +47,9 @@ class CommittedPlan {
   Eigen::Vector3d position_at(int tick) const {
     return positions_m_.col(column(tick));
   }
+  // A sphere that holds every planned position, rest included: a pair whose spheres
+  // are far apart needs no tick-by-tick check.
+  const BoundingSphere& bound() const { return bound_; }
   // The planned state at `tick`; past rest_tick(), the rest state (a model may still
   // level its attitude at rest, which moves nothing).
   Eigen::VectorXd state_at(int tick) const { return states_.col(column(tick)); }
@@ -57,6 +68,7 @@ class CommittedPlan {
   Eigen::MatrixXd states_;       // n x (ticks to rest + 1), column 0 at start_tick_
   Eigen::MatrixXd controls_;     // m x (ticks to rest): control flown from each tick
   Eigen::Matrix3Xd positions_m_;  // of every state
+  BoundingSphere bound_;
 };
 
 }  // namespace skein

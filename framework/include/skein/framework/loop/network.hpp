@@ -25,6 +25,10 @@ class Network {
   // the network bounds it: `delivers` must then be false for every pair farther apart.
   // None (the default): no bound, and every pair is asked.
   virtual std::optional<double> reach_m() const { return std::nullopt; }
+  // Whether every broadcast reaches every receiver, whatever the positions. On such a
+  // network (and without message loss) a sender that goes silent has stopped sending,
+  // which the safety scheme may rely on; the default, false, promises nothing.
+  virtual bool delivers_everything() const { return false; }
 };
 
 // Everyone hears everyone (the paper's assumption).
@@ -34,6 +38,7 @@ class AllToAllNetwork final : public Network {
   bool delivers(int, int, const Eigen::Vector3d&, const Eigen::Vector3d&) const override {
     return true;
   }
+  bool delivers_everything() const override { return true; }
 };
 
 // An agent hears the agents within `range_m` of it (Euclidean, 3-D).

@@ -10,6 +10,23 @@
 
 namespace skein {
 
+// What the safety scheme (safety.hpp) needs to know of how fast an agent can change
+// course: the fastest its position moves, and the most its velocity can change a second
+// (the norm of the velocity's rate, over every state and control within the limits).
+struct ReachBound {
+  double max_speed_mps = 0.0;
+  double max_acceleration_mps2 = 0.0;
+
+  // How far apart two trajectories that leave one state at the same tick can be
+  // `elapsed_s` later, whatever their controls: each velocity moves at most
+  // max_acceleration_mps2 from the shared one, so the positions part by at most
+  // max_acceleration_mps2 * elapsed_s^2 (and by less on a discrete model, whose position
+  // follows the velocity of each step's start).
+  double divergence_m(double elapsed_s) const {
+    return max_acceleration_mps2 * elapsed_s * elapsed_s;
+  }
+};
+
 class Dynamics {
  public:
   virtual ~Dynamics() = default;
@@ -60,6 +77,11 @@ class Dynamics {
   // neighbour it hears.
   virtual std::optional<double> travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>& state,
                                                int steps, double dt_s) const;
+
+  // The reach bound (ReachBound above), from the model's limits. nullopt (the default):
+  // not known, and `safety: verified` refuses the agent, because it could not bound how
+  // far a neighbour's plan may have moved since it was last heard.
+  virtual std::optional<ReachBound> reach_bound() const;
 
   // The control a controller falls back to when it has no plan at all: zero, clamped
   // into the bounds.

@@ -5,6 +5,8 @@
 // then the speed |v'| is capped at max_speed_mps (direction kept). The first model of
 // the core's model library: the rendezvous plugin flies it, and the framework's own
 // tests run the loop on it without any plugin.
+#include <cmath>
+
 #include "skein/framework/mpc/differentiable_dynamics.hpp"
 
 namespace skein {
@@ -33,6 +35,11 @@ class PlanarDoubleIntegrator final : public DifferentiableDynamics<PlanarDoubleI
   // (the cap) and |a| at most the box's diagonal.
   std::optional<double> travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>& state, int steps,
                                        double dt_s) const override;
+  // The velocity changes by at most the box's diagonal a second; the speed cap only
+  // shortens a change (it projects onto a ball that holds the old velocity).
+  std::optional<ReachBound> reach_bound() const override {
+    return ReachBound{max_speed_mps_, std::sqrt(2.0) * max_acceleration_mps2_};
+  }
   double max_acceleration_mps2() const { return max_acceleration_mps2_; }
   double max_speed_mps() const { return max_speed_mps_; }
 
