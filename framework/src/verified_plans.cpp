@@ -67,8 +67,8 @@ VerifiedPlans::VerifiedPlans(const std::vector<Agent>& agents, SafetySettings se
       ticks_per_decision_(std::move(ticks_per_decision)),
       raw_(agents.size()),
       proposals_(agents.size()),
-      refusals_(agents.size()),
       parts_(agents.size()),
+      refusals_(agents.size()),
       shares_(agents.size(), 0.0),
       parts_of_(agents.size()) {
   settings_.validate();

@@ -50,7 +50,7 @@ TEST(Cli, RunSummarySaysTheSafetySchemeAndTheFaults) {
   EXPECT_EQ(summary["faults"], "20 % message loss");
   EXPECT_GT(summary["messages"]["lost"].get<long long>(), 0);
   EXPECT_GT(summary["decisions"]["refused_by_safety"].get<long long>(), 0)
-      << "with a fifth of the broadcasts lost some round lacks current word";
+      << "with a fifth of the broadcasts lost some proposal meets a widened tube";
   EXPECT_GE(summary["min_separation"]["distance_m"].get<double>(), 5.0);
 }
 

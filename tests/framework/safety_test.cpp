@@ -198,13 +198,12 @@ TEST(SafetySettings, DescribesAndValidates) {
   EXPECT_THROW(s.validate(), InputError);
 }
 
-// Proposes, every step, full thrust straight at the nearest neighbour it hears: the
-// worst a solver could answer. The scheme must keep every pair apart anyway.
-class RammingController final : public Controller {
+// A planar robot's controller for these tests: every 0.5 s it proposes the plan of four
+// 0.5 s steps that plan() chooses, and broadcasts a plan of no thrust.
+class RobotPlanner : public Controller {
  public:
-  RammingController(std::shared_ptr<const PlanarDoubleIntegrator> dynamics, double accel)
-      : dynamics_(std::move(dynamics)), accel_(accel) {}
-  std::string name() const override { return "ramming"; }
+  explicit RobotPlanner(std::shared_ptr<const PlanarDoubleIntegrator> dynamics)
+      : dynamics_(std::move(dynamics)) {}
   double period_s() const override { return 0.5; }
   std::optional<Horizon> prediction_horizon() const override { return Horizon{4, 0.5}; }
   Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override {
@@ -212,6 +211,31 @@ class RammingController final : public Controller {
   }
   bool proposes_plans() const override { return true; }
   ControlDecision decide(const ControlInput& input) override {
+    ControlDecision decision;
+    decision.proposal = plan(input);
+    decision.control = decision.proposal->head<2>();
+    decision.broadcast = initial_broadcast(input.state, input.time_s);
+    return decision;
+  }
+
+ protected:
+  // Four controls, flat.
+  virtual Eigen::VectorXd plan(const ControlInput& input) const = 0;
+
+ private:
+  std::shared_ptr<const PlanarDoubleIntegrator> dynamics_;
+};
+
+// Proposes, every step, full thrust straight at the nearest neighbour it hears: the
+// worst a solver could answer. The scheme must keep every pair apart anyway.
+class RammingController final : public RobotPlanner {
+ public:
+  RammingController(std::shared_ptr<const PlanarDoubleIntegrator> dynamics, double accel)
+      : RobotPlanner(std::move(dynamics)), accel_(accel) {}
+  std::string name() const override { return "ramming"; }
+
+ protected:
+  Eigen::VectorXd plan(const ControlInput& input) const override {
     const Eigen::Vector2d here = input.state.head<2>();
     Eigen::Vector2d toward = Eigen::Vector2d::UnitX();
     double nearest = std::numeric_limits<double>::infinity();
@@ -222,17 +246,12 @@ class RammingController final : public Controller {
         toward = offset.normalized();
       }
     }
-    ControlDecision decision;
     Eigen::VectorXd plan(8);
     for (int q = 0; q < 4; ++q) plan.segment<2>(2 * q) = accel_ * toward;
-    decision.proposal = plan;
-    decision.control = plan.head<2>();
-    decision.broadcast = initial_broadcast(input.state, input.time_s);
-    return decision;
+    return plan;
   }
 
  private:
-  std::shared_ptr<const PlanarDoubleIntegrator> dynamics_;
   double accel_;
 };
 
@@ -314,30 +333,18 @@ TEST(SafetyScheme, KeepsApartUnderLossDelayAndDropout) {
 // Proposes to dash 20 m toward its neighbour and stop: alone, each plan stops 10 m
 // short of where the other rests; both at once would meet. The one that goes second at
 // that tick checks against what the other may adopt, and is refused.
-class DashController final : public Controller {
+class DashController final : public RobotPlanner {
  public:
-  explicit DashController(std::shared_ptr<const PlanarDoubleIntegrator> dynamics)
-      : dynamics_(std::move(dynamics)) {}
+  using RobotPlanner::RobotPlanner;
   std::string name() const override { return "dash"; }
-  double period_s() const override { return 0.5; }
-  std::optional<Horizon> prediction_horizon() const override { return Horizon{4, 0.5}; }
-  Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override {
-    return rollout(*dynamics_, state, ControlSequence(2, 4), 0.5, time_s);
-  }
-  bool proposes_plans() const override { return true; }
-  ControlDecision decide(const ControlInput& input) override {
+
+ protected:
+  Eigen::VectorXd plan(const ControlInput& input) const override {
     const double toward = input.neighbours.at(0).positions_m(0, 0) > input.state[0] ? 1.0 : -1.0;
-    ControlDecision decision;
     Eigen::VectorXd plan = Eigen::VectorXd::Zero(8);
     if (input.step == 0) plan[0] = 20.0 * toward;  // 10 m/s after 0.5 s, coast, then stop
-    decision.proposal = plan;
-    decision.control = plan.head<2>();
-    decision.broadcast = initial_broadcast(input.state, input.time_s);
-    return decision;
+    return plan;
   }
-
- private:
-  std::shared_ptr<const PlanarDoubleIntegrator> dynamics_;
 };
 
 TEST(SafetyScheme, TwoPlansSafeAloneButNotTogetherAreNotBothAdopted) {
@@ -371,29 +378,17 @@ TEST(SafetyScheme, TwoPlansSafeAloneButNotTogetherAreNotBothAdopted) {
 
 // Flies east, speeding up gently to 2.5 m/s: robots side by side never conflict, so
 // every refusal is the scheme's price, not a conflict's.
-class CruiseController final : public Controller {
+class CruiseController final : public RobotPlanner {
  public:
-  explicit CruiseController(std::shared_ptr<const PlanarDoubleIntegrator> dynamics)
-      : dynamics_(std::move(dynamics)) {}
+  using RobotPlanner::RobotPlanner;
   std::string name() const override { return "cruise"; }
-  double period_s() const override { return 0.5; }
-  std::optional<Horizon> prediction_horizon() const override { return Horizon{4, 0.5}; }
-  Prediction initial_broadcast(const Eigen::VectorXd& state, double time_s) const override {
-    return rollout(*dynamics_, state, ControlSequence(2, 4), 0.5, time_s);
-  }
-  bool proposes_plans() const override { return true; }
-  ControlDecision decide(const ControlInput& input) override {
-    ControlDecision decision;
+
+ protected:
+  Eigen::VectorXd plan(const ControlInput& input) const override {
     Eigen::VectorXd plan = Eigen::VectorXd::Zero(8);
     for (int q = 0; q < 4; ++q) plan[2 * q] = input.state[2] < 2.5 ? 0.25 : 0.0;
-    decision.proposal = plan;
-    decision.control = plan.head<2>();
-    decision.broadcast = initial_broadcast(input.state, input.time_s);
-    return decision;
+    return plan;
   }
-
- private:
-  std::shared_ptr<const PlanarDoubleIntegrator> dynamics_;
 };
 
 std::vector<Agent> cruisers(int count) {
