@@ -104,6 +104,10 @@ VerifiedPlans::VerifiedPlans(const std::vector<Agent>& agents, SafetySettings se
     start_.push_back(std::make_shared<const CommittedPlan>(starting_plan(agent, base_period_s)));
   }
   committed_ = start_;
+  decision_periods_ = ticks_per_decision_;
+  std::sort(decision_periods_.begin(), decision_periods_.end());
+  decision_periods_.erase(std::unique(decision_periods_.begin(), decision_periods_.end()),
+                          decision_periods_.end());
   check_safe_start(agents, committed_, settings_, base_period_s);
 }
 
@@ -211,6 +215,7 @@ std::string VerifiedPlans::why_refused(const CommittedPlan& proposal, int i,
            " m from its committed plan at " + at_time(stray->tick, base_period_s_) +
            ", more than the " + number_text(revision) + " m a revision may (safety.revision_m)";
   }
+  const int newest = newest_stamp(i, tick);
   const int n = static_cast<int>(agents.size());
   for (int j = 0; j < n; ++j) {
     if (j == i) continue;
@@ -248,7 +253,7 @@ std::string VerifiedPlans::why_refused(const CommittedPlan& proposal, int i,
     const int after_tick = known ? heard->published_after_tick : -1;
     // Where nothing is lost, a sender not heard when it would have been has stopped, and
     // revises nothing more.
-    const bool stopped = delivery_.silence_means_stopped && after_tick < newest_stamp(i, tick);
+    const bool stopped = delivery_.silence_means_stopped && after_tick < newest;
     const RevisionTube tube = stopped
                                   ? RevisionTube()
                                   : RevisionTube(reach_[k], revision_m_[k], base_period_s_,
@@ -277,7 +282,7 @@ int VerifiedPlans::newest_stamp(int i, int tick) const {
   const int latest =
       tick - delivery_.delay_rounds * ticks_per_decision_[static_cast<std::size_t>(i)];
   int published = 0;  // the start's
-  for (const int every : ticks_per_decision_) {
+  for (const int every : decision_periods_) {
     if (latest >= every) published = std::max(published, latest / every * every);
   }
   return published - 1;

@@ -127,6 +127,7 @@ class VerifiedPlans {
   // and revision bound, and its plan at the start.
   std::vector<int> ticks_per_plan_step_;
   std::vector<int> ticks_per_decision_;
+  std::vector<int> decision_periods_;  // the distinct ones, for newest_stamp
   std::vector<ReachBound> reach_;
   std::vector<double> revision_m_;
   std::vector<std::shared_ptr<const CommittedPlan>> start_;
