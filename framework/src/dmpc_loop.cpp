@@ -610,10 +610,12 @@ void DmpcLoop::Run::adopt_and_publish(int tick) {
           agent.controller->proposal_refused(
               agent.state, verified_->plan_from(i, tick, horizon->steps), tick * base_);
         }
-        if (decision.proposal && mine(i) && adopted == Adoption::part) {
-          decision.events.push_back("safety_partial: adopted " +
-                                    number_text(100.0 * verified_->shares()[i]) +
-                                    " % of the way to a proposal that " + verified_->refusal(i));
+        if (decision.proposal && adopted == Adoption::part) {
+          if (mine(i)) {
+            decision.events.push_back("safety_partial: adopted " +
+                                      number_text(100.0 * verified_->shares()[i]) +
+                                      " % of the way to a proposal that " + verified_->refusal(i));
+          }
         } else if (decision.proposal) {
           refused = true;
           if (mine(i)) decision.events.push_back("safety_fallback: " + verified_->refusal(i));
