@@ -31,6 +31,7 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/safety.cpp
     src/dual.cpp
     src/dynamics.cpp
+    src/holding_pattern.cpp
     src/cost_term.cpp
     src/plan_constraint.cpp
     src/position_selector.cpp

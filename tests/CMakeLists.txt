@@ -84,6 +84,7 @@ skein_test(skein_formation_tests
     formation/scale_test.cpp
     formation/headline_test.cpp
     formation/neighbour_interest_test.cpp
+    formation/loiter_test.cpp
   LIBRARIES skein_formation skein_experiment skein_plugins skein_solvers)
 # The command line as users run it: these tests start the `skein` binary.
 skein_test(skein_cli_tests

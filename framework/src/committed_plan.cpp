@@ -1,6 +1,7 @@
 #include "skein/framework/loop/committed_plan.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "skein/framework/error.hpp"
@@ -16,15 +17,19 @@ BoundingSphere bounding_sphere(const Eigen::Matrix3Xd& positions_m) {
   return out;
 }
 
-CommittedPlan CommittedPlan::build(const Dynamics& dynamics, const Eigen::VectorXd& state,
-                                   int start_tick, const Eigen::VectorXd& plan, int ticks_per_step,
+CommittedPlan CommittedPlan::build(std::shared_ptr<const Dynamics> dynamics_ptr,
+                                   const Eigen::VectorXd& state, int start_tick,
+                                   const Eigen::VectorXd& plan, int ticks_per_step,
                                    double base_period_s) {
   SKEIN_ASSERT(ticks_per_step >= 1, "a plan step lasts at least one tick");
+  SKEIN_ASSERT(dynamics_ptr != nullptr, "a committed plan has dynamics");
+  const Dynamics& dynamics = *dynamics_ptr;
   const int m = dynamics.control_dim();
   SKEIN_ASSERT(plan.size() % m == 0, "a plan holds whole controls");
   const int plan_ticks = static_cast<int>(plan.size() / m) * ticks_per_step;
   std::vector<Eigen::VectorXd> states{state};
   std::vector<Eigen::VectorXd> controls;
+  std::optional<HoldingPattern> holding;
   Eigen::VectorXd next(state.size());
   for (int t = 0;; ++t) {
     const Eigen::VectorXd& now = states.back();
@@ -32,18 +37,19 @@ CommittedPlan CommittedPlan::build(const Dynamics& dynamics, const Eigen::Vector
     if (t < plan_ticks) {
       control = plan.segment((t / ticks_per_step) * m, m);
     } else {
-      if (dynamics.at_rest(now)) break;
+      holding = dynamics.holding_pattern(now, base_period_s);
+      if (holding) break;
       if (t - plan_ticks >= max_stop_ticks) {
-        throw InputError("the stop after a plan takes more than " +
-                         std::to_string(max_stop_ticks) + " ticks; the safety scheme verifies "
-                         "plans that end at rest within that");
+        throw InputError("the tail after a plan takes more than " +
+                         std::to_string(max_stop_ticks) + " ticks to settle; the safety scheme "
+                         "verifies plans that settle (at rest or in a loiter) within that");
       }
-      auto stop = dynamics.stopping_control(now, base_period_s);
-      if (!stop) {
-        throw InputError("these dynamics cannot stop (no stopping control), which the "
-                         "safety scheme needs");
+      auto tail = dynamics.holding_control(now, base_period_s);
+      if (!tail) {
+        throw InputError("these dynamics have no tail to end a plan in (no holding control: "
+                         "neither a stop nor a loiter), which the safety scheme needs");
       }
-      control = std::move(*stop);
+      control = std::move(*tail);
     }
     dynamics.step(now, control, base_period_s, next);
     controls.push_back(std::move(control));
@@ -51,6 +57,13 @@ CommittedPlan CommittedPlan::build(const Dynamics& dynamics, const Eigen::Vector
   }
   CommittedPlan out;
   out.start_tick_ = start_tick;
+  out.base_period_s_ = base_period_s;
+  out.holding_ = *holding;
+  out.holding_control_ = Eigen::VectorXd::Zero(m);
+  if (out.holding_.moving()) out.holding_control_ = *dynamics.holding_control(states.back(), base_period_s);
+  if (const auto reach = dynamics.reach_bound()) {
+    out.chord_deviation_m_ = reach->chord_deviation_m(base_period_s);
+  }
   const auto count = static_cast<Eigen::Index>(states.size());
   out.states_.resize(state.size(), count);
   out.positions_m_.resize(3, count);
@@ -59,9 +72,25 @@ CommittedPlan CommittedPlan::build(const Dynamics& dynamics, const Eigen::Vector
     out.positions_m_.col(q) = dynamics.position_m(states[q]);
   }
   out.bound_ = bounding_sphere(out.positions_m_);
+  if (out.holding_.moving()) {
+    // Widen the sphere until it holds the pattern's circle too.
+    BoundingSphere& b = out.bound_;
+    const double reach_m =
+        (out.holding_.centre_m - b.center_m).norm() + out.holding_.radius_m;
+    b.radius_m = std::max(b.radius_m, reach_m);
+  }
   out.controls_.resize(m, count - 1);
   for (Eigen::Index q = 0; q + 1 < count; ++q) out.controls_.col(q) = controls[q];
+  out.dynamics_ = std::move(dynamics_ptr);
   return out;
+}
+
+Eigen::VectorXd CommittedPlan::state_at(int tick) const {
+  if (tick > settled_tick() && holding_.moving()) {
+    return dynamics_->holding_state(states_.col(states_.cols() - 1), tick - settled_tick(),
+                                    base_period_s_);
+  }
+  return states_.col(column(tick));
 }
 
 int CommittedPlan::column(int tick) const {
@@ -80,7 +109,7 @@ Eigen::VectorXd CommittedPlan::plan_from(int tick, int steps, int ticks_per_step
   Eigen::VectorXd out = Eigen::VectorXd::Zero(m * steps);
   for (int s = 0; s < steps; ++s) {
     const int q = std::max(0, tick - start_tick_) + s * ticks_per_step;
-    if (q < controls_.cols()) out.segment(s * m, m) = controls_.col(q);
+    out.segment(s * m, m) = q < controls_.cols() ? Eigen::VectorXd(controls_.col(q)) : holding_control_;
   }
   return out;
 }

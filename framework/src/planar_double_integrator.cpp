@@ -33,10 +33,16 @@ Eigen::Vector3d PlanarDoubleIntegrator::position_m(
   return {state[0], state[1], 0.0};
 }
 
-std::optional<Eigen::VectorXd> PlanarDoubleIntegrator::stopping_control(
+std::optional<Eigen::VectorXd> PlanarDoubleIntegrator::holding_control(
     const Eigen::Ref<const Eigen::VectorXd>& state, double dt_s) const {
   return Eigen::VectorXd(
       (-state.tail<2>() / dt_s).cwiseMax(-max_acceleration_mps2_).cwiseMin(max_acceleration_mps2_));
+}
+
+std::optional<HoldingPattern> PlanarDoubleIntegrator::holding_pattern(
+    const Eigen::Ref<const Eigen::VectorXd>& state, double) const {
+  if (state.tail<2>().cwiseAbs().maxCoeff() > 1e-12) return std::nullopt;
+  return HoldingPattern::rest_at(position_m(state));
 }
 
 std::optional<double> PlanarDoubleIntegrator::travel_bound_m(

@@ -45,24 +45,33 @@ std::string SafetySettings::describe() const {
 namespace {
 
 // The first tick from `from_tick` on at which the offset between the plans, or the
-// straight path to it from the tick before, is closer than `limit_m(tick)` (which grows
-// with the tick), up to `last_tick`, past which nothing changes.
+// path to it from the tick before, is closer than `limit_m(tick)` (which grows with the
+// tick), up to `last`; from there on, where both are settled and the limit is
+// limit_m(last), their holding patterns decide in closed form.
 template <class Limit>
 std::optional<Conflict> first_closer(const CommittedPlan& a, const CommittedPlan& b, int first,
                                      int last, Limit limit_m) {
   // Each tick's position, and the straight path to the next: a fixed wing's step moves
-  // it along a straight segment, so two vehicles that cross between ticks are caught.
+  // it along a straight segment, so two vehicles that cross between ticks are caught. A
+  // model whose step strays from that chord has the path within its deviation of it.
+  const double off_chords_m = a.chord_deviation_m() + b.chord_deviation_m();
   Eigen::Vector3d before = a.position_at(first) - b.position_at(first);
   if (before.norm() < limit_m(first)) return Conflict{first, before.norm()};
   for (int tick = first + 1; tick <= last; ++tick) {
     const Eigen::Vector3d offset = a.position_at(tick) - b.position_at(tick);
     const double limit = limit_m(tick);
-    if (!certainly_apart(before, offset, limit)) {
-      const double closest = closest_approach_m(before, offset);
+    if (!certainly_apart(before, offset, limit + off_chords_m)) {
+      const double closest = closest_approach_m(before, offset) - off_chords_m;
       if (closest < limit) return Conflict{tick, closest};
     }
     before = offset;
   }
+  const HoldingPattern held_a = a.holding_at(last);
+  const HoldingPattern held_b = b.holding_at(last);
+  // Two plans at rest stay as the last tick left them.
+  if (!held_a.moving() && !held_b.moving()) return std::nullopt;
+  const double closest = least_distance_m(held_a, held_b) - off_chords_m;
+  if (closest < limit_m(last)) return Conflict{last, closest, /*holding=*/true};
   return std::nullopt;
 }
 
@@ -70,15 +79,16 @@ int first_shared_tick(const CommittedPlan& a, const CommittedPlan& b, int from_t
   return std::max({from_tick, a.start_tick(), b.start_tick()});
 }
 
+// The tick from which both plans are in their holding patterns.
+int both_settled_tick(const CommittedPlan& a, const CommittedPlan& b, int first) {
+  return std::max({first, a.settled_tick(), b.settled_tick()});
+}
+
 }  // namespace
 
 std::optional<Conflict> first_conflict(const CommittedPlan& a, const CommittedPlan& b,
                                        int from_tick, double distance_m) {
-  // Past both rest ticks neither moves, so the last of them decides the rest.
-  const int first = first_shared_tick(a, b, from_tick);
-  const int last = std::max({first, a.rest_tick(), b.rest_tick()});
-  const double limit = distance_m + safety_slack_m;
-  return first_closer(a, b, first, last, [limit](int) { return limit; });
+  return first_conflict(a, b, RevisionTube(), from_tick, distance_m);
 }
 
 RevisionTube::RevisionTube(ReachBound reach, double revision_m, double base_period_s,
@@ -119,10 +129,10 @@ double RevisionTube::radius_m(int tick) const {
 std::optional<Conflict> first_conflict(const CommittedPlan& a, const CommittedPlan& b,
                                        const RevisionTube& around_b, int from_tick,
                                        double distance_m) {
-  // Past both rest ticks neither plan moves, and past widest_from_tick the tube stops
-  // widening, so the last of them decides the rest.
+  // Past both settled ticks only the patterns move, and past widest_from_tick the tube
+  // stops widening, so the last of them hands over to the closed form.
   const int first = first_shared_tick(a, b, from_tick);
-  const int last = std::max({first, a.rest_tick(), b.rest_tick(), around_b.widest_from_tick()});
+  const int last = std::max(both_settled_tick(a, b, first), around_b.widest_from_tick());
   const double limit = distance_m + safety_slack_m;
   return first_closer(a, b, first, last, [&](int tick) { return limit + around_b.radius_m(tick); });
 }
@@ -131,20 +141,31 @@ std::optional<Conflict> first_revision_breach(const CommittedPlan& proposal,
                                               const CommittedPlan& committed, int from_tick,
                                               double revision_m) {
   // Both plans are flown from one state at from_tick; a step's path stays within the
-  // larger of its ends' distances (the same fraction of both steps), so ticks suffice.
+  // larger of its ends' distances (the same fraction of both steps) and the two paths'
+  // deviations from their chords, so ticks suffice; then the patterns' farthest.
   const int first = first_shared_tick(proposal, committed, from_tick);
-  const int last = std::max({first, proposal.rest_tick(), committed.rest_tick()});
+  const int last = both_settled_tick(proposal, committed, first);
+  const double off_chords_m = proposal.chord_deviation_m() + committed.chord_deviation_m();
   for (int tick = first; tick <= last; ++tick) {
     const double apart_m = (proposal.position_at(tick) - committed.position_at(tick)).norm();
-    if (apart_m > revision_m) return Conflict{tick, apart_m};
+    if (apart_m > revision_m || (tick > first && apart_m + off_chords_m > revision_m)) {
+      return Conflict{tick, apart_m + (tick > first ? off_chords_m : 0.0)};
+    }
+  }
+  const HoldingPattern held_proposal = proposal.holding_at(last);
+  const HoldingPattern held_committed = committed.holding_at(last);
+  if (held_proposal.moving() || held_committed.moving()) {
+    const double farthest_m = greatest_distance_m(held_proposal, held_committed) + off_chords_m;
+    if (farthest_m > revision_m) return Conflict{last, farthest_m, /*holding=*/true};
   }
   return std::nullopt;
 }
 
 std::optional<Conflict> first_floor_breach(const CommittedPlan& plan, int from_tick,
                                            double floor_m) {
+  // A holding pattern is level: its altitude is the settled tick's.
   const int first = std::max(from_tick, plan.start_tick());
-  for (int tick = first; tick <= std::max(first, plan.rest_tick()); ++tick) {
+  for (int tick = first; tick <= std::max(first, plan.settled_tick()); ++tick) {
     const double up = plan.position_at(tick).z();
     if (up < floor_m + safety_slack_m) return Conflict{tick, up};
   }

@@ -11,13 +11,13 @@ namespace skein {
 
 namespace {
 
-// Agent i's plan when the scheme starts: stopping from where it starts.
+// Agent i's plan when the scheme starts: its tail from where it starts.
 CommittedPlan starting_plan(const Agent& agent, double base_period_s) {
   try {
-    return CommittedPlan::build(*agent.dynamics, agent.state, 0, {}, 1, base_period_s);
+    return CommittedPlan::build(agent.dynamics, agent.state, 0, {}, 1, base_period_s);
   } catch (const InputError& error) {
-    throw InputError("safety: verified needs agents that can stop: agent '" + agent.name +
-                     "': " + error.what());
+    throw InputError("safety: verified needs agents whose plans can end in a holding "
+                     "pattern (a stop or a loiter): agent '" + agent.name + "': " + error.what());
   }
 }
 
@@ -30,7 +30,8 @@ void check_safe_start(const std::vector<Agent>& agents,
     if (safety.floor_m) {
       if (const auto low = first_floor_breach(*plans[i], 0, *safety.floor_m)) {
         throw InputError("safety: verified cannot start: agent '" + agents[i].name +
-                         "', stopping from its start, reaches " + number_text(low->distance_m) +
+                         "', flying its tail from its start, reaches " +
+                         number_text(low->distance_m) +
                          " m at " + at_time(low->tick, base_period_s) + ", below the floor of " +
                          number_text(*safety.floor_m) + " m; start it higher or lower the floor");
       }
@@ -38,8 +39,9 @@ void check_safe_start(const std::vector<Agent>& agents,
     for (int j = i + 1; j < n; ++j) {
       if (const auto c = first_conflict(*plans[i], *plans[j], 0, safety.separation_m)) {
         throw InputError("safety: verified cannot start: agents '" + agents[i].name + "' and '" +
-                         agents[j].name + "', each stopping from its start, come within " +
+                         agents[j].name + "', each flying its tail from its start, come within " +
                          number_text(c->distance_m) + " m at " + at_time(c->tick, base_period_s) +
+                         (c->holding ? " or later, holding" : "") +
                          " (separation " + number_text(safety.separation_m) +
                          " m); start them farther apart or on courses that do not converge");
       }
@@ -136,16 +138,16 @@ void VerifiedPlans::roll_out(int i, const Agent& agent,
   raw_[static_cast<std::size_t>(i)] = *proposal;
   try {
     rolled =
-        CommittedPlan::build(*agent.dynamics, agent.state, tick, *proposal,
+        CommittedPlan::build(agent.dynamics, agent.state, tick, *proposal,
                              ticks_per_plan_step_[static_cast<std::size_t>(i)], base_period_s_);
   } catch (const InputError& error) {
     refusal = error.what();
   }
 }
 
-void VerifiedPlans::check_with(int i, const MessageBoard& board, int tick,
-                               const std::vector<Agent>& agents,
-                               const ProposalHeardFn& proposal_heard) {
+void VerifiedPlans::check(int i, const MessageBoard& board, int tick,
+                          const std::vector<Agent>& agents,
+                          const ProposalHeardFn& proposal_heard) {
   const auto k = static_cast<std::size_t>(i);
   if (!proposals_[k]) return;
   refusals_[k] = why_refused(*proposals_[k], i, board, tick, agents, proposal_heard);
@@ -186,7 +188,7 @@ CommittedPlan VerifiedPlans::part_of(int i, const CommittedPlan& committed, cons
   const Eigen::VectorXd kept = committed.plan_from(tick, steps, ticks_per_plan_step_[k]);
   // Both lie in the control box, and so does every point between them.
   const Eigen::VectorXd part = kept + share * (proposal - kept);
-  return CommittedPlan::build(*agent.dynamics, agent.state, tick, part, ticks_per_plan_step_[k],
+  return CommittedPlan::build(agent.dynamics, agent.state, tick, part, ticks_per_plan_step_[k],
                               base_period_s_);
 }
 
@@ -213,6 +215,7 @@ std::string VerifiedPlans::why_refused(const CommittedPlan& proposal, int i,
                                                tick, revision)) {
     return "would move its plan " + number_text(stray->distance_m) +
            " m from its committed plan at " + at_time(stray->tick, base_period_s_) +
+           (stray->holding ? " or later, holding" : "") +
            ", more than the " + number_text(revision) + " m a revision may (safety.revision_m)";
   }
   const int newest = newest_stamp(i, tick);
@@ -225,7 +228,8 @@ std::string VerifiedPlans::why_refused(const CommittedPlan& proposal, int i,
     const bool together = deciding && !goes_first(i, j, tick);
     const auto too_close = [&](const Conflict& c, const std::string& whose) {
       return "would come within " + number_text(c.distance_m) + " m of " + agents[j].name + "'s " +
-             whose + " at " + at_time(c.tick, base_period_s_) + " (separation " +
+             whose + " at " + at_time(c.tick, base_period_s_) +
+             (c.holding ? " or later, both holding" : "") + " (separation " +
              number_text(safety.separation_m) + " m)";
     };
     // j's proposal of this tick heard: it carries j's committed plan, so i knows that
@@ -308,7 +312,7 @@ VerifiedPlans::Adoption VerifiedPlans::adopt(int i, const Agent& agent, int tick
 
 Eigen::VectorXd VerifiedPlans::control_at(int i, const Agent& agent, int tick) const {
   auto control = committed_[static_cast<std::size_t>(i)]->control_at(tick);
-  if (!control) control = agent.dynamics->stopping_control(agent.state, base_period_s_);
+  if (!control) control = agent.dynamics->holding_control(agent.state, base_period_s_);
   return std::move(*control);
 }
 

@@ -30,10 +30,10 @@ namespace skein {
 
 class VerifiedPlans {
  public:
-  // Every agent stopping from where it starts. Throws InputError (naming the agent) when
-  // some agent cannot take part (a controller that proposes no plans, no stop) or the
-  // start is not safe already: two agents whose stops come within separation_m, or one
-  // that stops below the floor.
+  // Every agent flying its tail from where it starts (a stop, or a loiter). Throws
+  // InputError (naming the agent) when some agent cannot take part (a controller that
+  // proposes no plans, no tail) or the start is not safe already: two agents whose tails
+  // come within separation_m, or one whose tail goes below the floor.
   // How the network and the fault model deliver, as every agent knows them.
   struct Delivery {
     int delay_rounds = 0;  // every broadcast arrives this many of the receiver's rounds late
@@ -70,11 +70,8 @@ class VerifiedPlans {
   // second message, which the network and the fault model may lose). Where it did, and
   // i knows j's committed plan exactly, i checks against what j may adopt (its committed
   // plan, its proposal, or a part of it) instead of j's tube.
-  template <class ProposalHeard>
   void check(int i, const MessageBoard& board, int tick, const std::vector<Agent>& agents,
-             ProposalHeard proposal_heard) {
-    check_with(i, board, tick, agents, ProposalHeardFn(proposal_heard));
-  }
+             const std::function<bool(int)>& proposal_heard);
 
   // What adopt() did with agent i's proposal.
   enum class Adoption { none, whole, part };
@@ -95,8 +92,8 @@ class VerifiedPlans {
   // Every agent's refusal of this round, by agent, for the processes to share.
   std::vector<std::string>& refusals() { return refusals_; }
 
-  // The control agent i flies at `tick`: its committed plan's, or its stop once the plan
-  // is at rest.
+  // The control agent i flies at `tick`: its committed plan's, or its holding control
+  // once the plan has settled.
   Eigen::VectorXd control_at(int i, const Agent& agent, int tick) const;
   // Agent i's committed plan from `tick`, as `steps` controls of its horizon's dt: what
   // its controller warm-starts from after a refusal.
@@ -104,8 +101,6 @@ class VerifiedPlans {
 
  private:
   using ProposalHeardFn = std::function<bool(int)>;
-  void check_with(int i, const MessageBoard& board, int tick, const std::vector<Agent>& agents,
-                  const ProposalHeardFn& proposal_heard);
   // Why agent i may not adopt `plan` (empty: it may).
   std::string why_refused(const CommittedPlan& plan, int i, const MessageBoard& board, int tick,
                           const std::vector<Agent>& agents,

@@ -25,34 +25,34 @@ Eigen::VectorXd robot(double x, double y, double vx, double vy) {
 }
 
 TEST(CommittedPlan, FliesThePlanThenStopsAndRests) {
-  const PlanarDoubleIntegrator dynamics(1.0, 10.0);
+  const auto dynamics = std::make_shared<const PlanarDoubleIntegrator>(1.0, 10.0);
   // Two steps of five ticks (1 s) accelerating east at 1 m/s^2, then the stop.
   const Eigen::VectorXd plan = Eigen::Vector4d(1.0, 0.0, 1.0, 0.0);
   const auto p = CommittedPlan::build(dynamics, robot(0, 0, 2, 0), 7, plan, 5, kBase);
   EXPECT_EQ(p.start_tick(), 7);
   // 3 m/s after the plan; braking at 1 m/s^2 takes 30 ticks.
-  EXPECT_EQ(p.rest_tick(), 7 + 10 + 30);
+  EXPECT_EQ(p.settled_tick(), 7 + 10 + 30);
   EXPECT_EQ(*p.control_at(7), Eigen::Vector2d(1.0, 0.0));
   EXPECT_EQ(*p.control_at(16), Eigen::Vector2d(1.0, 0.0));
   EXPECT_NEAR((*p.control_at(17))[0], -1.0, 1e-12);
-  EXPECT_FALSE(p.control_at(p.rest_tick()).has_value());
-  EXPECT_EQ(p.position_at(p.rest_tick() + 1000), p.position_at(p.rest_tick()));
+  EXPECT_FALSE(p.control_at(p.settled_tick()).has_value());
+  EXPECT_EQ(p.position_at(p.settled_tick() + 1000), p.position_at(p.settled_tick()));
   // Flying control_at with the dynamics' own step gives the planned positions, bit for bit.
   Eigen::VectorXd state = robot(0, 0, 2, 0);
   Eigen::VectorXd next(4);
-  for (int tick = 7; tick < p.rest_tick(); ++tick) {
-    ASSERT_EQ(dynamics.position_m(state), p.position_at(tick)) << "tick " << tick;
-    dynamics.step(state, *p.control_at(tick), kBase, next);
+  for (int tick = 7; tick < p.settled_tick(); ++tick) {
+    ASSERT_EQ(dynamics->position_m(state), p.position_at(tick)) << "tick " << tick;
+    dynamics->step(state, *p.control_at(tick), kBase, next);
     state = next;
   }
-  EXPECT_EQ(dynamics.position_m(state), p.position_at(p.rest_tick()));
-  EXPECT_TRUE(dynamics.at_rest(state));
+  EXPECT_EQ(dynamics->position_m(state), p.position_at(p.settled_tick()));
+  EXPECT_TRUE(dynamics->holding_pattern(state, kBase).has_value());
   // 2.5 m/s on average over the plan's 1 s, then 4.5 m to stop from 3 m/s: 7 m.
-  EXPECT_NEAR(p.position_at(p.rest_tick()).x(), 2.5 + 4.5, 1e-9);
+  EXPECT_NEAR(p.position_at(p.settled_tick()).x(), 2.5 + 4.5, 1e-9);
 }
 
 TEST(CommittedPlan, GivesTheKeptPlanAsAControllerSeesIt) {
-  const PlanarDoubleIntegrator dynamics(1.0, 10.0);
+  const auto dynamics = std::make_shared<const PlanarDoubleIntegrator>(1.0, 10.0);
   const Eigen::VectorXd plan = Eigen::Vector4d(1.0, 0.5, -1.0, 0.25);
   const auto p = CommittedPlan::build(dynamics, robot(0, 0, 0, 0), 0, plan, 5, kBase);
   // One step later: the plan's second control, then the stop's first.
@@ -81,15 +81,15 @@ class Drifter final : public Dynamics {
 
 TEST(CommittedPlan, RefusesDynamicsThatCannotStop) {
   try {
-    CommittedPlan::build(Drifter(), Eigen::VectorXd::Zero(1), 0, {}, 1, kBase);
+    CommittedPlan::build(std::make_shared<const Drifter>(), Eigen::VectorXd::Zero(1), 0, {}, 1, kBase);
     FAIL() << "expected InputError";
   } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("cannot stop"));
+    EXPECT_THAT(error.what(), HasSubstr("no tail to end a plan in"));
   }
 }
 
 TEST(SafetyCheck, CatchesACrossingBetweenTicks) {
-  const PlanarDoubleIntegrator dynamics(1.0, 100.0);
+  const auto dynamics = std::make_shared<const PlanarDoubleIntegrator>(1.0, 100.0);
   // Head on at 50 m/s each, 5 m apart along y, offset so that they pass within a tick:
   // at every tick they are farther than 5 m apart, between two ticks they meet.
   const auto a = CommittedPlan::build(dynamics, robot(-7.5, 0, 50, 0), 0, {}, 1, kBase);
@@ -133,8 +133,8 @@ TEST(RevisionTube, CountsEachRevisionSinceThePlanWasHeardOnce) {
 // earlier plan of it, counted from that plan's time. Random revisions of a double
 // integrator, many seeds.
 TEST(RevisionTube, HoldsThePlanAfterAnyBoundedRevisions) {
-  const PlanarDoubleIntegrator dynamics(2.0, 6.0);
-  const ReachBound reach = *dynamics.reach_bound();
+  const auto dynamics = std::make_shared<const PlanarDoubleIntegrator>(2.0, 6.0);
+  const ReachBound reach = *dynamics->reach_bound();
   constexpr int period = 5;  // ticks per decision
   constexpr double revision = 2.0;
   int adopted = 0;
@@ -160,7 +160,7 @@ TEST(RevisionTube, HoldsThePlanAfterAnyBoundedRevisions) {
         }
         // What a receiver holds: now and then the newest, else older and older.
         const RevisionTube tube(reach, revision, kBase, heard_after, tick, period);
-        for (int later = tick; later <= committed.rest_tick() + 50; ++later) {
+        for (int later = tick; later <= committed.settled_tick() + 50; ++later) {
           const double apart_m = (committed.position_at(later) - heard.position_at(later)).norm();
           ASSERT_LE(apart_m, tube.radius_m(later) + 1e-9)
               << "seed " << seed << ", tick " << tick << ", later " << later;
@@ -173,7 +173,7 @@ TEST(RevisionTube, HoldsThePlanAfterAnyBoundedRevisions) {
       // Fly the committed plan.
       Eigen::VectorXd next(4);
       const auto control = committed.control_at(tick);
-      dynamics.step(state, control ? *control : *dynamics.stopping_control(state, kBase), kBase,
+      dynamics->step(state, control ? *control : *dynamics->holding_control(state, kBase), kBase,
                     next);
       state = next;
     }
@@ -451,7 +451,7 @@ TEST(SafetyScheme, ReadsOnlyWhatTheReceiverHeard) {
       auto box = std::make_shared<Mailbox>();
       box->published_after_tick = k - 1;
       box->plan = std::make_shared<const CommittedPlan>(CommittedPlan::build(
-          *agents[1].dynamics, robot(-3.0 * k, 0, -1, 0), k - 1, {}, 5, kBase));
+          agents[1].dynamics, robot(-3.0 * k, 0, -1, 0), k - 1, {}, 5, kBase));
       board.publish(1, std::move(box));
     }
     board.hear(0, 1, 5, 5, true);
@@ -477,7 +477,7 @@ TEST(SafetyScheme, RefusesAStartThatIsNotSafeAlready) {
     FAIL() << "expected InputError";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("safety: verified cannot start: agents 'robot1' and "
-                                        "'robot2', each stopping from its start, come within"));
+                                        "'robot2', each flying its tail from its start, come within"));
   }
 }
 

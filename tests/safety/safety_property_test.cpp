@@ -295,6 +295,53 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"packed_40_slsqp_1_seed", "packed-40", "nlopt:slsqp", 1, {"duration_s=2", kDelay}}),
     test_name);
 
+// The other fault levels: 10 % and 50 % loss, a 3-round delay, and pso among the
+// solvers.
+class SafeAcrossFaultLevels : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SafeAcrossFaultLevels, NoPairWithinDAndNoVehicleBelowTheFloor) { check_case(GetParam()); }
+
+const std::string kLightLoss = "faults={message_loss_probability: 0.1}";
+const std::string kHeavyLoss = "faults={message_loss_probability: 0.5}";
+const std::string kLongDelay = "faults={delay_steps: 3}";
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios, SafeAcrossFaultLevels,
+    ::testing::Values(
+        Case{"crossing_wings_pso_loss_10_2_seeds",
+             "crossing-wings",
+             "pso",
+             2,
+             {"duration_s=20", kLightLoss}},
+        Case{"packed_10_pso_loss_10_1_seed", "packed-10", "pso", 1, {"duration_s=10", kLightLoss}},
+        Case{"group_swap_pre_dmpc_de_loss_50_1_seed",
+             "group-swap",
+             "pre-dmpc-de",
+             1,
+             {"duration_s=15", kHeavyLoss}},
+        Case{"leader_reversal_slsqp_loss_50_2_seeds",
+             "leader-reversal",
+             "nlopt:slsqp",
+             2,
+             {"duration_s=15", kHeavyLoss}},
+        Case{"crossing_wings_ipopt_loss_50_1_seed",
+             "crossing-wings",
+             "ipopt",
+             1,
+             {"duration_s=10", kHeavyLoss}},
+        Case{"crossing_wings_slsqp_delay_3_2_seeds",
+             "crossing-wings",
+             "nlopt:slsqp",
+             2,
+             {"duration_s=20", kLongDelay}},
+        Case{"packed_10_de_delay_3_1_seed", "packed-10", "de", 1, {"duration_s=10", kLongDelay}},
+        Case{"leader_reversal_pso_delay_3_1_seed",
+             "leader-reversal",
+             "pso",
+             1,
+             {"duration_s=15", kLongDelay}}),
+    test_name);
+
 // A dropout and a leader loss at 10 s, while the wings still cross or turn: the others
 // fly on with the lost vehicle's last committed plan, which ends at rest, and the fleet
 // keeps every pair apart.
@@ -407,6 +454,66 @@ INSTANTIATE_TEST_SUITE_P(
              "pre-dmpc-de",
              2,
              {"duration_s=10", kFailures}}),
+    test_name);
+
+// --- Fixed wings with a stall speed -------------------------------------------------
+
+// Wings that cannot stop end their plans in a loiter (fixed_wing.hpp), whose circle the
+// checks bound in closed form: the same property, with and without faults, and no
+// vehicle ever slower than its stall speed. 30 m/s: docs/formation.md says why.
+const std::string kStall = "problem.vehicle_defaults.min_speed_mps=30";
+
+class SafeWithStallSpeedWings : public ::testing::TestWithParam<Case> {};
+
+TEST_P(SafeWithStallSpeedWings, NoPairWithinDNoVehicleBelowTheFloorNoneBelowStall) {
+  check_case(GetParam(), solvers::builtin_solvers(),
+             [](const RunOutcome& outcome, const std::string& command) {
+               const RunRecord& record = outcome.record;
+               double slowest_mps = std::numeric_limits<double>::infinity();
+               for (int a = 0; a < record.agent_count(); ++a) {
+                 for (int t = 0; t < record.tick_count(); ++t) {
+                   slowest_mps = std::min(slowest_mps, record.states[a][t][3]);
+                 }
+               }
+               EXPECT_GE(slowest_mps, 30.0) << command;
+             });
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenarios, SafeWithStallSpeedWings,
+    ::testing::Values(
+        Case{"crossing_wings_pre_dmpc_de_2_seeds",
+             "crossing-wings",
+             "pre-dmpc-de",
+             2,
+             {"duration_s=20", kStall}},
+        Case{"crossing_wings_pso_1_seed", "crossing-wings", "pso", 1, {"duration_s=20", kStall}},
+        Case{"crossing_wings_slsqp_loss_2_seeds",
+             "crossing-wings",
+             "nlopt:slsqp",
+             2,
+             {"duration_s=20", kStall, kLoss}},
+        Case{"group_swap_slsqp_delay_2_seeds",
+             "group-swap",
+             "nlopt:slsqp",
+             2,
+             {"duration_s=15", kStall, kDelay}},
+        Case{"leader_reversal_de_loss_1_seed",
+             "leader-reversal",
+             "de",
+             1,
+             {"duration_s=15", kStall, kLoss}},
+        Case{"leader_reversal_ipopt_1_seed",
+             "leader-reversal",
+             "ipopt",
+             1,
+             {"duration_s=10", kStall}},
+        Case{"packed_10_pre_dmpc_de_leader_loss_1_seed",
+             "packed-10",
+             "pre-dmpc-de",
+             1,
+             {"duration_s=12", kStall, kLeaderLoss}},
+        Case{"packed_10_slsqp_2_seeds", "packed-10", "nlopt:slsqp", 2, {"duration_s=10", kStall}}),
     test_name);
 
 // --- Solvers written to collide -----------------------------------------------------

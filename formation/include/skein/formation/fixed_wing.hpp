@@ -57,14 +57,20 @@ class FixedWing final : public DifferentiableDynamics<FixedWing> {
   Eigen::VectorXd control_lower() const override;
   Eigen::VectorXd control_upper() const override;
   Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
-  // The stop: full deceleration to rest, wings level (no turn, the flight-path angle
-  // brought to 0 at its rate limit). Only without a stall speed (min_speed_mps = 0,
-  // Table 1); with one the vehicle cannot stop and this is nullopt.
-  std::optional<Eigen::VectorXd> stopping_control(const Eigen::Ref<const Eigen::VectorXd>& state,
-                                                  double dt_s) const override;
-  bool at_rest(const Eigen::Ref<const Eigen::VectorXd>& state) const override {
-    return state[speed] == 0.0;
-  }
+  // The tail (Dynamics::holding_control). Without a stall speed (min_speed_mps = 0,
+  // Table 1) it is the stop: full deceleration to rest, wings level (no turn, the
+  // flight-path angle brought to 0 at its rate limit). With one the vehicle cannot stop,
+  // and the tail is a loiter instead: the speed held, the flight path levelled at its rate
+  // limit, and a left turn at the full heading rate; once level it flies a circle of
+  // radius about V / chi_dot_max for ever (a regular polygon of chords V dt, one a tick).
+  std::optional<Eigen::VectorXd> holding_control(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                                 double dt_s) const override;
+  std::optional<HoldingPattern> holding_pattern(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                                double dt_s) const override;
+  // In the loiter, in closed form: the circle's position, the heading turned on.
+  Eigen::VectorXd holding_state(const Eigen::Ref<const Eigen::VectorXd>& state, long ticks,
+                                double dt_s) const override;
+  bool loiters() const { return limits_.min_speed_mps > 0.0; }
 
   // Each step moves the position by V dt along the flight path, with the speed of the
   // step's start: V(k) first, then at most V_max (the clamp), whatever the controls.
@@ -72,7 +78,8 @@ class FixedWing final : public DifferentiableDynamics<FixedWing> {
                                        double dt_s) const override;
   // The velocity V (cos gamma cos chi, cos gamma sin chi, sin gamma) changes a second by
   // at most |a| in length and V_max |(chi_dot cos gamma, gamma_dot)| in direction; the
-  // clamps on V and gamma only shorten a change.
+  // clamps on V and gamma only shorten a change. A step moves the position along a
+  // straight segment (the speed and angles of its start), so the path lies on chords.
   std::optional<ReachBound> reach_bound() const override;
   const VehicleLimits& limits() const { return limits_; }
 

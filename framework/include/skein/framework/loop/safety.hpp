@@ -71,10 +71,15 @@ inline constexpr double safety_slack_m = 1e-6;
 
 // Where two committed plans first come closer than `distance_m`, from `from_tick` on:
 // at a tick, or on the straight path between two ticks (closest_approach.hpp), which is
-// how a fixed wing's step moves it; `tick` is the tick that ends that path.
+// how a fixed wing's step moves it, widened by each model's deviation from that chord
+// (ReachBound::chord_deviation_m); `tick` is the tick that ends that path. Once both
+// plans hold their patterns, the patterns' closed form covers every later tick.
 struct Conflict {
   int tick = 0;
   double distance_m = 0.0;  // separation, or altitude for a floor breach
+  // Found in the holding patterns' closed form (holding_pattern.hpp): somewhere from
+  // `tick` on, while both plans hold, and distance_m is a bound rather than a sample.
+  bool holding = false;
 };
 std::optional<Conflict> first_conflict(const CommittedPlan& a, const CommittedPlan& b,
                                        int from_tick, double distance_m);
@@ -88,8 +93,10 @@ std::optional<Conflict> first_conflict(const CommittedPlan& a, const CommittedPl
 class RevisionTube {
  public:
   RevisionTube() = default;  // no revision since: the heard plan itself
-  RevisionTube(ReachBound reach, double revision_m, double base_period_s, int first_tick,
-               int last_tick, int period_ticks);
+  // The agent's revisions at its decision ticks (every `period_ticks`) after `after_tick`
+  // (the heard plan's stamp; -1 for its plan at the start), through `through_tick`.
+  RevisionTube(ReachBound reach, double revision_m, double base_period_s, int after_tick,
+               int through_tick, int period_ticks);
 
   double radius_m(int tick) const;
   double widest_m() const { return static_cast<double>(revisions_) * revision_m_; }

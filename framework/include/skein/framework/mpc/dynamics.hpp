@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "skein/framework/mpc/holding_pattern.hpp"
 #include "skein/framework/optimization/dual.hpp"
 
 namespace skein {
@@ -16,6 +17,10 @@ namespace skein {
 struct ReachBound {
   double max_speed_mps = 0.0;
   double max_acceleration_mps2 = 0.0;
+  // Whether a step moves the position along the straight chord between its ends (an
+  // Euler step, as the fixed wing's); otherwise the path between ticks is the model's
+  // own (a double integrator's parabola) and chord_deviation_m bounds it.
+  bool steps_on_chords = false;
 
   // How far apart two trajectories that leave one state at the same tick can be
   // `elapsed_s` later, whatever their controls: each velocity moves at most
@@ -24,6 +29,13 @@ struct ReachBound {
   // follows the velocity of each step's start).
   double divergence_m(double elapsed_s) const {
     return max_acceleration_mps2 * elapsed_s * elapsed_s;
+  }
+  // How far the position may stray from the straight chord between two ticks dt_s
+  // apart: 0 on chords; else max_acceleration_mps2 * dt_s^2 / 8, since the offset e from
+  // the chord is 0 at both ends and |e''| <= max_acceleration_mps2, so that
+  // |e(t)| <= max_acceleration_mps2 t (dt_s - t) / 2.
+  double chord_deviation_m(double dt_s) const {
+    return steps_on_chords ? 0.0 : max_acceleration_mps2 * dt_s * dt_s / 8.0;
   }
 };
 
@@ -60,15 +72,22 @@ class Dynamics {
   virtual void step_dual(const VectorX<Dual2>& state, const VectorX<Dual2>& control, double dt_s,
                          VectorX<Dual2>& next) const;
 
-  // The safety scheme's stop (safety.hpp): the control that brings the agent to rest
-  // as fast as its limits allow over one step of dt_s from `state`, and whether a state
-  // is at rest (stepping it with that control leaves its position where it is). Every
-  // committed plan ends in this stop, so that a plan that is never replaced still has
-  // a verified future. nullopt: the agent cannot stop (a fixed wing with a stall
-  // speed), and `safety: verified` refuses it.
-  virtual std::optional<Eigen::VectorXd> stopping_control(
+  // The safety scheme's tail (safety.hpp): every committed plan ends in it, so that a plan
+  // that is never replaced still has a verified future. `holding_control` is the control
+  // flown from `state` for one step of dt_s towards the model's holding pattern: the stop
+  // at full braking for a vehicle that can stop, a loiter for a fixed wing with a stall
+  // speed. `holding_pattern` is the pattern a state is in, where it is in one: rest, or
+  // a level circle that the holding control keeps flying (holding_pattern.hpp). nullopt
+  // (the defaults): no tail is known, and `safety: verified` refuses the agent.
+  virtual std::optional<Eigen::VectorXd> holding_control(
       const Eigen::Ref<const Eigen::VectorXd>& state, double dt_s) const;
-  virtual bool at_rest(const Eigen::Ref<const Eigen::VectorXd>& state) const;
+  virtual std::optional<HoldingPattern> holding_pattern(
+      const Eigen::Ref<const Eigen::VectorXd>& state, double dt_s) const;
+  // The state `ticks` steps of dt_s after `state`, which is in a moving holding pattern,
+  // flying the holding control: by default stepped one by one; a model may give it in
+  // closed form. Neighbours' predictions read it from plans that have long been holding.
+  virtual Eigen::VectorXd holding_state(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                        long ticks, double dt_s) const;
 
   // An upper bound on how far position_m moves from position_m(state) within `steps`
   // steps of dt_s, whatever the controls: the reach of the agent's own plans, which

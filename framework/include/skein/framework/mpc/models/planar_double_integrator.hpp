@@ -22,21 +22,21 @@ class PlanarDoubleIntegrator final : public DifferentiableDynamics<PlanarDoubleI
   Eigen::VectorXd control_lower() const override;
   Eigen::VectorXd control_upper() const override;
   Eigen::Vector3d position_m(const Eigen::Ref<const Eigen::VectorXd>& state) const override;
-  // The stop: each axis decelerates at up to max_acceleration_mps2 toward zero velocity.
-  std::optional<Eigen::VectorXd> stopping_control(const Eigen::Ref<const Eigen::VectorXd>& state,
-                                                  double dt_s) const override;
-  // At rest to 1e-12 m/s: the last braking step leaves a rounding residue, which moves
-  // the vehicle by less than 1e-12 m in all.
-  bool at_rest(const Eigen::Ref<const Eigen::VectorXd>& state) const override {
-    return state.tail<2>().cwiseAbs().maxCoeff() <= 1e-12;
-  }
+  // The tail is the stop: each axis decelerates at up to max_acceleration_mps2 toward
+  // zero velocity, and the vehicle rests where it stops: at rest to 1e-12 m/s, since the
+  // last braking step leaves a rounding residue, which moves it by less than 1e-12 m.
+  std::optional<Eigen::VectorXd> holding_control(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                                 double dt_s) const override;
+  std::optional<HoldingPattern> holding_pattern(const Eigen::Ref<const Eigen::VectorXd>& state,
+                                                double dt_s) const override;
 
   // |v| dt + |a| dt^2 / 2 a step, with |v| at most max_speed_mps after the first step
   // (the cap) and |a| at most the box's diagonal.
   std::optional<double> travel_bound_m(const Eigen::Ref<const Eigen::VectorXd>& state, int steps,
                                        double dt_s) const override;
   // The velocity changes by at most the box's diagonal a second; the speed cap only
-  // shortens a change (it projects onto a ball that holds the old velocity).
+  // shortens a change (it projects onto a ball that holds the old velocity). Between
+  // ticks it flies a parabola, up to that diagonal times dt^2 / 8 off the chord.
   std::optional<ReachBound> reach_bound() const override {
     return ReachBound{max_speed_mps_, std::sqrt(2.0) * max_acceleration_mps2_};
   }
