@@ -255,13 +255,15 @@ std::string VerifiedPlans::why_refused(const CommittedPlan& proposal, int i,
     const bool known = heard && heard->plan;
     const CommittedPlan& plan = known ? *heard->plan : *start_[k];
     const int after_tick = known ? heard->published_after_tick : -1;
-    // Where nothing is lost, a sender not heard when it would have been has stopped, and
-    // revises nothing more.
+    // Where nothing is lost, a sender not heard when it would have been has stopped: it
+    // dropped out before the first broadcast missing, and revises nothing after it. It
+    // may still have adopted a plan at its decisions up to that broadcast's stamp, the
+    // one that broadcast would have carried.
     const bool stopped = delivery_.silence_means_stopped && after_tick < newest;
-    const RevisionTube tube = stopped
-                                  ? RevisionTube()
-                                  : RevisionTube(reach_[k], revision_m_[k], base_period_s_,
-                                                 after_tick, together ? tick : tick - 1, period);
+    const int revised_through =
+        stopped ? next_stamp_after(after_tick) : (together ? tick : tick - 1);
+    const RevisionTube tube(reach_[k], revision_m_[k], base_period_s_, after_tick,
+                            revised_through, period);
     // Plans whose spheres stay farther apart than the separation and the tube at its
     // widest cannot meet.
     if (sphere_gap_m(proposal, plan) > safety.separation_m + tube.widest_m() + safety_slack_m) {
@@ -290,6 +292,17 @@ int VerifiedPlans::newest_stamp(int i, int tick) const {
     if (latest >= every) published = std::max(published, latest / every * every);
   }
   return published - 1;
+}
+
+int VerifiedPlans::next_stamp_after(int stamp) const {
+  // The first tick after stamp + 1 at which some agent decides (the loop publishes then,
+  // stamped with the tick before).
+  int first = -1;
+  for (const int every : decision_periods_) {
+    const int tick = std::max(1, (stamp + 2 + every - 1) / every * every);
+    first = first < 0 ? tick : std::min(first, tick);
+  }
+  return first - 1;
 }
 
 VerifiedPlans::Adoption VerifiedPlans::adopt(int i, const Agent& agent, int tick) {

@@ -39,7 +39,8 @@ class VerifiedPlans {
     int delay_rounds = 0;  // every broadcast arrives this many of the receiver's rounds late
     // Nothing is ever lost (an all-to-all network without message loss): a sender whose
     // newest broadcast has not arrived when it would have has stopped sending (dropped
-    // out), and flies the plan last heard from it unrevised.
+    // out), and flies the plan last heard from it, revised at most at its decisions
+    // before the first broadcast missing (which would have carried those revisions).
     bool silence_means_stopped = false;
   };
   // `ticks_per_decision` is each agent's decision period in ticks; `seed` the run's, for
@@ -113,6 +114,8 @@ class VerifiedPlans {
   // The stamp (published_after_tick) of the newest broadcast that can have reached agent
   // i by `tick`, had its sender sent one every round anyone decided.
   int newest_stamp(int i, int tick) const;
+  // The stamp of the first broadcast published after the one stamped `stamp`.
+  int next_stamp_after(int stamp) const;
 
   SafetySettings settings_;
   double base_period_s_;

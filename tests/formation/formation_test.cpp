@@ -881,16 +881,21 @@ TEST(LeaderTakeover, FollowsTheLowestIdWingStillHeardOnceTheLeadersHeartbeatIsOl
 // (2 s = 4 rounds after its last broadcast at 9.5 s; 2 s with safety: verified, whose
 // committed plans carry the word a round later), and the wings form around it with their
 // slots moved to it (s_w - s_uav2). Measured (de, seed 1): summed error around uav2 at
-// 50 s 1.55 m (none) and 2.21 m (verified), formed by 11.1 s and 12.1 s.
+// 50 s 1.55 m (none), formed by 11.1 s. With safety: verified the wings keep clear of
+// the tube around the lost leader's last heard plan (one revision wide, 414 m far out:
+// it may have adopted a plan it never broadcast) and do not form again in the run
+// (268.7 m summed error at 50 s); docs/formation.md has the figures.
 TEST(LeaderTakeover, PaperSim2FormsAgainAroundUav2AfterTheLeaderIsLost) {
   for (const std::string safety : {"none", "verified"}) {
     SCOPED_TRACE("safety " + safety);
     const RunOutcome outcome = run_sim2({"faults={leader_loss_s: 10}", "safety=" + safety});
     EXPECT_EQ(testing::metric(outcome, "takeover_leader"), 1.0);
     EXPECT_NEAR(testing::metric(outcome, "takeover_time_s"), safety == "none" ? 12.5 : 12.0, 1e-9);
-    EXPECT_LT(testing::metric(outcome, "final_summed_error_after_takeover_m"), 10.0);
-    EXPECT_LT(testing::metric(outcome, "final_max_wing_error_after_takeover_m"), 5.0);
-    EXPECT_LT(testing::metric(outcome, "formation_time_after_takeover_s"), 25.0);
+    if (safety == "none") {
+      EXPECT_LT(testing::metric(outcome, "final_summed_error_after_takeover_m"), 10.0);
+      EXPECT_LT(testing::metric(outcome, "final_max_wing_error_after_takeover_m"), 5.0);
+      EXPECT_LT(testing::metric(outcome, "formation_time_after_takeover_s"), 25.0);
+    }
     EXPECT_EQ(testing::metric(outcome, "ticks_below_D"), 0.0);
     for (int a = 1; a < 5; ++a) {
       const auto events = events_of(outcome.record, a);

@@ -104,6 +104,38 @@ TEST(SafetyCheck, CatchesACrossingBetweenTicks) {
   EXPECT_TRUE(first_conflict(d, e, 0, 6.5).has_value());
 }
 
+// A double integrator flies a parabola between ticks, up to A dt^2 / 8 off the chord
+// (ReachBound::chord_deviation_m): the check widens D by both models' deviations there.
+TEST(SafetyCheck, WidensDBetweenTicksByEachModelsDeviationFromTheChord) {
+  const auto dynamics = std::make_shared<const PlanarDoubleIntegrator>(1.0, 100.0);
+  const double off_m = dynamics->reach_bound()->chord_deviation_m(kBase);
+  EXPECT_NEAR(off_m, std::sqrt(2.0) * kBase * kBase / 8.0, 1e-15);
+  const auto still = CommittedPlan::build(dynamics, robot(0, 0, 0, 0), 0, {}, 1, kBase);
+  EXPECT_EQ(still.chord_deviation_m(), off_m);
+  // Braking along a line that passes the robot at rest 5.002 m and then 5.004 m away:
+  // each chord is that far, each path within off_m of it.
+  const auto near = CommittedPlan::build(dynamics, robot(-7.53, 5.002, 50, 0), 0, {}, 1, kBase);
+  const auto c = first_conflict(still, near, 0, 5.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_NEAR(c->distance_m, 5.002 - 2.0 * off_m, 1e-9);
+  const auto far = CommittedPlan::build(dynamics, robot(-7.53, 5.004, 50, 0), 0, {}, 1, kBase);
+  EXPECT_FALSE(first_conflict(still, far, 0, 5.0).has_value());
+  // Paths between ticks meet their ends exactly: for a random step, the parabola's
+  // farthest point from its chord is within the bound.
+  Random random(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector4d from(0, 0, random.uniform(-50, 50), random.uniform(-50, 50));
+    const Eigen::Vector2d accel(random.uniform(-1, 1), random.uniform(-1, 1));
+    const Eigen::Vector2d end = from.tail<2>() * kBase + 0.5 * accel * kBase * kBase;
+    for (int k = 1; k < 10; ++k) {
+      const double t = kBase * k / 10.0;
+      const Eigen::Vector2d on_path = from.tail<2>() * t + 0.5 * accel * t * t;
+      ASSERT_LE((on_path - end * (t / kBase)).norm(), off_m + 1e-15);
+    }
+  }
+  EXPECT_EQ((ReachBound{90.0, 66.0, /*steps_on_chords=*/true}).chord_deviation_m(kBase), 0.0);
+}
+
 TEST(RevisionTube, CountsEachRevisionSinceThePlanWasHeardOnce) {
   const ReachBound reach{10.0, 2.0};
   // Heard after tick 7, deciding every 5 ticks, checked through tick 20: revisions at
@@ -466,6 +498,47 @@ TEST(SafetyScheme, ReadsOnlyWhatTheReceiverHeard) {
   EXPECT_FALSE(silent.empty()) << "the proposal must be refused, for the test to mean anything";
   EXPECT_EQ(verdict(1), silent);
   EXPECT_EQ(verdict(3), silent);
+}
+
+// A sender that adopts a plan and drops out before it broadcasts it: on a network that
+// loses nothing its silence says it stopped, but it flies the plan it adopted last,
+// which no one heard. The receiver's check counts that one revision. Before, it held the
+// sender to the plan last heard and passed this proposal; crossing-wings, seed 11, with
+// uav3 dropping out at 10 s, then brought uav3 and uav5 within 3.0 m.
+TEST(SafetyScheme, CountsTheRevisionOfASenderThatDroppedOutBeforeBroadcastingIt) {
+  auto agents = rammers(2, 1, 12.0);
+  agents[0].state = robot(12, 4, 0, 0);
+  agents[1].state = robot(20, 0, 0, 0);
+  const LoopSettings s = verified(5.0, 5.0, 1);
+  // robot1 decides every 10 ticks, robot2 every 5.
+  VerifiedPlans plans(agents, s.safety, kBase, {10, 5}, 1, {0, /*silence_means_stopped=*/true});
+  MessageBoard board(2, nullptr);
+  // Tick 5: robot2 hears robot1's start plan and adopts a plan north, to (20, 8).
+  plans.publish(board, {0, 0}, {0, 0}, 5);
+  board.hear(1, 0, 5, 5, true);
+  Eigen::VectorXd north(8);
+  north << 0, 2, 0, 2, 0, 2, 0, 2;
+  plans.roll_out(1, agents[1], north, 5);
+  plans.check(1, board, 5, agents, [](int) { return false; });
+  ASSERT_EQ(plans.refusal(1), "");
+  ASSERT_EQ(plans.adopt(1, agents[1], 5), VerifiedPlans::Adoption::whole);
+  // Tick 10: robot2 has dropped out before publishing it; robot1 proposes to go where
+  // robot2 now goes, clear of where robot2 was heard to rest.
+  plans.publish(board, {0, 1}, {0, 0}, 10);
+  board.hear(0, 1, 10, 10, true);
+  Eigen::VectorXd toward(8);
+  toward << 1.5, 1.2, 1.5, 1.2, 1.5, 1.2, 1.5, 1.2;
+  const CommittedPlan mine = CommittedPlan::build(agents[0].dynamics, agents[0].state, 10, toward,
+                                                  5, kBase);
+  ASSERT_FALSE(first_conflict(mine, *plans.committed(1).get(), 10, 5.0) == std::nullopt)
+      << "the proposal must meet what robot2 flies, for the test to mean anything";
+  const auto start_of_robot2 =
+      CommittedPlan::build(agents[1].dynamics, agents[1].state, 0, {}, 1, kBase);
+  ASSERT_EQ(first_conflict(mine, start_of_robot2, 10, 5.0), std::nullopt)
+      << "and keep clear of what robot1 heard of it";
+  plans.roll_out(0, agents[0], toward, 10);
+  plans.check(0, board, 10, agents, [](int) { return false; });
+  EXPECT_THAT(plans.refusal(0), HasSubstr("robot2's plan as last heard"));
 }
 
 TEST(SafetyScheme, RefusesAStartThatIsNotSafeAlready) {

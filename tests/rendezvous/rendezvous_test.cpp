@@ -91,6 +91,25 @@ TEST(Rendezvous, FourAgentsSwapCornersWithoutComingCloserThanTheSafetyDistance) 
   }
 }
 
+// swap-8: eight robots cross the centre at once to the point opposite, under
+// `safety: verified` (the scenario's default, D the plugin's 2 m safety distance, margin
+// 0.25 m). Each seed finishes: no deadlock in the symmetric encounter, the rotating
+// priority breaks the tie. `scripts/safety-liveness --scenario scenarios/swap-8.yaml
+// --keep-safety --metric arrival_time_s` runs 20 seeds (docs/reliability.md).
+TEST(Rendezvous, EightRobotsSwapThroughTheCentreInEverySeedUnderTheSafetyScheme) {
+  for (const std::string seed : {"1", "2", "3"}) {
+    const Scenario scenario =
+        load_scenario(testing::source_path("scenarios/swap-8.yaml"), {"seed=" + seed});
+    const RunOutcome outcome =
+        ScenarioRun(scenario, plugins::builtin_plugins(), solvers::builtin_solvers(), 2).run();
+    EXPECT_TRUE(outcome.safety.starts_with("verified: separation 2 m, no floor, margin 0.25 m"))
+        << outcome.safety;
+    EXPECT_FALSE(std::isnan(testing::metric(outcome, "arrival_time_s"))) << "seed " << seed;
+    EXPECT_LT(testing::metric(outcome, "final_max_goal_error_m"), 0.5) << "seed " << seed;
+    EXPECT_GE(min_separation(outcome.record).min_distance_m, 2.0) << "seed " << seed;
+  }
+}
+
 TEST(Rendezvous, TheSameSeedGivesIdenticalTrajectoriesForAnyThreadCount) {
   const std::vector<std::string> shorter{"duration_s=6"};
   const RunOutcome one = run_rendezvous(shorter, 1);

@@ -424,7 +424,9 @@ TEST_P(SafeUnderSolverFailures, NoPairWithinDAndNoVehicleBelowTheFloor) {
                  if (decision.injected_failure) ++injected;
                }
                ASSERT_GT(solves, 0) << command;
-               EXPECT_NEAR(static_cast<double>(injected) / solves, 0.3, 0.08) << command;
+               // Within four standard deviations of the binomial share, whatever the seed.
+               const double spread = 4.0 * std::sqrt(0.3 * 0.7 / static_cast<double>(solves));
+               EXPECT_NEAR(static_cast<double>(injected) / solves, 0.3, spread) << command;
              });
 }
 

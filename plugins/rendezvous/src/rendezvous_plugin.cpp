@@ -166,10 +166,10 @@ class RendezvousInstance final : public ProblemInstance {
     return out;
   }
 
-  // No separation of its own: the robots only avoid each other by penalty; a scenario
-  // with safety: verified names safety.separation_m.
+  // D is the safety distance (the metrics' "ticks below safety"); no floor: the robots
+  // drive on the plane.
   SafetyDefaults safety_defaults() const override {
-    return {std::nullopt, std::nullopt, PositionSelector{0, 1}};
+    return {config_.safety_distance_m, std::nullopt, PositionSelector{0, 1}};
   }
 
   std::vector<Metric> metrics(const RunRecord& record) const override {
