@@ -13,7 +13,8 @@ using Plane = std::complex<double>;
 
 Plane on_circle(const HoldingPattern& p) { return std::polar(p.radius_m, p.phase_rad); }
 
-// The centres' horizontal offset, and the height between the patterns (both level).
+// The centres' horizontal offset, as a point of the plane (the height between the
+// patterns, both level, is taken apart by the callers).
 Plane centre_offset(const HoldingPattern& a, const HoldingPattern& b) {
   return {a.centre_m.x() - b.centre_m.x(), a.centre_m.y() - b.centre_m.y()};
 }

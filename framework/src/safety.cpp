@@ -147,10 +147,10 @@ std::optional<Conflict> first_revision_breach(const CommittedPlan& proposal,
   const int last = both_settled_tick(proposal, committed, first);
   const double off_chords_m = proposal.chord_deviation_m() + committed.chord_deviation_m();
   for (int tick = first; tick <= last; ++tick) {
-    const double apart_m = (proposal.position_at(tick) - committed.position_at(tick)).norm();
-    if (apart_m > revision_m || (tick > first && apart_m + off_chords_m > revision_m)) {
-      return Conflict{tick, apart_m + (tick > first ? off_chords_m : 0.0)};
-    }
+    // The path into `tick` (none into the first) may leave the chords by off_chords_m.
+    const double apart_m = (proposal.position_at(tick) - committed.position_at(tick)).norm() +
+                           (tick > first ? off_chords_m : 0.0);
+    if (apart_m > revision_m) return Conflict{tick, apart_m};
   }
   const HoldingPattern held_proposal = proposal.holding_at(last);
   const HoldingPattern held_committed = committed.holding_at(last);

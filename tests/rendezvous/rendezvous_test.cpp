@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "skein/framework/error.hpp"
 #include "skein/scenario/scenario_run.hpp"
@@ -97,7 +99,14 @@ TEST(Rendezvous, FourAgentsSwapCornersWithoutComingCloserThanTheSafetyDistance) 
 // priority breaks the tie. `scripts/safety-liveness --scenario scenarios/swap-8.yaml
 // --keep-safety --metric arrival_time_s` runs 20 seeds (docs/reliability.md).
 TEST(Rendezvous, EightRobotsSwapThroughTheCentreInEverySeedUnderTheSafetyScheme) {
-  for (const std::string seed : {"1", "2", "3"}) {
+#ifdef __SANITIZE_ADDRESS__
+  // A seed takes about 100 s under AddressSanitizer (2 s in Release): one is enough
+  // there to catch a memory error, and the Release stage runs all three.
+  const std::vector<std::string> seeds{"1"};
+#else
+  const std::vector<std::string> seeds{"1", "2", "3"};
+#endif
+  for (const std::string& seed : seeds) {
     const Scenario scenario =
         load_scenario(testing::source_path("scenarios/swap-8.yaml"), {"seed=" + seed});
     const RunOutcome outcome =
