@@ -14,6 +14,7 @@
 
 #include "skein/framework/optimization/function_problem.hpp"
 #include "skein/framework/mpc/mpc_problem.hpp"
+#include "skein/framework/random.hpp"
 #include "skein/scenario/scenario_run.hpp"
 #include "skein/plugins/builtin_plugins.hpp"
 #include "skein/rendezvous/double_integrator.hpp"
@@ -75,6 +76,59 @@ void BM_FormationLocalProblemEvaluate(benchmark::State& state, const std::string
 }
 BENCHMARK_CAPTURE(BM_FormationLocalProblemEvaluate, paper_sim2_wing, "paper-sim2.yaml", 1, 5.0);
 BENCHMARK_CAPTURE(BM_FormationLocalProblemEvaluate, table7_40_wing, "table7-40.yaml", 20, 2.0);
+
+// One generation of 30 candidates (the paper's population) on a formation wing's local
+// problem, side by side: one candidate at a time through evaluate() and
+// evaluate_constraints(), as the population backends evaluated before, and in one
+// evaluate_batch() call, as they do now. With `safety: verified` the problem carries the
+// scheme's separation and floor constraints, which the scalar path rolls the plan out
+// for again; the batch rolls each candidate out once for both. Without constraints the
+// two paths do the same work.
+//
+//   build/bin/skein_bench --benchmark_filter=FormationGeneration --benchmark_repetitions=5
+void BM_FormationGeneration(benchmark::State& state, const std::string& scenario, int agent,
+                            double time_s, bool verified) {
+  const MpcProblem problem = bench::captured_problem(
+      std::string(SKEIN_SOURCE_DIR) + "/scenarios/" + scenario, agent, time_s,
+      verified ? std::vector<std::string>{"safety=verified"} : std::vector<std::string>{});
+  constexpr int population = 30;
+  Random random(7);
+  Eigen::MatrixXd candidates(problem.dimension(), population);
+  for (int k = 0; k < population; ++k) {
+    for (int i = 0; i < problem.dimension(); ++i) {
+      candidates(i, k) = random.uniform(problem.lower_bounds()[i], problem.upper_bounds()[i]);
+    }
+  }
+  const bool batch = state.range(0) == 1;
+  Eigen::VectorXd costs(population);
+  Eigen::MatrixXd values(problem.constraint_count(), population);
+  for (auto _ : state) {
+    if (batch) {
+      problem.evaluate_batch(candidates, costs, values);
+    } else {
+      for (int k = 0; k < population; ++k) {
+        costs[k] = problem.evaluate(candidates.col(k));
+        if (problem.constraint_count() > 0) {
+          problem.evaluate_constraints(candidates.col(k), values.col(k));
+        }
+      }
+    }
+    benchmark::DoNotOptimize(costs.data());
+    benchmark::DoNotOptimize(values.data());
+  }
+  state.SetItemsProcessed(state.iterations() * population);
+  state.SetLabel(batch ? "batch" : "scalar");
+  state.counters["constraints"] = problem.constraint_count();
+}
+BENCHMARK_CAPTURE(BM_FormationGeneration, paper_sim2_wing, "paper-sim2.yaml", 1, 5.0, false)
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_FormationGeneration, paper_sim2_wing_verified, "paper-sim2.yaml", 1, 5.0, true)
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_FormationGeneration, table7_40_wing_verified, "table7-40.yaml", 20, 2.0, true)
+    ->Arg(0)
+    ->Arg(1);
 
 // The paper's DE budget (30 individuals, 300 generations, no early stop) on one local
 // problem: the unit of work behind Table 7.

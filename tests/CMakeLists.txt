@@ -69,6 +69,7 @@ skein_test(skein_solver_tests
     solvers/ipopt_test.cpp
     solvers/constrained_test.cpp
     solvers/golden_test.cpp
+    solvers/batch_test.cpp
   LIBRARIES skein_solvers)
 skein_test(skein_rendezvous_tests
   SOURCES rendezvous/rendezvous_test.cpp

@@ -164,17 +164,36 @@ double MpcProblem::constraint_tolerance() const {
   return std::isfinite(tightest) ? tightest : LocalProblem::constraint_tolerance();
 }
 
+void MpcProblem::constraint_values(const CostContext& context,
+                                   Eigen::Ref<Eigen::VectorXd> values) const {
+  int offset = 0;
+  for (std::size_t f = 0; f < constraints_.size(); ++f) {
+    constraints_[f]->values(context, values.segment(offset, constraint_counts_[f]));
+    offset += constraint_counts_[f];
+  }
+}
+
 void MpcProblem::evaluate_constraints(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                       Eigen::Ref<Eigen::VectorXd> values) const {
   SKEIN_ASSERT(values.size() == constraint_total_, "constraint vector has the wrong size");
   if (constraint_total_ == 0) return;
-  with_context(decision, [&](const CostContext& context) {
-    int offset = 0;
-    for (std::size_t f = 0; f < constraints_.size(); ++f) {
-      constraints_[f]->values(context, values.segment(offset, constraint_counts_[f]));
-      offset += constraint_counts_[f];
-    }
-  });
+  with_context(decision, [&](const CostContext& context) { constraint_values(context, values); });
+}
+
+void MpcProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
+                                Eigen::Ref<Eigen::VectorXd> costs,
+                                Eigen::Ref<Eigen::MatrixXd> values) const {
+  SKEIN_ASSERT(decisions.rows() == dimension() && costs.size() == decisions.cols(),
+               "batch evaluation: decisions must be dimension() x count, costs count long");
+  SKEIN_ASSERT(constraint_total_ == 0 ||
+                   (values.rows() == constraint_total_ && values.cols() == decisions.cols()),
+               "batch evaluation: constraint values must be constraint_count() x count");
+  for (Eigen::Index k = 0; k < decisions.cols(); ++k) {
+    costs[k] = with_context(decisions.col(k), [&](const CostContext& context) {
+      if (constraint_total_ > 0) constraint_values(context, values.col(k));
+      return cost_->evaluate(context);
+    });
+  }
 }
 
 void MpcProblem::evaluate_constraint_jacobian(const Eigen::Ref<const Eigen::VectorXd>& decision,

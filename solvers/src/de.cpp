@@ -1,7 +1,6 @@
 #include "skein/solvers/de.hpp"
 
 #include <optional>
-#include <vector>
 
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
@@ -37,11 +36,11 @@ SolverCapabilities DeSolver::capabilities() const {
 
 namespace {
 
-// One DE/rand/1/bin solve. Two columns per target: the member of this generation and a
-// spare the trial is built in. A trial that wins becomes the member of the next
-// generation by a pointer swap, a target that survives stays where it is, so no column
-// is ever copied. The generation stays synchronous: every mutant reads `member_`, which
-// only changes between generations.
+// One DE/rand/1/bin solve. The generation is synchronous: every target's trial is built
+// from this generation's members into one block of trials, the block is evaluated in one
+// batch (LocalProblem::evaluate_batch), and only then does each trial that is no worse
+// than its target take its place. The random draws come in the order a trial-by-trial
+// loop draws them (evaluating draws nothing), so the batch changes no result.
 class DeSearch {
  public:
   DeSearch(const DeOptions& options, const std::string& owner, bool warm,
@@ -62,57 +61,42 @@ class DeSearch {
         // the others, so that a best nothing has come near is not taken for a stall.
         inherited_held_(warm && warm_start.previous_best.has_value()),
         tracker_(options.stopping, size_, evaluate_.tolerance()),
-        storage_(dim_, 2 * static_cast<Eigen::Index>(size_)),
-        member_(static_cast<std::size_t>(size_)),
-        spare_(static_cast<std::size_t>(size_)),
-        next_(static_cast<std::size_t>(size_)) {
+        trials_(dim_, size_) {
     // eq. 3-11: the shifted previous best takes the place of the first random individual
     // (drawn all the same, so the random stream is the one `de` sees).
     InitialPopulation initial =
         random_population(problem, evaluate_, size_, random_,
                           warm ? warm_start.previous_best : std::optional<Eigen::VectorXd>());
+    members_ = std::move(initial.members);
     fitness_ = std::move(initial.fitness);
     best_ = initial.best;
     evaluations_ = initial.evaluations;
+    trial_fitness_.resize(size_);
     tracker_.record(fitness_[best_], evaluations_, best_searched());
-    storage_.leftCols(size_) = initial.members;
-    for (int i = 0; i < size_; ++i) {
-      member_[static_cast<std::size_t>(i)] = storage_.col(i).data();
-      spare_[static_cast<std::size_t>(i)] = storage_.col(size_ + i).data();
-    }
   }
 
   SolveResult run() {
     std::optional<SolveStatus> stop;
     while (!(stop = tracker_.stop_reason())) {
-      for (int i = 0; i < size_; ++i) {
-        build_trial(i);
-        select(i);
-      }
-      member_.swap(next_);
+      for (int i = 0; i < size_; ++i) build_trial(i);
+      evaluate_(trials_, trial_fitness_);
+      evaluations_ += size_;
+      for (int i = 0; i < size_; ++i) select(i);
       best_ = best_member(fitness_, evaluate_);
       tracker_.record(fitness_[best_], evaluations_, best_searched());
     }
-    Eigen::MatrixXd population(dim_, size_);
-    for (int i = 0; i < size_; ++i) {
-      population.col(i) = Eigen::Map<const Eigen::VectorXd>(column(member_, i), dim_);
-    }
-    Eigen::VectorXd answer = population.col(best_);  // before the population moves
-    return tracker_.result(*stop, std::move(answer), fitness_.costs[best_], std::move(population));
+    Eigen::VectorXd answer = members_.col(best_);  // before the population moves
+    return tracker_.result(*stop, std::move(answer), fitness_.costs[best_], std::move(members_));
   }
 
  private:
-  static double* column(const std::vector<double*>& columns, int k) {
-    return columns[static_cast<std::size_t>(k)];
-  }
-
   std::optional<Fitness> best_searched() const {
     if (!inherited_held_) return std::nullopt;
     return fitness_[best_member(fitness_, evaluate_, 1)];
   }
 
-  // Target i's trial, in its spare column: x_r1 + F (x_r2 - x_r3), crossed with the
-  // target.
+  // Target i's trial, in column i of the trials: x_r1 + F (x_r2 - x_r3), crossed with
+  // the target.
   void build_trial(int i) {
     int r1, r2, r3;
     do r1 = static_cast<int>(random_.index(size_));
@@ -122,11 +106,11 @@ class DeSearch {
     do r3 = static_cast<int>(random_.index(size_));
     while (r3 == i || r3 == r1 || r3 == r2);
     const auto forced = static_cast<Eigen::Index>(random_.index(dim_));
-    const double* target = column(member_, i);
-    const double* x1 = column(member_, r1);
-    const double* x2 = column(member_, r2);
-    const double* x3 = column(member_, r3);
-    double* trial = column(spare_, i);
+    const double* target = members_.col(i).data();
+    const double* x1 = members_.col(r1).data();
+    const double* x2 = members_.col(r2).data();
+    const double* x3 = members_.col(r3).data();
+    double* trial = trials_.col(i).data();
     // Locals, so that the stores into `trial` need not reload them.
     const double weight = weight_;
     const double rate = rate_;
@@ -142,18 +126,14 @@ class DeSearch {
     if (!fused_repair_) repair(policy_, trial, target, lo_, hi_, dim_, random_);
   }
 
+  // Trial i replaces its target if it is no worse. Every trial was built before any
+  // replacement, so each read this generation's members.
   void select(int i) {
-    const double* trial = column(spare_, i);
-    const Fitness candidate = evaluate_(Eigen::Map<const Eigen::VectorXd>(trial, dim_));
-    ++evaluations_;
-    // Only target i reads fitness[i] in a generation, so it is updated in place.
+    const Fitness candidate = trial_fitness_[i];
     if (evaluate_.no_worse(candidate, fitness_[i])) {
       if (i == 0) inherited_held_ = false;
-      next_[static_cast<std::size_t>(i)] = column(spare_, i);
-      spare_[static_cast<std::size_t>(i)] = column(member_, i);
+      members_.col(i) = trials_.col(i);
       fitness_.set(i, candidate);
-    } else {
-      next_[static_cast<std::size_t>(i)] = column(member_, i);
     }
   }
 
@@ -169,13 +149,12 @@ class DeSearch {
   FitnessEvaluator evaluate_;
   bool inherited_held_;
   ConvergenceTracker tracker_;
+  Eigen::MatrixXd members_;  // one per column
   PopulationFitness fitness_;
+  Eigen::MatrixXd trials_;  // column i: target i's trial
+  PopulationFitness trial_fitness_;
   Eigen::Index best_ = 0;
   long long evaluations_ = 0;
-  Eigen::MatrixXd storage_;
-  std::vector<double*> member_;
-  std::vector<double*> spare_;
-  std::vector<double*> next_;
 };
 
 }  // namespace

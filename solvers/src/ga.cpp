@@ -99,12 +99,11 @@ SolveResult GaSolver::do_solve(const LocalProblem& problem, const WarmStart&, st
         next.col(slot) = population.col(p1);
         if (pair) next.col(slot + 1) = population.col(p2);
       }
-      for (int child = slot; child < slot + (pair ? 2 : 1); ++child) {
-        mutate(next.col(child));
-        next_fitness.set(child, evaluate(next.col(child)));
-        ++evaluations;
-      }
+      for (int child = slot; child < slot + (pair ? 2 : 1); ++child) mutate(next.col(child));
     }
+    // The children, bred from this generation alone, in one batch.
+    evaluate(next.rightCols(size - options_.elites), next_fitness, options_.elites);
+    evaluations += size - options_.elites;
     population.swap(next);
     fitness.swap(next_fitness);
     rank();

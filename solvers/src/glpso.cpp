@@ -91,6 +91,10 @@ class GlpsoSearch {
   SolveResult run() {
     std::optional<SolveStatus> stop;
     while (!(stop = tracker_.stop_reason())) {
+      // Particle by particle, not in one batch: each particle's offspring is evaluated
+      // before it moves, and its move is evaluated before the next particle breeds from
+      // the global best it may have improved (GL-PSO's own order). A batch would be a
+      // different, synchronous algorithm. The initial swarm is one batch.
       for (int i = 0; i < size_; ++i) {
         breed_offspring(i);
         update_exemplar(i);

@@ -28,9 +28,9 @@ InitialPopulation random_population(const LocalProblem& problem, FitnessEvaluato
   for (int i = 0; i < size; ++i) {
     sample_uniform(population.members.col(i), lower, upper, random);
     if (i == 0 && seeded) population.members.col(0) = clipped_into_box(*seeded, lower, upper);
-    population.fitness.set(i, evaluate(population.members.col(i)));
-    ++population.evaluations;
   }
+  evaluate(population.members, population.fitness);
+  population.evaluations = size;
   population.best = best_member(population.fitness, evaluate);
   return population;
 }

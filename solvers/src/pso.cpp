@@ -55,8 +55,13 @@ SolveResult PsoSolver::do_solve(const LocalProblem& problem, const WarmStart&, s
   ConvergenceTracker tracker(options_.stopping, size, evaluate.tolerance());
   tracker.record(global_fitness, evaluations);
   Eigen::VectorXd previous(dim);
+  PopulationFitness moved;
+  moved.resize(size);
   std::optional<SolveStatus> stop;
   while (!(stop = tracker.stop_reason())) {
+    // Every particle moves, the swarm is evaluated in one batch, then the personal
+    // bests: a particle's move reads only its own best and the generation's global
+    // best, so the order is the particle-by-particle loop's.
     for (int i = 0; i < size; ++i) {
       previous = position.col(i);
       for (int d = 0; d < dim; ++d) {
@@ -71,10 +76,12 @@ SolveResult PsoSolver::do_solve(const LocalProblem& problem, const WarmStart&, s
       for (int d = 0; d < dim; ++d) {
         if (position(d, i) <= lower[d] || position(d, i) >= upper[d]) velocity(d, i) = 0.0;
       }
-      const Fitness current = evaluate(position.col(i));
-      ++evaluations;
-      if (evaluate.better(current, personal[i])) {
-        personal.set(i, current);
+    }
+    evaluate(position, moved);
+    evaluations += size;
+    for (int i = 0; i < size; ++i) {
+      if (evaluate.better(moved[i], personal[i])) {
+        personal.set(i, moved[i]);
         personal_best.col(i) = position.col(i);
       }
     }

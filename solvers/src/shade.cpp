@@ -126,7 +126,9 @@ class ShadeSearch {
         history_(options.memory_size, size_),
         archive_(dim_, capacity_),
         order_(static_cast<std::size_t>(size_)),
-        trial_(dim_) {
+        trials_(dim_, size_),
+        crossover_rates_(static_cast<std::size_t>(size_)),
+        weights_(static_cast<std::size_t>(size_)) {
     InitialPopulation initial = random_population(problem, evaluate_, size_, random_);
     population_ = std::move(initial.members);  // individuals are columns
     fitness_ = std::move(initial.fitness);
@@ -136,13 +138,20 @@ class ShadeSearch {
     std::iota(order_.begin(), order_.end(), 0);
     next_ = population_;
     next_fitness_ = fitness_;
+    trial_fitness_.resize(size_);
   }
 
   SolveResult run() {
     std::optional<SolveStatus> stop;
     while (!(stop = tracker_.stop_reason())) {
       rank_members();
-      for (int i = 0; i < size_; ++i) breed(i);
+      // Every trial from this generation, in one batch, then the selections in target
+      // order: the history adapts only after the generation, so the draws and the
+      // successes come as a target-by-target loop has them.
+      for (int i = 0; i < size_; ++i) build_trial(i);
+      evaluate_(trials_, trial_fitness_);
+      evaluations_ += size_;
+      for (int i = 0; i < size_; ++i) select(i);
       archive_replaced_parents();
       history_.adapt();
       population_.swap(next_);
@@ -180,20 +189,16 @@ class ShadeSearch {
     }
   }
 
-  // Builds target i's trial, evaluates it and keeps the better of the two for the next
-  // generation.
-  void breed(int i) {
-    double cr;
-    double f;
-    history_.draw(random_, cr, f);
-    build_trial(i, cr, f);
-    const Fitness candidate = evaluate_(trial_);
+  // Keeps the better of target i and its trial for the next generation.
+  void select(int i) {
+    const Fitness candidate = trial_fitness_[i];
     const Fitness target = fitness_[i];
-    ++evaluations_;
     if (evaluate_.no_worse(candidate, target)) {
-      next_.col(i) = trial_;
+      next_.col(i) = trials_.col(i);
       next_fitness_.set(i, candidate);
       // A tie carries no evidence that (CR, F) helped, so only gains adapt the history.
+      const double cr = crossover_rates_[static_cast<std::size_t>(i)];
+      const double f = weights_[static_cast<std::size_t>(i)];
       if (evaluate_.better(candidate, target)) {
         if (is_feasible(target, evaluate_.tolerance())) {
           history_.succeed(cr, f, target.cost - candidate.cost, false);
@@ -207,7 +212,12 @@ class ShadeSearch {
     }
   }
 
-  void build_trial(int i, double cr, double f) {
+  // Target i's (CR, F) from the history and its trial, in column i of the trials.
+  void build_trial(int i) {
+    double& cr = crossover_rates_[static_cast<std::size_t>(i)];
+    double& f = weights_[static_cast<std::size_t>(i)];
+    history_.draw(random_, cr, f);
+    auto trial = trials_.col(i);
     const double p = random_.uniform(p_min_, p_max_);
     const int pool = std::clamp(static_cast<int>(std::lround(p * size_)), 2, size_);
     const int pbest = order_[random_.index(pool)];
@@ -225,9 +235,9 @@ class ShadeSearch {
       const double mutant =
           x + f * (population_(d, pbest) - x) + f * (population_(d, r1) - x_r2[d]);
       const bool from_mutant = d == forced || random_.uniform() < cr;
-      trial_[d] = crossover_select(from_mutant, mutant, x);
+      trial[d] = crossover_select(from_mutant, mutant, x);
     }
-    repair(policy_, trial_, population_.col(i), lower_, upper_, random_);
+    repair(policy_, trial, population_.col(i), lower_, upper_, random_);
   }
 
   // Archived after the generation, so every target drew r2 from the same archive.
@@ -262,7 +272,10 @@ class ShadeSearch {
   std::vector<int> order_;
   Eigen::MatrixXd next_;
   PopulationFitness next_fitness_;
-  Eigen::VectorXd trial_;
+  Eigen::MatrixXd trials_;  // column i: target i's trial this generation
+  PopulationFitness trial_fitness_;
+  std::vector<double> crossover_rates_;  // the (CR, F) each trial was built with
+  std::vector<double> weights_;
 };
 
 }  // namespace

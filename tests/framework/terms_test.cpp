@@ -382,16 +382,21 @@ TEST(TermDerivatives, TheSumHelperGivesTheRightGradient) {
   EXPECT_NEAR(gradient[1], 0.0, 1e-12);
 }
 
+// Agent 4, crossing the plane of the constraint tests over the horizon.
+NeighbourPrediction crossing_agent_4(const Horizon& horizon) {
+  Eigen::MatrixXd xy(2, horizon.steps + 1);
+  for (int q = 0; q <= horizon.steps; ++q) xy.col(q) << 1.0 - 0.5 * q, -0.3 + 0.4 * q;
+  return neighbour(4, xy);
+}
+
 TEST(ConstraintDerivatives, SeparationJacobianMatchesCentralDifferences) {
   const auto dynamics = std::make_shared<PointMass>();
   const Horizon horizon{3, 0.5};
-  Eigen::MatrixXd other(2, horizon.steps + 1);
-  for (int q = 0; q <= horizon.steps; ++q) other.col(q) << 1.0 - 0.5 * q, -0.3 + 0.4 * q;
   auto cost = std::make_shared<Cost>();
   cost->add(std::make_shared<EffortTerm>("t.effort"));
   const MpcProblem problem(
-      0, 0.0, dynamics, horizon, Eigen::Vector4d(0.0, 0.0, 1.0, 0.0), cost, {neighbour(4, other)},
-      std::nullopt,
+      0, 0.0, dynamics, horizon, Eigen::Vector4d(0.0, 0.0, 1.0, 0.0), cost,
+      {crossing_agent_4(horizon)}, std::nullopt,
       {std::make_shared<SeparationConstraint>("t.separation", PositionSelector{0, 1},
                                               SeparationConstraint::Settings{.distance_m = 1.0})});
   ASSERT_EQ(problem.inequality_constraint_count(), 3);
@@ -412,6 +417,51 @@ TEST(ConstraintDerivatives, SeparationJacobianMatchesCentralDifferences) {
     EXPECT_LT((jacobian.col(i) - fd).cwiseAbs().maxCoeff(), 1e-5) << "column " << i;
   }
   EXPECT_EQ(problem.constraint_label(2), "separation from agent 4 at k+3 of agent 0 at t = 0 s");
+}
+
+// The batch path (LocalProblem::evaluate_batch) rolls each candidate out once for its
+// cost and its constraints; it must give the scalar calls' values bit for bit, whatever
+// the batch's size and a candidate's column, so that the population backends' results
+// do not depend on it.
+TEST(MpcProblemBatch, GivesTheScalarValuesBitForBitInAnyColumn) {
+  const auto dynamics = std::make_shared<PointMass>();
+  const Horizon horizon{4, 0.5};
+  auto cost = std::make_shared<Cost>();
+  cost->add(std::make_shared<EffortTerm>("t.effort", Eigen::Vector2d(1.0, 3.0)));
+  cost->add(std::make_shared<SeparationTerm>(
+      "t.sep", PositionSelector{0, 1}, SeparationTerm::Settings{.activation_distance_m = 3.0}));
+  const MpcProblem problem(
+      0, 0.0, dynamics, horizon, Eigen::Vector4d(0.0, 0.0, 1.0, 0.4), cost,
+      {crossing_agent_4(horizon)}, std::nullopt,
+      {std::make_shared<SeparationConstraint>("t.separation", PositionSelector{0, 1},
+                                              SeparationConstraint::Settings{.distance_m = 1.0}),
+       std::make_shared<FloorConstraint>("t.floor", PositionSelector{1},
+                                         FloorConstraint::Settings{.floor_m = 0.2})});
+  const int n = problem.dimension();
+  const int m = problem.constraint_count();
+  ASSERT_EQ(m, 8);
+  Random random(11);
+  Eigen::MatrixXd decisions(n, 9);
+  for (Eigen::Index k = 0; k < decisions.cols(); ++k) {
+    for (int i = 0; i < n; ++i) decisions(i, k) = 6.0 * random.uniform() - 3.0;
+  }
+  Eigen::VectorXd costs(decisions.cols());
+  Eigen::MatrixXd values(m, decisions.cols());
+  problem.evaluate_batch(decisions, costs, values);
+  // The same candidates one at a time, and as batches of one in reverse order.
+  Eigen::VectorXd scalar_values(m);
+  Eigen::VectorXd one_cost(1);
+  Eigen::MatrixXd one_values(m, 1);
+  for (Eigen::Index k = decisions.cols() - 1; k >= 0; --k) {
+    problem.evaluate_constraints(decisions.col(k), scalar_values);
+    EXPECT_EQ(costs[k], problem.evaluate(decisions.col(k))) << "candidate " << k;
+    EXPECT_EQ(values.col(k), scalar_values) << "candidate " << k;
+    problem.evaluate_batch(decisions.col(k), one_cost, one_values);
+    EXPECT_EQ(one_cost[0], costs[k]) << "candidate " << k;
+    EXPECT_EQ(one_values.col(0), values.col(k)) << "candidate " << k;
+  }
+  // Some candidate breaks some constraint, so the values are not all trivially equal.
+  EXPECT_GT(values.maxCoeff(), 0.0);
 }
 
 TEST(ConstraintDerivatives, FloorJacobianMatchesCentralDifferences) {

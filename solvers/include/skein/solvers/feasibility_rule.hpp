@@ -52,55 +52,6 @@ inline bool no_worse(const Fitness& a, const Fitness& b, double tolerance) {
   return a.violation <= b.violation;
 }
 
-// Evaluates cost and total violation. The constraints are evaluated only when the
-// problem has some, into a work vector allocated once per solve: an unconstrained
-// problem costs exactly one objective evaluation per point, as before.
-class FitnessEvaluator {
- public:
-  explicit FitnessEvaluator(const LocalProblem& problem)
-      : problem_(problem),
-        inequalities_(problem.inequality_constraint_count()),
-        tolerance_(problem.constraint_count() > 0 ? problem.constraint_tolerance() : 0.0),
-        values_(problem.constraint_count()) {}
-
-  bool constrained() const { return values_.size() > 0; }
-  // Violations at or below this are feasible (0 without constraints, where every
-  // violation is exactly 0).
-  double tolerance() const { return tolerance_; }
-
-  Fitness operator()(const Eigen::Ref<const Eigen::VectorXd>& decision) {
-    Fitness fitness{problem_.evaluate(decision), 0.0};
-    if (constrained()) fitness.violation = violation(decision);
-    return fitness;
-  }
-
-  bool better(const Fitness& a, const Fitness& b) const {
-    return solvers::better(a, b, tolerance_);
-  }
-  bool no_worse(const Fitness& a, const Fitness& b) const {
-    return solvers::no_worse(a, b, tolerance_);
-  }
-
- private:
-  double violation(const Eigen::Ref<const Eigen::VectorXd>& decision) {
-    problem_.evaluate_constraints(decision, values_);
-    double total = 0.0;
-    for (Eigen::Index i = 0; i < values_.size(); ++i) {
-      const double value = i < inequalities_ ? values_[i] : std::abs(values_[i]);
-      // `!(value <= 0)` is true for NaN, which must not pass as satisfied.
-      if (!(value <= 0.0)) {
-        total += std::isnan(value) ? std::numeric_limits<double>::infinity() : value;
-      }
-    }
-    return total;
-  }
-
-  const LocalProblem& problem_;
-  int inequalities_;
-  double tolerance_;
-  Eigen::VectorXd values_;
-};
-
 // A population's fitness, one entry per member; `violations` stays all zero on a
 // problem without constraints.
 struct PopulationFitness {
@@ -120,6 +71,75 @@ struct PopulationFitness {
     costs.swap(other.costs);
     violations.swap(other.violations);
   }
+};
+
+// Evaluates cost and total violation. The constraints are evaluated only when the
+// problem has some, into a work vector allocated once per solve: an unconstrained
+// problem costs exactly one objective evaluation per point, as before.
+class FitnessEvaluator {
+ public:
+  explicit FitnessEvaluator(const LocalProblem& problem)
+      : problem_(problem),
+        inequalities_(problem.inequality_constraint_count()),
+        tolerance_(problem.constraint_count() > 0 ? problem.constraint_tolerance() : 0.0),
+        values_(problem.constraint_count()) {}
+
+  bool constrained() const { return values_.size() > 0; }
+  // Violations at or below this are feasible (0 without constraints, where every
+  // violation is exactly 0).
+  double tolerance() const { return tolerance_; }
+
+  Fitness operator()(const Eigen::Ref<const Eigen::VectorXd>& decision) {
+    Fitness fitness{problem_.evaluate(decision), 0.0};
+    if (constrained()) {
+      problem_.evaluate_constraints(decision, values_);
+      fitness.violation = total_violation(values_);
+    }
+    return fitness;
+  }
+
+  // Every column of `decisions` in one call of the problem's batch evaluation
+  // (LocalProblem::evaluate_batch), into fitness[first], fitness[first + 1], ...: the
+  // fitness the scalar call gives each, the same sums in the same order.
+  void operator()(const Eigen::Ref<const Eigen::MatrixXd>& decisions, PopulationFitness& fitness,
+                  Eigen::Index first = 0) {
+    const Eigen::Index count = decisions.cols();
+    costs_.resize(count);  // no allocation while the batch size stays the same
+    batch_values_.resize(values_.size(), count);
+    problem_.evaluate_batch(decisions, costs_, batch_values_);
+    for (Eigen::Index k = 0; k < count; ++k) {
+      fitness.set(first + k,
+                  Fitness{costs_[k], constrained() ? total_violation(batch_values_.col(k)) : 0.0});
+    }
+  }
+
+  bool better(const Fitness& a, const Fitness& b) const {
+    return solvers::better(a, b, tolerance_);
+  }
+  bool no_worse(const Fitness& a, const Fitness& b) const {
+    return solvers::no_worse(a, b, tolerance_);
+  }
+
+ private:
+  double total_violation(const Eigen::Ref<const Eigen::VectorXd>& values) const {
+    double total = 0.0;
+    for (Eigen::Index i = 0; i < values.size(); ++i) {
+      const double value = i < inequalities_ ? values[i] : std::abs(values[i]);
+      // `!(value <= 0)` is true for NaN, which must not pass as satisfied.
+      if (!(value <= 0.0)) {
+        total += std::isnan(value) ? std::numeric_limits<double>::infinity() : value;
+      }
+    }
+    return total;
+  }
+
+  const LocalProblem& problem_;
+  int inequalities_;
+  double tolerance_;
+  Eigen::VectorXd values_;
+  // The batch's work space, sized by the largest batch so far.
+  Eigen::VectorXd costs_;
+  Eigen::MatrixXd batch_values_;
 };
 
 // The index of the best member under the rule, the first of equals, among members

@@ -1,7 +1,7 @@
 #pragma once
 // The initial population every evolutionary backend starts from: points drawn
-// uniformly in the problem's box, each evaluated once (cost and, when the problem has
-// constraints, total violation) and counted.
+// uniformly in the problem's box, evaluated in one batch (cost and, when the problem
+// has constraints, total violation; LocalProblem::evaluate_batch) and counted.
 #include <optional>
 #include <string_view>
 

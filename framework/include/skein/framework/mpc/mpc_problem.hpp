@@ -56,6 +56,11 @@ class MpcProblem final : public LocalProblem {
                                    const Eigen::Ref<const Eigen::VectorXd>& multipliers,
                                    Eigen::Ref<Eigen::MatrixXd> hessian) const override;
   std::string constraint_label(int index) const override;
+  // Each candidate rolled out once for its cost and its constraints (the scalar path
+  // rolls the plan out for each), with the same values.
+  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
+                      Eigen::Ref<Eigen::VectorXd> costs,
+                      Eigen::Ref<Eigen::MatrixXd> constraint_values) const override;
 
   // The predicted states of a plan, as broadcast to the neighbours.
   Prediction predict(const Eigen::Ref<const Eigen::VectorXd>& decision) const;
@@ -75,6 +80,8 @@ class MpcProblem final : public LocalProblem {
   auto with_dual_context(const VectorX<T>& decision, Body body) const;
   template <class T>
   VectorX<T> constraints_dual(const VectorX<T>& decision) const;
+  // Every constraint family's values at a rolled-out plan, stacked in order.
+  void constraint_values(const CostContext& context, Eigen::Ref<Eigen::VectorXd> values) const;
   // The family a stacked constraint index belongs to, and its index within it.
   std::pair<int, int> constraint_family(int index) const;
 

@@ -66,6 +66,23 @@ class LocalProblem {
   // Which constraint an index is, for messages ("separation from uav3 at q = 2").
   virtual std::string constraint_label(int index) const;
 
+  // A whole population at once, as the population backends (de, pre-dmpc-de, pso, ga,
+  // shade) ask for each generation: column k of `decisions` (dimension() x count) is one
+  // candidate; its cost goes to costs[k] and, when the problem has constraints, its
+  // constraint values to column k of `constraint_values` (constraint_count() x count;
+  // a problem without constraints leaves it alone, and it may be 0 x count).
+  //
+  // The default evaluates each column in turn with evaluate() and
+  // evaluate_constraints(), so every problem has it. A problem overrides it to share
+  // work between a candidate's cost and its constraints, or across candidates. Either
+  // way candidate k's values must not depend on the other columns, on `count` or on k,
+  // so that a backend's result depends on its seed alone; skein's own problems give
+  // exactly what the scalar calls give (tests/framework/batch_evaluation_test.cpp).
+  // Must be const and thread-safe, as evaluate() is.
+  virtual void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
+                              Eigen::Ref<Eigen::VectorXd> costs,
+                              Eigen::Ref<Eigen::MatrixXd> constraint_values) const;
+
   // The worst violation at `decision`: the largest of max(0, c_i) and |h_j| (0 when
   // there are no constraints), and the index it belongs to (-1 when none is violated).
   struct Violation {
