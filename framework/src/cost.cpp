@@ -50,10 +50,37 @@ void Cost::set_weight(const std::string& name, double weight) {
 
 void Cost::set_enabled(const std::string& name, bool enabled) { find(name).enabled = enabled; }
 
-double Cost::evaluate(const CostContext& context) const {
-  double total = 0.0;
+Cost::Prepared Cost::prepare(const ProblemSetting& setting) const {
+  Prepared prepared;
+  prepared.reserve(entries_.size());
   for (const auto& entry : entries_) {
-    if (entry.enabled && entry.weight != 0.0) total += entry.weight * entry.term->value(context);
+    const bool counts = entry.enabled && entry.weight != 0.0;
+    prepared.push_back(counts ? entry.term->prepare(setting) : nullptr);
+  }
+  return prepared;
+}
+
+namespace {
+
+// The context as term k sees it: with what it prepared for the problem, if anything.
+template <class Context>
+Context for_term(const Context& context, const Cost::Prepared* prepared, std::size_t k) {
+  Context term_context = context;
+  term_context.prepared = prepared != nullptr ? (*prepared)[k].get() : nullptr;
+  return term_context;
+}
+
+}  // namespace
+
+double Cost::evaluate(const CostContext& context, const Prepared* prepared) const {
+  SKEIN_ASSERT(prepared == nullptr || prepared->size() == entries_.size(),
+               "prepared work must come from this cost's prepare()");
+  double total = 0.0;
+  for (std::size_t k = 0; k < entries_.size(); ++k) {
+    const Entry& entry = entries_[k];
+    if (entry.enabled && entry.weight != 0.0) {
+      total += entry.weight * entry.term->value(for_term(context, prepared, k));
+    }
   }
   return total;
 }
@@ -68,11 +95,15 @@ bool Cost::differentiable() const {
 namespace {
 
 template <class T, class Entries>
-T weighted_sum(const Entries& entries, const DualCostContext<T>& context) {
+T weighted_sum(const Entries& entries, const DualCostContext<T>& context,
+               const Cost::Prepared* prepared) {
+  SKEIN_ASSERT(prepared == nullptr || prepared->size() == entries.size(),
+               "prepared work must come from this cost's prepare()");
   T total = constant_like(context.controls(0, 0), 0.0);
-  for (const auto& entry : entries) {
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const auto& entry = entries[k];
     if (entry.enabled && entry.weight != 0.0) {
-      total += entry.weight * entry.term->value_dual(context);
+      total += entry.weight * entry.term->value_dual(for_term(context, prepared, k));
     }
   }
   return total;
@@ -80,12 +111,12 @@ T weighted_sum(const Entries& entries, const DualCostContext<T>& context) {
 
 }  // namespace
 
-Dual Cost::evaluate_dual(const DualCostContext<Dual>& context) const {
-  return weighted_sum(entries_, context);
+Dual Cost::evaluate_dual(const DualCostContext<Dual>& context, const Prepared* prepared) const {
+  return weighted_sum(entries_, context, prepared);
 }
 
-Dual2 Cost::evaluate_dual(const DualCostContext<Dual2>& context) const {
-  return weighted_sum(entries_, context);
+Dual2 Cost::evaluate_dual(const DualCostContext<Dual2>& context, const Prepared* prepared) const {
+  return weighted_sum(entries_, context, prepared);
 }
 
 std::vector<std::pair<std::string, double>> Cost::breakdown(const CostContext& context) const {

@@ -33,6 +33,10 @@ MpcProblem::MpcProblem(int agent_id, double time_s, std::shared_ptr<const Dynami
   SKEIN_ASSERT(!own_previous_states_ || (own_previous_states_->rows() == state_.size() &&
                                          own_previous_states_->cols() == horizon_.steps + 1),
                "own previous prediction must be n x (N + 1)");
+  // The terms' work that does not depend on the plan, once for every evaluation.
+  prepared_ =
+      cost_->prepare(ProblemSetting{agent_id_, time_s_, horizon_, *dynamics_, neighbours_,
+                                    own_previous_states_ ? &*own_previous_states_ : nullptr});
   for (const auto& family : constraints_) {
     SKEIN_ASSERT(family != nullptr, "MpcProblem got a null constraint");
     constraint_counts_.push_back(family->count(horizon_, neighbours_));
@@ -78,8 +82,8 @@ auto MpcProblem::with_dual_context(const VectorX<T>& decision, Body body) const 
 }
 
 double MpcProblem::evaluate(const Eigen::Ref<const Eigen::VectorXd>& decision) const {
-  return with_context(decision,
-                      [&](const CostContext& context) { return cost_->evaluate(context); });
+  return with_context(
+      decision, [&](const CostContext& context) { return cost_->evaluate(context, &prepared_); });
 }
 
 bool MpcProblem::has_gradient() const {
@@ -137,9 +141,10 @@ VectorX<T> MpcProblem::constraints_dual(const VectorX<T>& decision) const {
 double MpcProblem::evaluate_with_gradient(const Eigen::Ref<const Eigen::VectorXd>& decision,
                                           Eigen::Ref<Eigen::VectorXd> gradient) const {
   if (!has_gradient()) return LocalProblem::evaluate_with_gradient(decision, gradient);
-  const Dual value = with_dual_context(
-      dual_variables(decision),
-      [&](const DualCostContext<Dual>& context) { return cost_->evaluate_dual(context); });
+  const Dual value =
+      with_dual_context(dual_variables(decision), [&](const DualCostContext<Dual>& context) {
+        return cost_->evaluate_dual(context, &prepared_);
+      });
   extract_gradient(value, decision.size(), gradient);
   return value.value();
 }
@@ -148,9 +153,10 @@ double MpcProblem::evaluate_with_hessian(const Eigen::Ref<const Eigen::VectorXd>
                                          Eigen::Ref<Eigen::VectorXd> gradient,
                                          Eigen::Ref<Eigen::MatrixXd> hessian) const {
   if (!has_hessian()) return LocalProblem::evaluate_with_hessian(decision, gradient, hessian);
-  const Dual2 value = with_dual_context(
-      dual2_variables(decision),
-      [&](const DualCostContext<Dual2>& context) { return cost_->evaluate_dual(context); });
+  const Dual2 value =
+      with_dual_context(dual2_variables(decision), [&](const DualCostContext<Dual2>& context) {
+        return cost_->evaluate_dual(context, &prepared_);
+      });
   extract_hessian(value, decision.size(), gradient, hessian);
   return value_of(value);
 }
@@ -191,7 +197,7 @@ void MpcProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& decisio
   for (Eigen::Index k = 0; k < decisions.cols(); ++k) {
     costs[k] = with_context(decisions.col(k), [&](const CostContext& context) {
       if (constraint_total_ > 0) constraint_values(context, values.col(k));
-      return cost_->evaluate(context);
+      return cost_->evaluate(context, &prepared_);
     });
   }
 }

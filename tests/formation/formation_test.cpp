@@ -223,6 +223,26 @@ TEST(FormationCosts, SlotsFollowTheLeadersHeadingAtEveryHorizonStep) {
   EXPECT_NEAR(SlotTrackingTerm(0, offset).value(c.context()), 11400.0, 1e-9);  // q = 0, 1 only
 }
 
+// The slot terms prepare the slots once per local problem (CostTerm::prepare); with
+// them the values are bit for bit those worked out from the leader's prediction, and a
+// wing that hears no leader prepares nothing.
+TEST(FormationCosts, PreparedSlotsGiveTheSameBitsAsSlotsWorkedOutEachTime) {
+  TinyCase c;
+  c.neighbours[0].states.row(FixedWing::heading) << 0.3, 1.9, -2.6;
+  const Eigen::Vector3d offset(-40, 10, 5);
+  const ProblemSetting setting{1, 0.0, c.horizon, c.plane, c.neighbours};
+  const TerminalSlotTerm terminal(0, offset);
+  const SlotTrackingTerm tracking(0, offset);
+  for (const CostTerm* term : std::vector<const CostTerm*>{&terminal, &tracking}) {
+    const auto prepared = term->prepare(setting);
+    ASSERT_NE(prepared, nullptr) << term->name();
+    CostContext with = c.context();
+    with.prepared = prepared.get();
+    EXPECT_EQ(term->value(with), term->value(c.context())) << term->name();
+  }
+  EXPECT_EQ(SlotTrackingTerm(7, offset).prepare(setting), nullptr);
+}
+
 TEST(FormationCosts, HeadingErrorWrapsTheShortWayRound) {
   TinyCase c;
   c.states.row(4).setConstant(std::numbers::pi - 0.1);  // heading nearly west

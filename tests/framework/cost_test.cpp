@@ -105,5 +105,67 @@ TEST(MpcProblem, EvaluatesTheCostOfTheRolledOutPlan) {
   EXPECT_NEAR(p.states(0, 1), 0.125, 1e-12);
 }
 
+// A term that prepares its problem's time, counting how often it is asked to, and whose
+// value is the time it prepared (or the context's, where nothing was prepared).
+class PreparedTime final : public CostTerm {
+ public:
+  struct Time final : PreparedTerm {
+    double time_s = 0.0;
+  };
+  std::string name() const override { return "test.prepared_time"; }
+  std::string description() const override { return "the problem's time, prepared"; }
+  std::shared_ptr<const PreparedTerm> prepare(const ProblemSetting& setting) const override {
+    ++prepared_;
+    auto time = std::make_shared<Time>();
+    time->time_s = setting.time_s;
+    return time;
+  }
+  double value(const CostContext& context) const override {
+    ++evaluated_;
+    if (context.prepared != nullptr) {
+      ++with_prepared_;
+      return static_cast<const Time*>(context.prepared)->time_s;
+    }
+    return context.time_s;
+  }
+  mutable int prepared_ = 0;
+  mutable int evaluated_ = 0;
+  mutable int with_prepared_ = 0;
+};
+
+// The preparation step: a local problem asks each counting term once, when it is built,
+// and every evaluation of it, scalar or batch, finds the term's own work in its context.
+// A term switched off is not asked.
+TEST(MpcProblem, PreparesEachTermOnceAndHandsItToEveryEvaluation) {
+  auto dynamics = std::make_shared<testing::PlanarDoubleIntegrator>(1.0, 5.0);
+  auto cost = std::make_shared<Cost>();
+  const auto term = std::make_shared<PreparedTime>();
+  const auto unused = std::make_shared<PreparedTime>();
+  cost->add(std::make_shared<EffortTerm>());
+  cost->add(term, 2.0);
+  const MpcProblem problem(0, 4.5, dynamics, Horizon{3, 0.5}, Eigen::VectorXd::Zero(4), cost, {});
+  EXPECT_EQ(term->prepared_, 1);
+  Eigen::VectorXd plan(6);
+  plan << 1, 0, 0, 1, 0.5, 0.5;
+  EXPECT_DOUBLE_EQ(problem.evaluate(plan), 2.5 + 2.0 * 4.5);
+  Eigen::MatrixXd batch = plan.replicate(1, 3);
+  Eigen::VectorXd costs(3);
+  Eigen::MatrixXd none(0, 3);
+  problem.evaluate_batch(batch, costs, none);
+  EXPECT_EQ(costs, Eigen::VectorXd::Constant(3, 2.5 + 2.0 * 4.5));
+  EXPECT_EQ(term->prepared_, 1);
+  EXPECT_EQ(term->evaluated_, 4);
+  EXPECT_EQ(term->with_prepared_, 4);
+
+  Cost off;
+  off.add(unused);
+  off.set_enabled("test.prepared_time", false);
+  const Fixture f;
+  const Cost::Prepared prepared = off.prepare(ProblemSetting{0, 0.0, f.horizon, f.dynamics, {}});
+  ASSERT_EQ(prepared.size(), 1u);
+  EXPECT_EQ(prepared[0], nullptr);
+  EXPECT_EQ(unused->prepared_, 0);
+}
+
 }  // namespace
 }  // namespace skein

@@ -48,11 +48,17 @@ class SlotTerm : public CostTerm {
   NeighbourInterest neighbour_interest() const override {
     return NeighbourInterest::only({leader_id_});
   }
+  // The slot at every column of the leader's prediction, once per local problem: the
+  // leader's heading's sine and cosine and the rotation are the same for every plan.
+  std::shared_ptr<const PreparedTerm> prepare(const ProblemSetting& setting) const override;
 
  protected:
   // The leader's prediction as this vehicle heard it, or null if it did not.
   const NeighbourPrediction* leader(std::span<const NeighbourPrediction> neighbours) const;
-  Eigen::Vector3d slot(const NeighbourPrediction& leader, Eigen::Index q) const;
+  // The slot at k+q: as prepare() worked it out, or from the leader's prediction where
+  // nothing was prepared (the same arithmetic, so the same bits).
+  Eigen::Vector3d slot(const PreparedTerm* prepared, const NeighbourPrediction& leader,
+                       Eigen::Index q) const;
 
  private:
   int leader_id_;
@@ -71,7 +77,7 @@ class TerminalSlotTerm final : public DifferentiableTerm<TerminalSlotTerm, SlotT
     const NeighbourPrediction* lead = leader(c.neighbours);
     if (lead == nullptr) return constant_like(c.controls(0, 0), 0.0);
     const Eigen::Index last = c.states.cols() - 1;
-    return squared_distance(c.states.col(last).template head<3>(), slot(*lead, last));
+    return squared_distance(c.states.col(last).template head<3>(), slot(c.prepared, *lead, last));
   }
 };
 
@@ -88,7 +94,7 @@ class SlotTrackingTerm final : public DifferentiableTerm<SlotTrackingTerm, SlotT
     const NeighbourPrediction* lead = leader(c.neighbours);
     if (lead == nullptr) return sum;
     for (Eigen::Index q = 0; q + 1 < c.states.cols(); ++q) {
-      sum += squared_distance(c.states.col(q).template head<3>(), slot(*lead, q));
+      sum += squared_distance(c.states.col(q).template head<3>(), slot(c.prepared, *lead, q));
     }
     return sum;
   }

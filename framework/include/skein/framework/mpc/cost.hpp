@@ -29,12 +29,21 @@ class Cost {
   void set_weight(const std::string& name, double weight);  // finite, >= 0
   void set_enabled(const std::string& name, bool enabled);
 
-  double evaluate(const CostContext& context) const;
+  // Each term's work for one local problem (CostTerm::prepare), by entry: made once
+  // when the problem is built, handed to every evaluation of it.
+  using Prepared = std::vector<std::shared_ptr<const PreparedTerm>>;
+  Prepared prepare(const ProblemSetting& setting) const;
+
+  // The weighted sum. `prepared` is prepare()'s answer for the problem the context
+  // belongs to (each term sees its own as context.prepared), or null.
+  double evaluate(const CostContext& context, const Prepared* prepared = nullptr) const;
   // True when every enabled term of non-zero weight offers derivatives.
   bool differentiable() const;
   // The weighted sum on dual numbers; only for a differentiable() cost.
-  Dual evaluate_dual(const DualCostContext<Dual>& context) const;
-  Dual2 evaluate_dual(const DualCostContext<Dual2>& context) const;
+  Dual evaluate_dual(const DualCostContext<Dual>& context,
+                     const Prepared* prepared = nullptr) const;
+  Dual2 evaluate_dual(const DualCostContext<Dual2>& context,
+                      const Prepared* prepared = nullptr) const;
   // Weighted value of each enabled term, in insertion order.
   std::vector<std::pair<std::string, double>> breakdown(const CostContext& context) const;
 

@@ -1,5 +1,6 @@
 #pragma once
 // CostTerm: one named term of an agent's local cost, evaluated on a candidate plan.
+#include <memory>
 #include <span>
 #include <string>
 
@@ -31,6 +32,26 @@ struct NeighbourPrediction {
   double age_s = 0.0;
 };
 
+// What a term works out once per local problem instead of at every evaluation (the
+// formation's slots along the leader's prediction): what depends on the agent, the time,
+// the horizon and what it heard, but not on the plan. A term that prepares derives its
+// own type from this one; CostTerm::prepare makes it when the problem is built, and
+// every evaluation of that problem finds it in its context.
+class PreparedTerm {
+ public:
+  virtual ~PreparedTerm() = default;
+};
+
+// What a local problem knows before any plan: CostTerm::prepare's input.
+struct ProblemSetting {
+  int agent_id;
+  double time_s;  // time of step k
+  const Horizon& horizon;
+  const Dynamics& dynamics;
+  std::span<const NeighbourPrediction> neighbours;
+  const Eigen::MatrixXd* own_previous_states = nullptr;
+};
+
 // Everything a term may look at. Views only: building one allocates nothing.
 struct CostContext {
   using Scalar = double;
@@ -45,6 +66,9 @@ struct CostContext {
   // before its first decision. Terms that keep a plan consistent with what the
   // neighbours were told use it.
   const Eigen::MatrixXd* own_previous_states = nullptr;
+  // What this term prepared for the problem (CostTerm::prepare), or null: where none
+  // was prepared (a context built outside a local problem) the term works it out.
+  const PreparedTerm* prepared = nullptr;
 };
 
 // The same context on dual numbers (dual.hpp): the plan and its states carry
@@ -60,6 +84,7 @@ struct DualCostContext {
   const MatrixX<T>& controls;  // m x N
   std::span<const NeighbourPrediction> neighbours;
   const Eigen::MatrixXd* own_previous_states = nullptr;
+  const PreparedTerm* prepared = nullptr;
 };
 
 class CostTerm {
@@ -79,6 +104,12 @@ class CostTerm {
   // A term that declares less must be exactly unchanged by the neighbours it leaves
   // out: the loop then does not deliver them.
   virtual NeighbourInterest neighbour_interest() const { return NeighbourInterest::everyone(); }
+  // The term's work for one local problem, done once when the problem is built (null:
+  // none, the default). Its evaluations then see it as `context.prepared`, and must give
+  // exactly what they give without it, which is what they work out where it is null.
+  virtual std::shared_ptr<const PreparedTerm> prepare(const ProblemSetting& /*setting*/) const {
+    return nullptr;
+  }
   virtual bool differentiable() const { return false; }
   virtual Dual value_dual(const DualCostContext<Dual>& context) const;
   virtual Dual2 value_dual(const DualCostContext<Dual2>& context) const;

@@ -91,6 +91,7 @@ class MpcProblem final : public LocalProblem {
   Horizon horizon_;
   Eigen::VectorXd state_;
   std::shared_ptr<const Cost> cost_;
+  Cost::Prepared prepared_;  // the cost terms' work for this problem (CostTerm::prepare)
   std::vector<NeighbourPrediction> neighbours_;
   std::optional<Eigen::MatrixXd> own_previous_states_;
   std::vector<std::shared_ptr<const PlanConstraint>> constraints_;
