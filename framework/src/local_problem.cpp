@@ -41,15 +41,21 @@ std::string LocalProblem::constraint_label(int index) const {
   return "constraint " + std::to_string(index);
 }
 
+void LocalProblem::check_batch_shapes(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
+                                      const Eigen::Ref<Eigen::VectorXd>& costs,
+                                      const Eigen::Ref<Eigen::MatrixXd>& constraint_values) const {
+  SKEIN_ASSERT(decisions.rows() == dimension() && costs.size() == decisions.cols(),
+               "batch evaluation: decisions must be dimension() x count, costs count long");
+  SKEIN_ASSERT(constraint_count() == 0 || (constraint_values.rows() == constraint_count() &&
+                                           constraint_values.cols() == decisions.cols()),
+               "batch evaluation: constraint values must be constraint_count() x count");
+}
+
 void LocalProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
                                   Eigen::Ref<Eigen::VectorXd> costs,
                                   Eigen::Ref<Eigen::MatrixXd> constraint_values) const {
-  SKEIN_ASSERT(decisions.rows() == dimension() && costs.size() == decisions.cols(),
-               "batch evaluation: decisions must be dimension() x count, costs count long");
+  check_batch_shapes(decisions, costs, constraint_values);
   const bool constrained = constraint_count() > 0;
-  SKEIN_ASSERT(!constrained || (constraint_values.rows() == constraint_count() &&
-                                constraint_values.cols() == decisions.cols()),
-               "batch evaluation: constraint values must be constraint_count() x count");
   for (Eigen::Index k = 0; k < decisions.cols(); ++k) {
     costs[k] = evaluate(decisions.col(k));
     if (constrained) evaluate_constraints(decisions.col(k), constraint_values.col(k));

@@ -189,11 +189,7 @@ void MpcProblem::evaluate_constraints(const Eigen::Ref<const Eigen::VectorXd>& d
 void MpcProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
                                 Eigen::Ref<Eigen::VectorXd> costs,
                                 Eigen::Ref<Eigen::MatrixXd> values) const {
-  SKEIN_ASSERT(decisions.rows() == dimension() && costs.size() == decisions.cols(),
-               "batch evaluation: decisions must be dimension() x count, costs count long");
-  SKEIN_ASSERT(constraint_total_ == 0 ||
-                   (values.rows() == constraint_total_ && values.cols() == decisions.cols()),
-               "batch evaluation: constraint values must be constraint_count() x count");
+  check_batch_shapes(decisions, costs, values);
   for (Eigen::Index k = 0; k < decisions.cols(); ++k) {
     costs[k] = with_context(decisions.col(k), [&](const CostContext& context) {
       if (constraint_total_ > 0) constraint_values(context, values.col(k));

@@ -93,12 +93,7 @@ TEST_P(Batches, TheResultDoesNotDependOnHowTheProblemEvaluatesABatch) {
       const SolveResult direct = solver->solve(*problem, start, seed);
       const ReversedBatches reversed(*problem);
       const SolveResult other = solver->solve(reversed, start, seed);
-      EXPECT_EQ(direct.best, other.best);
-      EXPECT_EQ(direct.cost, other.cost);
-      EXPECT_EQ(direct.final_population, other.final_population);
-      EXPECT_EQ(direct.best_cost_log, other.best_cost_log);
-      EXPECT_EQ(direct.evaluations, other.evaluations);
-      EXPECT_EQ(direct.iterations, other.iterations);
+      testing::expect_same_solve(direct, other);
 
       // Every counted evaluation came through a batch: the initial population's, then
       // one a generation.
@@ -114,7 +109,9 @@ TEST_P(Batches, TheResultDoesNotDependOnHowTheProblemEvaluatesABatch) {
       EXPECT_EQ(reversed.scalar_calls(), 0);
       long long total = 0;
       for (std::size_t b = 0; b < batches.size(); ++b) {
-        if (b > 0) EXPECT_EQ(batches[b], c.generation_batch) << "batch " << b;
+        if (b > 0) {
+          EXPECT_EQ(batches[b], c.generation_batch) << "batch " << b;
+        }
         total += batches[b];
       }
       EXPECT_EQ(total, other.evaluations);
@@ -123,8 +120,8 @@ TEST_P(Batches, TheResultDoesNotDependOnHowTheProblemEvaluatesABatch) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryPopulationBackend, Batches, ::testing::ValuesIn(kBatchCases),
-                         [](const auto& info) {
-                           std::string name = info.param.solver;
+                         [](const ::testing::TestParamInfo<BatchCase>& param) {
+                           std::string name = param.param.solver;
                            for (char& ch : name) {
                              if (ch == '-') ch = '_';
                            }

@@ -301,11 +301,7 @@ TEST_P(EvolutionaryConstrained, TheSameSeedGivesTheSameResult) {
   const auto first = solver->solve(problem, {}, 7);
   const auto again = solver->solve(problem, {}, 7);
   const auto other = solver->solve(problem, {}, 8);
-  EXPECT_EQ(first.best, again.best);
-  EXPECT_EQ(first.cost, again.cost);
-  EXPECT_EQ(first.best_cost_log, again.best_cost_log);
-  EXPECT_EQ(first.iterations_to_best, again.iterations_to_best);
-  EXPECT_EQ(first.final_population, again.final_population);
+  testing::expect_same_solve(first, again);
   EXPECT_NE(first.best, other.best);
 }
 

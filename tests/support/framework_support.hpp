@@ -25,6 +25,7 @@
 #include "skein/framework/optimization/function_problem.hpp"
 #include "skein/framework/optimization/test_functions.hpp"
 #include "skein/framework/loop/run_record.hpp"
+#include "skein/framework/optimization/solver.hpp"
 #include "same_run.hpp"
 
 namespace skein::testing {
@@ -320,5 +321,17 @@ inline const std::string kPaperSim2 = source_path("scenarios/paper-sim2.yaml");
 
 // Radians in a degree, for angles the tests write in degrees.
 inline constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Two solves that must be one and the same run: answer, cost, log, counts and final
+// population, bit for bit.
+inline void expect_same_solve(const SolveResult& a, const SolveResult& b) {
+  EXPECT_EQ(a.best, b.best);
+  EXPECT_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.best_cost_log, b.best_cost_log);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.iterations_to_best, b.iterations_to_best);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.final_population, b.final_population);
+}
 
 }  // namespace skein::testing

@@ -77,8 +77,9 @@ class LocalProblem {
   // work between a candidate's cost and its constraints, or across candidates. Either
   // way candidate k's values must not depend on the other columns, on `count` or on k,
   // so that a backend's result depends on its seed alone; skein's own problems give
-  // exactly what the scalar calls give (tests/framework/batch_evaluation_test.cpp).
-  // Must be const and thread-safe, as evaluate() is.
+  // exactly what the scalar calls give (tests/solvers/batch_test.cpp,
+  // MpcProblemBatch in tests/framework/terms_test.cpp). Must be const and thread-safe,
+  // as evaluate() is.
   virtual void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
                               Eigen::Ref<Eigen::VectorXd> costs,
                               Eigen::Ref<Eigen::MatrixXd> constraint_values) const;
@@ -93,6 +94,12 @@ class LocalProblem {
 
   // A short description for error messages ("agent 3 at t = 2.5 s", "sphere-15").
   virtual std::string label() const { return "problem"; }
+
+ protected:
+  // Asserts the shapes evaluate_batch() is given, for its overrides to share.
+  void check_batch_shapes(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
+                          const Eigen::Ref<Eigen::VectorXd>& costs,
+                          const Eigen::Ref<Eigen::MatrixXd>& constraint_values) const;
 };
 
 }  // namespace skein
