@@ -137,7 +137,8 @@ class FitnessEvaluator {
   int inequalities_;
   double tolerance_;
   Eigen::VectorXd values_;
-  // The batch's work space, sized by the largest batch so far.
+  // The batch's work space, sized to the batch at hand: it allocates only when the
+  // batch size changes (ga's children after its initial population).
   Eigen::VectorXd costs_;
   Eigen::MatrixXd batch_values_;
 };
