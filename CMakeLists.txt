@@ -38,6 +38,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # Boost.DLL, header-only, for run-time plugins
+# Batch evaluation in SIMD lanes (framework/include/skein/framework/lanes/): Highway's
+# vectors and run-time dispatch, SLEEF's sin, cos and atan2 (the same bits on every target).
+find_package(hwy REQUIRED)
+find_library(SLEEF_LIBRARY sleef REQUIRED)
+find_path(SLEEF_INCLUDE_DIR sleef.h REQUIRED)
 
 # The MPI transport (mpi/): Boost.MPI over Open MPI. Off, `skein run` under mpirun says
 # that this build cannot share a run between ranks.

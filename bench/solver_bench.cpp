@@ -7,11 +7,13 @@
 // `ns_per_trial` is the solve's time divided by its objective evaluations (the initial
 // population included); on the constant function it is all algorithm overhead.
 #include <benchmark/benchmark.h>
+#include <hwy/targets.h>
 
 #include <algorithm>
 #include <string>
 #include <vector>
 
+#include "skein/framework/lanes/lane_math.hpp"
 #include "skein/framework/optimization/function_problem.hpp"
 #include "skein/framework/mpc/mpc_problem.hpp"
 #include "skein/framework/random.hpp"
@@ -99,7 +101,11 @@ void BM_FormationGeneration(benchmark::State& state, const std::string& scenario
       candidates(i, k) = random.uniform(problem.lower_bounds()[i], problem.upper_bounds()[i]);
     }
   }
-  const bool batch = state.range(0) == 1;
+  // 0: the scalar path; 1: the batch in lanes on this machine's best target; 2 and 3:
+  // the batch forced onto AVX2 and onto Highway's portable baseline, side by side.
+  const bool batch = state.range(0) >= 1;
+  if (state.range(0) == 2) hwy::SetSupportedTargetsForTest(HWY_AVX2);
+  if (state.range(0) == 3) hwy::SetSupportedTargetsForTest(HWY_STATIC_TARGET);
   Eigen::VectorXd costs(population);
   Eigen::MatrixXd values(problem.constraint_count(), population);
   for (auto _ : state) {
@@ -117,18 +123,16 @@ void BM_FormationGeneration(benchmark::State& state, const std::string& scenario
     benchmark::DoNotOptimize(values.data());
   }
   state.SetItemsProcessed(state.iterations() * population);
-  state.SetLabel(batch ? "batch" : "scalar");
+  state.SetLabel(batch ? "batch, lanes " + skein::lanes::lane_target() : "scalar");
+  hwy::SetSupportedTargetsForTest(0);
   state.counters["constraints"] = problem.constraint_count();
 }
 BENCHMARK_CAPTURE(BM_FormationGeneration, paper_sim2_wing, "paper-sim2.yaml", 1, 5.0, false)
-    ->Arg(0)
-    ->Arg(1);
+    ->DenseRange(0, 3);
 BENCHMARK_CAPTURE(BM_FormationGeneration, paper_sim2_wing_verified, "paper-sim2.yaml", 1, 5.0, true)
-    ->Arg(0)
-    ->Arg(1);
+    ->DenseRange(0, 3);
 BENCHMARK_CAPTURE(BM_FormationGeneration, table7_40_wing_verified, "table7-40.yaml", 20, 2.0, true)
-    ->Arg(0)
-    ->Arg(1);
+    ->DenseRange(0, 3);
 
 // The paper's DE budget (30 individuals, 300 generations, no early stop) on one local
 // problem: the unit of work behind Table 7.

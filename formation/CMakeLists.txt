@@ -4,6 +4,7 @@ skein_add_library(skein_formation EXPORT_NAME formation
     src/fixed_wing.cpp
     src/formation_geometry.cpp
     src/formation_costs.cpp
+    src/formation_lanes.cpp
     src/random_start.cpp
     src/agent_costs.cpp
     src/vehicle_setup.cpp
@@ -35,4 +36,8 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/data/paper-results.json SKEIN_PAPER_RESULT
 configure_file(src/paper_results_json.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_results_json.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/paper-results.json)
 target_include_directories(skein_formation PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# foreach_target.h re-includes formation_lanes.cpp by its name on the include path.
+target_include_directories(skein_formation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(skein_formation PRIVATE nlohmann_json::nlohmann_json)
+# foreach_target.h re-includes the lane source per target: not in a unity build.
+set_source_files_properties(src/formation_lanes.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -48,9 +48,25 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/formation_error.cpp
     src/fault_model.cpp
     src/polygon_slots.cpp
-    src/planar_double_integrator.cpp)
+    src/planar_double_integrator.cpp
+    src/lane_math.cpp
+    src/term_lanes.cpp)
 # The core API exposes Eigen only; TBB stays behind the sources. The core reads no
 # files and links no YAML: scenario files are the scenario layer's (scenario/).
 target_link_libraries(skein_framework
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen hwy::hwy ${SLEEF_LIBRARY}
   PRIVATE TBB::tbb)
+target_include_directories(skein_framework PUBLIC ${SLEEF_INCLUDE_DIR})
+# Lane code must round as the scalar code does (lanes/lane_math.hpp): no contraction of
+# a * b + c into a fused multiply-add, in skein and in what instantiates its templates.
+# Highway compiles AVX-512, AVX2 and its portable baseline: the SSE4 and SSSE3 targets
+# would add a copy of every lane kernel for machines older than AVX2 that the baseline
+# already serves.
+target_compile_options(skein_framework PUBLIC -ffp-contract=off)
+target_compile_definitions(skein_framework PUBLIC "HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_SSE4)")
+# foreach_target.h re-includes each lane source by its name on the include path.
+target_include_directories(skein_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# foreach_target.h compiles a source once per target by re-including it: a unity build
+# (CI's sanitizer stages) must leave such sources whole.
+set_source_files_properties(src/lane_math.cpp src/term_lanes.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

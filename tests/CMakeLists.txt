@@ -86,6 +86,7 @@ skein_test(skein_formation_tests
     formation/headline_test.cpp
     formation/neighbour_interest_test.cpp
     formation/loiter_test.cpp
+    formation/formation_lanes_test.cpp
   LIBRARIES skein_formation skein_experiment skein_plugins skein_solvers)
 # The command line as users run it: these tests start the `skein` binary.
 skein_test(skein_cli_tests

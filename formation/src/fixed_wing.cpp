@@ -1,5 +1,7 @@
 #include "skein/formation/fixed_wing.hpp"
 
+#include "formation_lanes.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -33,6 +35,12 @@ double wrap_angle(double angle_rad) {
 }
 
 FixedWing::FixedWing(VehicleLimits limits) : limits_(limits) { limits_.validate(); }
+
+bool FixedWing::roll_out_lanes(const Eigen::Ref<const Eigen::VectorXd>& start, double dt_s,
+                               const LaneBlock& block) const {
+  const Eigen::Matrix<double, 6, 1> plain = start;  // contiguous, whatever start's stride
+  return lane_kernels::roll_out_fixed_wing(plain.data(), limits_, dt_s, block);
+}
 
 std::vector<std::string> FixedWing::state_names() const {
   return {"x_m", "y_m", "h_m", "speed_mps", "heading_rad", "flight_path_rad"};

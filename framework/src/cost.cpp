@@ -1,6 +1,8 @@
 #include "skein/framework/mpc/cost.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "skein/framework/error.hpp"
 
@@ -83,6 +85,29 @@ double Cost::evaluate(const CostContext& context, const Prepared* prepared) cons
     }
   }
   return total;
+}
+
+double Cost::entry_value(std::size_t k, const CostContext& context,
+                         const Prepared* prepared) const {
+  return entries_[k].term->value(for_term(context, prepared, k));
+}
+
+void Cost::evaluate_lanes(const LaneCostContext& context, const Prepared* prepared,
+                          const ScalarValue& scalar_value, double* totals) const {
+  SKEIN_ASSERT(prepared == nullptr || prepared->size() == entries_.size(),
+               "prepared work must come from this cost's prepare()");
+  const int lanes = context.block.lanes;
+  std::fill_n(totals, lanes, 0.0);
+  thread_local std::vector<double> values;
+  values.resize(static_cast<std::size_t>(lanes));
+  for (std::size_t k = 0; k < entries_.size(); ++k) {
+    const Entry& entry = entries_[k];
+    if (!entry.enabled || entry.weight == 0.0) continue;
+    if (!entry.term->value_lanes(for_term(context, prepared, k), values.data())) {
+      for (int l = 0; l < lanes; ++l) values[l] = scalar_value(k, l);
+    }
+    for (int l = 0; l < lanes; ++l) totals[l] += entry.weight * values[l];
+  }
 }
 
 bool Cost::differentiable() const {

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "skein/framework/error.hpp"
+#include "skein/framework/lanes/lane_math.hpp"
 
 namespace skein {
 
@@ -190,12 +192,82 @@ void MpcProblem::evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& decisio
                                 Eigen::Ref<Eigen::VectorXd> costs,
                                 Eigen::Ref<Eigen::MatrixXd> values) const {
   check_batch_shapes(decisions, costs, values);
+  if (evaluate_lanes(decisions, costs, values)) return;
   for (Eigen::Index k = 0; k < decisions.cols(); ++k) {
     costs[k] = with_context(decisions.col(k), [&](const CostContext& context) {
       if (constraint_total_ > 0) constraint_values(context, values.col(k));
       return cost_->evaluate(context, &prepared_);
     });
   }
+}
+
+bool MpcProblem::evaluate_lanes(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
+                                Eigen::Ref<Eigen::VectorXd> costs,
+                                Eigen::Ref<Eigen::MatrixXd> values) const {
+  const int lanes = skein::lanes::lane_count();
+  const int n = dynamics_->state_dim();
+  const int m = dynamics_->control_dim();
+  const int steps = horizon_.steps;
+  const Eigen::Index dim = decisions.rows();
+  thread_local std::vector<double> controls;
+  thread_local std::vector<double> states;
+  thread_local std::vector<double> totals;
+  thread_local Eigen::MatrixXd lane_states;
+  controls.resize(static_cast<std::size_t>(dim * lanes));
+  states.resize(static_cast<std::size_t>(n * (steps + 1) * lanes));
+  totals.resize(static_cast<std::size_t>(lanes));
+  lane_states.resize(n, steps + 1);
+  const LaneBlock block{lanes, n, m, steps, controls.data(), states.data()};
+  const LaneCostContext context{agent_id_,
+                                time_s_,
+                                horizon_,
+                                *dynamics_,
+                                block,
+                                neighbours_,
+                                own_previous_states_ ? &*own_previous_states_ : nullptr};
+  for (Eigen::Index first = 0; first < decisions.cols(); first += lanes) {
+    const Eigen::Index used = std::min<Eigen::Index>(lanes, decisions.cols() - first);
+    // A short last block repeats its last candidate in the spare lanes.
+    const auto column = [&](int l) { return first + std::min<Eigen::Index>(l, used - 1); };
+    for (int l = 0; l < lanes; ++l) {
+      const auto decision = decisions.col(column(l));
+      for (Eigen::Index e = 0; e < dim; ++e) controls[e * lanes + l] = decision[e];
+    }
+    if (!dynamics_->roll_out_lanes(state_, horizon_.dt_s, block)) return false;
+    // A term or constraint without a lane version sees one lane's plan as a CostContext.
+    const auto with_lane = [&](int l, const auto& body) {
+      for (int q = 0; q <= steps; ++q) {
+        for (int r = 0; r < n; ++r) lane_states(r, q) = block.state(r, q)[l];
+      }
+      const Eigen::Map<const Eigen::MatrixXd> plan(decisions.col(column(l)).data(), m, steps);
+      const Eigen::Ref<const Eigen::MatrixXd> plan_view(plan);
+      const Eigen::Ref<const Eigen::MatrixXd> states_view(lane_states);
+      const CostContext lane_context{
+          agent_id_,   time_s_,
+          horizon_,    *dynamics_,
+          states_view, plan_view,
+          neighbours_, own_previous_states_ ? &*own_previous_states_ : nullptr};
+      return body(lane_context);
+    };
+    cost_->evaluate_lanes(
+        context, &prepared_,
+        [&](std::size_t entry, int l) {
+          return with_lane(l, [&](const CostContext& lane_context) {
+            return cost_->entry_value(entry, lane_context, &prepared_);
+          });
+        },
+        totals.data());
+    for (Eigen::Index l = 0; l < used; ++l) {
+      costs[first + l] = totals[l];
+      if (constraint_total_ > 0) {
+        with_lane(static_cast<int>(l), [&](const CostContext& lane_context) {
+          constraint_values(lane_context, values.col(first + l));
+          return 0.0;
+        });
+      }
+    }
+  }
+  return true;
 }
 
 void MpcProblem::evaluate_constraint_jacobian(const Eigen::Ref<const Eigen::VectorXd>& decision,

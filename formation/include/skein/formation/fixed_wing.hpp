@@ -15,6 +15,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "skein/framework/lanes/lane_math.hpp"
 #include "skein/framework/mpc/differentiable_dynamics.hpp"
 
 namespace skein::formation {
@@ -82,18 +83,23 @@ class FixedWing final : public DifferentiableDynamics<FixedWing> {
   // straight segment (the speed and angles of its start), so the path lies on chords.
   std::optional<ReachBound> reach_bound() const override;
   const VehicleLimits& limits() const { return limits_; }
+  // advance() in SIMD lanes (formation_lanes.cpp), the same bits in every lane.
+  bool roll_out_lanes(const Eigen::Ref<const Eigen::VectorXd>& start, double dt_s,
+                      const LaneBlock& block) const override;
 
   // One step on any scalar (DifferentiableDynamics makes step() and step_dual() of it).
   template <class State, class Control, class Next>
   void advance(const State& s, const Control& u, double dt_s, Next& next) const {
-    using std::cos;
-    using std::sin;
     using T = typename State::Scalar;  // never `auto`: AutoDiff yields expression types
+    // lanes::sin_cos: on double the bits roll_out_lanes gives in every lane.
+    T sin_heading, cos_heading, sin_flight_path, cos_flight_path;
+    lanes::sin_cos(T(s[heading]), sin_heading, cos_heading);
+    lanes::sin_cos(T(s[flight_path]), sin_flight_path, cos_flight_path);
     const T v = s[speed];
-    const T horizontal = v * cos(s[flight_path]);
-    next[x] = s[x] + horizontal * cos(s[heading]) * dt_s;
-    next[y] = s[y] + horizontal * sin(s[heading]) * dt_s;
-    next[h] = s[h] + v * sin(s[flight_path]) * dt_s;
+    const T horizontal = v * cos_flight_path;
+    next[x] = s[x] + horizontal * cos_heading * dt_s;
+    next[y] = s[y] + horizontal * sin_heading * dt_s;
+    next[h] = s[h] + v * sin_flight_path * dt_s;
     next[speed] = clamp_to(v + u[accel] * dt_s, limits_.min_speed_mps, limits_.max_speed_mps);
     next[heading] = wrap_angle(s[heading] + u[heading_rate] * dt_s);
     next[flight_path] =

@@ -59,6 +59,9 @@ class SlotTerm : public CostTerm {
   // nothing was prepared (the same arithmetic, so the same bits).
   Eigen::Vector3d slot(const PreparedTerm* prepared, const NeighbourPrediction& leader,
                        Eigen::Index q) const;
+  // Every slot, column q at k+q (3 x (N + 1)), for the lane kernels.
+  const Eigen::Matrix3Xd& slots(const PreparedTerm* prepared, const NeighbourPrediction& leader,
+                                Eigen::Matrix3Xd& scratch) const;
 
  private:
   int leader_id_;
@@ -72,6 +75,8 @@ class TerminalSlotTerm final : public DifferentiableTerm<TerminalSlotTerm, SlotT
   std::string description() const override {
     return "squared distance to the slot at k+N (eq. 3-10, first term)";
   }
+  // compute() in SIMD lanes (formation_lanes.cpp): the same bits in every lane.
+  bool value_lanes(const LaneCostContext& c, double* values) const override;
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
     const NeighbourPrediction* lead = leader(c.neighbours);
@@ -88,6 +93,8 @@ class SlotTrackingTerm final : public DifferentiableTerm<SlotTrackingTerm, SlotT
   std::string description() const override {
     return "squared distance to the slot on the leader's k-1 prediction, q = 0..N-1 (alpha)";
   }
+  // compute() in SIMD lanes (formation_lanes.cpp): the same bits in every lane.
+  bool value_lanes(const LaneCostContext& c, double* values) const override;
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
     typename Context::Scalar sum = constant_like(c.controls(0, 0), 0.0);
@@ -116,15 +123,16 @@ class HeadingTerm final : public DifferentiableTerm<HeadingTerm> {
     return "squared heading error to the destination bearing, rad, q = 0..N-1 (r)";
   }
   NeighbourInterest neighbour_interest() const override { return NeighbourInterest::nobody(); }
+  // compute() in SIMD lanes (formation_lanes.cpp): the same bits in every lane.
+  bool value_lanes(const LaneCostContext& c, double* values) const override;
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
     using T = typename Context::Scalar;
-    using std::atan2;
     T sum = constant_like(c.controls(0, 0), 0.0);
     for (Eigen::Index q = 0; q + 1 < c.states.cols(); ++q) {
       const T east = destination_m_.x() - c.states(FixedWing::x, q);
       const T north = destination_m_.y() - c.states(FixedWing::y, q);
-      const T bearing = atan2(north, east);
+      const T bearing = lanes::atan2(north, east);
       const T raw = c.states(FixedWing::heading, q) - bearing;
       const T error = wrap_angle(raw);
       sum += error * error;
@@ -178,6 +186,8 @@ class CollisionTerm final : public DifferentiableTerm<CollisionTerm> {
   NeighbourInterest neighbour_interest() const override {
     return NeighbourInterest::within(2.0 * collision_radius_m_);
   }
+  // compute() in SIMD lanes (formation_lanes.cpp): the same bits in every lane.
+  bool value_lanes(const LaneCostContext& c, double* values) const override;
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
     // m = 0 is the current state (constant in the plan; kept for eq. 3-8's value), then

@@ -1,6 +1,7 @@
 #pragma once
 // Cost: a named collection of weighted cost terms, J = sum_i w_i * term_i.
 // Terms are listed, reweighted and switched off by name (scenario files do this).
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -37,6 +38,15 @@ class Cost {
   // The weighted sum. `prepared` is prepare()'s answer for the problem the context
   // belongs to (each term sees its own as context.prepared), or null.
   double evaluate(const CostContext& context, const Prepared* prepared = nullptr) const;
+  // The weighted sum in every lane of a block, into totals (block.lanes of them), with
+  // evaluate()'s bits: terms with a lane version (CostTerm::value_lanes) run on the
+  // block; for one without, scalar_value(entry, lane) gives that entry's unweighted
+  // value at that lane's plan.
+  using ScalarValue = std::function<double(std::size_t entry, int lane)>;
+  void evaluate_lanes(const LaneCostContext& context, const Prepared* prepared,
+                      const ScalarValue& scalar_value, double* totals) const;
+  // Entry k's unweighted value (its term's value() with its prepared work).
+  double entry_value(std::size_t k, const CostContext& context, const Prepared* prepared) const;
   // True when every enabled term of non-zero weight offers derivatives.
   bool differentiable() const;
   // The weighted sum on dual numbers; only for a differentiable() cost.

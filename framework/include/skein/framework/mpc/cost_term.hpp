@@ -8,6 +8,7 @@
 
 #include "skein/framework/mpc/dynamics.hpp"
 #include "skein/framework/mpc/horizon.hpp"
+#include "skein/framework/mpc/lane_block.hpp"
 #include "skein/framework/mpc/neighbour_interest.hpp"
 
 namespace skein {
@@ -87,6 +88,20 @@ struct DualCostContext {
   const PreparedTerm* prepared = nullptr;
 };
 
+// CostContext in lanes: the same agent, time, horizon and neighbours (the same for
+// every lane: they are the problem's), the block's plans and states, and what the term
+// prepared. CostTerm::value_lanes reads it.
+struct LaneCostContext {
+  int agent_id;
+  double time_s;
+  const Horizon& horizon;
+  const Dynamics& dynamics;
+  const LaneBlock& block;
+  std::span<const NeighbourPrediction> neighbours;
+  const Eigen::MatrixXd* own_previous_states = nullptr;
+  const PreparedTerm* prepared = nullptr;
+};
+
 class CostTerm {
  public:
   virtual ~CostTerm() = default;
@@ -109,6 +124,13 @@ class CostTerm {
   // exactly what they give without it, which is what they work out where it is null.
   virtual std::shared_ptr<const PreparedTerm> prepare(const ProblemSetting& /*setting*/) const {
     return nullptr;
+  }
+  // The unweighted value of every candidate in a block (one SIMD lane each) into
+  // `values` (block.lanes of them); false if the term has no lane version, the default,
+  // and then each candidate is evaluated by value(). A lane version must give value()'s
+  // bits in every lane on every dispatch target (lane_math.hpp says how).
+  virtual bool value_lanes(const LaneCostContext& /*context*/, double* /*values*/) const {
+    return false;
   }
   virtual bool differentiable() const { return false; }
   virtual Dual value_dual(const DualCostContext<Dual>& context) const;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "skein/framework/mpc/holding_pattern.hpp"
+#include "skein/framework/mpc/lane_block.hpp"
 #include "skein/framework/optimization/dual.hpp"
 
 namespace skein {
@@ -71,6 +72,15 @@ class Dynamics {
                          VectorX<Dual>& next) const;
   virtual void step_dual(const VectorX<Dual2>& state, const VectorX<Dual2>& control, double dt_s,
                          VectorX<Dual2>& next) const;
+
+  // A whole block of candidates at once (lane_block.hpp): from `start` in every lane,
+  // block.steps steps of dt_s on block.controls into block.states. false (the default):
+  // the model has no lane version, and each candidate is rolled out by step(). A lane
+  // version must give step()'s bits in every lane on every dispatch target.
+  virtual bool roll_out_lanes(const Eigen::Ref<const Eigen::VectorXd>& /*start*/,
+                              double /*dt_s*/, const LaneBlock& /*block*/) const {
+    return false;
+  }
 
   // The safety scheme's tail (safety.hpp): every committed plan ends in it, so that a plan
   // that is never replaced still has a verified future. `holding_control` is the control

@@ -80,6 +80,10 @@ class MpcProblem final : public LocalProblem {
   auto with_dual_context(const VectorX<T>& decision, Body body) const;
   template <class T>
   VectorX<T> constraints_dual(const VectorX<T>& decision) const;
+  // evaluate_batch in SIMD lanes (lane_block.hpp), block by block; false if the dynamics
+  // have no lane version, and the batch is then evaluated column by column.
+  bool evaluate_lanes(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
+                      Eigen::Ref<Eigen::VectorXd> costs, Eigen::Ref<Eigen::MatrixXd> values) const;
   // Every constraint family's values at a rolled-out plan, stacked in order.
   void constraint_values(const CostContext& context, Eigen::Ref<Eigen::VectorXd> values) const;
   // The family a stacked constraint index belongs to, and its index within it.

@@ -24,16 +24,21 @@ class EffortTerm : public DifferentiableTerm<EffortTerm> {
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
     using T = typename Context::Scalar;
-    if (weights_.size() == 0) return c.controls.squaredNorm();
-    if (weights_.size() != c.controls.rows()) throw_size_mismatch(c.controls.rows());
+    // One order of summation, the decision's, on every scalar and in lanes (Eigen's
+    // squaredNorm would sum in an order that depends on the data's alignment).
+    const bool weighted = weights_.size() != 0;
+    if (weighted && weights_.size() != c.controls.rows()) throw_size_mismatch(c.controls.rows());
     T sum = zero(c);
     for (Eigen::Index q = 0; q < c.controls.cols(); ++q) {
       for (Eigen::Index i = 0; i < c.controls.rows(); ++i) {
-        sum += weights_[i] * (c.controls(i, q) * c.controls(i, q));
+        const T square = c.controls(i, q) * c.controls(i, q);
+        sum += weighted ? T(weights_[i] * square) : square;
       }
     }
     return sum;
   }
+  // compute() in SIMD lanes (term_lanes.cpp).
+  bool value_lanes(const LaneCostContext& c, double* values) const override;
 
  private:
   [[noreturn]] void throw_size_mismatch(Eigen::Index controls) const;

@@ -1,0 +1,137 @@
+// The formation's lane kernels (formation_lanes.cpp) against the scalar path, on every
+// Highway dispatch target this machine runs: each lane must give the scalar evaluate()'s
+// bits, so that a result depends on the seed alone, not on the machine's vectors, the
+// batch's size or a candidate's lane.
+#include <cstring>
+
+#include <gtest/gtest.h>
+#include <hwy/targets.h>
+
+#include "skein/formation/fixed_wing.hpp"
+#include "skein/framework/lanes/lane_math.hpp"
+#include "skein/framework/mpc/mpc_problem.hpp"
+#include "skein/framework/random.hpp"
+#include "test_support.hpp"
+
+namespace skein::formation {
+namespace {
+
+// Runs body once on each dispatch target that this build compiled and this machine
+// supports (AVX-512, AVX2, the portable baseline), then restores the normal choice.
+template <class Body>
+void on_every_target(Body body) {
+  for (const int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    SCOPED_TRACE(hwy::TargetName(target));
+    body(std::string(hwy::TargetName(target)));
+  }
+  hwy::SetSupportedTargetsForTest(0);
+}
+
+// Candidates over the control box widened by a third each way, so that the speed and
+// flight-path clamps bite; `count` is no multiple of any lane count, for the tail.
+Eigen::MatrixXd candidates(const MpcProblem& problem, int count, std::uint64_t seed) {
+  Random random(seed);
+  const Eigen::VectorXd lower = problem.lower_bounds();
+  const Eigen::VectorXd upper = problem.upper_bounds();
+  Eigen::MatrixXd out(problem.dimension(), count);
+  for (int k = 0; k < count; ++k) {
+    for (int i = 0; i < problem.dimension(); ++i) {
+      const double width = upper[i] - lower[i];
+      out(i, k) = lower[i] - width / 3.0 + (5.0 / 3.0) * width * random.uniform();
+    }
+  }
+  return out;
+}
+
+void expect_lanes_give_scalar_bits(const MpcProblem& problem, std::uint64_t seed) {
+  const Eigen::MatrixXd decisions = candidates(problem, 37, seed);
+  Eigen::VectorXd scalar(decisions.cols());
+  for (Eigen::Index k = 0; k < decisions.cols(); ++k)
+    scalar[k] = problem.evaluate(decisions.col(k));
+  std::vector<std::string> targets;
+  on_every_target([&](const std::string& target) {
+    targets.push_back(target);
+    Eigen::VectorXd costs(decisions.cols());
+    Eigen::MatrixXd no_constraints(0, decisions.cols());
+    problem.evaluate_batch(decisions, costs, no_constraints);
+    for (Eigen::Index k = 0; k < decisions.cols(); ++k) {
+      EXPECT_EQ(costs[k], scalar[k]) << "candidate " << k;
+    }
+  });
+  EXPECT_GE(targets.size(), 1u);
+}
+
+TEST(FormationLanes, EveryTargetGivesTheScalarBitsOnPaperSim2Wings) {
+  Horizon horizon;
+  const auto agents = testing::agents_of("scenarios/paper-sim2.yaml", &horizon);
+  for (int self = 0; self < static_cast<int>(agents.size()); ++self) {
+    SCOPED_TRACE("agent " + std::to_string(self));
+    const MpcProblem problem(self, 0.0, agents[self].dynamics, horizon, agents[self].initial_state,
+                             agents[self].cost, testing::neighbours_of(agents, self, horizon));
+    expect_lanes_give_scalar_bits(problem, 100 + static_cast<std::uint64_t>(self));
+  }
+}
+
+// table7-40 packs 40 vehicles, so the collision term is awake for some of them.
+TEST(FormationLanes, EveryTargetGivesTheScalarBitsOnTable7Wings) {
+  Horizon horizon;
+  const auto agents = testing::agents_of("scenarios/table7-40.yaml", &horizon);
+  for (const int self : {0, 5, 17, 39}) {
+    SCOPED_TRACE("agent " + std::to_string(self));
+    const MpcProblem problem(self, 0.0, agents[self].dynamics, horizon, agents[self].initial_state,
+                             agents[self].cost, testing::neighbours_of(agents, self, horizon));
+    expect_lanes_give_scalar_bits(problem, 200 + static_cast<std::uint64_t>(self));
+  }
+}
+
+// Headings given far outside [-pi, pi), speeds at both limits: the lane wrap and clamps
+// against FixedWing::step, state by state.
+TEST(FormationLanes, RolloutGivesTheScalarStatesWhereWrapsAndClampsBite) {
+  const FixedWing wing(VehicleLimits{.min_speed_mps = 20.0});
+  const int steps = 6;
+  const double dt_s = 0.5;
+  Random random(7);
+  for (const double heading_rad : {0.3, 3.1, -3.1, 20.0, -9.0}) {
+    const Eigen::VectorXd start =
+        (Eigen::VectorXd(6) << 10.0, -5.0, 60.0, 21.0, heading_rad, 0.7).finished();
+    on_every_target([&](const std::string&) {
+      const int lanes = skein::lanes::lane_count();
+      std::vector<double> controls(static_cast<std::size_t>(3 * steps * lanes));
+      for (double& u : controls) u = 40.0 * random.uniform() - 20.0;
+      std::vector<double> states(static_cast<std::size_t>(6 * (steps + 1) * lanes));
+      const LaneBlock block{lanes, 6, 3, steps, controls.data(), states.data()};
+      ASSERT_TRUE(wing.roll_out_lanes(start, dt_s, block));
+      for (int l = 0; l < lanes; ++l) {
+        Eigen::MatrixXd plan(3, steps);
+        for (int q = 0; q < steps; ++q) {
+          for (int i = 0; i < 3; ++i) plan(i, q) = block.control(i, q)[l];
+        }
+        Eigen::MatrixXd expected(6, steps + 1);
+        rollout_into(wing, start, plan, dt_s, expected);
+        for (int q = 0; q <= steps; ++q) {
+          for (int r = 0; r < 6; ++r) {
+            EXPECT_EQ(block.state(r, q)[l], expected(r, q))
+                << "heading " << heading_rad << ", lane " << l << ", state " << r << " at " << q;
+          }
+        }
+      }
+    });
+  }
+}
+
+// The scalar lane math is SLEEF's, not libm's: sin_cos is one call, and a model that
+// uses it in lanes uses it in its scalar path too.
+TEST(LaneMath, SinCosIsOneFunctionAndAtan2KeepsItsQuadrants) {
+  double sine = 0.0, cosine = 0.0;
+  skein::lanes::sin_cos(0.5, sine, cosine);
+  EXPECT_NEAR(sine, std::sin(0.5), 1e-15);
+  EXPECT_NEAR(cosine, std::cos(0.5), 1e-15);
+  EXPECT_NEAR(skein::lanes::atan2(-1.0, -1.0), -0.75 * std::numbers::pi, 1e-15);
+  EXPECT_EQ(skein::lanes::atan2(0.0, -1.0), std::numbers::pi);
+  EXPECT_GE(skein::lanes::lane_count(), 1);
+  EXPECT_FALSE(skein::lanes::lane_target().empty());
+}
+
+}  // namespace
+}  // namespace skein::formation
