@@ -6,10 +6,12 @@
 // ftol = xtol = 0 (its stops test `< tol`, never true at 0). Out-of-box components are
 // redrawn uniformly in the box on both sides (skein bounds "resample" is what pagmo's
 // de does). Both call the very same objective through one counting wrapper, so the
-// evaluation count and the cost of an evaluation are equal by construction and the
-// time difference is the algorithms' own work. pagmo's algorithm is called directly
-// in this thread (no island, no batch evaluator; pagmo 2.18's de has none), as is
-// skein's solver.
+// evaluation count and the cost of an evaluation are equal by construction. skein's
+// de hands the wrapper a generation at a time (evaluate_batch), which a formation
+// wing's MpcProblem evaluates in SIMD lanes; pagmo's de evaluates point by point, so on
+// the formation wings the time difference is the algorithms' own work and the lanes. pagmo's
+// algorithm is called directly in this thread (no island, no batch evaluator; pagmo 2.18's de has
+// none), as is skein's solver.
 //
 // The two differ in what this harness cannot equalise: pagmo may draw r1, r2, r3 equal
 // to the target i (skein never does), and the random streams differ, so costs are
@@ -39,15 +41,15 @@
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
 
-#include "skein/framework/optimization/function_problem.hpp"
+#include "captured_problem.hpp"
 #include "skein/framework/mpc/mpc_problem.hpp"
+#include "skein/framework/optimization/function_problem.hpp"
+#include "skein/framework/optimization/test_functions.hpp"
+#include "skein/plugins/builtin_plugins.hpp"
 #include "skein/scenario/scenario.hpp"
 #include "skein/scenario/scenario_run.hpp"
-#include "skein/plugins/builtin_plugins.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/de.hpp"
-#include "skein/framework/optimization/test_functions.hpp"
-#include "captured_problem.hpp"
 
 namespace {
 
@@ -96,6 +98,18 @@ class CountedProblem final : public LocalProblem {
     if (recorded_ != nullptr) recorded_->emplace_back(decision);
     return inner_->evaluate(decision);
   }
+  // skein's population backends evaluate a generation as one batch, which the inner
+  // problem runs in SIMD lanes where it can (an MpcProblem does); pagmo's de evaluates
+  // point by point. Both count here, one per candidate.
+  void evaluate_batch(const Eigen::Ref<const Eigen::MatrixXd>& decisions,
+                      Eigen::Ref<Eigen::VectorXd> costs,
+                      Eigen::Ref<Eigen::MatrixXd> constraint_values) const override {
+    evaluations_ += decisions.cols();
+    if (recorded_ != nullptr) {
+      for (Eigen::Index k = 0; k < decisions.cols(); ++k) recorded_->emplace_back(decisions.col(k));
+    }
+    inner_->evaluate_batch(decisions, costs, constraint_values);
+  }
   std::string label() const override { return inner_->label(); }
   long long evaluations() const { return evaluations_; }
   // While set, every evaluated point is appended to `points` (off while timing).
@@ -142,10 +156,9 @@ std::shared_ptr<const LocalProblem> box_function(const std::string& label, int d
 // A wing's problem as its run built it (captured_problem.hpp); pagmo's de takes no
 // constraints, so a problem with some is refused.
 std::shared_ptr<const MpcProblem> wing_problem(const std::string& scenario_file, int agent,
-                                              double time_s) {
-  auto problem = std::make_shared<const MpcProblem>(
-      bench::captured_problem(std::string(SKEIN_SOURCE_DIR) + "/scenarios/" + scenario_file, agent,
-                              time_s));
+                                               double time_s) {
+  auto problem = std::make_shared<const MpcProblem>(bench::captured_problem(
+      std::string(SKEIN_SOURCE_DIR) + "/scenarios/" + scenario_file, agent, time_s));
   if (problem->constraint_count() != 0) {
     throw std::runtime_error(scenario_file +
                              ": the captured problem has constraints, which "
@@ -246,6 +259,33 @@ double evaluation_ns(const CountedProblem& problem, std::uint64_t seed) {
   return per_pass[per_pass.size() / 2];
 }
 
+// The same points' median thread-CPU time a candidate through evaluate_batch, a
+// generation (30) at a time: what skein's de pays for an evaluation.
+double batch_evaluation_ns(const CountedProblem& problem, std::uint64_t seed) {
+  std::vector<Eigen::VectorXd> points;
+  problem.record_points(&points);
+  solve_skein(problem, seed);
+  problem.record_points(nullptr);
+  const auto count = static_cast<Eigen::Index>(points.size()) / kPopulation * kPopulation;
+  Eigen::MatrixXd block(problem.dimension(), kPopulation);
+  Eigen::VectorXd costs(kPopulation);
+  Eigen::MatrixXd no_constraints(0, kPopulation);
+  std::vector<double> per_pass;
+  double sink = 0.0;
+  for (int pass = 0; pass < 5; ++pass) {
+    const Stopwatch watch;
+    for (Eigen::Index first = 0; first < count; first += kPopulation) {
+      for (int k = 0; k < kPopulation; ++k) block.col(k) = points[first + k];
+      problem.evaluate_batch(block, costs, no_constraints);
+      sink += costs.sum();
+    }
+    per_pass.push_back(1e9 * watch.cpu_s() / static_cast<double>(count));
+  }
+  if (!std::isfinite(sink)) throw std::runtime_error(problem.label() + ": non-finite cost");
+  std::sort(per_pass.begin(), per_pass.end());
+  return per_pass[per_pass.size() / 2];
+}
+
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
@@ -321,7 +361,8 @@ int main(int argc, char** argv) {
               << kCrossoverRate << ", " << kPopulation << " x " << kGenerations
               << " (no early stop), bounds resampled; " << seeds << " seeds x " << repeats
               << " repeats per library, interleaved; one thread\n\n"
-              << "| problem | evaluations skein / pagmo | one evaluation (ns) | skein solve, ms "
+              << "| problem | evaluations skein / pagmo | one evaluation (ns), scalar / batch | "
+                 "skein solve, ms "
                  "CPU / wall | pagmo solve, ms CPU / wall | pagmo / skein, CPU / wall | "
                  "overhead per trial (ns) skein / pagmo | skein cost mean / median | pagmo cost "
                  "mean / median |\n"
@@ -331,6 +372,7 @@ int main(int argc, char** argv) {
       CountedProblem problem(entry.problem);
       const pagmo::problem udp_problem{PagmoLocalProblem{&problem}};
       const double eval_ns = evaluation_ns(problem, 1);
+      const double batch_ns = batch_evaluation_ns(problem, 1);
       Side skein_side, pagmo_side;
       for (int seed = 1; seed <= seeds; ++seed) {
         for (int r = 0; r < repeats; ++r) {
@@ -350,17 +392,19 @@ int main(int argc, char** argv) {
       const double pagmo_cpu_ms = 1e3 * median(pagmo_side.cpu_s);
       const double skein_wall_ms = 1e3 * median(skein_side.wall_s);
       const double pagmo_wall_ms = 1e3 * median(pagmo_side.wall_s);
-      const auto overhead_ns = [&](double cpu_ms, long long evaluations) {
-        return 1e6 * cpu_ms / static_cast<double>(evaluations) - eval_ns;
+      // Each library's time a trial less what its evaluation costs it: skein's de
+      // evaluates in batches, pagmo's point by point.
+      const auto overhead_ns = [&](double cpu_ms, long long evaluations, double evaluation) {
+        return 1e6 * cpu_ms / static_cast<double>(evaluations) - evaluation;
       };
       std::cout << "| " << entry.name << " | " << skein_side.evaluations << " / "
-                << pagmo_side.evaluations << " | " << fixed(eval_ns, 0) << " | "
-                << fixed(skein_cpu_ms, 2) << " / " << fixed(skein_wall_ms, 2) << " | "
-                << fixed(pagmo_cpu_ms, 2) << " / " << fixed(pagmo_wall_ms, 2) << " | "
-                << fixed(pagmo_cpu_ms / skein_cpu_ms, 2) << " / "
-                << fixed(pagmo_wall_ms / skein_wall_ms, 2) << " | "
-                << fixed(overhead_ns(skein_cpu_ms, skein_side.evaluations), 0) << " / "
-                << fixed(overhead_ns(pagmo_cpu_ms, pagmo_side.evaluations), 0) << " | "
+                << pagmo_side.evaluations << " | " << fixed(eval_ns, 0) << " / "
+                << fixed(batch_ns, 0) << " | " << fixed(skein_cpu_ms, 2) << " / "
+                << fixed(skein_wall_ms, 2) << " | " << fixed(pagmo_cpu_ms, 2) << " / "
+                << fixed(pagmo_wall_ms, 2) << " | " << fixed(pagmo_cpu_ms / skein_cpu_ms, 2)
+                << " / " << fixed(pagmo_wall_ms / skein_wall_ms, 2) << " | "
+                << fixed(overhead_ns(skein_cpu_ms, skein_side.evaluations, batch_ns), 0) << " / "
+                << fixed(overhead_ns(pagmo_cpu_ms, pagmo_side.evaluations, eval_ns), 0) << " | "
                 << general(mean(skein_side.costs)) << " / " << general(median(skein_side.costs))
                 << " | " << general(mean(pagmo_side.costs)) << " / "
                 << general(median(pagmo_side.costs)) << " |\n"
@@ -379,9 +423,10 @@ int main(int argc, char** argv) {
                  "are over the "
               << seeds
               << " seeds (each seed's cost is reproduced by its repeats). One evaluation: the "
-                 "median CPU time over the points a skein solve evaluates. Overhead per trial = "
-                 "CPU solve time / evaluations - one evaluation. Threads in this process at the "
-                 "end: "
+                 "median CPU time over the points a skein solve evaluates, one at a time (pagmo's "
+                 "way) and a generation of 30 at a time (skein's: in SIMD lanes where the "
+                 "problem has them). Overhead per trial = CPU solve time / evaluations - that "
+                 "library's evaluation. Threads in this process at the end: "
               << process_threads() << ".\n";
   } catch (const std::exception& error) {
     std::cerr << "skein_pagmo_bench: " << error.what() << "\n";

@@ -40,6 +40,7 @@ skein_test(skein_framework_tests
     framework/hearing_test.cpp
     framework/migration_test.cpp
     framework/record_gather_test.cpp
+    framework/lanes_test.cpp
   LIBRARIES skein_framework)
 # The framework's own tests also reach its internal headers (spatial_partition.hpp),
 # which are not installed.

@@ -20,9 +20,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 # The model and the cost, compiled once for the plugin and the derivative check below.
-add_library(unicycle_model OBJECT unicycle.cpp formation_cost.cpp)
+# unicycle_lanes.cpp is the model's and the heading term's SIMD lane versions: Highway's
+# foreach_target.h compiles it once per target, re-including it by its name.
+add_library(unicycle_model OBJECT unicycle.cpp formation_cost.cpp unicycle_lanes.cpp)
 set_target_properties(unicycle_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(unicycle_model PUBLIC skein::framework)
+target_include_directories(unicycle_model PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(skein_unicycle MODULE
   formation_config.cpp

@@ -1,12 +1,16 @@
 // Checks the plugin's exact derivatives against central differences: one robot's MPC
 // problem (unicycle dynamics, its whole cost, a neighbour close enough for the
 // separation term to act) at plans that turn and at one that drives straight (the
-// dynamics' Taylor branch). Prints the worst relative errors; exits 1 above 1e-5.
+// dynamics' Taylor branch). Prints the worst relative errors; exits 1 above 1e-5. Then
+// checks the lane versions (unicycle_lanes.cpp): a batch of plans evaluated in SIMD
+// lanes on every dispatch target the machine has must give each plan's scalar cost bit
+// for bit; exits 1 if one does not.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
+#include <hwy/targets.h>
 #include <skein/framework/mpc/mpc_problem.hpp>
 
 #include "formation_cost.hpp"
@@ -59,5 +63,29 @@ int main() {
   }
   std::printf("unicycle derivatives: worst relative error %.3g (gradient), %.3g (Hessian)\n",
               gradient_error, hessian_error);
-  return gradient_error < 1e-5 && hessian_error < 1e-5 ? 0 : 1;
+
+  // 21 plans (no multiple of any lane count), some straight, some turning hard.
+  Eigen::MatrixXd plans(n, 21);
+  for (int k = 0; k < plans.cols(); ++k) {
+    for (int i = 0; i < n; i += 2) {
+      plans(i, k) = 2.0 * std::sin(0.7 * i + 1.3 * k);
+      plans(i + 1, k) = k % 4 == 0 ? 0.0 : 1.5 * std::cos(0.9 * i + 0.4 * k);
+    }
+  }
+  int mismatches = 0;
+  int targets = 0;
+  for (const int64_t target : hwy::SupportedAndGeneratedTargets()) {
+    hwy::SetSupportedTargetsForTest(target);
+    ++targets;
+    Eigen::VectorXd costs(plans.cols());
+    Eigen::MatrixXd no_constraints(0, plans.cols());
+    problem.evaluate_batch(plans, costs, no_constraints);
+    for (int k = 0; k < plans.cols(); ++k) {
+      if (costs[k] != problem.evaluate(plans.col(k))) ++mismatches;
+    }
+  }
+  hwy::SetSupportedTargetsForTest(0);
+  std::printf("unicycle lanes: %d of %d plans differ from the scalar cost, over %d targets\n",
+              mismatches, static_cast<int>(plans.cols()) * targets, targets);
+  return gradient_error < 1e-5 && hessian_error < 1e-5 && mismatches == 0 ? 0 : 1;
 }

@@ -8,7 +8,7 @@
 //
 // Written once as a template on the context (skein::DifferentiableTerm): the same code
 // gives the value for the evolutionary solvers and exact gradients and Hessians for the
-// gradient ones.
+// gradient ones; value_lanes gives the evolutionary solvers' batches in SIMD lanes.
 #include <cmath>
 
 #include <skein/framework/mpc/differentiable_term.hpp>
@@ -27,16 +27,17 @@ class HeadingTerm final : public skein::DifferentiableTerm<HeadingTerm> {
 
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
-    using std::cos;
     using T = typename Context::Scalar;
     // Not `T sum = 0.0;`: a dual number's zero needs its derivatives' size (dual.hpp).
     T sum = skein::zero(c);
     for (Eigen::Index q = 1; q < c.states.cols(); ++q) {
       const T misalignment = c.states(Unicycle::heading, q) - direction_rad_;
-      sum += 1.0 - cos(misalignment);
+      sum += 1.0 - skein::lanes::cos(misalignment);  // the lane version's cosine on double
     }
     return sum;
   }
+  // The same sum for a block of candidates in SIMD lanes (unicycle_lanes.cpp).
+  bool value_lanes(const skein::LaneCostContext& c, double* values) const override;
 
  private:
   double direction_rad_;

@@ -212,6 +212,7 @@ bool MpcProblem::evaluate_lanes(const Eigen::Ref<const Eigen::MatrixXd>& decisio
   thread_local std::vector<double> controls;
   thread_local std::vector<double> states;
   thread_local std::vector<double> totals;
+  thread_local std::vector<double> family_values;
   thread_local Eigen::MatrixXd lane_states;
   controls.resize(static_cast<std::size_t>(dim * lanes));
   states.resize(static_cast<std::size_t>(n * (steps + 1) * lanes));
@@ -257,14 +258,27 @@ bool MpcProblem::evaluate_lanes(const Eigen::Ref<const Eigen::MatrixXd>& decisio
           });
         },
         totals.data());
-    for (Eigen::Index l = 0; l < used; ++l) {
-      costs[first + l] = totals[l];
-      if (constraint_total_ > 0) {
-        with_lane(static_cast<int>(l), [&](const CostContext& lane_context) {
-          constraint_values(lane_context, values.col(first + l));
-          return 0.0;
-        });
+    for (Eigen::Index l = 0; l < used; ++l) costs[first + l] = totals[l];
+    int offset = 0;
+    for (std::size_t f = 0; f < constraints_.size(); ++f) {
+      const int count = constraint_counts_[f];
+      family_values.resize(static_cast<std::size_t>(count * lanes));
+      if (count == 0) continue;
+      if (constraints_[f]->values_lanes(context, family_values.data())) {
+        for (Eigen::Index l = 0; l < used; ++l) {
+          for (int c = 0; c < count; ++c) {
+            values(offset + c, first + l) = family_values[c * lanes + l];
+          }
+        }
+      } else {
+        for (Eigen::Index l = 0; l < used; ++l) {
+          with_lane(static_cast<int>(l), [&](const CostContext& lane_context) {
+            constraints_[f]->values(lane_context, values.col(first + l).segment(offset, count));
+            return 0.0;
+          });
+        }
       }
+      offset += count;
     }
   }
   return true;

@@ -2,13 +2,13 @@
 // Highway dispatch target this machine runs: each lane must give the scalar evaluate()'s
 // bits, so that a result depends on the seed alone, not on the machine's vectors, the
 // batch's size or a candidate's lane.
-#include <cstring>
-
 #include <gtest/gtest.h>
-#include <hwy/targets.h>
 
+#include "lane_support.hpp"
 #include "skein/formation/fixed_wing.hpp"
 #include "skein/framework/lanes/lane_math.hpp"
+#include "skein/framework/mpc/constraints/floor_constraint.hpp"
+#include "skein/framework/mpc/constraints/separation_constraint.hpp"
 #include "skein/framework/mpc/mpc_problem.hpp"
 #include "skein/framework/random.hpp"
 #include "test_support.hpp"
@@ -16,51 +16,8 @@
 namespace skein::formation {
 namespace {
 
-// Runs body once on each dispatch target that this build compiled and this machine
-// supports (AVX-512, AVX2, the portable baseline), then restores the normal choice.
-template <class Body>
-void on_every_target(Body body) {
-  for (const int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    hwy::SetSupportedTargetsForTest(target);
-    SCOPED_TRACE(hwy::TargetName(target));
-    body(std::string(hwy::TargetName(target)));
-  }
-  hwy::SetSupportedTargetsForTest(0);
-}
-
-// Candidates over the control box widened by a third each way, so that the speed and
-// flight-path clamps bite; `count` is no multiple of any lane count, for the tail.
-Eigen::MatrixXd candidates(const MpcProblem& problem, int count, std::uint64_t seed) {
-  Random random(seed);
-  const Eigen::VectorXd lower = problem.lower_bounds();
-  const Eigen::VectorXd upper = problem.upper_bounds();
-  Eigen::MatrixXd out(problem.dimension(), count);
-  for (int k = 0; k < count; ++k) {
-    for (int i = 0; i < problem.dimension(); ++i) {
-      const double width = upper[i] - lower[i];
-      out(i, k) = lower[i] - width / 3.0 + (5.0 / 3.0) * width * random.uniform();
-    }
-  }
-  return out;
-}
-
-void expect_lanes_give_scalar_bits(const MpcProblem& problem, std::uint64_t seed) {
-  const Eigen::MatrixXd decisions = candidates(problem, 37, seed);
-  Eigen::VectorXd scalar(decisions.cols());
-  for (Eigen::Index k = 0; k < decisions.cols(); ++k)
-    scalar[k] = problem.evaluate(decisions.col(k));
-  std::vector<std::string> targets;
-  on_every_target([&](const std::string& target) {
-    targets.push_back(target);
-    Eigen::VectorXd costs(decisions.cols());
-    Eigen::MatrixXd no_constraints(0, decisions.cols());
-    problem.evaluate_batch(decisions, costs, no_constraints);
-    for (Eigen::Index k = 0; k < decisions.cols(); ++k) {
-      EXPECT_EQ(costs[k], scalar[k]) << "candidate " << k;
-    }
-  });
-  EXPECT_GE(targets.size(), 1u);
-}
+using testing::expect_lanes_give_scalar_bits;
+using testing::on_every_target;
 
 TEST(FormationLanes, EveryTargetGivesTheScalarBitsOnPaperSim2Wings) {
   Horizon horizon;
@@ -83,6 +40,53 @@ TEST(FormationLanes, EveryTargetGivesTheScalarBitsOnTable7Wings) {
                              agents[self].cost, testing::neighbours_of(agents, self, horizon));
     expect_lanes_give_scalar_bits(problem, 200 + static_cast<std::uint64_t>(self));
   }
+}
+
+// The safety scheme's constraints (separation over each interval and at the samples, in
+// 3-D and in the plane, and the floor) in lanes, on table7-40's crowded start.
+TEST(FormationLanes, EveryTargetGivesTheScalarConstraintValues) {
+  Horizon horizon;
+  const auto agents = testing::agents_of("scenarios/table7-40.yaml", &horizon);
+  using Sampling = SeparationSampling;
+  const std::vector<std::shared_ptr<const PlanConstraint>> constraints = {
+      std::make_shared<SeparationConstraint>(
+          "t.separation", PositionSelector{0, 1, 2},
+          SeparationConstraint::Settings{.distance_m = 5.0, .sampling = Sampling::intervals}),
+      std::make_shared<SeparationConstraint>(
+          "t.planar", PositionSelector{0, 1},
+          SeparationConstraint::Settings{.distance_m = 8.0,
+                                         .sampling = Sampling::samples,
+                                         .steps = StepRange{.first = 0, .end_offset = 1}}),
+      std::make_shared<FloorConstraint>("t.floor", PositionSelector{2},
+                                        FloorConstraint::Settings{.floor_m = 55.0})};
+  for (const int self : {3, 21}) {
+    SCOPED_TRACE("agent " + std::to_string(self));
+    const MpcProblem problem(self, 0.0, agents[self].dynamics, horizon, agents[self].initial_state,
+                             agents[self].cost, testing::neighbours_of(agents, self, horizon),
+                             std::nullopt, constraints);
+    ASSERT_GT(problem.constraint_count(), 100);
+    expect_lanes_give_scalar_bits(problem, 300 + static_cast<std::uint64_t>(self));
+  }
+}
+
+// Every formation cost term of a wing has a lane version, and it answers on every
+// target (the bit comparisons above would also pass on the scalar path).
+TEST(FormationLanes, EveryWingTermAnswersOnEveryTarget) {
+  Horizon horizon;
+  const auto agents = testing::agents_of("scenarios/paper-sim2.yaml", &horizon);
+  const auto neighbours = testing::neighbours_of(agents, 1, horizon);
+  on_every_target([&](const std::string&) {
+    const int lanes = skein::lanes::lane_count();
+    std::vector<double> controls(static_cast<std::size_t>(3 * horizon.steps * lanes), 0.1);
+    std::vector<double> states(static_cast<std::size_t>(6 * (horizon.steps + 1) * lanes));
+    const LaneBlock block{lanes, 6, 3, horizon.steps, controls.data(), states.data()};
+    ASSERT_TRUE(agents[1].dynamics->roll_out_lanes(agents[1].initial_state, horizon.dt_s, block));
+    const LaneCostContext context{1, 0.0, horizon, *agents[1].dynamics, block, neighbours};
+    std::vector<double> values(static_cast<std::size_t>(lanes));
+    for (const auto& entry : agents[1].cost->entries()) {
+      EXPECT_TRUE(entry.term->value_lanes(context, values.data())) << entry.term->name();
+    }
+  });
 }
 
 // Headings given far outside [-pi, pi), speeds at both limits: the lane wrap and clamps

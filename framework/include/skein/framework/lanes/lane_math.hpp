@@ -30,6 +30,16 @@ double atan2(double y, double x);
 
 namespace detail {
 template <class T>
+T plain_sin(const T& x) {
+  using std::sin;
+  return sin(x);
+}
+template <class T>
+T plain_cos(const T& x) {
+  using std::cos;
+  return cos(x);
+}
+template <class T>
 void plain_sin_cos(const T& x, T& sine, T& cosine) {
   using std::cos;
   using std::sin;
@@ -44,8 +54,16 @@ T plain_atan2(const T& y, const T& x) {
 }  // namespace detail
 
 // The same on any other scalar a model or term is written for (Dual, Dual2): that type's
-// own functions. A template on the scalar calls lanes::sin_cos and lanes::atan2 and gets
-// the lane bits on double and derivatives on dual numbers.
+// own functions. A template on the scalar calls lanes::sin, lanes::cos, lanes::sin_cos
+// and lanes::atan2 and gets the lane bits on double and derivatives on dual numbers.
+template <class T>
+T sin(const T& x) {
+  return detail::plain_sin(x);
+}
+template <class T>
+T cos(const T& x) {
+  return detail::plain_cos(x);
+}
 template <class T>
 void sin_cos(const T& x, T& sine, T& cosine) {
   detail::plain_sin_cos(x, sine, cosine);

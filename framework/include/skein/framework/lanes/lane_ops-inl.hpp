@@ -27,6 +27,10 @@ struct SkeinSleefPair4 {
 struct SkeinSleefPair8 {
   __m512d x, y;
 };
+__m256d Sleef_finz_sind4_u35avx2(__m256d x);
+__m256d Sleef_finz_cosd4_u35avx2(__m256d x);
+__m512d Sleef_finz_sind8_u35avx512f(__m512d x);
+__m512d Sleef_finz_cosd8_u35avx512f(__m512d x);
 __m256d Sleef_finz_atan2d4_u35avx2(__m256d y, __m256d x);
 SkeinSleefPair4 Sleef_finz_sincosd4_u35avx2(__m256d x);
 __m512d Sleef_finz_atan2d8_u35avx512f(__m512d y, __m512d x);
@@ -77,6 +81,31 @@ HWY_INLINE Lanes each_lane(Lanes x, Function function) {
   return load(buffer);
 }
 
+HWY_INLINE Lanes sin(Lanes x) {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  x.raw = Sleef_finz_sind8_u35avx512f(x.raw);
+  return x;
+#elif HWY_TARGET == HWY_AVX2
+  x.raw = Sleef_finz_sind4_u35avx2(x.raw);
+  return x;
+#else
+  return each_lane(x, [](double a) { return skein::lanes::sin(a); });
+#endif
+}
+
+HWY_INLINE Lanes cos(Lanes x) {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  x.raw = Sleef_finz_cosd8_u35avx512f(x.raw);
+  return x;
+#elif HWY_TARGET == HWY_AVX2
+  x.raw = Sleef_finz_cosd4_u35avx2(x.raw);
+  return x;
+#else
+  return each_lane(x, [](double a) { return skein::lanes::cos(a); });
+#endif
+}
+
+// sin_cos(x) is one function: its bits are not always sin(x)'s and cos(x)'s.
 HWY_INLINE void sin_cos(Lanes x, Lanes& sine, Lanes& cosine) {
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
   const SkeinSleefPair8 pair = Sleef_finz_sincosd8_u35avx512f(x.raw);

@@ -39,6 +39,13 @@ class PlanConstraint {
   // Constraints of neighbours left out are gone from the vector, not just satisfied, so
   // a family declares less only if its count() and values() would not change.
   virtual NeighbourInterest neighbour_interest() const { return NeighbourInterest::everyone(); }
+  // Every candidate of a block at once (one SIMD lane each, lane_block.hpp): value c of
+  // lane l into out[c * lanes + l], count() values a lane. false (the default): no lane
+  // version, and each lane's plan is evaluated by values(). A lane version must give
+  // values()'s bits in every lane on every dispatch target.
+  virtual bool values_lanes(const LaneCostContext& /*context*/, double* /*out*/) const {
+    return false;
+  }
   virtual bool differentiable() const { return false; }
   virtual void values_dual(const DualCostContext<Dual>& context, VectorX<Dual>& out) const;
   virtual void values_dual(const DualCostContext<Dual2>& context, VectorX<Dual2>& out) const;

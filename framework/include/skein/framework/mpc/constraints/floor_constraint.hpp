@@ -45,6 +45,9 @@ class FloorConstraint final : public DifferentiableConstraint<FloorConstraint> {
   int vertical() const { return vertical_[0]; }  // the state component read as z
   const Settings& settings() const { return settings_; }
 
+  // compute() in SIMD lanes (constraint_lanes.cpp).
+  bool values_lanes(const LaneCostContext& c, double* out) const override;
+
   template <class Context, class Out>
   void compute(const Context& c, Out& out) const {
     vertical_.check(c.states.rows(), "floor constraint");

@@ -38,6 +38,9 @@ class SeparationConstraint final : public DifferentiableConstraint<SeparationCon
   std::string label(int index, const Horizon& horizon,
                     std::span<const NeighbourPrediction> neighbours) const override;
 
+  // compute() in SIMD lanes (constraint_lanes.cpp).
+  bool values_lanes(const LaneCostContext& c, double* out) const override;
+
   template <class Context, class Out>
   void compute(const Context& c, Out& out) const {
     selector_.check(c.states.rows(), "separation constraint");

@@ -40,6 +40,9 @@ class PlanarDoubleIntegrator final : public DifferentiableDynamics<PlanarDoubleI
   std::optional<ReachBound> reach_bound() const override {
     return ReachBound{max_speed_mps_, std::sqrt(2.0) * max_acceleration_mps2_};
   }
+  // advance() in SIMD lanes (model_lanes.cpp), the same bits in every lane.
+  bool roll_out_lanes(const Eigen::Ref<const Eigen::VectorXd>& start, double dt_s,
+                      const LaneBlock& block) const override;
   double max_acceleration_mps2() const { return max_acceleration_mps2_; }
   double max_speed_mps() const { return max_speed_mps_; }
 

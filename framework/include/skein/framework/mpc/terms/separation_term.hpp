@@ -110,6 +110,10 @@ class SeparationTerm : public DifferentiableTerm<SeparationTerm> {
     return NeighbourInterest::within(settings_.activation_distance_m, selected_axes(selector_));
   }
 
+  // compute() in SIMD lanes (term_lanes.cpp) for 1 to 3 components; more take the
+  // scalar path.
+  bool value_lanes(const LaneCostContext& c, double* values) const override;
+
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
     using T = typename Context::Scalar;

@@ -27,6 +27,10 @@ class TerminalTerm : public DifferentiableTerm<TerminalTerm> {
   NeighbourInterest neighbour_interest() const override { return NeighbourInterest::nobody(); }
   std::string description() const override;
 
+  // compute() in SIMD lanes (term_lanes.cpp) for 1 to 3 components; more take the
+  // scalar path.
+  bool value_lanes(const LaneCostContext& c, double* values) const override;
+
   template <class Context>
   typename Context::Scalar compute(const Context& c) const {
     using T = typename Context::Scalar;
