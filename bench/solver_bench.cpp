@@ -102,7 +102,8 @@ void BM_FormationGeneration(benchmark::State& state, const std::string& scenario
     }
   }
   // 0: the scalar path; 1: the batch in lanes on this machine's best target; 2 and 3:
-  // the batch forced onto AVX2 and onto Highway's portable baseline, side by side.
+  // the batch forced onto AVX2 and onto Highway's portable baseline (where MpcProblem
+  // keeps to the scalar path), side by side.
   const bool batch = state.range(0) >= 1;
   if (state.range(0) == 2) hwy::SetSupportedTargetsForTest(HWY_AVX2);
   if (state.range(0) == 3) hwy::SetSupportedTargetsForTest(HWY_STATIC_TARGET);
@@ -123,7 +124,11 @@ void BM_FormationGeneration(benchmark::State& state, const std::string& scenario
     benchmark::DoNotOptimize(values.data());
   }
   state.SetItemsProcessed(state.iterations() * population);
-  state.SetLabel(batch ? "batch, lanes " + skein::lanes::lane_target() : "scalar");
+  const std::string target = skein::lanes::lane_target();
+  state.SetLabel(!batch ? "scalar"
+                 : skein::lanes::lane_count() >= 4
+                     ? "batch, lanes " + target
+                     : "batch on the scalar path (" + target + " has no vectors)");
   hwy::SetSupportedTargetsForTest(0);
   state.counters["constraints"] = problem.constraint_count();
 }

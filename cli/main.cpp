@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "processes.hpp"
 #include "skein/framework/error.hpp"
+#include "skein/framework/lanes/lane_math.hpp"
 #include "skein/framework/version.hpp"
 #ifdef SKEIN_WITH_MPI
 #include "skein/mpi/mpi_transport.hpp"
@@ -17,7 +18,13 @@ int main(int argc, char** argv) {
   using namespace skein::cli;
   CLI::App app{"skein: distributed model predictive control for multi-agent systems"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("skein ") + skein::library_version());
+  // The SIMD target the batches run on here: it sets the speed, never the results.
+  const int lanes = skein::lanes::lane_count();
+  app.set_version_flag(
+      "--version",
+      std::string("skein ") + skein::library_version() + "\nbatch evaluation: " +
+          (lanes >= 4 ? std::to_string(lanes) + " SIMD lanes (" + skein::lanes::lane_target() + ")"
+                      : "scalar (" + skein::lanes::lane_target() + " has no SIMD vectors)"));
 
   std::vector<std::pair<CLI::App*, Action>> commands;
   const auto add = [&](Action action) {

@@ -92,7 +92,7 @@ double Cost::entry_value(std::size_t k, const CostContext& context,
   return entries_[k].term->value(for_term(context, prepared, k));
 }
 
-void Cost::evaluate_lanes(const LaneCostContext& context, const Prepared* prepared,
+void Cost::evaluate_lanes(const LaneCostContext& context, const Prepared* prepared, int used,
                           const ScalarValue& scalar_value, double* totals) const {
   SKEIN_ASSERT(prepared == nullptr || prepared->size() == entries_.size(),
                "prepared work must come from this cost's prepare()");
@@ -104,9 +104,9 @@ void Cost::evaluate_lanes(const LaneCostContext& context, const Prepared* prepar
     const Entry& entry = entries_[k];
     if (!entry.enabled || entry.weight == 0.0) continue;
     if (!entry.term->value_lanes(for_term(context, prepared, k), values.data())) {
-      for (int l = 0; l < lanes; ++l) values[l] = scalar_value(k, l);
+      for (int l = 0; l < used; ++l) values[l] = scalar_value(k, l);
     }
-    for (int l = 0; l < lanes; ++l) totals[l] += entry.weight * values[l];
+    for (int l = 0; l < used; ++l) totals[l] += entry.weight * values[l];
   }
 }
 

@@ -205,6 +205,10 @@ bool MpcProblem::evaluate_lanes(const Eigen::Ref<const Eigen::MatrixXd>& decisio
                                 Eigen::Ref<Eigen::VectorXd> costs,
                                 Eigen::Ref<Eigen::MatrixXd> values) const {
   const int lanes = skein::lanes::lane_count();
+  // Highway's portable baseline emulates its vectors, slower than the scalar path
+  // (1.5-4x on the formation wings): where the machine has no AVX2, the scalar path it
+  // is, with the same bits.
+  if (lanes < 4) return false;
   const int n = dynamics_->state_dim();
   const int m = dynamics_->control_dim();
   const int steps = horizon_.steps;
@@ -251,7 +255,7 @@ bool MpcProblem::evaluate_lanes(const Eigen::Ref<const Eigen::MatrixXd>& decisio
       return body(lane_context);
     };
     cost_->evaluate_lanes(
-        context, &prepared_,
+        context, &prepared_, static_cast<int>(used),
         [&](std::size_t entry, int l) {
           return with_lane(l, [&](const CostContext& lane_context) {
             return cost_->entry_value(entry, lane_context, &prepared_);

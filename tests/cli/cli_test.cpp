@@ -207,6 +207,7 @@ TEST(Cli, PluginsListsEveryProblemWithItsKeys) {
 TEST(Cli, HelpAndVersionExitZero) {
   EXPECT_EQ(run_skein("--help").status, 0);
   EXPECT_THAT(run_skein("--version").out, HasSubstr("skein 0.2.0"));
+  EXPECT_THAT(run_skein("--version").out, HasSubstr("batch evaluation: "));
 }
 
 }  // namespace

@@ -74,7 +74,8 @@ T atan2(const T& y, const T& x) {
 }
 
 // How many candidates one lane block holds on this machine (the dispatch target's
-// doubles per vector): 8 on AVX-512, 4 on AVX2, fewer on the fallback.
+// doubles per vector): 8 on AVX-512, 4 on AVX2, fewer on the fallback, where
+// MpcProblem keeps to the scalar path (the fallback's emulated vectors are slower).
 int lane_count();
 // The dispatch target's name ("AVX3", "AVX2", "EMU128", ...), for reports and benchmarks.
 std::string lane_target();

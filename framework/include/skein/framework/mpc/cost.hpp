@@ -38,12 +38,12 @@ class Cost {
   // The weighted sum. `prepared` is prepare()'s answer for the problem the context
   // belongs to (each term sees its own as context.prepared), or null.
   double evaluate(const CostContext& context, const Prepared* prepared = nullptr) const;
-  // The weighted sum in every lane of a block, into totals (block.lanes of them), with
-  // evaluate()'s bits: terms with a lane version (CostTerm::value_lanes) run on the
-  // block; for one without, scalar_value(entry, lane) gives that entry's unweighted
-  // value at that lane's plan.
+  // The weighted sum in the first `used` lanes of a block, into totals, with evaluate()'s
+  // bits: terms with a lane version (CostTerm::value_lanes) run on the block; for one
+  // without, scalar_value(entry, lane) gives that entry's unweighted value at that lane's
+  // plan (only for the used lanes: the others of a short last block are spare).
   using ScalarValue = std::function<double(std::size_t entry, int lane)>;
-  void evaluate_lanes(const LaneCostContext& context, const Prepared* prepared,
+  void evaluate_lanes(const LaneCostContext& context, const Prepared* prepared, int used,
                       const ScalarValue& scalar_value, double* totals) const;
   // Entry k's unweighted value (its term's value() with its prepared work).
   double entry_value(std::size_t k, const CostContext& context, const Prepared* prepared) const;
