@@ -20,6 +20,8 @@
 
 #include "skein/framework/lanes/lane_math.hpp"
 
+// Each declared for the instruction set it is built for, so that a compiler that checks
+// the vector calling convention at both ends of a call (clang) accepts the calls.
 extern "C" {
 struct SkeinSleefPair4 {
   __m256d x, y;
@@ -27,14 +29,18 @@ struct SkeinSleefPair4 {
 struct SkeinSleefPair8 {
   __m512d x, y;
 };
-__m256d Sleef_finz_sind4_u35avx2(__m256d x);
-__m256d Sleef_finz_cosd4_u35avx2(__m256d x);
-__m512d Sleef_finz_sind8_u35avx512f(__m512d x);
-__m512d Sleef_finz_cosd8_u35avx512f(__m512d x);
-__m256d Sleef_finz_atan2d4_u35avx2(__m256d y, __m256d x);
-SkeinSleefPair4 Sleef_finz_sincosd4_u35avx2(__m256d x);
-__m512d Sleef_finz_atan2d8_u35avx512f(__m512d y, __m512d x);
-SkeinSleefPair8 Sleef_finz_sincosd8_u35avx512f(__m512d x);
+#define SKEIN_SLEEF_AVX2 __attribute__((target("avx2,fma")))
+#define SKEIN_SLEEF_AVX512 __attribute__((target("avx512f")))
+SKEIN_SLEEF_AVX2 __m256d Sleef_finz_sind4_u35avx2(__m256d x);
+SKEIN_SLEEF_AVX2 __m256d Sleef_finz_cosd4_u35avx2(__m256d x);
+SKEIN_SLEEF_AVX2 SkeinSleefPair4 Sleef_finz_sincosd4_u35avx2(__m256d x);
+SKEIN_SLEEF_AVX2 __m256d Sleef_finz_atan2d4_u35avx2(__m256d y, __m256d x);
+SKEIN_SLEEF_AVX512 __m512d Sleef_finz_sind8_u35avx512f(__m512d x);
+SKEIN_SLEEF_AVX512 __m512d Sleef_finz_cosd8_u35avx512f(__m512d x);
+SKEIN_SLEEF_AVX512 SkeinSleefPair8 Sleef_finz_sincosd8_u35avx512f(__m512d x);
+SKEIN_SLEEF_AVX512 __m512d Sleef_finz_atan2d8_u35avx512f(__m512d y, __m512d x);
+#undef SKEIN_SLEEF_AVX2
+#undef SKEIN_SLEEF_AVX512
 }
 #endif
 
