@@ -2,6 +2,7 @@
 
 #include "formation_lanes.hpp"
 #include "skein/formation/formation_geometry.hpp"
+#include "skein/framework/mpc/terms/separation_term.hpp"
 
 namespace skein::formation {
 
@@ -24,11 +25,13 @@ std::shared_ptr<const PreparedTerm> SlotTerm::prepare(const ProblemSetting& sett
   const NeighbourPrediction* lead = leader(setting.neighbours);
   if (lead == nullptr) return nullptr;
   auto prepared = std::make_shared<PreparedSlots>();
-  prepared->slots_m.resize(3, lead->positions_m.cols());
-  for (Eigen::Index q = 0; q < lead->positions_m.cols(); ++q) {
-    prepared->slots_m.col(q) = slot(nullptr, *lead, q);
-  }
+  slots_along(*lead, prepared->slots_m);
   return prepared;
+}
+
+void SlotTerm::slots_along(const NeighbourPrediction& leader, Eigen::Matrix3Xd& slots_m) const {
+  slots_m.resize(3, leader.positions_m.cols());
+  for (Eigen::Index q = 0; q < slots_m.cols(); ++q) slots_m.col(q) = slot(nullptr, leader, q);
 }
 
 Eigen::Vector3d SlotTerm::slot(const PreparedTerm* prepared, const NeighbourPrediction& leader,
@@ -38,45 +41,43 @@ Eigen::Vector3d SlotTerm::slot(const PreparedTerm* prepared, const NeighbourPred
   return slot_position(leader.positions_m.col(q), leader.states(FixedWing::heading, q), offset_m_);
 }
 
-const Eigen::Matrix3Xd& SlotTerm::slots(const PreparedTerm* prepared,
-                                        const NeighbourPrediction& leader,
-                                        Eigen::Matrix3Xd& scratch) const {
-  if (prepared != nullptr) return static_cast<const PreparedSlots*>(prepared)->slots_m;
-  scratch.resize(3, leader.positions_m.cols());
-  for (Eigen::Index q = 0; q < scratch.cols(); ++q) scratch.col(q) = slot(nullptr, leader, q);
-  return scratch;
+bool SlotTerm::slot_distances_lanes(const LaneCostContext& c, int first, int end,
+                                    double* values) const {
+  const NeighbourPrediction* lead = leader(c.neighbours);
+  if (lead == nullptr) {
+    std::fill_n(values, c.block.lanes, 0.0);
+    return true;
+  }
+  // Only this term's prepare() makes the work its contexts carry.
+  if (c.prepared != nullptr) {
+    return lane_kernels::slot_distances(
+        c.block, static_cast<const PreparedSlots*>(c.prepared)->slots_m.data(), first, end, values);
+  }
+  Eigen::Matrix3Xd slots_m;
+  slots_along(*lead, slots_m);
+  return lane_kernels::slot_distances(c.block, slots_m.data(), first, end, values);
 }
 
 bool TerminalSlotTerm::value_lanes(const LaneCostContext& c, double* values) const {
-  const NeighbourPrediction* lead = leader(c.neighbours);
-  if (lead == nullptr) {
-    std::fill_n(values, c.block.lanes, 0.0);
-    return true;
-  }
-  Eigen::Matrix3Xd scratch;
-  const int last = c.block.steps;
-  return lane_kernels::slot_distances(c.block, slots(c.prepared, *lead, scratch).data(), last,
-                                      last + 1, values);
+  return slot_distances_lanes(c, c.block.steps, c.block.steps + 1, values);
 }
 
 bool SlotTrackingTerm::value_lanes(const LaneCostContext& c, double* values) const {
-  const NeighbourPrediction* lead = leader(c.neighbours);
-  if (lead == nullptr) {
-    std::fill_n(values, c.block.lanes, 0.0);
-    return true;
-  }
-  Eigen::Matrix3Xd scratch;
-  return lane_kernels::slot_distances(c.block, slots(c.prepared, *lead, scratch).data(), 0,
-                                      c.block.steps, values);
+  return slot_distances_lanes(c, 0, c.block.steps, values);
 }
 
 bool HeadingTerm::value_lanes(const LaneCostContext& c, double* values) const {
   return lane_kernels::heading_errors(c.block, destination_m_.x(), destination_m_.y(), values);
 }
 
+// The core SeparationTerm's lane kernel is this term's sum exactly (linear, sampled, m = 0
+// .. last): it gives compute()'s bits.
 bool CollisionTerm::value_lanes(const LaneCostContext& c, double* values) const {
+  static const PositionSelector position{FixedWing::x, FixedWing::y, FixedWing::h};
   const int last = std::max(0, c.horizon.steps - 2);
-  return lane_kernels::intrusions(c.block, c.neighbours, last, 2.0 * collision_radius_m_, values);
+  return separation_penalty_lanes(c.block, position, c.neighbours, 0, last + 1,
+                                  SeparationSampling::samples, 2.0 * collision_radius_m_,
+                                  SeparationPenalty::linear, values);
 }
 
 }  // namespace skein::formation

@@ -97,21 +97,6 @@ bool HeadingErrors(const LaneBlock& block, double east_m, double north_m, double
   return true;
 }
 
-bool Intrusions(const LaneBlock& block, std::span<const NeighbourPrediction> neighbours, int last,
-                double reach_m, double* values) {
-  if (block.lanes != lanes::count()) return false;
-  const Lanes reach = lanes::all(reach_m);
-  Lanes sum = lanes::all(0.0);
-  for (const auto& other : neighbours) {
-    for (int m = 0; m <= last; ++m) {
-      const Lanes d = lanes::sqrt(squared_distance(block, m, other.positions_m.col(m).data()));
-      sum = sum + lanes::select(hn::Lt(d, reach), reach - d, lanes::all(0.0));
-    }
-  }
-  lanes::store(sum, values);
-  return true;
-}
-
 }  // namespace skein::formation::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -121,7 +106,6 @@ namespace skein::formation::lane_kernels {
 HWY_EXPORT(RollOutFixedWing);
 HWY_EXPORT(SlotDistances);
 HWY_EXPORT(HeadingErrors);
-HWY_EXPORT(Intrusions);
 
 bool roll_out_fixed_wing(const double* start, const VehicleLimits& limits, double dt_s,
                          const LaneBlock& block) {
@@ -133,10 +117,6 @@ bool slot_distances(const LaneBlock& block, const double* slots_m, int first, in
 }
 bool heading_errors(const LaneBlock& block, double east_m, double north_m, double* values) {
   return HWY_DYNAMIC_DISPATCH(HeadingErrors)(block, east_m, north_m, values);
-}
-bool intrusions(const LaneBlock& block, std::span<const NeighbourPrediction> neighbours, int last,
-                double reach_m, double* values) {
-  return HWY_DYNAMIC_DISPATCH(Intrusions)(block, neighbours, last, reach_m, values);
 }
 
 }  // namespace skein::formation::lane_kernels

@@ -21,8 +21,4 @@ bool slot_distances(const LaneBlock& block, const double* slots_m, int first, in
 // HeadingTerm: sum over q = 0 .. N-1 of wrap(heading - bearing to the destination)^2.
 bool heading_errors(const LaneBlock& block, double east_m, double north_m, double* values);
 
-// CollisionTerm: sum over the neighbours and m = 0 .. last of (reach - d if d < reach).
-bool intrusions(const LaneBlock& block, std::span<const NeighbourPrediction> neighbours, int last,
-                double reach_m, double* values);
-
 }  // namespace skein::formation::lane_kernels

@@ -217,11 +217,12 @@ bool MpcProblem::evaluate_lanes(const Eigen::Ref<const Eigen::MatrixXd>& decisio
   thread_local std::vector<double> states;
   thread_local std::vector<double> totals;
   thread_local std::vector<double> family_values;
-  thread_local Eigen::MatrixXd lane_states;
+  thread_local std::vector<Eigen::MatrixXd> lane_states;  // one lane's states each
   controls.resize(static_cast<std::size_t>(dim * lanes));
   states.resize(static_cast<std::size_t>(n * (steps + 1) * lanes));
   totals.resize(static_cast<std::size_t>(lanes));
-  lane_states.resize(n, steps + 1);
+  lane_states.resize(static_cast<std::size_t>(lanes));
+  for (auto& states_of_lane : lane_states) states_of_lane.resize(n, steps + 1);
   const LaneBlock block{lanes, n, m, steps, controls.data(), states.data()};
   const LaneCostContext context{agent_id_,
                                 time_s_,
@@ -239,14 +240,21 @@ bool MpcProblem::evaluate_lanes(const Eigen::Ref<const Eigen::MatrixXd>& decisio
       for (Eigen::Index e = 0; e < dim; ++e) controls[e * lanes + l] = decision[e];
     }
     if (!dynamics_->roll_out_lanes(state_, horizon_.dt_s, block)) return false;
-    // A term or constraint without a lane version sees one lane's plan as a CostContext.
+    // A term or constraint without a lane version sees one lane's plan as a CostContext;
+    // the block's states are copied out of the lanes once, for the first that asks.
+    bool copied = false;
     const auto with_lane = [&](int l, const auto& body) {
-      for (int q = 0; q <= steps; ++q) {
-        for (int r = 0; r < n; ++r) lane_states(r, q) = block.state(r, q)[l];
+      if (!copied) {
+        for (int k = 0; k < used; ++k) {
+          for (int q = 0; q <= steps; ++q) {
+            for (int r = 0; r < n; ++r) lane_states[k](r, q) = block.state(r, q)[k];
+          }
+        }
+        copied = true;
       }
       const Eigen::Map<const Eigen::MatrixXd> plan(decisions.col(column(l)).data(), m, steps);
       const Eigen::Ref<const Eigen::MatrixXd> plan_view(plan);
-      const Eigen::Ref<const Eigen::MatrixXd> states_view(lane_states);
+      const Eigen::Ref<const Eigen::MatrixXd> states_view(lane_states[l]);
       const CostContext lane_context{
           agent_id_,   time_s_,
           horizon_,    *dynamics_,
@@ -266,8 +274,8 @@ bool MpcProblem::evaluate_lanes(const Eigen::Ref<const Eigen::MatrixXd>& decisio
     int offset = 0;
     for (std::size_t f = 0; f < constraints_.size(); ++f) {
       const int count = constraint_counts_[f];
-      family_values.resize(static_cast<std::size_t>(count * lanes));
       if (count == 0) continue;
+      family_values.resize(static_cast<std::size_t>(count * lanes));
       if (constraints_[f]->values_lanes(context, family_values.data())) {
         for (Eigen::Index l = 0; l < used; ++l) {
           for (int c = 0; c < count; ++c) {

@@ -146,15 +146,23 @@ bool ConsistencyTerm::value_lanes(const LaneCostContext& c, double* values) cons
                                              static_cast<int>(end), values);
 }
 
-bool SeparationTerm::value_lanes(const LaneCostContext& c, double* values) const {
-  if (selector_.size() > 3) return false;
-  selector_.check(c.block.state_dim, "separation term");
-  const int end = static_cast<int>(settings_.steps.end(c.block.steps + 1));
+bool separation_penalty_lanes(const LaneBlock& block, const PositionSelector& selector,
+                              std::span<const NeighbourPrediction> neighbours, int first, int end,
+                              SeparationSampling sampling, double activation_m,
+                              SeparationPenalty penalty, double* values) {
+  if (selector.size() > 3) return false;
+  selector.check(block.state_dim, "separation term");
   return HWY_DYNAMIC_DISPATCH(SeparationPenaltyLanes)(
-      c.block, selector_.indices().data(), selector_.size(), c.neighbours,
-      static_cast<int>(settings_.steps.first), end,
-      settings_.sampling == SeparationSampling::intervals, settings_.activation_distance_m,
-      settings_.penalty == SeparationPenalty::squared, values);
+      block, selector.indices().data(), selector.size(), neighbours, first, end,
+      sampling == SeparationSampling::intervals, activation_m,
+      penalty == SeparationPenalty::squared, values);
+}
+
+bool SeparationTerm::value_lanes(const LaneCostContext& c, double* values) const {
+  return separation_penalty_lanes(c.block, selector_, c.neighbours, settings_.steps.first,
+                                  static_cast<int>(settings_.steps.end(c.block.steps + 1)),
+                                  settings_.sampling, settings_.activation_distance_m,
+                                  settings_.penalty, values);
 }
 
 }  // namespace skein

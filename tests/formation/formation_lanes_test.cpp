@@ -19,14 +19,21 @@ namespace {
 using testing::expect_lanes_give_scalar_bits;
 using testing::on_every_target;
 
+// Agent `self`'s local problem at the start of a scenario, hearing every other vehicle.
+MpcProblem hearing_everyone(const std::vector<AgentSetup>& agents, int self, const Horizon& horizon,
+                        std::vector<std::shared_ptr<const PlanConstraint>> constraints = {}) {
+  return MpcProblem(self, 0.0, agents[self].dynamics, horizon, agents[self].initial_state,
+                    agents[self].cost, testing::neighbours_of(agents, self, horizon), std::nullopt,
+                    std::move(constraints));
+}
+
 TEST(FormationLanes, EveryTargetGivesTheScalarBitsOnPaperSim2Wings) {
   Horizon horizon;
   const auto agents = testing::agents_of("scenarios/paper-sim2.yaml", &horizon);
   for (int self = 0; self < static_cast<int>(agents.size()); ++self) {
     SCOPED_TRACE("agent " + std::to_string(self));
-    const MpcProblem problem(self, 0.0, agents[self].dynamics, horizon, agents[self].initial_state,
-                             agents[self].cost, testing::neighbours_of(agents, self, horizon));
-    expect_lanes_give_scalar_bits(problem, 100 + static_cast<std::uint64_t>(self));
+    expect_lanes_give_scalar_bits(hearing_everyone(agents, self, horizon),
+                                  100 + static_cast<std::uint64_t>(self));
   }
 }
 
@@ -36,9 +43,8 @@ TEST(FormationLanes, EveryTargetGivesTheScalarBitsOnTable7Wings) {
   const auto agents = testing::agents_of("scenarios/table7-40.yaml", &horizon);
   for (const int self : {0, 5, 17, 39}) {
     SCOPED_TRACE("agent " + std::to_string(self));
-    const MpcProblem problem(self, 0.0, agents[self].dynamics, horizon, agents[self].initial_state,
-                             agents[self].cost, testing::neighbours_of(agents, self, horizon));
-    expect_lanes_give_scalar_bits(problem, 200 + static_cast<std::uint64_t>(self));
+    expect_lanes_give_scalar_bits(hearing_everyone(agents, self, horizon),
+                                  200 + static_cast<std::uint64_t>(self));
   }
 }
 
@@ -61,9 +67,7 @@ TEST(FormationLanes, EveryTargetGivesTheScalarConstraintValues) {
                                         FloorConstraint::Settings{.floor_m = 55.0})};
   for (const int self : {3, 21}) {
     SCOPED_TRACE("agent " + std::to_string(self));
-    const MpcProblem problem(self, 0.0, agents[self].dynamics, horizon, agents[self].initial_state,
-                             agents[self].cost, testing::neighbours_of(agents, self, horizon),
-                             std::nullopt, constraints);
+    const MpcProblem problem = hearing_everyone(agents, self, horizon, constraints);
     ASSERT_GT(problem.constraint_count(), 100);
     expect_lanes_give_scalar_bits(problem, 300 + static_cast<std::uint64_t>(self));
   }

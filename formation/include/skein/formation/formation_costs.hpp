@@ -59,11 +59,15 @@ class SlotTerm : public CostTerm {
   // nothing was prepared (the same arithmetic, so the same bits).
   Eigen::Vector3d slot(const PreparedTerm* prepared, const NeighbourPrediction& leader,
                        Eigen::Index q) const;
-  // Every slot, column q at k+q (3 x (N + 1)), for the lane kernels.
-  const Eigen::Matrix3Xd& slots(const PreparedTerm* prepared, const NeighbourPrediction& leader,
-                                Eigen::Matrix3Xd& scratch) const;
+  // value_lanes of a slot term: sum over q in [first, end) of the squared distance to the
+  // slot at k+q in every lane (0 where the leader was not heard).
+  bool slot_distances_lanes(const LaneCostContext& c, int first, int end, double* values) const;
 
  private:
+  // Every slot along the leader's prediction into `slots_m`, column q at k+q: what
+  // prepare() keeps, and what the lanes work from where nothing was prepared.
+  void slots_along(const NeighbourPrediction& leader, Eigen::Matrix3Xd& slots_m) const;
+
   int leader_id_;
   Eigen::Vector3d offset_m_;
 };

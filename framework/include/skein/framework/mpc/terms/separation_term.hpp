@@ -89,6 +89,16 @@ void for_each_separation(const Context& c, const PositionSelector& selector,
   }
 }
 
+// SeparationTerm's sum in SIMD lanes (term_lanes.cpp), for any term of the same form:
+// over every neighbour and step q in [first, end) of the penalty on activation_m - d
+// where d < activation_m, d from for_each_separation's sampling, with the scalar sum's
+// bits in every lane. False (the scalar path is left to do it) for more than 3 selected
+// components, or a block of another width than this machine's lanes.
+bool separation_penalty_lanes(const LaneBlock& block, const PositionSelector& selector,
+                              std::span<const NeighbourPrediction> neighbours, int first, int end,
+                              SeparationSampling sampling, double activation_m,
+                              SeparationPenalty penalty, double* values);
+
 class SeparationTerm : public DifferentiableTerm<SeparationTerm> {
  public:
   struct Settings {
