@@ -3,6 +3,7 @@
 // overhead on trivially cheap functions, and a short closed-loop run.
 //
 //   build/bin/skein_bench --benchmark_filter=Overhead --benchmark_repetitions=5
+//   build/bin/skein_bench --benchmark_filter=DeOwnWork --benchmark_repetitions=3
 //
 // `ns_per_trial` is the solve's time divided by its objective evaluations (the initial
 // population included); on the constant function it is all algorithm overhead.
@@ -207,6 +208,28 @@ void BM_Overhead(benchmark::State& state, const std::string& backend, bool const
   warm.previous_best = Eigen::VectorXd::Constant(problem.dimension(), 1.0);
   time_solves(state, *solver, problem, warm);
 }
+
+// DE's own work a trial on each dispatch target, side by side in one run, for a bounds
+// policy: the sphere's trials (its evaluation is a few ns of the figure). 0: this
+// machine's best target; 1: AVX2; 2: Highway's portable baseline, where the trial is
+// built component by component and the engine refills two words at a time.
+void BM_DeOwnWork(benchmark::State& state, const std::string& bounds) {
+  const FunctionProblem problem = cheap_problem(false);
+  OptionMap options = paper_budget();
+  options["bounds"] = bounds;
+  const auto solver = solvers::builtin_solvers().make("de", options);
+  if (state.range(0) == 1) hwy::SetSupportedTargetsForTest(HWY_AVX2);
+  if (state.range(0) == 2) hwy::SetSupportedTargetsForTest(HWY_STATIC_TARGET);
+  state.SetLabel(skein::lanes::lane_target());
+  time_solves(state, *solver, problem, {});
+  hwy::SetSupportedTargetsForTest(0);
+}
+BENCHMARK_CAPTURE(BM_DeOwnWork, midpoint, "midpoint")
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DeOwnWork, resample, "resample")
+    ->DenseRange(0, 2)
+    ->Unit(benchmark::kMillisecond);
 
 // One solve per backend on the rendezvous local problem: the evolutionary ones at the
 // paper's budget, the gradient ones with their defaults.

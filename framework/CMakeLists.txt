@@ -52,7 +52,8 @@ skein_add_library(skein_framework EXPORT_NAME framework
     src/lane_math.cpp
     src/term_lanes.cpp
     src/constraint_lanes.cpp
-    src/model_lanes.cpp)
+    src/model_lanes.cpp
+    src/random_lanes.cpp)
 # The core API exposes Eigen only; TBB stays behind the sources. The core reads no
 # files and links no YAML: scenario files are the scenario layer's (scenario/).
 target_link_libraries(skein_framework
@@ -71,5 +72,5 @@ target_include_directories(skein_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/s
 # foreach_target.h compiles a source once per target by re-including it: a unity build
 # (CI's sanitizer stages) must leave such sources whole.
 set_source_files_properties(src/lane_math.cpp src/term_lanes.cpp src/constraint_lanes.cpp
-  src/model_lanes.cpp
+  src/model_lanes.cpp src/random_lanes.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -5,6 +5,7 @@ skein_add_library(skein_solvers EXPORT_NAME solvers
     src/bounds_policy.cpp
     src/initial_population.cpp
     src/de.cpp
+    src/de_trial_lanes.cpp
     src/pso.cpp
     src/ga.cpp
     src/glpso.cpp
@@ -13,6 +14,11 @@ skein_add_library(skein_solvers EXPORT_NAME solvers
     src/nlopt_algorithms.cpp
     src/ipopt_options.cpp)
 target_link_libraries(skein_solvers PUBLIC skein_framework)
+# The DE trial in SIMD lanes, compiled per Highway target as the core's lane sources are
+# (framework/CMakeLists.txt): foreach_target.h re-includes it by its name, and a unity
+# build must leave it whole.
+target_include_directories(skein_solvers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set_source_files_properties(src/de_trial_lanes.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # NLopt, through its own CMake package (Debian's libnlopt-dev ships one). Off, the
 # algorithms stay listed and answer "not compiled in".

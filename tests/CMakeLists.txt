@@ -71,6 +71,7 @@ skein_test(skein_solver_tests
     solvers/constrained_test.cpp
     solvers/golden_test.cpp
     solvers/batch_test.cpp
+    solvers/de_trial_test.cpp
   LIBRARIES skein_solvers)
 skein_test(skein_rendezvous_tests
   SOURCES rendezvous/rendezvous_test.cpp

@@ -24,25 +24,7 @@ Mt19937_64::Mt19937_64(std::uint64_t seed) {
   }
 }
 
-void Mt19937_64::refill() {
-  constexpr std::size_t n = state_size;
-  constexpr std::size_t m = 156;
-  constexpr std::uint64_t upper = ~std::uint64_t{0} << 31;
-  constexpr std::uint64_t lower = ~upper;
-  constexpr std::uint64_t twist = 0xb5026f5aa96619e9ULL;
-  // The twist constant enters when the word's low bit is set: a mask, not a branch.
-  const auto mixed = [](std::uint64_t high, std::uint64_t low) {
-    const std::uint64_t y = (high & upper) | (low & lower);
-    return (y >> 1) ^ ((0 - (y & 1)) & twist);
-  };
-  for (std::size_t k = 0; k < n - m; ++k)
-    state_[k] = state_[k + m] ^ mixed(state_[k], state_[k + 1]);
-  for (std::size_t k = n - m; k < n - 1; ++k) {
-    state_[k] = state_[k + m - n] ^ mixed(state_[k], state_[k + 1]);
-  }
-  state_[n - 1] = state_[m - 1] ^ mixed(state_[n - 1], state_[0]);
-  next_ = 0;
-}
+// Mt19937_64::refill and Random::uniforms are in random_lanes.cpp.
 
 double Random::normal() {
   double u1 = uniform();

@@ -1,10 +1,14 @@
 #include "skein/solvers/de.hpp"
 
+#include <bit>
+#include <cstdint>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "skein/framework/random.hpp"
 #include "skein/solvers/bounds_policy.hpp"
-#include "skein/solvers/crossover_select.hpp"
+#include "skein/solvers/de_trial.hpp"
 #include "skein/solvers/initial_population.hpp"
 
 namespace skein::solvers {
@@ -61,7 +65,9 @@ class DeSearch {
         // the others, so that a best nothing has come near is not taken for a stall.
         inherited_held_(warm && warm_start.previous_best.has_value()),
         tracker_(options.stopping, size_, evaluate_.tolerance()),
-        trials_(dim_, size_) {
+        trials_(dim_, size_),
+        spill_(static_cast<std::size_t>(dim_)),
+        outside_(static_cast<std::size_t>((dim_ + 63) / 64), 0) {
     // eq. 3-11: the shifted previous best takes the place of the first random individual
     // (drawn all the same, so the random stream is the one `de` sees).
     InitialPopulation initial =
@@ -105,25 +111,38 @@ class DeSearch {
     while (r2 == i || r2 == r1);
     do r3 = static_cast<int>(random_.index(size_));
     while (r3 == i || r3 == r1 || r3 == r2);
-    const auto forced = static_cast<Eigen::Index>(random_.index(dim_));
-    const double* target = members_.col(i).data();
-    const double* x1 = members_.col(r1).data();
-    const double* x2 = members_.col(r2).data();
-    const double* x3 = members_.col(r3).data();
-    double* trial = trials_.col(i).data();
-    // Locals, so that the stores into `trial` need not reload them.
-    const double weight = weight_;
-    const double rate = rate_;
-    const double* lo = lo_;
-    const double* hi = hi_;
-    for (Eigen::Index d = 0; d < dim_; ++d) {
-      const double mutant = x1[d] + weight * (x2[d] - x3[d]);
-      const bool from_mutant = d == forced || random_.uniform() < rate;
-      double v = crossover_select(from_mutant, mutant, target[d]);
-      if (fused_repair_) v = within_bounds(policy_, v, target[d], lo[d], hi[d], random_);
-      trial[d] = v;
+    const auto forced = static_cast<int>(random_.index(dim_));
+    // The crossover's coins, one a component but the forced one, as the engine words a
+    // component-by-component loop would draw them from.
+    const DeTrialParts parts{
+        .dimension = dim_,
+        .forced = forced,
+        .coin_words = random_.next_words(static_cast<std::size_t>(dim_ - 1), spill_.data()),
+        .target = members_.col(i).data(),
+        .x1 = members_.col(r1).data(),
+        .x2 = members_.col(r2).data(),
+        .x3 = members_.col(r3).data(),
+        .lower = lo_,
+        .upper = hi_,
+        .weight = weight_,
+        .rate = rate_,
+        .repair = fused_repair_ ? std::optional(policy_) : std::nullopt,
+        .trial = trials_.col(i).data(),
+        .outside = outside_.data()};
+    int outside = build_de_trial_lanes(parts);
+    if (outside == kNoLanes) outside = build_de_trial(parts);
+    if (outside > 0) resample_outside(parts.trial);
+  }
+
+  // The resample policy's pass: a fresh draw in the box for each component the build
+  // left outside, in index order (as a component-by-component repair draws them).
+  void resample_outside(double* trial) {
+    for (std::size_t w = 0; w < outside_.size(); ++w) {
+      for (std::uint64_t bits = std::exchange(outside_[w], 0); bits != 0; bits &= bits - 1) {
+        const std::size_t d = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+        trial[d] = random_.uniform(lo_[d], hi_[d]);
+      }
     }
-    if (!fused_repair_) repair(policy_, trial, target, lo_, hi_, dim_, random_);
   }
 
   // Trial i replaces its target if it is no worse. Every trial was built before any
@@ -151,7 +170,9 @@ class DeSearch {
   ConvergenceTracker tracker_;
   Eigen::MatrixXd members_;  // one per column
   PopulationFitness fitness_;
-  Eigen::MatrixXd trials_;  // column i: target i's trial
+  Eigen::MatrixXd trials_;              // column i: target i's trial
+  std::vector<std::uint64_t> spill_;    // a trial's coin words where they straddle a refill
+  std::vector<std::uint64_t> outside_;  // the trial's components left for resample_outside
   PopulationFitness trial_fitness_;
   Eigen::Index best_ = 0;
   long long evaluations_ = 0;

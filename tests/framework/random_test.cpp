@@ -2,8 +2,11 @@
 
 #include <random>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "skein/framework/random.hpp"
+#include "lane_support.hpp"
 
 namespace skein {
 namespace {
@@ -38,14 +41,36 @@ TEST(Random, StreamIsPinnedAcrossBuilds) {
 }
 
 // skein's engine is the standard's mt19937_64, output for output: across many refills
-// (312 outputs each) and seeds, including 0 and all ones.
+// (312 outputs each, refilled in SIMD lanes) and seeds, including 0 and all ones, on
+// every dispatch target.
 TEST(Random, EngineMatchesTheStandardMt19937_64) {
-  for (const std::uint64_t seed :
-       {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{5489}, mix_seed(7), ~std::uint64_t{0}}) {
-    Mt19937_64 ours(seed);
-    std::mt19937_64 standard(seed);
-    for (int i = 0; i < 20 * 312 + 5; ++i) ASSERT_EQ(ours(), standard()) << seed << " " << i;
+  testing::on_every_target([](const std::string&) {
+    for (const std::uint64_t seed : {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{5489},
+                                     mix_seed(7), ~std::uint64_t{0}}) {
+      Mt19937_64 ours(seed);
+      std::mt19937_64 standard(seed);
+      for (int i = 0; i < 20 * 312 + 5; ++i) ASSERT_EQ(ours(), standard()) << seed << " " << i;
+    }
+  });
+}
+
+// next_words hands out the words uniform() would have drawn, in order: as a view of the
+// engine's state, or spilled into the caller's buffer where they straddle a refill.
+TEST(Random, NextWordsAreTheDrawsUniformWouldHaveMade) {
+  Random words(21);
+  Random draws(21);
+  std::vector<std::uint64_t> spill(40);
+  int spilled = 0;
+  for (std::size_t count = 1, total = 0; total < 5 * 312; count = count % 40 + 1) {
+    const std::uint64_t* taken = words.next_words(count, spill.data());
+    spilled += taken == spill.data() ? 1 : 0;
+    for (std::size_t k = 0; k < count; ++k) {
+      ASSERT_EQ(Random::uniform_of_word(taken[k]), draws.uniform()) << total + k;
+    }
+    total += count;
   }
+  EXPECT_GE(spilled, 3);  // every refill but the first, when a take straddles it
+  EXPECT_EQ(words.uniform(), draws.uniform());  // and the streams go on together
 }
 
 TEST(Random, DerivedSeedsArePinnedAndTellTheAgentFromTheStep) {

@@ -20,6 +20,7 @@
 #include "skein/framework/optimization/function_problem.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "framework_support.hpp"
+#include "lane_support.hpp"
 
 namespace skein::solvers {
 namespace {
@@ -349,26 +350,30 @@ const std::vector<Golden> kGolden = {
      0x34735a773468696aULL},  // glpso two-cubics
 };
 
+// On every dispatch target (AVX-512, AVX2, the portable baseline): the engine's refill and
+// DE's trials run in SIMD lanes where the target has them, with the same bits.
 TEST(Golden, EveryEvolutionaryBackendGivesItsRecordedAnswerBitForBit) {
   const std::vector<GoldenCase> cases = golden_cases();
   ASSERT_EQ(cases.size(), kGolden.size());
-  for (std::size_t k = 0; k < cases.size(); ++k) {
-    const GoldenCase& c = cases[k];
-    const Golden& expected = kGolden[k];
-    const auto solver = builtin_solvers().make(c.solver, c.options);
-    const SolveResult result = solver->solve(*c.problem, c.warm, c.seed);
-    SCOPED_TRACE(c.name);
-    EXPECT_EQ(result.cost, expected.cost);
-    EXPECT_EQ(result.evaluations, expected.evaluations);
-    EXPECT_EQ(result.iterations, expected.iterations);
-    EXPECT_EQ(result.iterations_to_best, expected.iterations_to_best);
-    EXPECT_EQ(std::vector<double>(result.best.begin(), result.best.end()), expected.best);
-    EXPECT_EQ(fnv1a(result.final_population.data(), result.final_population.size()),
-              expected.population_hash);
-    EXPECT_EQ(
-        fnv1a(result.best_cost_log.data(), static_cast<Eigen::Index>(result.best_cost_log.size())),
-        expected.log_hash);
-  }
+  skein::testing::on_every_target([&](const std::string&) {
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      const GoldenCase& c = cases[k];
+      const Golden& expected = kGolden[k];
+      const auto solver = builtin_solvers().make(c.solver, c.options);
+      const SolveResult result = solver->solve(*c.problem, c.warm, c.seed);
+      SCOPED_TRACE(c.name);
+      EXPECT_EQ(result.cost, expected.cost);
+      EXPECT_EQ(result.evaluations, expected.evaluations);
+      EXPECT_EQ(result.iterations, expected.iterations);
+      EXPECT_EQ(result.iterations_to_best, expected.iterations_to_best);
+      EXPECT_EQ(std::vector<double>(result.best.begin(), result.best.end()), expected.best);
+      EXPECT_EQ(fnv1a(result.final_population.data(), result.final_population.size()),
+                expected.population_hash);
+      EXPECT_EQ(fnv1a(result.best_cost_log.data(),
+                      static_cast<Eigen::Index>(result.best_cost_log.size())),
+                expected.log_hash);
+    }
+  });
 }
 
 }  // namespace

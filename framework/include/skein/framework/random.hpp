@@ -2,9 +2,12 @@
 // Seeded random streams. Every stochastic draw in a run comes from a stream whose seed
 // is derived from (scenario seed, agent id, controller step), so a run is identical
 // from run to run and for any thread count: no stream is shared between agents.
+#include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 
 #include "skein/framework/error.hpp"
 
@@ -21,7 +24,7 @@ std::uint64_t derive_seed(std::uint64_t scenario_seed, std::uint64_t agent_id, s
 // refills). Ours because libstdc++'s refill branches on a random bit of every word, a
 // branch no predictor can learn: about half of the refill's 312 words mispredict,
 // which cost more than everything else in a DE trial's draws. The refill here selects
-// the twist constant with a mask instead.
+// the twist constant with a mask instead, in SIMD lanes (random_lanes.cpp).
 class Mt19937_64 {
  public:
   using result_type = std::uint64_t;
@@ -34,11 +37,26 @@ class Mt19937_64 {
 
   result_type operator()() {
     if (next_ >= state_size) refill();
-    result_type z = state_[next_++];
+    return temper(state_[next_++]);
+  }
+
+  // The output function: operator() returns the next state word tempered.
+  static result_type temper(result_type z) {
     z ^= (z >> 29) & 0x5555555555555555ULL;
     z ^= (z << 17) & 0x71d67fffeda60000ULL;
     z ^= (z << 37) & 0xfff7eee000000000ULL;
     return z ^ (z >> 43);
+  }
+
+  // For draws in SIMD lanes: the next state words, untempered, at least one and at most
+  // `max` (> 0), refilling first when none is left. They are consumed: tempered, they
+  // are the outputs operator() would have given, in order.
+  std::span<const std::uint64_t> take_untempered(std::size_t max) {
+    if (next_ >= state_size) refill();
+    const std::size_t count = std::min(max, state_size - next_);
+    const std::span<const std::uint64_t> words(state_.data() + next_, count);
+    next_ += count;
+    return words;
   }
 
  private:
@@ -56,8 +74,29 @@ class Random {
   explicit Random(std::uint64_t seed) : engine_(mix_seed(seed)) {}
 
   // Uniform in [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform() { return unit(engine_()); }
   double uniform(double low, double high) { return low + (high - low) * uniform(); }
+
+  // For draws in SIMD lanes (lanes/random_lanes-inl.hpp): the next `count` engine words,
+  // untempered and contiguous. uniform_of_word() of each, in order, is what `count`
+  // calls of uniform() would have returned. A view of the engine's state, valid until
+  // the next draw, or the words copied into `spill` (room for `count`) when they
+  // straddle a refill.
+  const std::uint64_t* next_words(std::size_t count, std::uint64_t* spill) {
+    if (count == 0) return spill;
+    std::span<const std::uint64_t> words = engine_.take_untempered(count);
+    if (words.size() == count) return words.data();
+    std::uint64_t* out = std::copy(words.begin(), words.end(), spill);
+    for (std::size_t left = count - words.size(); left > 0; left -= words.size()) {
+      words = engine_.take_untempered(left);
+      out = std::copy(words.begin(), words.end(), out);
+    }
+    return spill;
+  }
+  // uniform() of an untempered engine word (next_words).
+  static double uniform_of_word(std::uint64_t untempered) {
+    return unit(Mt19937_64::temper(untempered));
+  }
   // Uniform integer in [0, count), count > 0 (Lemire's unbiased multiply-shift).
   // Inline: the evolutionary solvers draw several per trial.
   std::uint64_t index(std::uint64_t count) {
@@ -83,6 +122,9 @@ class Random {
   Mt19937_64& engine() { return engine_; }
 
  private:
+  // An output's top 53 bits as a double in [0, 1).
+  static double unit(std::uint64_t word) { return static_cast<double>(word >> 11) * 0x1.0p-53; }
+
   Mt19937_64 engine_;
 };
 

@@ -21,11 +21,11 @@ enum class BoundsPolicy {
 BoundsPolicy parse_bounds_policy(const std::string& text, const std::string& owner);
 void validate_bounds_policy(const std::string& text, const std::string& owner);
 
-// One component `v` outside [lo, hi] (or NaN) repaired; `parent` is the parent's
-// value there. Only `resample` draws from `random`, so a backend that fuses the repair
-// into its trial loop must not do so for it (the draws would move in the stream).
-inline double repaired(BoundsPolicy policy, double v, double parent, double lo, double hi,
-                       Random& random) {
+// One component `v` outside [lo, hi] (or NaN) repaired by a policy that draws nothing
+// (clip, reflect, midpoint; `resample` leaves `v` as it is). `parent` is the parent's
+// value there.
+inline double repaired_without_draws(BoundsPolicy policy, double v, double parent, double lo,
+                                     double hi) {
   switch (policy) {
     case BoundsPolicy::clip:
       return std::clamp(v, lo, hi);
@@ -35,9 +35,18 @@ inline double repaired(BoundsPolicy policy, double v, double parent, double lo, 
     case BoundsPolicy::midpoint:
       return v < lo ? 0.5 * (lo + parent) : 0.5 * (hi + parent);
     case BoundsPolicy::resample:
-      return random.uniform(lo, hi);
+      break;
   }
   return v;
+}
+
+// One component `v` outside [lo, hi] (or NaN) repaired. Only `resample` draws from
+// `random`, so a backend that fuses the repair into its trial loop must not do so for
+// it (the draws would move in the stream).
+inline double repaired(BoundsPolicy policy, double v, double parent, double lo, double hi,
+                       Random& random) {
+  if (policy == BoundsPolicy::resample) return random.uniform(lo, hi);
+  return repaired_without_draws(policy, v, parent, lo, hi);
 }
 
 // `v` itself when inside [lo, hi], else repaired.
