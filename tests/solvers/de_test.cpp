@@ -3,12 +3,14 @@
 
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/de.hpp"
 #include "framework_support.hpp"
+#include "lane_support.hpp"
 
 namespace skein::solvers {
 namespace {
@@ -76,6 +78,39 @@ TEST(De, AnswersStayInsideTheBoxOverManySeeds) {
       EXPECT_LE(result.best.maxCoeff(), 1.0) << policy;
       EXPECT_GE(result.best.minCoeff(), -1.0) << policy;
       EXPECT_NEAR(result.best.minCoeff(), 1.0, 1e-3) << policy << " seed " << seed;
+    }
+  }
+}
+
+// A trial's coins straddle the engine's refills and, past 64 components, the outside
+// marks take a second word: at 1 and 70 dimensions, with an optimum outside the box so
+// that trials are repaired, every dispatch target gives the same answer, population and
+// log as the portable baseline (which builds the trials component by component).
+TEST(De, EveryTargetGivesTheSameSolveAtOneAndAt70Dimensions) {
+  for (const int dimension : {1, 70}) {
+    const FunctionProblem shifted("shifted", Eigen::VectorXd::Constant(dimension, -1.0),
+                                  Eigen::VectorXd::Constant(dimension, 1.0),
+                                  [](const Eigen::Ref<const Eigen::VectorXd>& x) {
+                                    return (x.array() - 1.5).square().sum();
+                                  });
+    for (const std::string policy : {"clip", "reflect", "midpoint", "resample"}) {
+      DeOptions options;
+      options.bounds = policy;
+      options.stopping.max_generations = 40;
+      options.stopping.stall_generations = 0;
+      DeSolver de(options);
+      std::vector<SolveResult> results;
+      testing::on_every_target(
+          [&](const std::string&) { results.push_back(de.solve(shifted, {}, 5)); });
+      ASSERT_GE(results.size(), 1u);
+      for (const SolveResult& result : results) {
+        SCOPED_TRACE(policy + ", dimension " + std::to_string(dimension));
+        EXPECT_EQ(result.cost, results.back().cost);
+        EXPECT_EQ(result.best, results.back().best);
+        EXPECT_EQ(result.final_population, results.back().final_population);
+        EXPECT_EQ(result.best_cost_log, results.back().best_cost_log);
+        EXPECT_LE(result.best.maxCoeff(), 1.0);
+      }
     }
   }
 }
