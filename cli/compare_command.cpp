@@ -1,4 +1,4 @@
-// skein compare SCENARIO --solvers a,b,... [--runs R] [--out DIR] [--set k=v] [--seed S]
+// skein compare SCENARIO --solvers a,b{option: value},... [--runs R] [--out DIR] [--set k=v] [--seed S]
 // skein compare-problems SCENARIO --solvers a,b,... [--reference S] [--every K] [--out DIR]
 #include <charconv>
 #include <cstdint>
@@ -17,6 +17,7 @@
 #include "skein/experiment/problem_comparison.hpp"
 #include "skein/experiment/recorder.hpp"
 #include "skein/experiment/report.hpp"
+#include "skein/scenario/solver_choice.hpp"
 
 namespace skein::cli {
 
@@ -31,25 +32,6 @@ struct CompareArguments {
   std::string out;
   OutputFlags output;
 };
-
-// "a,b,c" -> {a, b, c}; an empty name (",,", a trailing comma, '') is an error, not
-// silently dropped.
-std::vector<std::string> split_names(const std::string& names) {
-  std::vector<std::string> out;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = names.find(',', start);
-    const std::string name =
-        names.substr(start, comma == std::string::npos ? comma : comma - start);
-    if (name.empty()) {
-      throw InputError("--solvers " + quote_input(names) +
-                       ": an empty solver name; give comma-separated names (see 'skein solvers')");
-    }
-    out.push_back(name);
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
 
 std::uint64_t parse_seed(const std::string& text) {
   std::uint64_t seed = 0;
@@ -80,7 +62,7 @@ int report_failed_runs(const std::vector<ComparisonRow>& rows) {
 
 int compare(CompareArguments& a) {
   reject_empty_flags(a.given_empty);
-  a.spec.solvers = split_names(a.solvers);
+  a.spec.solvers = split_solver_choices(a.solvers, "--solvers");
   if (!a.seed.empty()) a.spec.base_seed = parse_seed(a.seed);
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
   const std::string out = a.out.empty() ? "runs/compare-" + scenario.name : a.out;
@@ -92,8 +74,9 @@ int compare(CompareArguments& a) {
   }
   for (const auto& set : a.spec.overrides) a.spec.command_line += " --set " + shell_word(set);
   a.spec.command_line += " --out " + shell_word(out);
-  a.spec.run_command = [&a](const std::string& solver, std::uint64_t seed) {
-    return run_command_line({a.spec.scenario_file, a.plugins, solver, a.spec.overrides, seed, {}});
+  a.spec.run_command = [&a](const std::string& solver, std::uint64_t seed,
+                            const std::vector<std::string>& overrides) {
+    return run_command_line({a.spec.scenario_file, a.plugins, solver, overrides, seed, {}});
   };
   if (a.output.show_progress()) {
     a.spec.observe_run = [](const std::string& label) -> std::unique_ptr<LoopObserver> {
@@ -110,6 +93,7 @@ int compare(CompareArguments& a) {
     directories.insert(directories.begin(), out);
     plot_directories(*plotter, directories);
   }
+  for (const std::string& note : comparison.notes) std::cerr << "skein: note: " << note << "\n";
   std::cout << comparison_markdown(comparison, a.spec.command_line) << "\noutputs: " << out
             << "/ (report.html, compare.md, compare.csv, compare_curve.csv, "
             << (plotter ? "figures/, " : "") << "runs/)\n";
@@ -127,7 +111,7 @@ struct CompareProblemsArguments {
 
 int compare_problems(CompareProblemsArguments& a) {
   reject_empty_flags(a.given_empty);
-  a.spec.solvers = split_names(a.solvers);
+  a.spec.solvers = split_solver_choices(a.solvers, "--solvers");
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
   const std::string out = a.out.empty() ? "runs/problems-" + scenario.name : a.out;
   a.spec.command_line =
@@ -163,7 +147,8 @@ Action add_compare_problems_command(CLI::App& app) {
   add_plugin_option(*command, arguments->plugins);
   command
       ->add_option("--solvers", arguments->solvers,
-                   "Comma-separated solver names, each with its default options")
+                   "Comma-separated solvers, each NAME (its defaults) or "
+                   "'NAME{option: value, ...}'")
       ->required();
   command->add_option("--reference", arguments->spec.reference,
                       "Solver that steers the run (default: the scenario's, with its options)");
@@ -189,7 +174,11 @@ Action add_compare_command(CLI::App& app) {
       "compare", "Run a scenario with several solvers and seeds; write compare.md and compare.csv");
   command->add_option("scenario", arguments->spec.scenario_file, "Scenario YAML file")->required();
   add_plugin_option(*command, arguments->plugins);
-  command->add_option("--solvers", arguments->solvers, "Comma-separated solver names")->required();
+  command
+      ->add_option("--solvers", arguments->solvers,
+                   "Comma-separated solvers, each NAME (the scenario's options if it names "
+                   "NAME) or 'NAME{option: value, ...}'")
+      ->required();
   command->add_option("--runs", arguments->spec.runs, "Seeds per solver (default 1)")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   command->add_option("--seed", arguments->seed, "First seed (default: the scenario's)");

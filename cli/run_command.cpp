@@ -22,6 +22,7 @@
 #include "skein/experiment/result_text.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/scenario/scenario_run.hpp"
+#include "skein/scenario/solver_choice.hpp"
 
 namespace skein::cli {
 
@@ -232,11 +233,15 @@ void print_summary(const RunOutcome& outcome, bool shared, const std::string& ou
 }
 
 int run(const RunArguments& a) {
-  // --solver replaces the scenario's solver, options included (they belong to the
-  // other backend); --set then applies in order, so it can add options for it.
+  // --solver NAME keeps the scenario's options when it names NAME already, and else
+  // replaces its solver, options included (they belong to the other backend);
+  // --solver 'NAME{k: v}' runs exactly those options. --set then applies in order, so it
+  // can add options.
   std::vector<std::string> overrides;
   reject_empty_flags(a.given_empty);
-  if (!a.solver.empty()) overrides.push_back(solver_override(a.solver));
+  if (!a.solver.empty()) {
+    overrides.push_back(solver_choice_override(parse_solver_choice(a.solver, "--solver")));
+  }
   if (!a.seed.empty()) overrides.push_back("seed=" + a.seed);
   overrides.insert(overrides.end(), a.sets.begin(), a.sets.end());
   const Scenario scenario = load_scenario(a.scenario, overrides);
@@ -285,7 +290,8 @@ Action add_run_command(CLI::App& app) {
   command->add_option("scenario", arguments->scenario, "Scenario YAML file")->required();
   add_plugin_option(*command, arguments->plugins);
   command->add_option("--solver", arguments->solver,
-                      "Solver backend by name (replaces the scenario's solver and its options)");
+                      "Solver backend by name: NAME keeps the scenario's options if it names "
+                      "NAME already, 'NAME{option: value, ...}' runs those options");
   command
       ->add_option("--set", arguments->sets,
                    "Override a scenario key: --set horizon.steps=10 (repeatable)")

@@ -9,6 +9,7 @@ skein_add_library(skein_scenario EXPORT_NAME scenario
     src/scenario_keys.cpp
     src/fault_keys.cpp
     src/scenario.cpp
+    src/solver_choice.cpp
     src/plugin.cpp
     src/scenario_run.cpp)
 target_link_libraries(skein_scenario PUBLIC skein_framework PRIVATE yaml-cpp)

@@ -53,6 +53,7 @@ skein_test(skein_scenario_tests
     scenario/fault_keys_test.cpp
     scenario/culling_run_test.cpp
     scenario/shared_run_test.cpp
+    scenario/solver_choice_test.cpp
   LIBRARIES skein_scenario skein_plugins skein_solvers)
 skein_test(skein_experiment_tests
   SOURCES

@@ -1,6 +1,7 @@
 #include "skein/experiment/comparison.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "skein/experiment/headline.hpp"
 #include "skein/experiment/output_directory.hpp"
@@ -17,11 +19,28 @@
 #include "skein/experiment/report.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/scenario/scenario_run.hpp"
+#include "skein/scenario/solver_choice.hpp"
 #include "text_format.hpp"
 
 namespace skein {
 
 namespace fs = std::filesystem;
+
+std::string comparison_run_name(const std::string& entry, std::uint64_t seed) {
+  std::string name;
+  for (const char c : entry) {
+    if (c == ' ' || c == '}') continue;
+    if (c == ':') {
+      name += '-';  // "nlopt:slsqp" -> "nlopt-slsqp"; "crossover_rate: 0.9" -> "crossover_rate-0.9"
+    } else if (c == '{' || c == ',') {
+      name += '.';
+    } else {
+      const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+      name += plain ? c : '_';
+    }
+  }
+  return name + "-seed" + std::to_string(seed);
+}
 
 namespace {
 
@@ -105,7 +124,7 @@ void write_csv(const fs::path& file, const Comparison& c) {
   for (const auto& name : metric_names) out << ',' << name;
   out << '\n';
   for (const auto& r : c.rows) {
-    out << r.solver << ',' << r.seed << ',' << r.agents << ',' << r.solves << ',' << r.failed << ','
+    out << text::csv_field(r.solver) << ',' << r.seed << ',' << r.agents << ',' << r.solves << ',' << r.failed << ','
         << r.fell_back << ',' << text::csv_number(r.mean_iterations) << ','
         << text::csv_number(r.mean_iterations_to_best) << ','
         << text::csv_number(r.step_time_median_s) << ',' << text::csv_number(r.step_time_p95_s)
@@ -122,7 +141,7 @@ void write_curves(const fs::path& file, const Comparison& c) {
   out << "solver,step,generation,mean_best_cost\n";
   for (const auto& [solver, curve] : c.curves) {
     for (std::size_t g = 0; g < curve.size(); ++g) {
-      out << solver << ',' << c.curve_step << ',' << g << ',' << text::csv_number(curve[g]) << '\n';
+      out << text::csv_field(solver) << ',' << c.curve_step << ',' << g << ',' << text::csv_number(curve[g]) << '\n';
     }
   }
   if (!out) throw Error("failed writing " + file.string());
@@ -134,13 +153,21 @@ void check_comparison_spec(const ComparisonSpec& spec, const SolverRegistry& sol
     throw InputError("--runs must be >= 1 (got " + std::to_string(spec.runs) + ")");
   if (spec.curve_step < 0) throw InputError("--curve-step must be >= 0");
   for (std::size_t i = 0; i < spec.solvers.size(); ++i) {
-    const std::string& name = spec.solvers[i];
-    static_cast<void>(solvers.info(name));  // unknown: error
-    // Each solver's runs live under runs/<solver>-seed<S>: a name given twice would
+    const std::string& entry = spec.solvers[i];
+    const SolverChoice choice = parse_solver_choice(entry, "--solvers");
+    static_cast<void>(solvers.info(choice.name));  // unknown: error
+    // Its options, checked now rather than an hour into the comparison.
+    if (choice.with_options) static_cast<void>(solvers.make(choice.name, choice.options));
+    // Each entry's runs live under runs/<entry>-seed<S>: an entry given twice would
     // write two runs into one directory.
-    if (std::find(spec.solvers.begin(), spec.solvers.begin() + static_cast<long>(i), name) !=
-        spec.solvers.begin() + static_cast<long>(i)) {
-      throw InputError("--solvers lists '" + name + "' twice; give each solver once");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (spec.solvers[j] == entry) {
+        throw InputError("--solvers lists " + quote_input(entry) + " twice; give each solver once");
+      }
+      if (comparison_run_name(spec.solvers[j], 0) == comparison_run_name(entry, 0)) {
+        throw InputError("--solvers lists " + quote_input(spec.solvers[j]) + " and " +
+                         quote_input(entry) + ", the same solver written twice; give each once");
+      }
     }
   }
 }
@@ -198,8 +225,11 @@ class ComparisonRuns {
  private:
   void run_seed(const std::string& solver, std::uint64_t seed, const fs::path& staging,
                 std::vector<std::vector<double>>& logs) {
-    std::vector<std::string> overrides{solver_override(solver), "seed=" + std::to_string(seed)};
-    overrides.insert(overrides.end(), spec_.overrides.begin(), spec_.overrides.end());
+    const std::vector<std::string> sets = sets_for(solver);
+    std::vector<std::string> overrides{
+        solver_choice_override(parse_solver_choice(solver, "--solvers")),
+        "seed=" + std::to_string(seed)};
+    overrides.insert(overrides.end(), sets.begin(), sets.end());
     const Scenario scenario = load_scenario(spec_.scenario_file, overrides);
     // The record drops each solve's log (recorded_solve); each agent's solve number
     // curve_step is caught whole as it is solved. One slot per agent, made before the
@@ -218,15 +248,37 @@ class ComparisonRuns {
     const auto observer = spec_.observe_run ? spec_.observe_run(label) : nullptr;
     RunOutcome outcome = run.run(observer.get());
     outcome.headline = run_headline(run.instance(), outcome.record, outcome.metrics);
-    // "nlopt:slsqp" -> "nlopt-slsqp": no colons in file names.
-    std::string run_name = solver + "-seed" + std::to_string(seed);
-    std::replace(run_name.begin(), run_name.end(), ':', '-');
+    const std::string run_name = comparison_run_name(solver, seed);
     fs::create_directories(staging / "runs" / run_name);
     write_run_files(staging / "runs" / run_name, outcome,
-                    spec_.run_command ? spec_.run_command(solver, seed) : std::string());
+                    spec_.run_command ? spec_.run_command(solver, seed, sets) : std::string());
     comparison_.rows.push_back(summarise(solver, seed, outcome));
     comparison_.agents = outcome.record.agent_count();
     collect_curve_logs(outcome.record, spec_.curve_step, curve_logs, logs);
+  }
+
+  // The --set assignments for one entry's runs: a `solver.options.X` assignment goes
+  // only to a backend that has option X, and each one skipped is noted once.
+  std::vector<std::string> sets_for(const std::string& entry) {
+    const SolverInfo& info = solvers_.info(parse_solver_choice(entry, "--solvers").name);
+    std::vector<std::string> sets;
+    for (const std::string& set : spec_.overrides) {
+      constexpr std::string_view prefix = "solver.options.";
+      if (set.compare(0, prefix.size(), prefix) == 0) {
+        const std::string option = set.substr(prefix.size(), set.find_first_of(".=", prefix.size()) - prefix.size());
+        const bool has = std::any_of(info.options.begin(), info.options.end(),
+                                     [&](const OptionInfo& o) { return o.name == option; });
+        if (!has) {
+          const std::string note = "--set " + set + " skipped for " + entry + ", which has no option '" + option + "'";
+          if (std::find(comparison_.notes.begin(), comparison_.notes.end(), note) == comparison_.notes.end()) {
+            comparison_.notes.push_back(note);
+          }
+          continue;
+        }
+      }
+      sets.push_back(set);
+    }
+    return sets;
   }
 
   const ComparisonSpec& spec_;
@@ -411,6 +463,7 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
   md << c.agents << " agents; " << runs << " run(s) per solver, seeds "
      << (c.rows.empty() ? 0 : c.rows.front().seed) << " on; means over the runs. Times are "
      << "wall-clock on the machine that ran this.\n\n";
+  for (const std::string& note : c.notes) md << "Note: " << note << ".\n\n";
   write_results_table(md, c, by);
   md << "\nIterations are means per local solve: generations for the evolutionary backends, "
         "objective evaluations for nlopt:*, interior-point iterations for ipopt. The "

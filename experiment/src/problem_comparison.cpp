@@ -15,6 +15,7 @@
 #include "skein/experiment/output_directory.hpp"
 #include "skein/experiment/recorder.hpp"
 #include "skein/scenario/scenario_run.hpp"
+#include "skein/scenario/solver_choice.hpp"
 #include "text_format.hpp"
 
 namespace skein {
@@ -92,7 +93,7 @@ void write_csv(const fs::path& file, const ProblemComparison& c) {
   std::ofstream out(file);
   out << "step,agent,solver,status,cost,excess,constraint_violation,wall_time_s,evaluations\n";
   for (const auto& s : c.solves) {
-    out << s.step << ',' << s.agent << ',' << s.solver << ',' << to_string(s.status) << ','
+    out << s.step << ',' << s.agent << ',' << text::csv_field(s.solver) << ',' << to_string(s.status) << ','
         << text::csv_number(s.cost) << ',' << text::csv_number(s.excess) << ','
         << text::csv_number(s.constraint_violation) << ',' << text::csv_number(s.wall_time_s) << ','
         << s.evaluations << '\n';
@@ -126,8 +127,12 @@ ProblemComparison run_problem_comparison(const ProblemComparisonSpec& spec,
   const Scenario scenario = load_scenario(spec.scenario_file, overrides);
   // Each compared solver as if it steered the run: unknown names, and solvers that
   // cannot take the problem's constraints, are refused before anything runs.
-  for (const auto& name : spec.solvers) {
-    std::vector<std::string> as_reference{solver_override(name)};
+  // Each entry "NAME" (its defaults) or "NAME{option: value, ...}".
+  std::vector<SolverChoice> choices;
+  for (const auto& entry : spec.solvers) choices.push_back(parse_solver_choice(entry, "--solvers"));
+  for (const SolverChoice& choice : choices) {
+    std::vector<std::string> as_reference{
+        choice.with_options ? solver_choice_override(choice) : solver_override(choice.name)};
     as_reference.insert(as_reference.end(), spec.overrides.begin(), spec.overrides.end());
     ScenarioRun check(load_scenario(spec.scenario_file, as_reference), plugins, solvers, 1);
   }
@@ -140,7 +145,9 @@ ProblemComparison run_problem_comparison(const ProblemComparisonSpec& spec,
     if (static_cast<int>(shadows.size()) <= agent_id) shadows.resize(agent_id + 1);
     shadows[agent_id] = std::make_unique<AgentShadows>();
     AgentShadows* mine = shadows[agent_id].get();
-    for (const auto& name : spec.solvers) mine->solvers.push_back(solvers.make(name));
+    for (const SolverChoice& choice : choices) {
+      mine->solvers.push_back(solvers.make(choice.name, choice.options));
+    }
     return [mine, &spec, reference, agent_id](const MpcProblem& problem, const WarmStart& warm,
                                               std::uint64_t seed, int step,
                                               const SolveResult& answer) {

@@ -17,13 +17,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A CSV field: quoted only when it must be.
-std::string field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
+std::string field(const std::string& text) { return text::csv_field(text); }
 
 std::ofstream open_for_writing(const fs::path& file) {
   std::ofstream out(file);

@@ -1,5 +1,5 @@
 #pragma once
-// Number formatting shared by the files skein writes (private to the framework).
+// Number and field formatting shared by the files skein writes (private to the framework).
 #include <charconv>
 #include <cmath>
 #include <iomanip>
@@ -13,6 +13,14 @@ inline std::string shortest(double value) {
   char buffer[64];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
+}
+
+// A CSV text field (RFC 4180): quoted, its quotes doubled, only when it must be.
+inline std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
 }
 
 // A CSV number: empty where undefined (NaN).

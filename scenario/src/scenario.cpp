@@ -212,11 +212,23 @@ void read_cost_settings(const ScenarioNode& node, const std::string& prefix,
   }
 }
 
-// `--set solver=NAME` means what `--solver NAME` does: the backend NAME with its
+// The backend the scenario names now ("" if none).
+std::string solver_name_of(const ScenarioNode& root) {
+  const auto solver = root.find("solver");
+  if (!solver) return "";
+  if (solver->is_scalar()) return solver->as_string();
+  if (solver->is_map()) {
+    if (const auto name = solver->find("name"); name && name->is_scalar()) return name->as_string();
+  }
+  return "";
+}
+
+// `--set solver=NAME` means what `--solver NAME` does: the backend NAME, with the
+// scenario's options when it names NAME already (nothing changes), else with NAME's
 // defaults, the old backend's options dropped, later --set adding options for the new
 // one (solver.options.x=... needs a map to go into). Any other assignment, a map value
-// included, is left as it is.
-std::string solver_name_as_override(const std::string& assignment) {
+// included, is left as it is. Empty: nothing to apply.
+std::string solver_name_as_override(const std::string& assignment, const ScenarioNode& root) {
   constexpr std::string_view key = "solver=";
   if (assignment.compare(0, key.size(), key) != 0) return assignment;
   YAML::Node value;
@@ -226,6 +238,7 @@ std::string solver_name_as_override(const std::string& assignment) {
     return assignment;  // apply_override reports it
   }
   if (!value.IsScalar()) return assignment;
+  if (value.Scalar() == solver_name_of(root)) return "";
   return solver_override(value.Scalar());
 }
 
@@ -234,7 +247,10 @@ std::string solver_name_as_override(const std::string& assignment) {
 Scenario load_scenario(const std::filesystem::path& file,
                        const std::vector<std::string>& overrides) {
   ScenarioNode root = ScenarioNode::parse_file(file);
-  for (const auto& assignment : overrides) root.apply_override(solver_name_as_override(assignment));
+  for (const auto& assignment : overrides) {
+    const std::string applied = solver_name_as_override(assignment, root);
+    if (!applied.empty()) root.apply_override(applied);
+  }
   return read_scenario(std::move(root));
 }
 

@@ -102,6 +102,7 @@ TEST(Cli, AWingThatNeverHeardItsLeaderIsWarnedOf) {
 
 TEST(Cli, SolverAndSeedFlagsOverrideTheScenario) {
   testing::TempDir dir;
+  // The scenario runs de with population 30 and max_generations 200.
   const auto run = run_skein("run " + kScenario +
                              " --solver de --set solver.options.population=10 --seed 42 "
                              "--set duration_s=1 --out " +
@@ -110,7 +111,36 @@ TEST(Cli, SolverAndSeedFlagsOverrideTheScenario) {
   const auto summary = nlohmann::json::parse(testing::read_text(dir / "r" / "summary.json"));
   EXPECT_EQ(summary["seed"], 42);
   EXPECT_EQ(summary["solver_options"]["population"], "10");
-  EXPECT_FALSE(summary["solver_options"].contains("max_generations"));  // --solver reset them
+  // --solver de names the scenario's own backend: its options stay.
+  EXPECT_EQ(summary["solver_options"]["max_generations"], "200");
+
+  // Options in braces are the whole of them; another backend starts from its defaults.
+  const auto braces = run_skein("run " + kScenario +
+                                " --solver 'de{crossover_rate: 0.9}' --set duration_s=1 --out " +
+                                (dir / "b").string());
+  ASSERT_EQ(braces.status, 0) << braces.err;
+  const auto tuned = nlohmann::json::parse(testing::read_text(dir / "b" / "summary.json"));
+  EXPECT_EQ(tuned["solver_options"], nlohmann::json({{"crossover_rate", "0.9"}}));
+  EXPECT_THAT(tuned["command"].get<std::string>(), HasSubstr("--solver 'de{crossover_rate: 0.9}'"));
+  const auto other = run_skein("run " + kScenario + " --solver pso --set duration_s=1 --out " +
+                               (dir / "p").string());
+  ASSERT_EQ(other.status, 0) << other.err;
+  const auto pso = nlohmann::json::parse(testing::read_text(dir / "p" / "summary.json"));
+  EXPECT_TRUE(pso["solver_options"].empty());
+}
+
+TEST(Cli, BadSolverOptionsExitTwoNamingTheFlagAndTheForm) {
+  testing::TempDir dir;
+  const auto malformed =
+      run_skein("run " + kScenario + " --solver 'de{crossover_rate 0.9}' --out " + (dir / "r").string());
+  EXPECT_EQ(malformed.status, 2);
+  EXPECT_THAT(malformed.err, HasSubstr("--solver 'de{crossover_rate 0.9}': each option takes one "
+                                       "value, written 'option: value'"));
+  const auto unknown =
+      run_skein("run " + kScenario + " --solver 'de{bogus: 1}' --out " + (dir / "r").string());
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("unknown option 'bogus' for solver 'de'; valid options: "));
+  EXPECT_FALSE(std::filesystem::exists(dir / "r"));
 }
 
 TEST(Cli, AMalformedScenarioExitsTwoNamingItsLine) {

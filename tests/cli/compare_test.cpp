@@ -15,6 +15,55 @@ using testing::run_skein;
 const std::string kRendezvous = testing::source_path("scenarios/rendezvous-4.yaml");
 using testing::kPaperSim2;
 
+// Each entry runs with its own options: braces give exactly those, a plain name the
+// scenario's (rendezvous-4 runs de with max_generations 200), and a --set option goes
+// only to the backends that have it, the others named in a note.
+TEST(Compare, EachSolverRunsWithItsOwnOptions) {
+  testing::TempDir dir;
+  const auto out = dir / "cmp";
+  const auto result = run_skein("compare " + kRendezvous +
+                                " --solvers 'de{crossover_rate: 0.9, max_generations: 50},de,"
+                                "nlopt:slsqp' --set duration_s=2 --set solver.options.population=20"
+                                " --set solver.options.crossover_rate=0.8 --out " +
+                                out.string());
+  ASSERT_EQ(result.status, 0) << result.err;
+  const std::string note =
+      "--set solver.options.crossover_rate=0.8 skipped for nlopt:slsqp, which has no option "
+      "'crossover_rate'";
+  EXPECT_THAT(result.err, HasSubstr("skein: note: " + note));
+  EXPECT_THAT(testing::read_text(out / "compare.md"), HasSubstr("Note: " + note + "."));
+  const auto csv = testing::read_csv(out / "compare.csv");
+  ASSERT_EQ(csv.rows.size(), 3u);
+  EXPECT_EQ(csv.at(0, "solver"), "de{crossover_rate: 0.9, max_generations: 50}");
+  EXPECT_EQ(csv.at(0, "mean_iterations"), "50");
+  EXPECT_EQ(csv.at(1, "mean_iterations"), "200");
+  const auto options = [&](const std::string& run) {
+    return nlohmann::json::parse(testing::read_text(out / "runs" / run / "summary.json"))["solver_options"];
+  };
+  // --set applies after the entry, as it does after --solver.
+  EXPECT_EQ(options("de.crossover_rate-0.9.max_generations-50-seed7"),
+            nlohmann::json({{"crossover_rate", "0.8"}, {"max_generations", "50"}, {"population", "20"}}));
+  EXPECT_EQ(options("de-seed7"),
+            nlohmann::json({{"crossover_rate", "0.8"}, {"max_generations", "200"}, {"population", "20"}}));
+  EXPECT_EQ(options("nlopt-slsqp-seed7"), nlohmann::json({{"population", "20"}}));
+  const auto nlopt_command = nlohmann::json::parse(testing::read_text(
+      out / "runs" / "nlopt-slsqp-seed7" / "summary.json"))["command"].get<std::string>();
+  EXPECT_THAT(nlopt_command, ::testing::Not(HasSubstr("crossover_rate")));
+}
+
+TEST(Compare, BadSolverEntriesStopItBeforeAnyRun) {
+  testing::TempDir dir;
+  for (const std::string& entries :
+       {std::string("'de{bogus: 1},pso'"), std::string("'de,,pso'"),
+        std::string("'de{population: 30'"), std::string("'de{population: 30},de{ population: 30}'")}) {
+    const auto result = run_skein("compare " + kRendezvous + " --solvers " + entries + " --out " +
+                                  (dir / "cmp").string());
+    EXPECT_EQ(result.status, 2) << entries;
+    EXPECT_THAT(result.err, HasSubstr("skein: error: ")) << entries;
+    EXPECT_FALSE(std::filesystem::exists(dir / "cmp")) << entries;
+  }
+}
+
 TEST(Compare, WritesOneRowAndOneRunDirectoryPerSolverAndSeed) {
   testing::TempDir dir;
   const auto out = dir / "cmp";

@@ -167,7 +167,7 @@ TEST(CliHardening, UnclearInputGetsAClearMessage) {
   expect_input_error(skein("compare " + scenario("paper-sim2") + " --solvers de,de" + out),
                      "--solvers lists 'de' twice");
   expect_input_error(skein("compare " + scenario("paper-sim2") + " --solvers de," + out),
-                     "an empty solver name");
+                     "--solvers 'de,': an empty solver entry");
   expect_input_error(skein("compare " + scenario("paper-sim2") +
                            " --solvers de --runs 2 --seed 18446744073709551615" + out),
                      "would pass the largest seed");
