@@ -235,12 +235,13 @@ void print_summary(const RunOutcome& outcome, bool shared, const std::string& ou
 int run(const RunArguments& a) {
   // --solver NAME keeps the scenario's options when it names NAME already, and else
   // replaces its solver, options included (they belong to the other backend);
-  // --solver 'NAME{k: v}' runs exactly those options. --set then applies in order, so it
-  // can add options.
+  // --solver 'NAME{k: v}' then sets k. --set applies after, in order.
   std::vector<std::string> overrides;
   reject_empty_flags(a.given_empty);
   if (!a.solver.empty()) {
-    overrides.push_back(solver_choice_override(parse_solver_choice(a.solver, "--solver")));
+    for (std::string& set : solver_choice_overrides(parse_solver_choice(a.solver, "--solver"))) {
+      overrides.push_back(std::move(set));
+    }
   }
   if (!a.seed.empty()) overrides.push_back("seed=" + a.seed);
   overrides.insert(overrides.end(), a.sets.begin(), a.sets.end());
@@ -291,7 +292,7 @@ Action add_run_command(CLI::App& app) {
   add_plugin_option(*command, arguments->plugins);
   command->add_option("--solver", arguments->solver,
                       "Solver backend by name: NAME keeps the scenario's options if it names "
-                      "NAME already, 'NAME{option: value, ...}' runs those options");
+                      "NAME already; 'NAME{option: value, ...}' sets options over that");
   command
       ->add_option("--set", arguments->sets,
                    "Override a scenario key: --set horizon.steps=10 (repeatable)")

@@ -226,9 +226,9 @@ class ComparisonRuns {
   void run_seed(const std::string& solver, std::uint64_t seed, const fs::path& staging,
                 std::vector<std::vector<double>>& logs) {
     const std::vector<std::string> sets = sets_for(solver);
-    std::vector<std::string> overrides{
-        solver_choice_override(parse_solver_choice(solver, "--solvers")),
-        "seed=" + std::to_string(seed)};
+    std::vector<std::string> overrides =
+        solver_choice_overrides(parse_solver_choice(solver, "--solvers"));
+    overrides.push_back("seed=" + std::to_string(seed));
     overrides.insert(overrides.end(), sets.begin(), sets.end());
     const Scenario scenario = load_scenario(spec_.scenario_file, overrides);
     // The record drops each solve's log (recorded_solve); each agent's solve number

@@ -131,8 +131,10 @@ ProblemComparison run_problem_comparison(const ProblemComparisonSpec& spec,
   std::vector<SolverChoice> choices;
   for (const auto& entry : spec.solvers) choices.push_back(parse_solver_choice(entry, "--solvers"));
   for (const SolverChoice& choice : choices) {
-    std::vector<std::string> as_reference{
-        choice.with_options ? solver_choice_override(choice) : solver_override(choice.name)};
+    // The backend's defaults, not the scenario's options, then the entry's options: the
+    // solver make() builds below.
+    std::vector<std::string> as_reference = solver_choice_overrides(choice);
+    as_reference.front() = solver_override(choice.name);
     as_reference.insert(as_reference.end(), spec.overrides.begin(), spec.overrides.end());
     ScenarioRun check(load_scenario(spec.scenario_file, as_reference), plugins, solvers, 1);
   }

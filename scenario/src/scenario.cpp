@@ -225,9 +225,9 @@ std::string solver_name_of(const ScenarioNode& root) {
 
 // `--set solver=NAME` means what `--solver NAME` does: the backend NAME, with the
 // scenario's options when it names NAME already (nothing changes), else with NAME's
-// defaults, the old backend's options dropped, later --set adding options for the new
-// one (solver.options.x=... needs a map to go into). Any other assignment, a map value
-// included, is left as it is. Empty: nothing to apply.
+// defaults, the old backend's options dropped, later --set adding options (which need
+// a map to go into). Any other assignment, a map value included, is left as it is.
+// Empty: nothing to apply.
 std::string solver_name_as_override(const std::string& assignment, const ScenarioNode& root) {
   constexpr std::string_view key = "solver=";
   if (assignment.compare(0, key.size(), key) != 0) return assignment;
@@ -238,7 +238,10 @@ std::string solver_name_as_override(const std::string& assignment, const Scenari
     return assignment;  // apply_override reports it
   }
   if (!value.IsScalar()) return assignment;
-  if (value.Scalar() == solver_name_of(root)) return "";
+  // The same backend keeps its options; a scalar `solver: NAME` has none, and becomes
+  // the map that later solver.options assignments go into.
+  const auto solver = root.find("solver");
+  if (value.Scalar() == solver_name_of(root) && solver && solver->is_map()) return "";
   return solver_override(value.Scalar());
 }
 

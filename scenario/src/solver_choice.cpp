@@ -1,5 +1,8 @@
 #include "skein/scenario/solver_choice.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 #include <yaml-cpp/yaml.h>
 
 #include "skein/framework/error.hpp"
@@ -46,6 +49,11 @@ SolverChoice parse_solver_choice(const std::string& text, const std::string& fla
       reject(flag, text, "each option takes one value, written 'option: value'");
     }
     const std::string key = entry.first.Scalar();
+    // An option name goes into a --set path: letters, digits and underscores only.
+    const bool plain = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!plain) reject(flag, text, "option " + quote_input(key) + " is no option name");
     if (!choice.options.emplace(key, entry.second.Scalar()).second) {
       reject(flag, text, "option '" + key + "' is given twice");
     }
@@ -79,13 +87,12 @@ std::vector<std::string> split_solver_choices(const std::string& list, const std
   return out;
 }
 
-std::string solver_choice_override(const SolverChoice& choice) {
-  if (!choice.with_options) return "solver=" + single_quoted(choice.name);
-  std::string options;
+std::vector<std::string> solver_choice_overrides(const SolverChoice& choice) {
+  std::vector<std::string> sets{"solver=" + single_quoted(choice.name)};
   for (const auto& [key, value] : choice.options) {
-    options += (options.empty() ? "" : ", ") + single_quoted(key) + ": " + single_quoted(value);
+    sets.push_back("solver.options." + key + "=" + single_quoted(value));
   }
-  return "solver={name: " + single_quoted(choice.name) + ", options: {" + options + "}}";
+  return sets;
 }
 
 }  // namespace skein

@@ -114,13 +114,16 @@ TEST(Cli, SolverAndSeedFlagsOverrideTheScenario) {
   // --solver de names the scenario's own backend: its options stay.
   EXPECT_EQ(summary["solver_options"]["max_generations"], "200");
 
-  // Options in braces are the whole of them; another backend starts from its defaults.
+  // Options in braces set options over the scenario's; another backend starts from its
+  // defaults.
   const auto braces = run_skein("run " + kScenario +
                                 " --solver 'de{crossover_rate: 0.9}' --set duration_s=1 --out " +
                                 (dir / "b").string());
   ASSERT_EQ(braces.status, 0) << braces.err;
   const auto tuned = nlohmann::json::parse(testing::read_text(dir / "b" / "summary.json"));
-  EXPECT_EQ(tuned["solver_options"], nlohmann::json({{"crossover_rate", "0.9"}}));
+  EXPECT_EQ(tuned["solver_options"],
+            nlohmann::json(
+                {{"crossover_rate", "0.9"}, {"max_generations", "200"}, {"population", "30"}}));
   EXPECT_THAT(tuned["command"].get<std::string>(), HasSubstr("--solver 'de{crossover_rate: 0.9}'"));
   const auto other = run_skein("run " + kScenario + " --solver pso --set duration_s=1 --out " +
                                (dir / "p").string());

@@ -40,6 +40,7 @@ TEST(SolverChoice, BadTextNamesTheFlagTheTextAndTheForm) {
       {"de{population: [3, 4]}", "each option takes one value"},
       {"de{population: 3, population: 4}", "option 'population' is given twice"},
       {"de{[}", "not a YAML flow map"},
+      {"de{a.b: 1}", "option 'a.b' is no option name"},
   };
   for (const auto& [text, why] : cases) {
     try {
@@ -63,8 +64,8 @@ TEST(SolverChoice, ListsSplitAtTheCommasOutsideBraces) {
   }
 }
 
-// A name alone keeps the scenario's options when it names the scenario's backend; braces
-// give exactly their options; quotes keep any text a name or a value.
+// A name alone keeps the scenario's options when it names the scenario's backend, and
+// braces set options over that; quotes keep any text a name or a value.
 TEST(SolverChoice, OverridesKeepReplaceAndQuote) {
   testing::TempDir dir;
   testing::write_text(dir / "s.yaml", R"(name: choice
@@ -77,21 +78,32 @@ solver:
 problem:
   goal: {shape: point, center_m: [0, 0]}
 )");
-  const auto load = [&](const std::string& text) {
-    return load_scenario(dir / "s.yaml",
-                         {solver_choice_override(parse_solver_choice(text, "--solver"))});
+  const auto load = [&](const std::string& text, const std::string& file = "s.yaml") {
+    return load_scenario(dir / file,
+                         solver_choice_overrides(parse_solver_choice(text, "--solver")));
   };
   EXPECT_EQ(load("de").solver_options, (OptionMap{{"population", "12"}}));
+  EXPECT_EQ(load("de{}").solver_options, (OptionMap{{"population", "12"}}));
+  EXPECT_EQ(load("de{crossover_rate: 0.9}").solver_options,
+            (OptionMap{{"crossover_rate", "0.9"}, {"population", "12"}}));
+  EXPECT_EQ(load("de{population: 40}").solver_options, (OptionMap{{"population", "40"}}));
   EXPECT_EQ(load("pso").solver, "pso");
   EXPECT_TRUE(load("pso").solver_options.empty());
-  EXPECT_EQ(load("de{crossover_rate: 0.9}").solver_options, (OptionMap{{"crossover_rate", "0.9"}}));
-  EXPECT_TRUE(load("de{}").solver_options.empty());
+  EXPECT_EQ(load("pso{max_iterations: 7}").solver_options, (OptionMap{{"max_iterations", "7"}}));
   // --set solver=NAME means the same as a name alone.
   EXPECT_EQ(load_scenario(dir / "s.yaml", {"solver=de"}).solver_options,
             (OptionMap{{"population", "12"}}));
-  const SolverChoice hostile{"a'}, x: {", {{"k'}, y: {", "v'}"}}, true};
-  EXPECT_EQ(solver_choice_override(hostile),
-            "solver={name: 'a''}, x: {', options: {'k''}, y: {': 'v''}'}}");
+  // A scenario that names its backend alone (`solver: de`) takes options in braces too.
+  std::string scalar = testing::read_text(dir / "s.yaml");
+  scalar.replace(scalar.find("solver:\n  name: de\n  options: {population: 12}"),
+                 std::string("solver:\n  name: de\n  options: {population: 12}").size(),
+                 "solver: de");
+  testing::write_text(dir / "scalar.yaml", scalar);
+  EXPECT_EQ(load("de{crossover_rate: 0.9}", "scalar.yaml").solver_options,
+            (OptionMap{{"crossover_rate", "0.9"}}));
+  const SolverChoice hostile{"a'}, x: {", {{"k", "v'}, y: {"}}, true};
+  EXPECT_EQ(solver_choice_overrides(hostile),
+            (std::vector<std::string>{"solver='a''}, x: {'", "solver.options.k='v''}, y: {'"}));
 }
 
 }  // namespace

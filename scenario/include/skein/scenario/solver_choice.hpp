@@ -4,8 +4,8 @@
 //   de
 //   de{crossover_rate: 0.9, population: 40}
 // A name alone keeps the scenario's options where the scenario names the same backend,
-// and runs the backend's defaults otherwise. A name with options (even none, "de{}")
-// runs exactly those options, on the backend's defaults.
+// and runs the backend's defaults otherwise. Options in braces then apply over that,
+// exactly as `--set solver.options.NAME=VALUE` would, in the order given.
 #include <string>
 #include <vector>
 
@@ -16,7 +16,7 @@ namespace skein {
 struct SolverChoice {
   std::string name;
   OptionMap options;
-  bool with_options = false;  // braces given
+  bool with_options = false;  // braces given, even empty
 };
 
 // The choice `text` names. InputError, naming `flag` and the text, for an empty name or
@@ -27,10 +27,10 @@ SolverChoice parse_solver_choice(const std::string& text, const std::string& fla
 // empty entry is an InputError naming `flag`.
 std::vector<std::string> split_solver_choices(const std::string& list, const std::string& flag);
 
-// The --set assignment that puts `choice` into a scenario. A name alone gives
-// "solver='NAME'", which load_scenario reads as "this backend, with the scenario's
-// options if it names the same one"; a name with options gives the whole solver map.
-// Names, keys and values are quoted, so no text can inject YAML.
-std::string solver_choice_override(const SolverChoice& choice);
+// The --set assignments that put `choice` into a scenario: "solver='NAME'" (which
+// load_scenario reads as "this backend, with the scenario's options if it names the
+// same one"), then "solver.options.KEY='VALUE'" for each option in braces. Names and
+// values are quoted, so no text can inject YAML.
+std::vector<std::string> solver_choice_overrides(const SolverChoice& choice);
 
 }  // namespace skein
