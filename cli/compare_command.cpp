@@ -62,12 +62,21 @@ int report_failed_runs(const std::vector<ComparisonRow>& rows) {
 
 int compare(CompareArguments& a) {
   reject_empty_flags(a.given_empty);
-  a.spec.solvers = split_solver_choices(a.solvers, "--solvers");
   if (!a.seed.empty()) a.spec.base_seed = parse_seed(a.seed);
   const Scenario scenario = load_scenario(a.spec.scenario_file, a.spec.overrides);
+  // --solvers, else the scenario's compare.solvers.
+  if (!a.solvers.empty()) {
+    a.spec.solvers = split_solver_choices(a.solvers, "--solvers");
+  } else if (!scenario.compare_solvers.empty()) {
+    a.spec.solvers = scenario.compare_solvers;
+  } else {
+    throw InputError("skein compare needs --solvers, or a compare.solvers list in " +
+                     a.spec.scenario_file.string());
+  }
   const std::string out = a.out.empty() ? "runs/compare-" + scenario.name : a.out;
   a.spec.command_line = "skein compare " + shell_word(a.spec.scenario_file.string()) +
-                        plugin_flags(a.plugins) + " --solvers " + shell_word(a.solvers) + " --runs " +
+                        plugin_flags(a.plugins) +
+                        (a.solvers.empty() ? "" : " --solvers " + shell_word(a.solvers)) + " --runs " +
                         std::to_string(a.spec.runs) + (a.seed.empty() ? "" : " --seed " + a.seed);
   if (a.spec.curve_step != ComparisonSpec{}.curve_step) {
     a.spec.command_line += " --curve-step " + std::to_string(a.spec.curve_step);
@@ -174,11 +183,10 @@ Action add_compare_command(CLI::App& app) {
       "compare", "Run a scenario with several solvers and seeds; write compare.md and compare.csv");
   command->add_option("scenario", arguments->spec.scenario_file, "Scenario YAML file")->required();
   add_plugin_option(*command, arguments->plugins);
-  command
-      ->add_option("--solvers", arguments->solvers,
-                   "Comma-separated solvers, each NAME (the scenario's options if it names "
-                   "NAME) or 'NAME{option: value, ...}'")
-      ->required();
+  command->add_option("--solvers", arguments->solvers,
+                      "Comma-separated solvers, each NAME (the scenario's options if it names "
+                      "NAME) or 'NAME{option: value, ...}' (default: the scenario's "
+                      "compare.solvers)");
   command->add_option("--runs", arguments->spec.runs, "Seeds per solver (default 1)")
       ->check(CLI::Range(1, std::numeric_limits<int>::max()));
   command->add_option("--seed", arguments->seed, "First seed (default: the scenario's)");
@@ -193,8 +201,9 @@ Action add_compare_command(CLI::App& app) {
       ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   add_output_flags(*command, arguments->output);
   return [arguments, command] {
-    arguments->given_empty =
-        empty_flags(*command, {{"--seed", arguments->seed}, {"--out", arguments->out}});
+    arguments->given_empty = empty_flags(*command, {{"--solvers", arguments->solvers},
+                                                    {"--seed", arguments->seed},
+                                                    {"--out", arguments->out}});
     return compare(*arguments);
   };
 }

@@ -17,6 +17,8 @@ horizon: {steps: 5, dt_s: 0.5}
 solver:
   name: de
   options: {population: 30, max_generations: 200}
+compare:                      # `skein compare scenarios/swap-8.yaml` runs these
+  solvers: [de, {name: de, options: {crossover_rate: 0.9}}, shade, pso]
 network: {type: all-to-all}
 safety: {scheme: verified, margin_m: 0.25}
 problem:

@@ -2,6 +2,8 @@
 
 #include "skein/scenario/fault_keys.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <string_view>
@@ -12,6 +14,7 @@
 #include "skein/framework/loop/dmpc_loop.hpp"
 #include "skein/scenario/common_keys.hpp"
 #include "skein/scenario/plugin.hpp"
+#include "skein/scenario/solver_choice.hpp"
 
 namespace skein {
 
@@ -43,6 +46,11 @@ const std::vector<ScenarioKey>& common_scenario_keys() {
         {"solver.name", "the backend", "string", defaults.solver, "skein solvers lists them"},
         {"solver.options", "the backend's options by name", "map", "its defaults",
          "skein solvers lists them"},
+        {"compare", "what `skein compare` runs", "map", "", ""},
+        {"compare.solvers",
+         "the solvers `skein compare` runs without --solvers, each a name or a map of name "
+         "and options (over the scenario's own where it names the same backend)",
+         "list of strings or maps", "none: --solvers is required", "skein solvers lists them"},
         {"network", "who hears whom", "map", "", ""},
         {"network.type", "all-to-all, or only within range_m", "string", defaults.network.type,
          "all-to-all, range"},
@@ -325,6 +333,59 @@ void read_solver(const ScenarioNode& solver, Scenario& s) {
   }
 }
 
+// An option value as a --solvers entry writes it: bare where YAML reads it back as the
+// same text, else single-quoted.
+std::string choice_value(const std::string& value) {
+  const bool bare = !value.empty() && std::all_of(value.begin(), value.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ||
+           c == '+';
+  });
+  if (bare) return value;
+  std::string quoted = "'";
+  for (const char c : value) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// `compare: {solvers: [de, {name: de, options: {crossover_rate: 0.9}}, ...]}`, each
+// entry turned into the text --solvers takes and checked as such.
+void read_compare(const ScenarioNode& compare, Scenario& s) {
+  expect_keys(compare, common_scenario_keys(), "compare.");
+  const auto solvers = compare.find("solvers");
+  if (!solvers) return;
+  if (!solvers->is_sequence() || solvers->items().empty()) {
+    solvers->fail("expected a list of solvers, each a name or a map of name and options");
+  }
+  for (const ScenarioNode& entry : solvers->items()) {
+    std::string text;
+    if (entry.is_scalar()) {
+      text = entry.as_string();
+    } else if (entry.is_map()) {
+      entry.expect_only({"name", "options"});
+      text = entry["name"].as_string();
+      if (const auto options = entry.find("options")) {
+        if (!options->is_map()) options->fail("expected a map of option names and values");
+        std::string inner;
+        for (const auto& key : options->keys()) {
+          inner += (inner.empty() ? "" : ", ") + key + ": " + choice_value((*options)[key].as_string());
+        }
+        text += "{" + inner + "}";
+      }
+    } else {
+      entry.fail("expected a solver name or a map of name and options");
+    }
+    try {
+      static_cast<void>(parse_solver_choice(text, "compare.solvers entry"));
+    } catch (const InputError& e) {
+      entry.fail(e.what());
+    }
+    if (std::find(s.compare_solvers.begin(), s.compare_solvers.end(), text) !=
+        s.compare_solvers.end()) {
+      entry.fail(quote_input(text) + " is listed twice; give each solver once");
+    }
+    s.compare_solvers.push_back(text);
+  }
+}
+
 void read_network(const ScenarioNode& network, Scenario& s) {
   expect_keys(network, common_scenario_keys(), "network.");
   if (network.has("type") || !network.has("culling")) {
@@ -387,6 +448,7 @@ Scenario read_scenario(ScenarioNode root) {
   if (root.has("seed")) s.seed = root["seed"].as_uint64();
   read_timing(root, s);
   if (const auto solver = root.find("solver")) read_solver(*solver, s);
+  if (const auto compare = root.find("compare")) read_compare(*compare, s);
   if (const auto network = root.find("network")) read_network(*network, s);
   if (const auto safety = root.find("safety")) read_safety(*safety, s);
   if (const auto processes = root.find("processes")) read_processes(*processes, s);

@@ -51,6 +51,28 @@ TEST(Compare, EachSolverRunsWithItsOwnOptions) {
   EXPECT_THAT(nlopt_command, ::testing::Not(HasSubstr("crossover_rate")));
 }
 
+// Without --solvers, compare runs the scenario's compare.solvers; with neither it says
+// what to give.
+TEST(Compare, RunsTheScenariosListWithoutSolversFlag) {
+  testing::TempDir dir;
+  std::string text = testing::read_text(kRendezvous);
+  text.replace(text.find("network:"), 8,
+               "compare: {solvers: [{name: de, options: {max_generations: 20}}, pso]}\nnetwork:");
+  testing::write_text(dir / "s.yaml", text);
+  const auto result = run_skein("compare " + (dir / "s.yaml").string() +
+                                " --set duration_s=1 --out " + (dir / "cmp").string());
+  ASSERT_EQ(result.status, 0) << result.err;
+  const auto csv = testing::read_csv(dir / "cmp" / "compare.csv");
+  ASSERT_EQ(csv.rows.size(), 2u);
+  EXPECT_EQ(csv.at(0, "solver"), "de{max_generations: 20}");
+  EXPECT_EQ(csv.at(0, "mean_iterations"), "20");
+  EXPECT_EQ(csv.at(1, "solver"), "pso");
+  const auto none = run_skein("compare " + kRendezvous + " --out " + (dir / "none").string());
+  EXPECT_EQ(none.status, 2);
+  EXPECT_THAT(none.err, HasSubstr("skein compare needs --solvers, or a compare.solvers list in"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "none"));
+}
+
 TEST(Compare, BadSolverEntriesStopItBeforeAnyRun) {
   testing::TempDir dir;
   for (const std::string& entries :

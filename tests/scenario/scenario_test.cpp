@@ -291,6 +291,39 @@ TEST(SolverOverride, SetSolverNameMeansWhatSolverFlagMeans) {
   EXPECT_TRUE(map.solver_options.empty());
 }
 
+// compare.solvers lists what `skein compare` runs, each written as --solvers takes it.
+TEST(Scenario, ReadsTheSolversToCompareAsNamesOrMaps) {
+  testing::TempDir dir;
+  testing::write_text(
+      dir / "s.yaml",
+      replace(
+          kValid, "network:",
+          "compare:\n  solvers:\n    - de\n    - {name: de, options: {crossover_rate: 0.9, "
+          "bounds: clip}}\n    - {name: nlopt:slsqp}\n    - 'pso{max_iterations: 7}'\nnetwork:"));
+  EXPECT_EQ(load_scenario(dir / "s.yaml").compare_solvers,
+            (std::vector<std::string>{"de", "de{crossover_rate: 0.9, bounds: clip}", "nlopt:slsqp",
+                                      "pso{max_iterations: 7}"}));
+  EXPECT_TRUE(load_scenario(dir / "s.yaml", {"compare={}"}).compare_solvers.empty());
+}
+
+TEST(Scenario, BadSolversToCompareNameTheLine) {
+  const auto with = [](const std::string& compare) {
+    return load_error(replace(kValid, "network:", compare + "\nnetwork:"));
+  };
+  EXPECT_EQ(with("compare: {solvers: de}"),
+            "scenario.yaml:11: key 'compare.solvers': expected a list of solvers, each a name or a "
+            "map of name and options");
+  EXPECT_THAT(with("compare: {solvers: [de, {name: pso, option: {x: 1}}]}"),
+              HasSubstr("scenario.yaml:11: key 'compare.solvers[1].option': unknown key"));
+  EXPECT_THAT(with("compare: {solvers: [de, de]}"),
+              HasSubstr("scenario.yaml:11: key 'compare.solvers[1]': 'de' is listed twice"));
+  EXPECT_THAT(with("compare: {solvers: ['de{population 3}']}"),
+              HasSubstr("key 'compare.solvers[0]': compare.solvers entry 'de{population 3}': each "
+                        "option takes one value"));
+  EXPECT_THAT(with("compare: {runs: 3}"),
+              HasSubstr("key 'compare.runs': unknown key; valid keys here: solvers"));
+}
+
 TEST(Network, MadeFromTheScenarioSetting) {
   EXPECT_EQ(make_network({"all-to-all", 0.0})->describe(), "all-to-all");
   EXPECT_EQ(make_network({"range", 25.0})->describe(), "range-limited (25.000000 m)");

@@ -83,6 +83,9 @@ struct Scenario {
   Horizon horizon;
   std::string solver = "de";
   OptionMap solver_options;
+  // compare.solvers: what `skein compare` runs without --solvers, each written as
+  // --solvers takes it ("de", "de{crossover_rate: 0.9}"; solver_choice.hpp).
+  std::vector<std::string> compare_solvers;
   NetworkSetting network;
   SafetySetting safety;
   ProcessesSetting processes;
