@@ -37,7 +37,7 @@ std::vector<skein::Metric> formation_metrics(const skein::RunRecord& record,
       {"formed_at_s", formation.formed_at_s,
        "first time from which every robot stays within formed_tolerance_m of its slot (null: "
        "never)"},
-      {"closest_pair_m", skein::closest_pair(record).distance_m,
+      {"min_separation_m", skein::closest_pair(record).distance_m,
        "smallest distance between any two robots over the run"},
       {"ticks_below_separation",
        static_cast<double>(skein::ticks_closer_than(record, config.separation_m)),
@@ -68,17 +68,17 @@ std::vector<skein::HeadlineResult> formation_headline(const std::vector<skein::M
        .digits = 2,
        .metric = "final_max_slot_error_m"},
       {.label = "closest pair",
-       .value = value("closest_pair_m"),
+       .value = value("min_separation_m"),
        .unit = "m",
        .digits = 2,
        .note = "the robots are to keep " + separation + " apart",
-       .metric = "closest_pair_m"},
+       .metric = "min_separation_m"},
   };
 }
 
 skein::MetricTable formation_step_metrics(const skein::RunRecord& record,
                                           const FormationConfig& config) {
-  skein::MetricTable table{{"time_s", "max_slot_error_m", "closest_pair_m"}, {}};
+  skein::MetricTable table{{"time_s", "max_slot_error_m", "min_separation_m"}, {}};
   const skein::FormationError error = slot_errors(record, config);
   const std::vector<skein::ClosestPair> closest = skein::closest_pair_per_tick(record);
   for (int t = 0; t < record.tick_count(); ++t) {

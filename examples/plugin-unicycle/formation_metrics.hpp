@@ -5,10 +5,10 @@
 //   final_max_slot_error_m  E at the last tick
 //   formed_at_s             the first time from which E stays below formed_tolerance_m
 //                           to the end (null: never formed)
-//   closest_pair_m          the smallest distance between any two robots over the run
+//   min_separation_m        the smallest distance between any two robots over the run
 //   ticks_below_separation  recorded ticks with a pair closer than separation_m
 //
-// and per tick (metrics.csv): time_s, max_slot_error_m, closest_pair_m. The core measures
+// and per tick (metrics.csv): time_s, max_slot_error_m, min_separation_m. The core measures
 // them (formation_error.hpp, closest_pair.hpp); the plugin says where the slots are. The
 // run's headline (headline.hpp) reads three of them in words.
 #include <vector>

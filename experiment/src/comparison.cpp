@@ -106,19 +106,25 @@ double metric_of(const ComparisonRow& row, const std::string& name) {
   return std::nan("");
 }
 
-void write_csv(const fs::path& file, const Comparison& c) {
-  std::ofstream out(file);
-  // The plugin's metrics follow the fixed columns; one it shares a name with (the
-  // plugin's own min_separation_m) is the same number and is not repeated.
-  std::vector<std::string> metric_names;
+// The plugin's metric names in the order the runs first report them, all of them or
+// only those of the whole run (per-agent metrics are dotted: "path_length_m.uav3"). The
+// plugin's own min_separation_m is the closest-pair column already and is left out.
+std::vector<std::string> plugin_metric_names(const Comparison& c, bool whole_run_only) {
+  std::vector<std::string> names;
   for (const auto& row : c.rows) {
     for (const auto& m : row.metrics) {
-      if (m.name != "min_separation_m" &&
-          std::find(metric_names.begin(), metric_names.end(), m.name) == metric_names.end()) {
-        metric_names.push_back(m.name);
-      }
+      if (m.name == "min_separation_m") continue;
+      if (whole_run_only && m.name.find('.') != std::string::npos) continue;
+      if (std::find(names.begin(), names.end(), m.name) == names.end()) names.push_back(m.name);
     }
   }
+  return names;
+}
+
+void write_csv(const fs::path& file, const Comparison& c) {
+  std::ofstream out(file);
+  // The plugin's metrics follow the fixed columns.
+  const std::vector<std::string> metric_names = plugin_metric_names(c, false);
   out << "solver,seed,agents,solves,failed,fell_back,mean_iterations,mean_iterations_to_best,"
          "step_time_median_s,step_time_p95_s,solve_time_median_s,run_wall_time_s,min_separation_m";
   for (const auto& name : metric_names) out << ',' << name;
@@ -337,8 +343,16 @@ double mean_over(const std::vector<const ComparisonRow*>& rows, Get get) {
 
 // A plugin metric that some runs leave undefined (e.g. a formation never formed): the
 // mean over the runs that define it, and how many do.
+// Four significant digits: for metrics whose scale the comparison does not know.
+std::string significant(double value) {
+  std::ostringstream out;
+  out << std::setprecision(4) << value;
+  return out.str();
+}
+
+template <class Format>
 std::string mean_where_defined(const std::vector<const ComparisonRow*>& rows,
-                               const std::string& name, int digits) {
+                               const std::string& name, Format format) {
   double sum = 0.0;
   std::size_t defined = 0;
   for (const auto* row : rows) {
@@ -348,7 +362,7 @@ std::string mean_where_defined(const std::vector<const ComparisonRow*>& rows,
     ++defined;
   }
   if (defined == 0) return "never";
-  const std::string mean = fixed(sum / static_cast<double>(defined), digits);
+  const std::string mean = format(sum / static_cast<double>(defined));
   if (defined == rows.size()) return mean;
   return mean + " (" + std::to_string(defined) + " of " + std::to_string(rows.size()) + ")";
 }
@@ -382,11 +396,14 @@ void write_results_table(std::ostream& md, const Comparison& c, RowsBySolver& by
        << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations_to_best; }), 1) << " | "
        << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations; }), 1) << " |";
     for (const auto& headline : c.headline) {
-      md << " " << mean_where_defined(rows, headline.metric, headline.digits) << " |";
+      md << " "
+         << mean_where_defined(rows, headline.metric,
+                               [&](double v) { return fixed(v, headline.digits); })
+         << " |";
     }
     double closest = std::numeric_limits<double>::infinity();
     for (const auto* row : rows) closest = std::min(closest, row->min_separation_m);
-    md << " " << fixed(closest, 1) << " | "
+    md << " " << fixed(closest, 2) << " | "
        << fixed(1e3 * mean_over(rows, [](auto& r) { return r.step_time_median_s; }), 1) << " / "
        << fixed(1e3 * mean_over(rows, [](auto& r) { return r.step_time_p95_s; }), 1) << " | "
        << fixed(1e3 * mean_over(rows, [](auto& r) { return r.solve_time_median_s; }), 2) << " | "
@@ -394,6 +411,26 @@ void write_results_table(std::ostream& md, const Comparison& c, RowsBySolver& by
        << fixed(mean_over(rows, [](auto& r) { return static_cast<double>(r.failed); }), 0) << " / "
        << fixed(mean_over(rows, [](auto& r) { return static_cast<double>(r.fell_back); }), 0)
        << " |\n";
+  }
+}
+
+// Every whole-run metric the problem reports, a row each, the solvers side by side.
+void write_metrics_table(std::ostream& md, const Comparison& c, RowsBySolver& by) {
+  const std::vector<std::string> names = plugin_metric_names(c, true);
+  if (names.empty()) return;
+  md << "\n## The problem's metrics\n\nMeans over the runs of each metric the problem "
+        "reports for the whole run (`compare.csv` has each run's, and each run's summary.json "
+        "the per-agent ones too).\n\n| metric |";
+  for (const auto& solver : by.order) md << " " << solver << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < by.order.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& name : names) {
+    md << "| `" << name << "` |";
+    for (const auto& solver : by.order) {
+      md << " " << mean_where_defined(by.rows[solver], name, significant) << " |";
+    }
+    md << "\n";
   }
 }
 
@@ -470,10 +507,9 @@ std::string comparison_markdown(const Comparison& c, const std::string& command_
         "closest pair is the plugin's `min_separation_m` where it reports one (a formation "
         "mission counts only airborne pairs); the decision step is timed at the ticks where "
         "some agent ran its optimiser.\n";
-  if (!c.headline.empty()) {
-    md << "\nThe problem's own columns are means over the runs where the metric is defined; "
-          "\"(k of R)\" says how many runs that was, \"never\" that none.\n";
-  }
+  md << "\nThe problem's own columns, here and below, are means over the runs where the "
+        "metric is defined; \"(k of R)\" says how many runs that was, \"never\" that none.\n";
+  write_metrics_table(md, c, by);
   write_iteration_claims(md, c.published, by);
   write_published_table(md, c.published, by.order);
   write_convergence_table(md, c, by.order);

@@ -76,7 +76,7 @@ function(check_run dir solver)
   endif()
   metric(formed_at "${json}" formed_at_s)
   metric(final_error "${json}" final_max_slot_error_m)
-  metric(closest "${json}" closest_pair_m)
+  metric(closest "${json}" min_separation_m)
   metric(too_close "${json}" ticks_below_separation)
   message(STATUS "${solver}: formed at ${formed_at} s, final largest slot error "
                  "${final_error} m, closest pair ${closest} m")
