@@ -12,6 +12,7 @@ endif()
 
 option(SKEIN_WITH_NLOPT "Build the NLopt gradient backends" ON)
 option(SKEIN_WITH_IPOPT "Build the Ipopt backend" ON)
+option(SKEIN_WITH_PAGMO "Build the pagmo2 backends (pagmo:<algorithm>)" ON)
 option(SKEIN_WITH_MPI "Build the MPI transport (Boost.MPI over Open MPI)" ON)
 option(SKEIN_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SKEIN_BUILD_EXAMPLES "Build the documented examples (run by ctest)" ON)

@@ -1,4 +1,5 @@
-// skein compare SCENARIO --solvers a,b{option: value},... [--runs R] [--out DIR] [--set k=v] [--seed S]
+// skein compare SCENARIO [--solvers a,b{option: value},...] [--runs R] [--out DIR]
+//               [--set k=v] [--seed S]
 // skein compare-problems SCENARIO --solvers a,b,... [--reference S] [--every K] [--out DIR]
 #include <charconv>
 #include <cstdint>
@@ -13,10 +14,10 @@
 #include "progress.hpp"
 #include "registries.hpp"
 #include "skein/experiment/comparison.hpp"
-#include "skein/framework/error.hpp"
 #include "skein/experiment/problem_comparison.hpp"
 #include "skein/experiment/recorder.hpp"
 #include "skein/experiment/report.hpp"
+#include "skein/framework/error.hpp"
 #include "skein/scenario/solver_choice.hpp"
 
 namespace skein::cli {
@@ -74,10 +75,10 @@ int compare(CompareArguments& a) {
                      a.spec.scenario_file.string());
   }
   const std::string out = a.out.empty() ? "runs/compare-" + scenario.name : a.out;
-  a.spec.command_line = "skein compare " + shell_word(a.spec.scenario_file.string()) +
-                        plugin_flags(a.plugins) +
-                        (a.solvers.empty() ? "" : " --solvers " + shell_word(a.solvers)) + " --runs " +
-                        std::to_string(a.spec.runs) + (a.seed.empty() ? "" : " --seed " + a.seed);
+  a.spec.command_line =
+      "skein compare " + shell_word(a.spec.scenario_file.string()) + plugin_flags(a.plugins) +
+      (a.solvers.empty() ? "" : " --solvers " + shell_word(a.solvers)) + " --runs " +
+      std::to_string(a.spec.runs) + (a.seed.empty() ? "" : " --seed " + a.seed);
   if (a.spec.curve_step != ComparisonSpec{}.curve_step) {
     a.spec.command_line += " --curve-step " + std::to_string(a.spec.curve_step);
   }

@@ -12,6 +12,7 @@ skein_add_library(skein_solvers EXPORT_NAME solvers
     src/shade.cpp
     src/builtin_solvers.cpp
     src/nlopt_algorithms.cpp
+    src/pagmo_algorithms.cpp
     src/ipopt_options.cpp)
 target_link_libraries(skein_solvers PUBLIC skein_framework)
 # The DE trial in SIMD lanes, compiled per Highway target as the core's lane sources are
@@ -32,6 +33,20 @@ if(SKEIN_WITH_NLOPT)
   target_link_libraries(skein_solvers PRIVATE NLopt::nlopt)
 else()
   target_sources(skein_solvers PRIVATE src/nlopt_unavailable.cpp)
+endif()
+
+# pagmo2 through its own CMake package (Debian's libpagmo-dev). Off, the algorithms stay
+# listed and answer "not compiled in".
+if(SKEIN_WITH_PAGMO)
+  find_package(pagmo CONFIG)
+  if(NOT pagmo_FOUND)
+    message(FATAL_ERROR "SKEIN_WITH_PAGMO is ON but pagmo2 was not found: run scripts/setup "
+                        "(it installs libpagmo-dev) or configure with -DSKEIN_WITH_PAGMO=OFF")
+  endif()
+  target_sources(skein_solvers PRIVATE src/pagmo_solver.cpp)
+  target_link_libraries(skein_solvers PRIVATE Pagmo::pagmo)
+else()
+  target_sources(skein_solvers PRIVATE src/pagmo_unavailable.cpp)
 endif()
 
 # Ipopt through pkg-config (Debian's coinor-libipopt-dev, Ipopt 3.11 with MUMPS).

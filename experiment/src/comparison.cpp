@@ -35,7 +35,8 @@ std::string comparison_run_name(const std::string& entry, std::uint64_t seed) {
     } else if (c == '{' || c == ',') {
       name += '.';
     } else {
-      const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+      const bool plain =
+          std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
       name += plain ? c : '_';
     }
   }
@@ -130,8 +131,8 @@ void write_csv(const fs::path& file, const Comparison& c) {
   for (const auto& name : metric_names) out << ',' << name;
   out << '\n';
   for (const auto& r : c.rows) {
-    out << text::csv_field(r.solver) << ',' << r.seed << ',' << r.agents << ',' << r.solves << ',' << r.failed << ','
-        << r.fell_back << ',' << text::csv_number(r.mean_iterations) << ','
+    out << text::csv_field(r.solver) << ',' << r.seed << ',' << r.agents << ',' << r.solves << ','
+        << r.failed << ',' << r.fell_back << ',' << text::csv_number(r.mean_iterations) << ','
         << text::csv_number(r.mean_iterations_to_best) << ','
         << text::csv_number(r.step_time_median_s) << ',' << text::csv_number(r.step_time_p95_s)
         << ',' << text::csv_number(r.solve_time_median_s) << ','
@@ -147,7 +148,8 @@ void write_curves(const fs::path& file, const Comparison& c) {
   out << "solver,step,generation,mean_best_cost\n";
   for (const auto& [solver, curve] : c.curves) {
     for (std::size_t g = 0; g < curve.size(); ++g) {
-      out << text::csv_field(solver) << ',' << c.curve_step << ',' << g << ',' << text::csv_number(curve[g]) << '\n';
+      out << text::csv_field(solver) << ',' << c.curve_step << ',' << g << ','
+          << text::csv_number(curve[g]) << '\n';
     }
   }
   if (!out) throw Error("failed writing " + file.string());
@@ -271,12 +273,15 @@ class ComparisonRuns {
     for (const std::string& set : spec_.overrides) {
       constexpr std::string_view prefix = "solver.options.";
       if (set.compare(0, prefix.size(), prefix) == 0) {
-        const std::string option = set.substr(prefix.size(), set.find_first_of(".=", prefix.size()) - prefix.size());
+        const std::string option =
+            set.substr(prefix.size(), set.find_first_of(".=", prefix.size()) - prefix.size());
         const bool has = std::any_of(info.options.begin(), info.options.end(),
                                      [&](const OptionInfo& o) { return o.name == option; });
         if (!has) {
-          const std::string note = "--set " + set + " skipped for " + entry + ", which has no option '" + option + "'";
-          if (std::find(comparison_.notes.begin(), comparison_.notes.end(), note) == comparison_.notes.end()) {
+          const std::string note =
+              "--set " + set + " skipped for " + entry + ", which has no option '" + option + "'";
+          if (std::find(comparison_.notes.begin(), comparison_.notes.end(), note) ==
+              comparison_.notes.end()) {
             comparison_.notes.push_back(note);
           }
           continue;
@@ -396,10 +401,9 @@ void write_results_table(std::ostream& md, const Comparison& c, RowsBySolver& by
        << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations_to_best; }), 1) << " | "
        << fixed(mean_over(rows, [](auto& r) { return r.mean_iterations; }), 1) << " |";
     for (const auto& headline : c.headline) {
-      md << " "
-         << mean_where_defined(rows, headline.metric,
-                               [&](double v) { return fixed(v, headline.digits); })
-         << " |";
+      md << " " << mean_where_defined(rows, headline.metric, [&](double v) {
+        return fixed(v, headline.digits);
+      }) << " |";
     }
     double closest = std::numeric_limits<double>::infinity();
     for (const auto* row : rows) closest = std::min(closest, row->min_separation_m);

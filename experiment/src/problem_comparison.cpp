@@ -11,9 +11,9 @@
 #include <sstream>
 #include <tuple>
 
-#include "skein/framework/error.hpp"
 #include "skein/experiment/output_directory.hpp"
 #include "skein/experiment/recorder.hpp"
+#include "skein/framework/error.hpp"
 #include "skein/scenario/scenario_run.hpp"
 #include "skein/scenario/solver_choice.hpp"
 #include "text_format.hpp"
@@ -93,10 +93,10 @@ void write_csv(const fs::path& file, const ProblemComparison& c) {
   std::ofstream out(file);
   out << "step,agent,solver,status,cost,excess,constraint_violation,wall_time_s,evaluations\n";
   for (const auto& s : c.solves) {
-    out << s.step << ',' << s.agent << ',' << text::csv_field(s.solver) << ',' << to_string(s.status) << ','
-        << text::csv_number(s.cost) << ',' << text::csv_number(s.excess) << ','
-        << text::csv_number(s.constraint_violation) << ',' << text::csv_number(s.wall_time_s) << ','
-        << s.evaluations << '\n';
+    out << s.step << ',' << s.agent << ',' << text::csv_field(s.solver) << ','
+        << to_string(s.status) << ',' << text::csv_number(s.cost) << ','
+        << text::csv_number(s.excess) << ',' << text::csv_number(s.constraint_violation) << ','
+        << text::csv_number(s.wall_time_s) << ',' << s.evaluations << '\n';
   }
   if (!out) throw Error("failed writing " + file.string());
 }

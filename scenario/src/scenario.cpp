@@ -366,7 +366,8 @@ void read_compare(const ScenarioNode& compare, Scenario& s) {
         if (!options->is_map()) options->fail("expected a map of option names and values");
         std::string inner;
         for (const auto& key : options->keys()) {
-          inner += (inner.empty() ? "" : ", ") + key + ": " + choice_value((*options)[key].as_string());
+          inner +=
+              (inner.empty() ? "" : ", ") + key + ": " + choice_value((*options)[key].as_string());
         }
         text += "{" + inner + "}";
       }

@@ -5,6 +5,7 @@
 #include "skein/solvers/glpso.hpp"
 #include "skein/solvers/ipopt_solver.hpp"
 #include "skein/solvers/nlopt_solver.hpp"
+#include "skein/solvers/pagmo_solver.hpp"
 #include "skein/solvers/pso.hpp"
 #include "skein/solvers/shade.hpp"
 
@@ -75,6 +76,13 @@ void register_builtin_solvers(SolverRegistry& registry) {
         [algorithm](NloptOptions options) { return make_nlopt_solver(algorithm, options); },
         nlopt_capabilities(algorithm),
         {nlopt_compiled_in(), "not compiled in (SKEIN_WITH_NLOPT=OFF)"});
+  }
+  for (const PagmoAlgorithm& algorithm : pagmo_algorithms()) {
+    add_backend<PagmoOptions>(
+        registry, "pagmo:" + algorithm.name, algorithm.summary,
+        [algorithm](PagmoOptions options) { return make_pagmo_solver(algorithm, options); },
+        pagmo_capabilities(algorithm),
+        {pagmo_compiled_in(), "not compiled in (SKEIN_WITH_PAGMO=OFF)"});
   }
 }
 

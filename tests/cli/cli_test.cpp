@@ -134,8 +134,8 @@ TEST(Cli, SolverAndSeedFlagsOverrideTheScenario) {
 
 TEST(Cli, BadSolverOptionsExitTwoNamingTheFlagAndTheForm) {
   testing::TempDir dir;
-  const auto malformed =
-      run_skein("run " + kScenario + " --solver 'de{crossover_rate 0.9}' --out " + (dir / "r").string());
+  const auto malformed = run_skein(
+      "run " + kScenario + " --solver 'de{crossover_rate 0.9}' --out " + (dir / "r").string());
   EXPECT_EQ(malformed.status, 2);
   EXPECT_THAT(malformed.err, HasSubstr("--solver 'de{crossover_rate 0.9}': each option takes one "
                                        "value, written 'option: value'"));

@@ -38,16 +38,20 @@ TEST(Compare, EachSolverRunsWithItsOwnOptions) {
   EXPECT_EQ(csv.at(0, "mean_iterations"), "50");
   EXPECT_EQ(csv.at(1, "mean_iterations"), "200");
   const auto options = [&](const std::string& run) {
-    return nlohmann::json::parse(testing::read_text(out / "runs" / run / "summary.json"))["solver_options"];
+    return nlohmann::json::parse(
+        testing::read_text(out / "runs" / run / "summary.json"))["solver_options"];
   };
   // --set applies after the entry, as it does after --solver.
-  EXPECT_EQ(options("de.crossover_rate-0.9.max_generations-50-seed7"),
-            nlohmann::json({{"crossover_rate", "0.8"}, {"max_generations", "50"}, {"population", "20"}}));
+  EXPECT_EQ(
+      options("de.crossover_rate-0.9.max_generations-50-seed7"),
+      nlohmann::json({{"crossover_rate", "0.8"}, {"max_generations", "50"}, {"population", "20"}}));
   EXPECT_EQ(options("de-seed7"),
-            nlohmann::json({{"crossover_rate", "0.8"}, {"max_generations", "200"}, {"population", "20"}}));
+            nlohmann::json(
+                {{"crossover_rate", "0.8"}, {"max_generations", "200"}, {"population", "20"}}));
   EXPECT_EQ(options("nlopt-slsqp-seed7"), nlohmann::json({{"population", "20"}}));
   const auto nlopt_command = nlohmann::json::parse(testing::read_text(
-      out / "runs" / "nlopt-slsqp-seed7" / "summary.json"))["command"].get<std::string>();
+      out / "runs" / "nlopt-slsqp-seed7" / "summary.json"))["command"]
+                                 .get<std::string>();
   EXPECT_THAT(nlopt_command, ::testing::Not(HasSubstr("crossover_rate")));
 }
 
@@ -75,9 +79,9 @@ TEST(Compare, RunsTheScenariosListWithoutSolversFlag) {
 
 TEST(Compare, BadSolverEntriesStopItBeforeAnyRun) {
   testing::TempDir dir;
-  for (const std::string& entries :
-       {std::string("'de{bogus: 1},pso'"), std::string("'de,,pso'"),
-        std::string("'de{population: 30'"), std::string("'de{population: 30},de{ population: 30}'")}) {
+  for (const std::string& entries : {std::string("'de{bogus: 1},pso'"), std::string("'de,,pso'"),
+                                     std::string("'de{population: 30'"),
+                                     std::string("'de{population: 30},de{ population: 30}'")}) {
     const auto result = run_skein("compare " + kRendezvous + " --solvers " + entries + " --out " +
                                   (dir / "cmp").string());
     EXPECT_EQ(result.status, 2) << entries;

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/random.hpp"
 #include "lane_support.hpp"
+#include "skein/framework/random.hpp"
 
 namespace skein {
 namespace {

@@ -4,6 +4,7 @@
 // reach; docs/solvers.md prints the same table. The tolerances are the measured worst
 // of seeds 1-10 with margin, so a change that makes a solver worse fails here.
 #include <atomic>
+#include <cctype>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,6 +64,17 @@ const std::vector<Case> kConformanceCases = {
     {"ga", "rastrigin", 50, 4000, 0.05},     // 0.016: uniform resets hop between basins
     {"glpso", "rastrigin", 50, 4000, 1e-9},  // 0
     {"shade", "rastrigin", 30, 1000, 1e-9},  // 0
+    // pagmo's algorithms (pagmo_solver.hpp), sphere at the paper's budget, 30 x 300.
+    {"pagmo:cmaes", "sphere", 30, 300, 1e-15},      // 3.7e-21
+    {"pagmo:xnes", "sphere", 30, 300, 1.0},         // 0.30: xNES adapts slowly in 15-D
+    {"pagmo:sade", "sphere", 30, 300, 1e-5},        // 6.9e-7
+    {"pagmo:sade-ide", "sphere", 30, 300, 1e-4},    // 1.4e-5
+    {"pagmo:de1220", "sphere", 30, 300, 1e-6},      // 3.3e-8
+    {"pagmo:pso_gen", "sphere", 30, 300, 1e-4},     // 1.3e-5
+    {"pagmo:sga", "sphere", 30, 300, 0.2},          // 0.059
+    {"pagmo:gaco", "sphere", 30, 300, 0.02},        // 0.0046
+    {"pagmo:bee_colony", "sphere", 30, 300, 1e-6},  // 9.3e-9 (two evaluations a bee)
+    {"pagmo:ihs", "sphere", 30, 300, 0.2},          // 0.050
 };
 
 class Conformance : public ::testing::TestWithParam<Case> {};
@@ -111,7 +123,7 @@ INSTANTIATE_TEST_SUITE_P(EverySolver, Conformance, ::testing::ValuesIn(kConforma
                          [](const ::testing::TestParamInfo<Case>& param) {
                            std::string name = param.param.solver + "_" + param.param.function;
                            for (char& ch : name) {
-                             if (ch == '-') ch = '_';
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            }
                            return name;
                          });

@@ -47,6 +47,10 @@ const std::vector<ConstrainedCase> kConstrainedCases = {
      0.15},                    // 0.071, 0
     {"glpso", {}, 0.0, 1e-5},  // 2.8e-6, 1.0e-6
     {"shade", {}, 0.0, 1e-5},  // 6.1e-7, 9.9e-7
+    // pagmo's two that take constraints, through pagmo's own handling; equalities are
+    // refused (they left HS071 infeasible at the default budget).
+    {"pagmo:gaco", {}, 0.0, 0.1},  // 0.040
+    {"pagmo:ihs", {}, 0.0, 1e-4},  // 3.8e-5
 };
 
 class Constrained : public ::testing::TestWithParam<ConstrainedCase> {};

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "framework_support.hpp"
+#include "lane_support.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
 #include "skein/solvers/de.hpp"
-#include "framework_support.hpp"
-#include "lane_support.hpp"
 
 namespace skein::solvers {
 namespace {

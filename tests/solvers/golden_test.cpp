@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "skein/framework/optimization/function_problem.hpp"
-#include "skein/solvers/builtin_solvers.hpp"
 #include "framework_support.hpp"
 #include "lane_support.hpp"
+#include "skein/framework/optimization/function_problem.hpp"
+#include "skein/solvers/builtin_solvers.hpp"
 
 namespace skein::solvers {
 namespace {

@@ -52,6 +52,18 @@ inline bool no_worse(const Fitness& a, const Fitness& b, double tolerance) {
   return a.violation <= b.violation;
 }
 
+// The total violation of constraint `values` (the first `inequalities` kept <= 0, the
+// rest at 0). `!(value <= 0)` is true for NaN, which must not pass as satisfied.
+inline double total_violation(const Eigen::Ref<const Eigen::VectorXd>& values, int inequalities) {
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    const double value = i < inequalities ? values[i] : std::abs(values[i]);
+    if (!(value <= 0.0))
+      total += std::isnan(value) ? std::numeric_limits<double>::infinity() : value;
+  }
+  return total;
+}
+
 // A population's fitness, one entry per member; `violations` stays all zero on a
 // problem without constraints.
 struct PopulationFitness {
@@ -122,15 +134,7 @@ class FitnessEvaluator {
 
  private:
   double total_violation(const Eigen::Ref<const Eigen::VectorXd>& values) const {
-    double total = 0.0;
-    for (Eigen::Index i = 0; i < values.size(); ++i) {
-      const double value = i < inequalities_ ? values[i] : std::abs(values[i]);
-      // `!(value <= 0)` is true for NaN, which must not pass as satisfied.
-      if (!(value <= 0.0)) {
-        total += std::isnan(value) ? std::numeric_limits<double>::infinity() : value;
-      }
-    }
-    return total;
+    return solvers::total_violation(values, inequalities_);
   }
 
   const LocalProblem& problem_;
