@@ -177,11 +177,15 @@ class PagmoSolver final : public Solver {
     pagmo::population population{pagmo_problem,
                                  static_cast<pagmo::population::size_type>(options_.population),
                                  population_seed};
-    unsigned long long inherited_id = 0;  // the warm start's member
+    // The warm start's member: its ID and point (an algorithm that writes a new point
+    // into its slot keeps the ID).
+    unsigned long long inherited_id = 0;
+    pagmo::vector_double inherited_x;
     if (warm_start.previous_best) {
       const Eigen::VectorXd start = clipped_into_box(
           *warm_start.previous_best, problem.lower_bounds(), problem.upper_bounds());
-      population.set_x(0, pagmo::vector_double(start.data(), start.data() + start.size()));
+      inherited_x.assign(start.data(), start.data() + start.size());
+      population.set_x(0, inherited_x);
       inherited_id = population.get_ID()[0];
     }
     pagmo::algorithm algorithm =
@@ -207,7 +211,8 @@ class PagmoSolver final : public Solver {
       for (std::size_t k = 0; k < f.size(); ++k) {
         const Fitness fitness = fitness_of(f[k], problem);
         if (!best || better(fitness, best->fitness, tolerance)) best = Seen{fitness, xs[k]};
-        const bool from_warm_start = warm_start.previous_best && ids[k] == inherited_id;
+        const bool from_warm_start =
+            !inherited_x.empty() && ids[k] == inherited_id && xs[k] == inherited_x;
         if (!from_warm_start && (!searched || better(fitness, searched->fitness, tolerance))) {
           searched = Seen{fitness, xs[k]};
         }

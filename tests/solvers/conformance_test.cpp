@@ -128,6 +128,29 @@ INSTANTIATE_TEST_SUITE_P(EverySolver, Conformance, ::testing::ValuesIn(kConforma
                            return name;
                          });
 
+// pagmo's algorithms take skein's warm start: a good previous plan is in the first
+// population, and no answer is worse than it, though cmaes, xnes and gaco replace their
+// whole population each generation.
+TEST(PagmoBackends, NoAnswerIsWorseThanTheWarmStart) {
+  const FunctionProblem sphere = testing::sphere(15);
+  WarmStart warm;
+  warm.previous_best = Eigen::VectorXd::Constant(15, 1e-3);  // cost 1.5e-5
+  const double warm_cost = sphere.evaluate(*warm.previous_best);
+  int backends = 0;
+  for (const SolverInfo& info : builtin_solvers().list()) {
+    if (info.name.rfind("pagmo:", 0) != 0 || !info.available) continue;
+    ++backends;
+    const auto solver = builtin_solvers().make(info.name, {{"max_generations", "20"}});
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const SolveResult result = solver->solve(sphere, warm, seed);
+      ASSERT_TRUE(result.usable()) << info.name << ": " << result.message;
+      EXPECT_LE(result.cost, warm_cost) << info.name << " seed " << seed;
+      EXPECT_EQ(result.best_cost_log.front(), warm_cost) << info.name;
+    }
+  }
+  EXPECT_EQ(backends, 10);
+}
+
 class EverySolver : public ::testing::TestWithParam<std::string> {};
 
 std::string solver_test_name(const ::testing::TestParamInfo<std::string>& info) {
