@@ -267,9 +267,9 @@ class PagmoSolver final : public Solver {
     trace.after = before;
     trace.every = options_.population;
     trace.best = best->fitness.cost;
-    algorithm = pagmo::algorithm{
-        pagmo::pso_gen(static_cast<unsigned>(generations), 0.7298, 2.05, 2.05, 0.5, 5, 2, 4, false,
-                       algorithm.extract<pagmo::pso_gen>()->get_seed())};
+    algorithm = pagmo::algorithm{pagmo::pso_gen(static_cast<unsigned>(generations), 0.7298, 2.05,
+                                                2.05, 0.5, 5, 2, 4, false,
+                                                algorithm.extract<pagmo::pso_gen>()->get_seed())};
     population = algorithm.evolve(population);
     long long spent = before;
     for (const double cost : trace.log) {
