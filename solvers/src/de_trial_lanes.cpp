@@ -7,6 +7,7 @@
 #include "hwy/foreach_target.h"  // IWYU pragma: keep
 
 #include <algorithm>
+#include <cstdint>
 
 #include "hwy/highway.h"
 #include "skein/framework/lanes/lane_ops-inl.hpp"
@@ -66,10 +67,17 @@ HWY_INLINE int build_block(const DeTrialParts& p, int d, int count, Indices lane
   const auto same_word = hn::RebindMask(du, hn::Lt(component, hn::Set(di, p.dimension - 1)));
   const auto word_before = hn::RebindMask(
       du, hn::And(hn::Gt(component, hn::Zero(di)), hn::Lt(component, hn::Set(di, p.dimension))));
-  const Lanes coin_here = lanes::uniform_of_words(hn::MaskedLoad(same_word, du, p.coin_words + d));
-  // Reads no word before the first: lane 0 of the block at d = 0 is masked off.
-  const Lanes coin_after =
-      lanes::uniform_of_words(hn::MaskedLoad(word_before, du, p.coin_words + d - 1));
+  const auto* at_d = reinterpret_cast<const std::uint64_t*>(
+      reinterpret_cast<std::uintptr_t>(p.coin_words) +
+      sizeof(std::uint64_t) * static_cast<std::uintptr_t>(d));
+  const Lanes coin_here = lanes::uniform_of_words(hn::MaskedLoad(same_word, du, at_d));
+  // Reads no word before the first: lane 0 of the block at d = 0 is masked off. The
+  // address is made from an integer, since the pointer one before an array (or null,
+  // at one component) may not be formed.
+  const auto* before_d = reinterpret_cast<const std::uint64_t*>(
+      reinterpret_cast<std::uintptr_t>(p.coin_words) +
+      sizeof(std::uint64_t) * static_cast<std::uintptr_t>(d) - sizeof(std::uint64_t));
+  const Lanes coin_after = lanes::uniform_of_words(hn::MaskedLoad(word_before, du, before_d));
   const Lanes coin =
       lanes::select(hn::RebindMask(tag, hn::Lt(component, forced)), coin_here, coin_after);
   const LaneMask from_mutant =

@@ -15,6 +15,7 @@
 #include "framework_support.hpp"
 #include "skein/framework/error.hpp"
 #include "skein/solvers/builtin_solvers.hpp"
+#include "skein/solvers/pagmo_solver.hpp"
 
 namespace skein::solvers {
 namespace {
@@ -81,6 +82,7 @@ class Conformance : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Conformance, ReachesTheDocumentedToleranceWithinTheBudget) {
   const Case& c = GetParam();
+  if (!builtin_solvers().info(c.solver).available) GTEST_SKIP() << c.solver << " not compiled in";
   const auto solver =
       builtin_solvers().make(c.solver, {{"population", std::to_string(c.population)},
                                         {"max_generations", std::to_string(c.generations)},
@@ -148,7 +150,7 @@ TEST(PagmoBackends, NoAnswerIsWorseThanTheWarmStart) {
       EXPECT_EQ(result.best_cost_log.front(), warm_cost) << info.name;
     }
   }
-  EXPECT_EQ(backends, 10);
+  EXPECT_EQ(backends, solvers::pagmo_compiled_in() ? 10 : 0);
 }
 
 class EverySolver : public ::testing::TestWithParam<std::string> {};

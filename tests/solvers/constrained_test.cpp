@@ -56,6 +56,9 @@ const std::vector<ConstrainedCase> kConstrainedCases = {
 class Constrained : public ::testing::TestWithParam<ConstrainedCase> {};
 
 TEST_P(Constrained, SolvesHs071AndTwoCubicsWithFeasibleAnswers) {
+  if (!builtin_solvers().info(GetParam().solver).available) {
+    GTEST_SKIP() << GetParam().solver << " not compiled in";
+  }
   const auto solver = builtin_solvers().make(GetParam().solver, GetParam().options);
   const auto hs071 = testing::hs071(GetParam().hs071_violation);
   const auto cubics = testing::two_cubics();
