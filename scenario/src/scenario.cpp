@@ -154,20 +154,30 @@ const ScaleLimit* limit_for(std::string_view key) {
 // tens of thousands.
 constexpr long long max_section_values = 200000;
 
+// The deepest nesting a section may have. A YAML alias inside the node it names makes
+// the document a cycle, which would nest without end; a real scenario nests a few
+// levels.
+constexpr int max_section_depth = 64;
+
 // Walks every number under `node`; `unit` is the unit of the nearest enclosing key,
-// `budget` what is left of max_section_values.
-void check_scale(const ScenarioNode& node, const ScaleLimit* unit, long long& budget) {
+// `budget` what is left of max_section_values, `depth` how deep `node` lies.
+void check_scale(const ScenarioNode& node, const ScaleLimit* unit, long long& budget,
+                 int depth) {
   if (--budget < 0) {
     node.fail("this section expands to more than " + std::to_string(max_section_values) +
               " values (through YAML aliases?); write the values out");
   }
+  if (depth > max_section_depth) {
+    node.fail("this section nests deeper than " + std::to_string(max_section_depth) +
+              " levels (a YAML alias inside the node it names?); write the values out");
+  }
   if (node.is_map()) {
     for (const auto& key : node.keys()) {
       const ScaleLimit* inner = limit_for(key);
-      check_scale(node[key], inner ? inner : unit, budget);
+      check_scale(node[key], inner ? inner : unit, budget, depth + 1);
     }
   } else if (node.is_sequence()) {
-    for (const auto& item : node.items()) check_scale(item, unit, budget);
+    for (const auto& item : node.items()) check_scale(item, unit, budget, depth + 1);
   } else if (node.is_scalar()) {
     const std::string text = node.as_string();
     double value = 0.0;
@@ -187,7 +197,7 @@ void check_scale(const ScenarioNode& node, const ScaleLimit* unit, long long& bu
 
 void check_scale(const ScenarioNode& node, const ScaleLimit* unit = nullptr) {
   long long budget = max_section_values;
-  check_scale(node, unit, budget);
+  check_scale(node, unit, budget, 0);
 }
 
 // Term names are dotted ("rendezvous.effort"); a scenario may write them dotted or
@@ -195,7 +205,11 @@ void check_scale(const ScenarioNode& node, const ScaleLimit* unit = nullptr) {
 // produces. A map whose keys are only weight/enabled is a term's setting; any other map
 // is a namespace.
 void read_cost_settings(const ScenarioNode& node, const std::string& prefix,
-                        std::vector<CostSetting>& out) {
+                        std::vector<CostSetting>& out, int depth = 0) {
+  if (depth > max_section_depth) {
+    node.fail("nests deeper than " + std::to_string(max_section_depth) +
+              " levels (a YAML alias inside the node it names?); write the terms out");
+  }
   for (const auto& key : node.keys()) {
     const ScenarioNode entry = node[key];
     const std::string term = prefix + key;
@@ -213,7 +227,7 @@ void read_cost_settings(const ScenarioNode& node, const std::string& prefix,
       if (entry.has("enabled")) setting.enabled = entry["enabled"].as_bool();
       out.push_back(std::move(setting));
     } else if (entry.is_map()) {
-      read_cost_settings(entry, term + ".", out);
+      read_cost_settings(entry, term + ".", out, depth + 1);
     } else {
       entry.fail("expected a weight or a map of weight and enabled");
     }

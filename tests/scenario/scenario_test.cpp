@@ -324,6 +324,19 @@ TEST(Scenario, BadSolversToCompareNameTheLine) {
               HasSubstr("key 'compare.runs': unknown key; valid keys here: solvers"));
 }
 
+// A YAML alias inside the node it names makes the document a cycle: an error naming
+// the line, never a walk without end (the scenario fuzzer found the first).
+TEST(Scenario, AnAliasInsideItsOwnNodeIsAnErrorNotACrash) {
+  EXPECT_THAT(load_error(replace(kValid, "duration_s: 2", "duration_s: &d\n  again: {more: *d}")),
+              HasSubstr("scenario.yaml:5: key 'duration_s.again.more.again.more."));
+  EXPECT_THAT(load_error(replace(kValid, "duration_s: 2", "duration_s: &d\n  again: {more: *d}")),
+              HasSubstr("this section nests deeper than 64 levels (a YAML alias inside the node it "
+                        "names?)"));
+  EXPECT_THAT(load_error(replace(kValid, "costs:\n", "costs: &c\n  loop: *c\n")),
+              HasSubstr("nests deeper than 64 levels (a YAML alias inside the node it names?); "
+                        "write the terms out"));
+}
+
 TEST(Network, MadeFromTheScenarioSetting) {
   EXPECT_EQ(make_network({"all-to-all", 0.0})->describe(), "all-to-all");
   EXPECT_EQ(make_network({"range", 25.0})->describe(), "range-limited (25.000000 m)");
